@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.22)
+project(gearsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GEARSIM_WERROR "Treat warnings as errors" OFF)
+set(GEARSIM_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+option(GEARSIM_BUILD_TESTS "Build the test suite" ON)
+option(GEARSIM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(PkgConfig REQUIRED)
+# The double-precision Bullet build; its .pc file adds -DBT_USE_DOUBLE_PRECISION.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+set(GEARSIM_WARNINGS
+    -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Woverloaded-virtual
+    -Wnon-virtual-dtor -Wimplicit-fallthrough)
+if(GEARSIM_WERROR)
+  list(APPEND GEARSIM_WARNINGS -Werror)
+endif()
+
+if(GEARSIM_SANITIZE)
+  add_compile_options(-fsanitize=${GEARSIM_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GEARSIM_SANITIZE})
+endif()
+
+# One place that sets the standard, warnings and include root for every target of ours.
+function(gearsim_target_defaults target)
+  target_compile_options(${target} PRIVATE ${GEARSIM_WARNINGS})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE GEARSIM_VERSION="${PROJECT_VERSION}")
+endfunction()
+
+function(gearsim_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  gearsim_target_defaults(${name})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+if(GEARSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+function(gearsim_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT GEARSIM_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  gearsim_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              GEARSIM_CLI="$<TARGET_FILE:gearsim>")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(sim/core)
+add_subdirectory(controllers)
+add_subdirectory(models)
+add_subdirectory(sim)
+add_subdirectory(tests)
+if(GEARSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

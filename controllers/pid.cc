@@ -1,0 +1,80 @@
+#include "controllers/pid.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gearsim::controllers {
+namespace {
+
+void DemandFiniteNonNegative(const char* field, double value) {
+  if (!std::isfinite(value) || value < 0.0) {
+    throw std::invalid_argument(
+        fmt::format("{}: must be a finite number >= 0, got {}", field, value));
+  }
+}
+
+}  // namespace
+
+void PidParams::Validate() const {
+  DemandFiniteNonNegative("kp", kp);
+  DemandFiniteNonNegative("ki", ki);
+  DemandFiniteNonNegative("kd", kd);
+  DemandFiniteNonNegative("derivative_filter_s", derivative_filter_s);
+  DemandFiniteNonNegative("back_calculation_gain", back_calculation_gain);
+  if (!(command_min < command_max)) {
+    throw std::invalid_argument(fmt::format(
+        "command_min: must be below command_max, got {} and {}", command_min, command_max));
+  }
+}
+
+Pid::Pid(const PidParams& params) : params_(params) { params_.Validate(); }
+
+void Pid::Update(double /*time_s*/, double dt_s, std::span<const double> reference,
+                 std::span<const double> measurement, std::span<double> command) {
+  const double error = reference[0] - measurement[0];
+  if (!has_previous_error_) {
+    previous_error_ = error;
+    has_previous_error_ = true;
+  }
+  const double tau = params_.derivative_filter_s;
+  derivative_ = (tau * derivative_ + params_.kd * (error - previous_error_)) / (tau + dt_s);
+  previous_error_ = error;
+
+  unsaturated_ = params_.kp * error + integral_ + derivative_;
+  saturated_ = std::clamp(unsaturated_, params_.command_min, params_.command_max);
+  command[0] = saturated_;
+
+  const double excess = unsaturated_ - saturated_;
+  double integrator_input = error;
+  switch (params_.anti_windup) {
+    case AntiWindup::kNone:
+      break;
+    case AntiWindup::kBackCalculation:
+      integrator_input -= params_.back_calculation_gain * excess;
+      break;
+    case AntiWindup::kClamp:
+      // Hold while saturated and the error pushes the same way as the excess.
+      if (excess * error > 0.0) integrator_input = 0.0;
+      break;
+  }
+  integral_ += dt_s * params_.ki * integrator_input;
+}
+
+void Pid::Reset() {
+  integral_ = 0.0;
+  derivative_ = 0.0;
+  previous_error_ = 0.0;
+  has_previous_error_ = false;
+  unsaturated_ = 0.0;
+  saturated_ = 0.0;
+}
+
+void Pid::Record(SignalSink& sink) const {
+  sink.Add("controller.u_V", unsaturated_);
+  sink.Add("controller.integral_V", integral_);
+}
+
+}  // namespace gearsim::controllers

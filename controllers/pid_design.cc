@@ -1,0 +1,26 @@
+#include "controllers/pid_design.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace gearsim::controllers {
+
+PidDesign DesignPidFrequencyMethod(const std::function<std::complex<double>(double)>& plant,
+                                   const PidDesignSpec& spec) {
+  PidDesign d;
+  d.crossover_rad_s = 3.0 / (spec.damping * spec.settling_time_s);
+  const std::complex<double> response = plant(d.crossover_rad_s);
+  d.plant_magnitude = std::abs(response);
+  d.plant_phase_rad = std::arg(response);
+  d.gain_a = 1.0 / d.plant_magnitude;
+  d.theta_rad = spec.phase_margin_rad - std::numbers::pi - d.plant_phase_rad;
+  const double s = std::sin(d.theta_rad);
+  const double c = std::cos(d.theta_rad);
+  d.kp = d.gain_a * c;
+  d.ki = 0.5 * d.gain_a * d.crossover_rad_s *
+         (std::sqrt(s * s + (4.0 / spec.derivative_ratio) * c * c) - s);
+  d.kd = d.kp * d.kp / (spec.derivative_ratio * d.ki);
+  return d;
+}
+
+}  // namespace gearsim::controllers

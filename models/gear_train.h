@@ -1,0 +1,122 @@
+#pragma once
+// The servo's mechanics: rotor, gearhead, and the three-wheel external train, as one Bullet
+// btMultiBody. Bullet types stay in gear_train.cc and mesh_constraint.h.
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace gearsim::models {
+
+/// A spur wheel. Its pitch radius m z / 2 sets the centre distances; its inertia is either given
+/// or that of a solid disc of the pitch radius, m r^2 / 2.
+struct GearSpec {
+  int teeth = 40;
+  double module_m = 0.5e-3;
+  double face_width_m = 4e-3;
+  double mass_kg = 0.01;
+  std::optional<double> inertia_kg_m2;  // about the wheel's own axis
+
+  double pitch_radius_m() const { return 0.5 * module_m * teeth; }
+  double inertia() const;
+};
+
+enum class ContactLaw {
+  kDeadZone,  // rigid unilateral rows at both flanks, Bullet's constraint solver, restitution
+  kElastic,   // spring-damper outside the gap (Modelica ElastoBacklash law)
+};
+
+/// Both laws reduce to the same exact bilateral ratio row when backlash_rad is 0.
+struct MeshSpec {
+  double backlash_rad = 0.0;  // total play, measured as angle at the driven wheel
+  ContactLaw law = ContactLaw::kDeadZone;
+  double restitution = 0.0;                  // dead_zone: e in [0, 1]
+  double stiffness_Nm_per_rad = 0.0;         // elastic: k (torque at the driven wheel)
+  double damping_Nm_s_per_rad = 0.0;         // elastic: d
+};
+
+enum class InertiaMode {
+  kReflectedTotal,  // the load gear takes J_l minus the other wheels reflected to the load axis
+  kPerWheel,        // every wheel has its own inertia (given or from geometry)
+};
+
+struct GearTrainParams {
+  double rotor_inertia_kg_m2 = 3.87e-7;
+  double rotor_friction_Nm_s_per_rad = 0.0;  // b_m
+  double gearhead_ratio = 14.0;              // N: rotor angle / motor-gear angle, same sense
+  MeshSpec gearhead;
+  GearSpec motor_gear, load_gear, sensor_gear;
+  InertiaMode inertia_mode = InertiaMode::kReflectedTotal;
+  double load_axis_inertia_kg_m2 = 3.42e-5;  // J_l, used by kReflectedTotal
+  double load_friction_Nm_s_per_rad = 0.0;   // b_l
+  MeshSpec motor_load, load_sensor;
+  int solver_iterations = 10;
+
+  /// Throws std::invalid_argument naming the field, e.g. when the wheels outweigh J_l.
+  void Validate(double physics_step_s) const;
+};
+
+/// The bodies of the train, in the order of the kinematic chain.
+enum class Body { kRotor = 0, kMotorGear, kLoadGear, kSensorGear };
+inline constexpr std::array<const char*, 4> kBodyNames = {"rotor", "motor_gear", "load_gear",
+                                                          "sensor_gear"};
+/// The couplings, each from driver to driven.
+enum class Mesh { kGearhead = 0, kMotorLoad, kLoadSensor };
+inline constexpr std::array<const char*, 3> kMeshNames = {"gearhead", "motor_load", "load_sensor"};
+
+/// Contact state of a mesh, as recorded: the transmitted torque accelerates the driven wheel in
+/// its direction of travel (driving), opposes it (braking), or the teeth float in the play.
+enum class ContactState { kBraking = -1, kFree = 0, kDriving = 1 };
+
+/// Resolved inertias (kg m^2) of the four bodies, after InertiaMode.
+std::array<double, 4> ResolveInertias(const GearTrainParams& params);
+
+/// Signed kinematic ratio of each body to the load gear with zero play, in the signal sense:
+/// angle_signal(body) = ratio * load angle. Rotor: N z_l / z_m, motor gear: z_l / z_m, etc.
+std::array<double, 4> RatiosToLoad(const GearTrainParams& params);
+
+/// Physical direction of each body relative to the load gear's positive sense (+1 or -1):
+/// external meshes reverse rotation, the gearhead does not.
+std::array<double, 4> PhysicalSense();
+
+/// J_eq and b_eq of the reduced model at the load axis: sum of J_i r_i^2 and b_i r_i^2.
+double ReflectedInertiaAtLoad(const GearTrainParams& params);
+double ReflectedFrictionAtLoad(const GearTrainParams& params);
+
+/// Featherstone multibody with one revolute link per body and one gap-aware constraint per mesh.
+/// All angles and speeds read and written here are in the signal sense (positive load angle =
+/// positive direction of the loop); the multibody keeps each wheel's physical sense.
+class GearTrain {
+ public:
+  explicit GearTrain(const GearTrainParams& params);
+  ~GearTrain();
+  GearTrain(const GearTrain&) = delete;
+  GearTrain& operator=(const GearTrain&) = delete;
+
+  /// Torque on the rotor in the motor's sense (positive drives the load positive), held for the
+  /// next physics step. Friction and elastic mesh torques are added in PreStep.
+  void SetMotorTorque(double torque_Nm);
+  void PreStep();
+  void StepPhysics(double dt_s);
+
+  double angle_rad(Body body) const;
+  double speed_rad_s(Body body) const;
+  /// Gap of a mesh in driven-wheel rad: driven angle minus the ideal-ratio image of the driver.
+  double gap_rad(Mesh mesh) const;
+  /// Torque the mesh transmits to its driven wheel in the last step (signal sense, N m).
+  double mesh_torque_Nm(Mesh mesh) const;
+  ContactState contact_state(Mesh mesh) const;
+
+  /// Sets angles and speeds (signal sense) directly, for tests and initial conditions.
+  void SetState(Body body, double angle_rad, double speed_rad_s);
+
+  const GearTrainParams& params() const { return params_; }
+
+ private:
+  struct Impl;
+  GearTrainParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gearsim::models

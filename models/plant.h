@@ -1,0 +1,26 @@
+#pragma once
+// Something the simulator can drive, sense and record. Bullet stays behind this interface.
+
+#include <span>
+
+#include "sim/core/signal_sink.h"
+
+namespace gearsim::models {
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Takes the controller's command, held until the next control step; clamps to hardware limits.
+  virtual void ApplyCommand(std::span<const double> command) = 0;
+  /// Integrates the plant's own ODEs over [time_s, time_s + dt_s) and pushes torques into Bullet.
+  virtual void PreStep(double time_s, double dt_s) = 0;
+  /// Exactly one physics-engine step of dt_s.
+  virtual void StepPhysics(double dt_s) = 0;
+  /// Reads the engine's state back; throws SimulationError on a non-finite state.
+  virtual void PostStep(double time_s) = 0;
+  /// Samples the sensors (called once per control step; may draw seeded noise).
+  virtual void Measure(std::span<double> measurement) = 0;
+  virtual void Record(SignalSink& sink) const = 0;
+};
+
+}  // namespace gearsim::models

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+namespace gearsim::models {
+
+struct PotentiometerParams {
+  double gain_V_per_rad = 1.6277;  // K_T, volts per rad of load angle seen through the sensor gear
+  int adc_bits = 0;                // 0 = no quantization
+  double adc_range_V = 5.0;        // the ADC spans [-range, +range]
+  double noise_std_V = 0.0;        // white Gaussian noise per sample
+  std::uint64_t seed = 1;
+  /// Throws std::invalid_argument naming the field.
+  void Validate() const;
+};
+
+/// Potentiometer on the sensor gear: v = K_T theta + noise, then optional ADC quantization to
+/// 2^bits levels over [-range, range] (saturating). Noise comes from a local seeded generator, so
+/// the same seed gives the same samples.
+class Potentiometer {
+ public:
+  explicit Potentiometer(const PotentiometerParams& params);
+  /// One sample of the sensor voltage for the given angle (rad, load-angle scale).
+  double Sample(double angle_rad);
+  const PotentiometerParams& params() const { return params_; }
+
+ private:
+  PotentiometerParams params_;
+  std::mt19937_64 generator_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
+}  // namespace gearsim::models

@@ -1,0 +1,67 @@
+#include "models/servo_plant.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sim/core/errors.h"
+
+namespace gearsim::models {
+
+ServoPlant::ServoPlant(const ServoParams& params)
+    : params_(params), motor_(params.motor), train_(params.train), sensor_(params.sensor) {}
+
+void ServoPlant::ApplyCommand(std::span<const double> command) {
+  saturated_V_ = std::clamp(command[0], -params_.amplifier_limit_V, params_.amplifier_limit_V);
+}
+
+void ServoPlant::PreStep(double time_s, double dt_s) {
+  applied_V_ = saturated_V_ + params_.disturbance.At(time_s);
+  const double rotor_speed = train_.speed_rad_s(Body::kRotor);
+  train_.SetMotorTorque(motor_.Step(applied_V_, rotor_speed, dt_s));
+  train_.PreStep();
+}
+
+void ServoPlant::StepPhysics(double dt_s) { train_.StepPhysics(dt_s); }
+
+void ServoPlant::PostStep(double time_s) {
+  for (std::size_t i = 0; i < kBodyNames.size(); ++i) {
+    const Body body = static_cast<Body>(i);
+    if (!std::isfinite(train_.angle_rad(body)) || !std::isfinite(train_.speed_rad_s(body))) {
+      throw SimulationError(time_s, std::string(kBodyNames[i]) + ".angle_rad",
+                            "the gear train state is not finite");
+    }
+  }
+  if (!std::isfinite(motor_.current_A())) {
+    throw SimulationError(time_s, "motor.current_A", "the armature current is not finite");
+  }
+}
+
+void ServoPlant::Measure(std::span<double> measurement) {
+  // The potentiometer turns with the sensor gear; its gain is per rad of load angle.
+  const double seen_load_angle =
+      train_.angle_rad(Body::kSensorGear) / RatiosToLoad(params_.train)[3];
+  sensor_V_ = sensor_.Sample(seen_load_angle);
+  measurement[0] = sensor_V_;
+}
+
+void ServoPlant::Record(SignalSink& sink) const {
+  sink.Add("amplifier.u_sat_V", saturated_V_);
+  sink.Add("motor.voltage_V", applied_V_);
+  sink.Add("motor.current_A", motor_.current_A());
+  sink.Add("sensor.voltage_V", sensor_V_);
+  for (std::size_t i = 0; i < kBodyNames.size(); ++i) {
+    const std::string name = kBodyNames[i];
+    sink.Add(name + ".angle_rad", train_.angle_rad(static_cast<Body>(i)));
+    sink.Add(name + ".speed_rad_s", train_.speed_rad_s(static_cast<Body>(i)));
+  }
+  for (std::size_t m = 0; m < kMeshNames.size(); ++m) {
+    const std::string name = kMeshNames[m];
+    const Mesh mesh = static_cast<Mesh>(m);
+    sink.Add(name + ".gap_rad", train_.gap_rad(mesh));
+    sink.Add(name + ".torque_Nm", train_.mesh_torque_Nm(mesh));
+    sink.Add(name + ".contact", static_cast<double>(train_.contact_state(mesh)));
+  }
+}
+
+}  // namespace gearsim::models

@@ -1,0 +1,47 @@
+#pragma once
+
+#include "models/dc_motor.h"
+#include "models/disturbance.h"
+#include "models/gear_train.h"
+#include "models/plant.h"
+#include "models/sensor.h"
+
+namespace gearsim::models {
+
+struct ServoParams {
+  DcMotorParams motor;
+  GearTrainParams train;
+  PotentiometerParams sensor;
+  double amplifier_limit_V = 5.0;  // linear amplifier saturated to +-limit
+  Disturbance disturbance;
+};
+
+/// The DC servo: amplifier -> (+ disturbance) -> armature circuit -> rotor torque -> gear train
+/// -> potentiometer. Command: amplifier input in V. Measurement: sensor voltage in V.
+class ServoPlant final : public Plant {
+ public:
+  explicit ServoPlant(const ServoParams& params);
+
+  void ApplyCommand(std::span<const double> command) override;
+  void PreStep(double time_s, double dt_s) override;
+  void StepPhysics(double dt_s) override;
+  void PostStep(double time_s) override;
+  void Measure(std::span<double> measurement) override;
+  void Record(SignalSink& sink) const override;
+
+  GearTrain& train() { return train_; }
+  const GearTrain& train() const { return train_; }
+  const DcMotor& motor() const { return motor_; }
+  double applied_voltage_V() const { return applied_V_; }
+
+ private:
+  ServoParams params_;
+  DcMotor motor_;
+  GearTrain train_;
+  Potentiometer sensor_;
+  double saturated_V_ = 0.0;
+  double applied_V_ = 0.0;
+  double sensor_V_ = 0.0;
+};
+
+}  // namespace gearsim::models

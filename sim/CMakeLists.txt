@@ -1,0 +1,8 @@
+gearsim_add_library(gearsim_sim
+  SOURCES metrics.cc recorder.cc run.cc scenario.cc scenario_loader.cc simulator.cc yaml_reader.cc
+  DEPS gearsim_core gearsim_models gearsim_controllers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+
+add_executable(gearsim main.cc)
+gearsim_target_defaults(gearsim)
+target_link_libraries(gearsim PRIVATE gearsim_sim CLI11::CLI11)
+set_target_properties(gearsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

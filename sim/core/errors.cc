@@ -1,0 +1,24 @@
+#include "sim/core/errors.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace gearsim {
+
+ConfigError::ConfigError(const std::string& location, const std::string& key,
+                         const std::string& problem)
+    : std::runtime_error(fmt::format("{}: {}: {}", location, key, problem)) {}
+
+SimulationError::SimulationError(double time_s, const std::string& signal,
+                                 const std::string& problem)
+    : std::runtime_error(fmt::format("t = {:.6f} s: {}: {}", time_s, signal, problem)),
+      time_s_(time_s) {}
+
+void DemandFailed(const char* condition, const char* file, int line) {
+  std::fprintf(stderr, "%s:%d: GEARSIM_DEMAND(%s) failed\n", file, line, condition);
+  std::abort();
+}
+
+}  // namespace gearsim

@@ -1,0 +1,34 @@
+#pragma once
+// The three kinds of failure (STYLE.md section 6): bad user input, a numerical failure in a run,
+// and a broken invariant of our own.
+
+#include <stdexcept>
+#include <string>
+
+namespace gearsim {
+
+/// Bad input: a scenario file, a --set override or a command-line value. The message always
+/// starts with the location, e.g. "scenes/x.yaml:14:7: plant.gears.load.teeth: must be > 0, got -3".
+class ConfigError : public std::runtime_error {
+ public:
+  /// `location` is "file:line:col" (or "--set key=value"), `key` the dotted path of the entry.
+  ConfigError(const std::string& location, const std::string& key, const std::string& problem);
+};
+
+/// A run that failed numerically (NaN, Inf, a state out of the model's validity).
+class SimulationError : public std::runtime_error {
+ public:
+  SimulationError(double time_s, const std::string& signal, const std::string& problem);
+  double time_s() const { return time_s_; }
+
+ private:
+  double time_s_;
+};
+
+[[noreturn]] void DemandFailed(const char* condition, const char* file, int line);
+
+}  // namespace gearsim
+
+/// Aborts with file:line when one of our own invariants is broken. Never for user input.
+#define GEARSIM_DEMAND(condition) \
+  ((condition) ? static_cast<void>(0) : ::gearsim::DemandFailed(#condition, __FILE__, __LINE__))

@@ -1,0 +1,151 @@
+#include "sim/run.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+
+#include "sim/core/units.h"
+#include "sim/simulator.h"
+
+namespace gearsim::sim {
+namespace {
+
+nlohmann::json ToJson(const YAML::Node& node) {
+  if (node.IsMap()) {
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& entry : node) object[entry.first.Scalar()] = ToJson(entry.second);
+    return object;
+  }
+  if (node.IsSequence()) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const auto& item : node) array.push_back(ToJson(item));
+    return array;
+  }
+  if (!node.IsScalar()) return nullptr;
+  const std::string& text = node.Scalar();
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  return text;
+}
+
+nlohmann::json Optional(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+void WriteAtomically(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << content;
+    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace
+
+const char* Version() { return GEARSIM_VERSION; }
+
+RunResult RunScenario(const ScenarioConfig& config) {
+  Simulator simulator(config);
+  simulator.Run();
+  RunResult result;
+  result.recorder = simulator.recorder();
+  result.physics_steps = simulator.physics_steps();
+  const Recorder& rec = result.recorder;
+  const auto time = rec.times();
+  const auto output = rec.Column("y_rad");
+  const auto command = rec.Column("controller.u_V");
+  const auto current = rec.Column("motor.current_A");
+  StepResponse response;
+  response.time_s = time;
+  response.output_rad = output;
+  response.command_V = command;
+  response.current_A = current;
+  response.step_time_s = config.reference.step_time_s();
+  response.final_reference_rad = config.reference.At(response.step_time_s);
+  response.initial_rad = response.final_reference_rad - config.reference.step_size_rad();
+  response.saturation_limit_V = config.servo.amplifier_limit_V;
+  result.metrics = ComputeMetrics(response, config.metrics);
+  return result;
+}
+
+std::string InputHash(const ScenarioConfig& config) {
+  std::uint64_t hash = 1469598103934665603ull;
+  const std::string text = config.resolved_yaml + "\ngearsim " + Version();
+  for (const unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", hash);
+}
+
+nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
+  const Metrics& m = result.metrics;
+  nlohmann::json j;
+  j["rise_time_s"] = Optional(m.rise_time_s);
+  j["settling_time_s"] = Optional(m.settling_time_s);
+  j["settling_band_deg"] = RadToDeg(m.settling_band_rad);
+  j["overshoot_pct"] = m.overshoot_pct;
+  j["steady_state_error_deg"] = RadToDeg(m.steady_state_error_rad);
+  j["iae"] = m.iae_rad_s;
+  j["ise"] = m.ise_rad2_s;
+  j["itae"] = m.itae_rad_s2;
+  j["control_energy_V2_s"] = m.control_energy_V2_s;
+  j["saturation_time_s"] = m.saturation_time_s;
+  j["peak_current_A"] = m.peak_current_A;
+  j["units"] = {{"iae", "rad s"}, {"ise", "rad^2 s"}, {"itae", "rad s^2"}};
+  nlohmann::json checks = nlohmann::json::array();
+  for (const SpecCheck& c : m.checks) {
+    checks.push_back({{"metric", c.name}, {"value", c.value}, {"limit", c.limit},
+                      {"passed", c.passed}});
+  }
+  j["specs"] = checks;
+  j["passed"] = m.passed;
+  j["physics_steps"] = result.physics_steps;
+  j["scenario_file"] = config.source_file;
+  j["scenario"] = ToJson(YAML::Load(config.resolved_yaml));
+  j["gearsim_version"] = Version();
+  j["input_hash"] = InputHash(config);
+  return j;
+}
+
+void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& config,
+                     const RunResult& result) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream csv;
+  result.recorder.WriteCsv(csv);
+  WriteAtomically(dir / "timeseries.csv", csv.str());
+  WriteAtomically(dir / "metrics.json", MetricsJson(config, result).dump(2) + "\n");
+}
+
+std::string Summary(const ScenarioConfig& config, const RunResult& result) {
+  const Metrics& m = result.metrics;
+  auto seconds = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.4f} s", *v) : std::string("not reached");
+  };
+  std::string out = fmt::format("scenario   {}{}\n", config.source_file,
+                                config.name.empty() ? "" : " (" + config.name + ")");
+  out += fmt::format("rise time  {}   (10-90 %)\n", seconds(m.rise_time_s));
+  out += fmt::format("settling   {}   (band +-{:.4g} deg)\n", seconds(m.settling_time_s),
+                     RadToDeg(m.settling_band_rad));
+  out += fmt::format("overshoot  {:.3f} %\n", m.overshoot_pct);
+  out += fmt::format("ss error   {:.5f} deg\n", RadToDeg(m.steady_state_error_rad));
+  out += fmt::format("IAE {:.5f} rad s   ISE {:.6f} rad^2 s   saturated {:.3f} s   peak current {:.3f} A\n",
+                     m.iae_rad_s, m.ise_rad2_s, m.saturation_time_s, m.peak_current_A);
+  for (const SpecCheck& c : m.checks) {
+    out += fmt::format("spec {:<24} {:>10.4f} <= {:<8g} {}\n", c.name, c.value, c.limit,
+                       c.passed ? "PASS" : "FAIL");
+  }
+  if (!m.checks.empty()) out += fmt::format("overall    {}\n", m.passed ? "PASS" : "FAIL");
+  return out;
+}
+
+}  // namespace gearsim::sim

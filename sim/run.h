@@ -1,0 +1,40 @@
+#pragma once
+// One scenario run end to end: simulate, compute metrics, write the outputs.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/metrics.h"
+#include "sim/recorder.h"
+#include "sim/scenario.h"
+
+namespace gearsim::sim {
+
+struct RunResult {
+  Recorder recorder;
+  Metrics metrics;
+  long physics_steps = 0;
+};
+
+/// Simulates the scenario and computes its metrics. Throws SimulationError on divergence.
+RunResult RunScenario(const ScenarioConfig& config);
+
+/// FNV-1a 64 of the resolved scenario text and the gearsim version, as 16 hex digits.
+std::string InputHash(const ScenarioConfig& config);
+
+/// metrics.json: every metric, pass/fail per spec, the resolved scenario, version and hash.
+nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result);
+
+/// Writes DIR/timeseries.csv and DIR/metrics.json, each to a temporary name first and renamed
+/// into place, so a reader never sees half a file.
+void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& config,
+                     const RunResult& result);
+
+/// A few lines for a person: the metrics and PASS/FAIL per spec.
+std::string Summary(const ScenarioConfig& config, const RunResult& result);
+
+const char* Version();
+
+}  // namespace gearsim::sim

@@ -1,0 +1,343 @@
+#include "sim/scenario_loader.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/core/errors.h"
+#include "sim/core/units.h"
+#include "sim/yaml_reader.h"
+
+namespace gearsim::sim {
+namespace {
+
+using models::ContactLaw;
+using models::GearSpec;
+using models::MeshSpec;
+
+// Reruns a model's own validation and reports its complaint at the scenario key it names.
+template <typename Check>
+void ValidateAt(YamlMap& map, Check&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& error) {
+    const std::string message = error.what();
+    const auto colon = message.find(": ");
+    const std::string key = message.substr(0, colon);
+    map.Fail(key, message.substr(colon + 2));
+  }
+}
+
+void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ConfigError("--set " + text, text, "expected key=value, e.g. plant.meshes.motor_load.backlash_deg=1");
+  }
+  const std::string path = text.substr(0, equals);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(equals + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + text, path, std::string("value is not valid YAML: ") + e.msg);
+  }
+  // Walk with fresh handles: assigning to a yaml-cpp node handle would rebind, not set.
+  std::vector<std::string> keys;
+  std::stringstream stream(path);
+  for (std::string key; std::getline(stream, key, '.');) keys.push_back(key);
+  std::vector<YAML::Node> chain = {root};
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node next = chain.back()[keys[i]];
+    if (next && !next.IsMap() && !next.IsNull()) {
+      throw ConfigError("--set " + text, path, fmt::format("'{}' is not a mapping", keys[i]));
+    }
+    chain.push_back(next);
+  }
+  chain.back()[keys.back()] = value;
+  source.overridden_paths.insert(path);
+  source.override_texts.push_back(text);
+}
+
+MeshSpec ReadMesh(YamlMap map) {
+  MeshSpec mesh;
+  mesh.backlash_rad = map.Angle("backlash").value_or(0.0);
+  map.Require(mesh.backlash_rad >= 0.0, map.Has("backlash_deg") ? "backlash_deg" : "backlash_rad",
+              ">= 0", map.Has("backlash_deg") ? RadToDeg(mesh.backlash_rad) : mesh.backlash_rad);
+  const std::string law = map.Choice("law", {"dead_zone", "elastic"}, "dead_zone");
+  mesh.law = law == "elastic" ? ContactLaw::kElastic : ContactLaw::kDeadZone;
+  mesh.restitution = map.Number("restitution", 0.0);
+  map.Require(mesh.restitution >= 0.0 && mesh.restitution <= 1.0, "restitution", "in [0, 1]",
+              mesh.restitution);
+  const bool elastic = mesh.law == ContactLaw::kElastic;
+  mesh.stiffness_Nm_per_rad = map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0));
+  mesh.damping_Nm_s_per_rad = map.Number("damping_Nm_s_per_rad", 0.0);
+  if (elastic) {
+    map.Require(mesh.stiffness_Nm_per_rad > 0.0, "stiffness_Nm_per_rad", "> 0", mesh.stiffness_Nm_per_rad);
+  }
+  map.Require(mesh.damping_Nm_s_per_rad >= 0.0, "damping_Nm_s_per_rad", ">= 0", mesh.damping_Nm_s_per_rad);
+  map.Finish();
+  return mesh;
+}
+
+GearSpec ReadGear(YamlMap map) {
+  GearSpec gear;
+  gear.teeth = map.Integer("teeth", gear.teeth);
+  map.Require(gear.teeth >= 6, "teeth", "an integer >= 6", gear.teeth);
+  gear.module_m = map.Length("module").value_or(gear.module_m);
+  map.Require(gear.module_m > 0.0, map.Has("module_mm") ? "module_mm" : "module_m", "> 0", gear.module_m);
+  gear.face_width_m = map.Length("face_width").value_or(gear.face_width_m);
+  map.Require(gear.face_width_m > 0.0, map.Has("face_width_mm") ? "face_width_mm" : "face_width_m",
+              "> 0", gear.face_width_m);
+  gear.mass_kg = map.Number("mass_kg", gear.mass_kg);
+  map.Require(gear.mass_kg > 0.0, "mass_kg", "> 0", gear.mass_kg);
+  if (map.Has("inertia_kg_m2")) {
+    gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt);
+    map.Require(*gear.inertia_kg_m2 > 0.0, "inertia_kg_m2", "> 0", *gear.inertia_kg_m2);
+  } else {
+    map.Number("inertia_kg_m2", 0.0);  // known key
+  }
+  map.Finish();
+  return gear;
+}
+
+models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
+  models::ServoParams servo;
+  plant.Choice("type", {"servo"}, std::nullopt);
+
+  YamlMap motor = plant.Map("motor");
+  servo.motor.resistance_ohm = motor.Number("resistance_ohm", 2.6);
+  motor.Require(servo.motor.resistance_ohm > 0.0, "resistance_ohm", "> 0", servo.motor.resistance_ohm);
+  servo.motor.inductance_H = motor.Number("inductance_H", 0.0);
+  motor.Require(servo.motor.inductance_H >= 0.0, "inductance_H", ">= 0", servo.motor.inductance_H);
+  servo.motor.torque_constant_Nm_per_A = motor.Number("torque_constant_Nm_per_A", 7.67e-3);
+  motor.Require(servo.motor.torque_constant_Nm_per_A > 0.0, "torque_constant_Nm_per_A", "> 0",
+                servo.motor.torque_constant_Nm_per_A);
+  models::GearTrainParams& train = servo.train;
+  train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", 3.87e-7);
+  motor.Require(train.rotor_inertia_kg_m2 > 0.0, "rotor_inertia_kg_m2", "> 0", train.rotor_inertia_kg_m2);
+  train.rotor_friction_Nm_s_per_rad = motor.Number("friction_Nm_s_per_rad", 0.0);
+  motor.Require(train.rotor_friction_Nm_s_per_rad >= 0.0, "friction_Nm_s_per_rad", ">= 0",
+                train.rotor_friction_Nm_s_per_rad);
+  motor.Finish();
+
+  YamlMap gearhead = plant.Map("gearhead");
+  train.gearhead_ratio = gearhead.Number("ratio", 14.0);
+  gearhead.Require(train.gearhead_ratio > 0.0, "ratio", "> 0", train.gearhead_ratio);
+  train.gearhead = ReadMesh(gearhead);  // the same keys as a mesh, plus ratio
+
+  YamlMap gears = plant.Map("gears");
+  train.motor_gear = ReadGear(gears.Map("motor"));
+  train.load_gear = ReadGear(gears.Map("load"));
+  train.sensor_gear = ReadGear(gears.Map("sensor"));
+  gears.Finish();
+
+  const std::string mode = plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
+  train.inertia_mode = mode == "per_wheel" ? models::InertiaMode::kPerWheel
+                                           : models::InertiaMode::kReflectedTotal;
+  train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", 3.42e-5);
+  plant.Require(train.load_axis_inertia_kg_m2 > 0.0, "load_inertia_kg_m2", "> 0", train.load_axis_inertia_kg_m2);
+  train.load_friction_Nm_s_per_rad = plant.Number("load_friction_Nm_s_per_rad", 0.0);
+  plant.Require(train.load_friction_Nm_s_per_rad >= 0.0, "load_friction_Nm_s_per_rad", ">= 0",
+                train.load_friction_Nm_s_per_rad);
+  train.solver_iterations = plant.Integer("solver_iterations", train.solver_iterations);
+
+  YamlMap meshes = plant.Map("meshes");
+  train.motor_load = ReadMesh(meshes.Map("motor_load"));
+  train.load_sensor = ReadMesh(meshes.Map("load_sensor"));
+  meshes.Finish();
+
+  YamlMap sensor = plant.Map("sensor");
+  servo.sensor.gain_V_per_rad = sensor.Number("gain_V_per_rad", (180.0 / kPi) * 5.0 / 176.0);
+  servo.sensor.adc_bits = sensor.Integer("adc_bits", 0);
+  servo.sensor.adc_range_V = sensor.Number("adc_range_V", 5.0);
+  servo.sensor.noise_std_V = sensor.Number("noise_std_V", 0.0);
+  servo.sensor.seed = static_cast<std::uint64_t>(sensor.Integer("seed", 1));
+  ValidateAt(sensor, [&] { servo.sensor.Validate(); });
+  sensor.Finish();
+
+  YamlMap amplifier = plant.Map("amplifier");
+  servo.amplifier_limit_V = amplifier.Number("limit_V", 5.0);
+  amplifier.Require(servo.amplifier_limit_V > 0.0, "limit_V", "> 0", servo.amplifier_limit_V);
+  amplifier.Finish();
+
+  ValidateAt(plant, [&] { train.Validate(physics_step_s); });
+  plant.Finish();
+  return servo;
+}
+
+TimeConfig ReadTime(YamlMap map) {
+  TimeConfig time;
+  time.duration_s = map.Number("duration_s", time.duration_s);
+  map.Require(time.duration_s > 0.0, "duration_s", "> 0", time.duration_s);
+  time.physics_step_s = map.Number("physics_step_s", time.physics_step_s);
+  map.Require(time.physics_step_s > 0.0 && time.physics_step_s <= 1e-2, "physics_step_s",
+              "in (0, 0.01]", time.physics_step_s);
+  time.control_period_s = map.Number("control_period_s", time.control_period_s);
+  const double ratio = time.control_period_s / time.physics_step_s;
+  time.substeps = static_cast<int>(std::lround(ratio));
+  if (time.substeps < 1 || std::abs(ratio - time.substeps) > 1e-9 * ratio) {
+    map.Fail("control_period_s",
+             fmt::format("must be an integer multiple of physics_step_s = {:g}, got {:g}",
+                         time.physics_step_s, time.control_period_s));
+  }
+  map.Finish();
+  return time;
+}
+
+Reference ReadReference(YamlMap map) {
+  Reference r;
+  const std::string kind = map.Choice("type", {"step", "steps", "sine"}, std::nullopt);
+  if (kind == "step") {
+    r.kind = Reference::Kind::kStep;
+    const double time_s = map.Number("time_s", 1.0);
+    map.Require(time_s >= 0.0, "time_s", ">= 0", time_s);
+    const auto amplitude = map.Angle("amplitude");
+    if (!amplitude) map.Fail("amplitude_deg", "missing; expected the step size in deg");
+    r.steps = {{time_s, *amplitude}};
+  } else if (kind == "steps") {
+    r.kind = Reference::Kind::kSteps;
+    for (YamlMap& item : map.MapList("steps")) {
+      Reference::Step step;
+      step.time_s = item.Number("time_s", std::nullopt);
+      const auto value = item.Angle("value");
+      if (!value) item.Fail("value_deg", "missing; expected the reference level in deg");
+      step.value_rad = *value;
+      if (!r.steps.empty() && !(step.time_s > r.steps.back().time_s)) {
+        item.Fail("time_s", fmt::format("must be later than the previous step's {:g} s, got {:g}",
+                                        r.steps.back().time_s, step.time_s));
+      }
+      item.Finish();
+      r.steps.push_back(step);
+    }
+    if (r.steps.empty()) map.Fail("steps", "missing; expected a list of {time_s, value_deg}");
+  } else {
+    r.kind = Reference::Kind::kSine;
+    r.amplitude_rad = map.Angle("amplitude").value_or(0.0);
+    r.offset_rad = map.Angle("offset").value_or(0.0);
+    r.frequency_Hz = map.Number("frequency_Hz", std::nullopt);
+    map.Require(r.frequency_Hz > 0.0, "frequency_Hz", "> 0", r.frequency_Hz);
+    r.start_s = map.Number("time_s", 1.0);
+  }
+  map.Finish();
+  return r;
+}
+
+models::Disturbance ReadDisturbance(YamlMap map, double default_start_s) {
+  models::Disturbance d;
+  const std::string kind = map.Choice("type", {"none", "constant", "sine"}, "none");
+  d.kind = kind == "constant" ? models::Disturbance::Kind::kConstant
+           : kind == "sine"   ? models::Disturbance::Kind::kSine
+                              : models::Disturbance::Kind::kNone;
+  d.volts = map.Number("volts", 0.0);
+  d.start_s = map.Number("start_s", default_start_s);
+  d.frequency_Hz = map.Number("frequency_Hz", 0.0);
+  if (d.kind == models::Disturbance::Kind::kSine) {
+    map.Require(d.frequency_Hz > 0.0, "frequency_Hz", "> 0", d.frequency_Hz);
+  }
+  map.Finish();
+  return d;
+}
+
+ControllerConfig ReadController(YamlMap map, double limit_V) {
+  ControllerConfig c;
+  map.Choice("type", {"pid"}, std::nullopt);
+  controllers::PidParams& pid = c.pid;
+  pid.kp = map.Number("kp", std::nullopt);
+  pid.ki = map.Number("ki", 0.0);
+  pid.kd = map.Number("kd", 0.0);
+  pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0);
+  const std::string aw = map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
+  pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
+                    : aw == "clamp" ? controllers::AntiWindup::kClamp
+                                    : controllers::AntiWindup::kBackCalculation;
+  pid.back_calculation_gain = map.Number("back_calculation_gain", 0.0);
+  pid.command_min = -limit_V;
+  pid.command_max = limit_V;
+  ValidateAt(map, [&] { pid.Validate(); });
+  map.Finish();
+  return c;
+}
+
+MetricsConfig ReadMetrics(YamlMap map) {
+  MetricsConfig m;
+  const auto band = map.Angle("settling_band");
+  if (band) {
+    m.settling_band_rad = *band;
+    map.Require(*band > 0.0, map.Has("settling_band_deg") ? "settling_band_deg" : "settling_band_rad",
+                "> 0", *band);
+  }
+  if (map.Has("settling_band_pct")) {
+    if (band) map.Fail("settling_band_pct", "give either settling_band_pct or settling_band_deg, not both");
+    m.settling_band_pct = map.Number("settling_band_pct", std::nullopt);
+    map.Require(*m.settling_band_pct > 0.0, "settling_band_pct", "> 0", *m.settling_band_pct);
+  } else {
+    map.Number("settling_band_pct", 0.0);  // known key
+    if (!band) m.settling_band_pct = 1.0;
+  }
+  m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s);
+  map.Require(m.steady_state_window_s > 0.0, "steady_state_window_s", "> 0", m.steady_state_window_s);
+  YamlMap specs = map.Map("specs");
+  auto optional_number = [&](const char* key) -> std::optional<double> {
+    if (!specs.Has(key)) {
+      specs.Number(key, 0.0);
+      return std::nullopt;
+    }
+    return specs.Number(key, std::nullopt);
+  };
+  m.specs.settling_time_s = optional_number("settling_time_s");
+  m.specs.overshoot_pct = optional_number("overshoot_pct");
+  m.specs.rise_time_s = optional_number("rise_time_s");
+  m.specs.steady_state_error_rad = specs.Angle("steady_state_error");
+  specs.Finish();
+  map.Finish();
+  return m;
+}
+
+}  // namespace
+
+ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file,
+                                const std::vector<std::string>& overrides,
+                                std::set<std::string>* queried_keys) {
+  YamlSource source{file, {}, {}, queried_keys};
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}:{}", file, e.mark.line + 1, e.mark.column + 1),
+                      "YAML syntax", e.msg);
+  }
+  if (!root.IsMap()) {
+    throw ConfigError(file, "(top level)",
+                      "expected a mapping with plant, reference, controller, ...");
+  }
+  for (const std::string& o : overrides) ApplyOverride(root, o, source);
+
+  ScenarioConfig config;
+  config.source_file = file;
+  YAML::Emitter emitter;
+  emitter << root;
+  config.resolved_yaml = emitter.c_str();
+
+  YamlMap top(root, "", source);
+  config.name = top.Text("name", "");
+  config.time = ReadTime(top.Map("simulation"));
+  config.reference = ReadReference(top.Map("reference"));
+  config.servo = ReadServo(top.Map("plant"), config.time.physics_step_s);
+  config.servo.disturbance = ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s());
+  config.controller = ReadController(top.Map("controller"), config.servo.amplifier_limit_V);
+  config.metrics = ReadMetrics(top.Map("metrics"));
+  top.Finish();
+  return config;
+}
+
+ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "(file)", "cannot open the scenario file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return LoadScenarioText(text.str(), path, overrides);
+}
+
+}  // namespace gearsim::sim

@@ -1,0 +1,75 @@
+#pragma once
+// Strict reading of one YAML mapping: every key read is ticked off, Finish() rejects the rest,
+// and every error carries file:line:col and the dotted key path.
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace gearsim::sim {
+
+/// Where the tree came from; nodes set by --set are reported as "--set key=value".
+struct YamlSource {
+  std::string file;
+  std::set<std::string> overridden_paths;  // dotted paths that a --set replaced
+  std::vector<std::string> override_texts;  // the "key=value" texts of those overrides
+  /// When set, every key path the loader asks for is added (list indices written as []): the
+  /// complete schema, which tests compare with scenes/README.md.
+  std::set<std::string>* queried_keys = nullptr;
+  std::string OverrideText(const std::string& path) const;
+};
+
+class YamlMap {
+ public:
+  /// Throws ConfigError unless `node` is a mapping.
+  /// `parent` gives the location to report when `node` is absent.
+  YamlMap(const YAML::Node& node, std::string path, const YamlSource& source,
+          const YAML::Node& parent = YAML::Node());
+
+  bool Has(const std::string& key) const;
+  /// A number; `fallback` empty means the key is required.
+  double Number(const std::string& key, std::optional<double> fallback);
+  int Integer(const std::string& key, std::optional<int> fallback);
+  std::string Text(const std::string& key, std::optional<std::string> fallback);
+  /// One of `choices`; the error lists them.
+  std::string Choice(const std::string& key, const std::vector<std::string>& choices,
+                     std::optional<std::string> fallback);
+  /// An angle given as `<base>_deg` or `<base>_rad` (not both); returned in rad.
+  std::optional<double> Angle(const std::string& base);
+  /// A length given as `<base>_mm` or `<base>_m`; returned in m.
+  std::optional<double> Length(const std::string& base);
+  /// A child mapping; an absent key gives an empty map at this map's location.
+  YamlMap Map(const std::string& key);
+  /// A child sequence of mappings.
+  std::vector<YamlMap> MapList(const std::string& key);
+
+  /// Throws ConfigError for the first key that no call above asked for.
+  void Finish() const;
+
+  /// The location "file:line:col" of `key` (or of this map if it is absent) and its path.
+  std::string LocationOf(const std::string& key) const;
+  std::string PathOf(const std::string& key) const;
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
+
+  /// Checks one value: throws "<key>: must be <condition>, got <value>" when `ok` is false.
+  void Require(bool ok, const std::string& key, const std::string& condition, double value) const;
+
+ private:
+  YAML::Node Scalar(const std::string& key) const;
+  void Use(const std::string& key);
+
+  YAML::Node node_;
+  YAML::Node anchor_;  // node_ if present, else the parent: what locations point at
+  std::string path_;
+  const YamlSource* source_;
+  std::set<std::string> used_;
+};
+
+/// The location string for a node.
+std::string LocationOf(const YAML::Node& node, const std::string& path, const YamlSource& source);
+
+}  // namespace gearsim::sim

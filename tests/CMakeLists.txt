@@ -1,0 +1,11 @@
+gearsim_add_test(controllers_test
+  SOURCES controllers/pid_test.cc controllers/pid_design_test.cc
+  DEPS gearsim_controllers gearsim_models)
+gearsim_add_test(models_test
+  SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
+          models/backlash_test.cc
+  DEPS gearsim_models)
+gearsim_add_test(sim_test
+  SOURCES sim/closed_loop_test.cc sim/metrics_test.cc sim/scenario_loader_test.cc sim/cli_test.cc
+  DEPS gearsim_sim)
+add_dependencies(sim_test gearsim)

@@ -1,0 +1,6 @@
+# expect: {file}:5:3: controller.kp: missing; expected a number
+plant: {type: servo}
+reference: {type: step, amplitude_deg: 10}
+controller:
+  type: pid
+  ki: 3

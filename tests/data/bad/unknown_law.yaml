@@ -1,0 +1,7 @@
+# expect: {file}:5:40: plant.meshes.motor_load.law: unknown value 'dead-zone'; expected one of dead_zone, elastic
+plant:
+  type: servo
+  meshes:
+    motor_load: {backlash_deg: 1, law: dead-zone}
+reference: {type: step, amplitude_deg: 10}
+controller: {type: pid, kp: 10}

@@ -1,0 +1,244 @@
+// Backlash in the motor-load mesh against an independent 1-D event-driven reference.
+//
+//   motor side J1 = J_m N^2 + J_mg          load side J2 = J_lg + J_sg      (at the load axis)
+//   J1 w1' = p v - c w1   (p = N k / R, c = (N k)^2 / R)        J2 w2' = 0 while free
+//   gap  delta = theta2 - theta1,  |delta| <= b/2;  at a flank both move as one (J1 + J2),
+//   plastic impact (e = 0): w = (J1 w1 + J2 w2) / (J1 + J2).
+//
+//          driver                 driven
+//   [ J1 ]----| flank   b   flank |----[ J2 ]
+//
+// Every phase has a closed form w(t) = w_inf + (w0 - w_inf) e^(-t/T); impacts are roots of
+// delta(t) = +-b/2 found by scanning and bisection; separations happen when the contact force
+// J2 w' would pull. No Bullet, no code shared with the model under test.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "models/servo_linear_model.h"
+#include "models/servo_plant.h"
+#include "sim/core/units.h"
+
+namespace gearsim::models {
+namespace {
+
+struct FirstOrder {  // J w' = p v - c w, closed form from (theta0, w0)
+  double inertia, p, c, volts, theta0, w0;
+  double w_inf() const { return c > 0 ? p * volts / c : 0.0; }
+  double tau() const { return inertia / c; }
+  double Speed(double t) const {
+    if (c == 0.0) return w0;
+    return w_inf() + (w0 - w_inf()) * std::exp(-t / tau());
+  }
+  double Angle(double t) const {
+    if (c == 0.0) return theta0 + w0 * t;
+    return theta0 + w_inf() * t - (w0 - w_inf()) * tau() * std::expm1(-t / tau());
+  }
+  double Acceleration(double t) const { return (p * volts - c * Speed(t)) / inertia; }
+};
+
+struct ReferenceResult {
+  std::vector<double> impact_times_s;
+  std::vector<double> separation_times_s;
+  double final_load_angle_rad = 0.0;
+};
+
+// Voltage schedule: `volts[i]` from `switch_s[i]` on; all phases analytic.
+ReferenceResult EventDrivenReference(double j1, double j2, double p, double c, double backlash_rad,
+                                     const std::vector<double>& switch_s,
+                                     const std::vector<double>& volts, double end_s) {
+  ReferenceResult out;
+  const double half = 0.5 * backlash_rad;
+  double t = 0.0, theta1 = 0.0, w1 = 0.0, theta2 = -half, w2 = 0.0;
+  int flank = -1;  // -1 lower, +1 upper, 0 free
+  std::size_t segment = 0;
+  while (t < end_s - 1e-12) {
+    while (segment + 1 < switch_s.size() && switch_s[segment + 1] <= t + 1e-12) ++segment;
+    const double v = volts[segment];
+    const double segment_end = segment + 1 < switch_s.size() ? switch_s[segment + 1] : end_s;
+    if (flank != 0) {
+      FirstOrder together{j1 + j2, p, c, v, theta1, (j1 * w1 + j2 * w2) / (j1 + j2)};
+      // Contact force on the driven side is J2 w'; at the lower flank it must push (>= 0).
+      if (flank * together.Acceleration(0.0) > 0.0) {  // pulls: separate now
+        flank = 0;
+        out.separation_times_s.push_back(t);
+        continue;
+      }
+      const double dt = segment_end - t;
+      theta1 = together.Angle(dt);
+      w1 = w2 = together.Speed(dt);
+      theta2 = theta1 + flank * half;
+      t = segment_end;
+      continue;
+    }
+    FirstOrder driver{j1, p, c, v, theta1, w1};
+    FirstOrder driven{j2, 0.0, 0.0, v, theta2, w2};
+    auto excess = [&](double s, int side) { return side * (driven.Angle(s) - driver.Angle(s)) - half; };
+    const double span = segment_end - t;
+    double hit = -1.0;
+    int side = 0;
+    const int scan = 20000;
+    for (int i = 1; i <= scan && hit < 0; ++i) {
+      const double s = span * i / scan;
+      for (int candidate : {-1, 1}) {
+        if (excess(s, candidate) >= 0.0) {
+          double lo = span * (i - 1) / scan, hi = s;
+          for (int it = 0; it < 200; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (excess(mid, candidate) >= 0.0 ? hi : lo) = mid;
+          }
+          hit = hi;
+          side = candidate;
+          break;
+        }
+      }
+    }
+    if (hit < 0) {
+      theta1 = driver.Angle(span), w1 = driver.Speed(span);
+      theta2 = driven.Angle(span), w2 = driven.Speed(span);
+      t = segment_end;
+      continue;
+    }
+    theta1 = driver.Angle(hit), w1 = driver.Speed(hit);
+    w2 = driven.Speed(hit);
+    theta2 = theta1 + side * half;
+    t += hit;
+    out.impact_times_s.push_back(t);
+    flank = side;
+  }
+  out.final_load_angle_rad = theta2;
+  return out;
+}
+
+constexpr double kBacklash_rad = DegToRad(1.0);
+const std::vector<double> kSwitch_s = {0.0, 0.2, 0.4, 0.6};
+const std::vector<double> kVolts = {5.0, -5.0, 5.0, -2.0};
+constexpr double kEnd_s = 0.8;
+
+struct BulletRun {
+  std::vector<double> impact_times_s;      // end of the step whose row first caught the teeth
+  std::vector<double> separation_times_s;  // start of the first free step
+  std::vector<double> load_angle_rad;      // per step
+  std::vector<double> gap_speed_rad_s;     // per step
+  double final_load_angle_rad = 0.0;
+};
+
+BulletRun RunBullet(ServoParams params, double dt_s) {
+  params.train.motor_load.backlash_rad = kBacklash_rad;
+  ServoPlant plant(params);
+  // Start at rest on the lower flank: the load lags the motor gear by half the play.
+  plant.train().SetState(Body::kLoadGear, -0.5 * kBacklash_rad, 0.0);
+  plant.train().SetState(Body::kSensorGear, -0.5 * kBacklash_rad, 0.0);
+  BulletRun run;
+  const long steps = std::lround(kEnd_s / dt_s);
+  bool touching = true;
+  std::size_t segment = 0;
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * dt_s;
+    while (segment + 1 < kSwitch_s.size() && kSwitch_s[segment + 1] <= t + 1e-12) ++segment;
+    plant.ApplyCommand({&kVolts[segment], 1});
+    plant.PreStep(t, dt_s);
+    plant.StepPhysics(dt_s);
+    plant.PostStep(t + dt_s);
+    const bool now = plant.train().contact_state(Mesh::kMotorLoad) != ContactState::kFree;
+    if (now && !touching) run.impact_times_s.push_back(t + dt_s);
+    if (!now && touching) run.separation_times_s.push_back(t);
+    touching = now;
+    run.load_angle_rad.push_back(plant.train().angle_rad(Body::kLoadGear));
+    run.gap_speed_rad_s.push_back(plant.train().speed_rad_s(Body::kLoadGear) -
+                                  plant.train().speed_rad_s(Body::kMotorGear));
+  }
+  run.final_load_angle_rad = plant.train().angle_rad(Body::kLoadGear);
+  return run;
+}
+
+ReferenceResult Reference(const ServoParams& params) {
+  const auto j = ResolveInertias(params.train);
+  const double n = RatiosToLoad(params.train)[0];
+  const double nk = n * params.motor.torque_constant_Nm_per_A;
+  const double r = params.motor.resistance_ohm;
+  return EventDrivenReference(j[0] * n * n + j[1], j[2] + j[3], nk / r, nk * nk / r, kBacklash_rad,
+                              kSwitch_s, kVolts, kEnd_s);
+}
+
+// After each reversal the load coasts free across the play; the impact times of the Bullet run
+// (dead-zone rows) agree with the reference to within one physics step.
+TEST(BacklashTest, DeadZoneImpactsMatchTheEventDrivenReference) {
+  ServoParams params;
+  const ReferenceResult reference = Reference(params);
+  ASSERT_EQ(reference.impact_times_s.size(), 3u);  // one impact after each reversal
+  const double dt = 1e-4;
+  const BulletRun run = RunBullet(params, dt);
+  ASSERT_EQ(run.impact_times_s.size(), reference.impact_times_s.size());
+  ASSERT_EQ(run.separation_times_s.size(), reference.separation_times_s.size());
+  for (std::size_t i = 0; i < reference.impact_times_s.size(); ++i) {
+    EXPECT_NEAR(run.impact_times_s[i], reference.impact_times_s[i], dt) << "impact " << i;
+    EXPECT_NEAR(run.separation_times_s[i], reference.separation_times_s[i], dt) << "separation " << i;
+    // Free flight time: the load needs this long to cross the play.
+    const double free_reference = reference.impact_times_s[i] - reference.separation_times_s[i];
+    const double free_bullet = run.impact_times_s[i] - run.separation_times_s[i];
+    EXPECT_NEAR(free_bullet, free_reference, 2 * dt) << "free time " << i;
+    EXPECT_GT(free_reference, 2e-3);  // the play matters: tens of physics steps of free flight
+  }
+  // First-order integration error only: observed 2.6e-4 rad after 0.8 s.
+  EXPECT_NEAR(run.final_load_angle_rad, reference.final_load_angle_rad, 3e-3);
+}
+
+// The output stays still until the input has turned through the play: while free, the load's
+// speed does not change at all (no friction on it).
+TEST(BacklashTest, LoadCoastsAtConstantSpeedInsideThePlay) {
+  ServoParams params;
+  const BulletRun run = RunBullet(params, 1e-4);
+  const long separation = std::lround(run.separation_times_s[0] / 1e-4);
+  const long impact = std::lround(run.impact_times_s[0] / 1e-4);
+  ASSERT_GT(impact - separation, 10);
+  const double w0 = (run.load_angle_rad[separation + 1] - run.load_angle_rad[separation]) / 1e-4;
+  for (long k = separation + 2; k < impact - 1; ++k) {
+    const double w = (run.load_angle_rad[k] - run.load_angle_rad[k - 1]) / 1e-4;
+    ASSERT_NEAR(w, w0, 1e-6 * std::abs(w0)) << k;
+  }
+}
+
+// Restitution e: the relative speed right after the impact is -e times the approach speed.
+TEST(BacklashTest, RestitutionReversesTheApproachSpeed) {
+  ServoParams params;
+  params.train.motor_load.restitution = 0.5;
+  const double dt = 1e-4;
+  const BulletRun run = RunBullet(params, dt);
+  ASSERT_FALSE(run.impact_times_s.empty());
+  const long impact = std::lround(run.impact_times_s[0] / dt) - 1;  // the landing step
+  const double approach = run.gap_speed_rad_s[impact - 1];
+  const double after = run.gap_speed_rad_s[impact + 1];
+  // One step of motor acceleration (|w1'| < 3e3 rad/s^2) separates "after" from the ideal.
+  EXPECT_NEAR(after, -0.5 * approach, 3e3 * dt * 2);
+  EXPECT_GT(std::abs(approach), 1.0);
+}
+
+// The elastic law with rising stiffness (and damping large enough to make the impacts plastic)
+// converges to the rigid dead zone with e = 0: the deviation of the load angle falls with k.
+TEST(BacklashTest, StiffElasticConvergesToDeadZone) {
+  const double dt = 2.5e-5;
+  ServoParams rigid;
+  const BulletRun reference = RunBullet(rigid, dt);
+  double previous = INFINITY;
+  for (double stiffness : {20.0, 80.0, 320.0}) {
+    ServoParams elastic;
+    elastic.train.motor_load.law = ContactLaw::kElastic;
+    elastic.train.motor_load.stiffness_Nm_per_rad = stiffness;
+    elastic.train.motor_load.damping_Nm_s_per_rad = 0.5;
+    const BulletRun run = RunBullet(elastic, dt);
+    double deviation = 0.0;
+    for (std::size_t k = 0; k < run.load_angle_rad.size(); ++k) {
+      deviation = std::max(deviation, std::abs(run.load_angle_rad[k] - reference.load_angle_rad[k]));
+    }
+    EXPECT_LT(deviation, 0.7 * previous) << "k = " << stiffness;
+    previous = deviation;
+  }
+  EXPECT_LT(previous, 2e-3);  // rad, against a 17 mrad play
+}
+
+}  // namespace
+}  // namespace gearsim::models

@@ -1,0 +1,103 @@
+// The gearsim binary end to end: exit codes, outputs, and nothing written on bad input.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result RunCli(const std::string& arguments) {
+  const std::string command = std::string(GEARSIM_CLI) + " " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) result.output += buffer;
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gearsim_cli_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(CliTest, RunWritesTimeSeriesAndMetrics) {
+  const fs::path out = FreshDir("run");
+  const Result r = RunCli("run scenes/servo_pid.yaml --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("settling"), std::string::npos);
+  const auto metrics = nlohmann::json::parse(ReadFile(out / "metrics.json"));
+  for (const char* key : {"rise_time_s", "settling_time_s", "overshoot_pct", "steady_state_error_deg",
+                          "iae", "ise", "saturation_time_s", "peak_current_A", "scenario",
+                          "gearsim_version", "input_hash"}) {
+    EXPECT_TRUE(metrics.contains(key)) << key;
+  }
+  EXPECT_EQ(metrics["scenario"]["controller"]["type"], "pid");
+  const std::string csv = ReadFile(out / "timeseries.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).find("t_s,r_rad,y_rad"), 0u);
+  EXPECT_NE(csv.find("motor_load.contact"), std::string::npos);
+  // 5 s at 1 ms: 5001 rows plus the header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5002);
+}
+
+TEST(CliTest, TwoProcessesWriteByteIdenticalCsv) {
+  const fs::path a = FreshDir("det_a"), b = FreshDir("det_b");
+  ASSERT_EQ(RunCli("run scenes/servo_pid_backlash.yaml -q --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(RunCli("run scenes/servo_pid_backlash.yaml -q --out " + b.string()).exit_code, 0);
+  EXPECT_EQ(ReadFile(a / "timeseries.csv"), ReadFile(b / "timeseries.csv"));
+  EXPECT_EQ(ReadFile(a / "metrics.json"), ReadFile(b / "metrics.json"));
+}
+
+TEST(CliTest, BadScenarioExitsTwoAndWritesNothing) {
+  const fs::path out = FreshDir("bad");
+  const Result r = RunCli("run tests/data/bad/unknown_key.yaml --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.output.rfind("error: tests/data/bad/unknown_key.yaml:", 0), 0u) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliTest, BadOverrideExitsTwoAndWritesNothing) {
+  const fs::path out = FreshDir("bad_set");
+  const Result r = RunCli("run scenes/servo_pid.yaml --set controller.kp=fast --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--set controller.kp=fast: controller.kp: expected a finite number, got 'fast'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliTest, HelpTeachesTheUsage) {
+  const Result top = RunCli("--help");
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.output.find("run"), std::string::npos);
+  const Result run = RunCli("run --help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.output.find("--set"), std::string::npos);
+  EXPECT_NE(run.output.find("--out"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,107 @@
+#include "sim/scenario_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "sim/core/errors.h"
+#include "sim/core/units.h"
+#include "tests/sim/test_scenes.h"
+
+namespace gearsim::sim {
+namespace {
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Each file in tests/data/bad/ starts with "# expect: <message>", "{file}" standing for its path
+// (and optionally "# set: key=value" lines). Loading must throw ConfigError with exactly that.
+TEST(ScenarioLoaderTest, EveryMalformedFileGivesItsExactMessage) {
+  const std::filesystem::path folder = "tests/data/bad";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string path = (folder / entry.path().filename()).string();
+    std::istringstream text(ReadFile(path));
+    std::string expected;
+    std::vector<std::string> sets;
+    for (std::string line; std::getline(text, line) && line.rfind("# ", 0) == 0;) {
+      if (line.rfind("# expect: ", 0) == 0) expected = line.substr(10);
+      if (line.rfind("# set: ", 0) == 0) sets.push_back(line.substr(7));
+    }
+    ASSERT_FALSE(expected.empty()) << path << " has no '# expect:' line";
+    expected = std::regex_replace(expected, std::regex("\\{file\\}"), path);
+    try {
+      LoadScenario(path, sets);
+      ADD_FAILURE() << path << " loaded without error";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), expected) << path;
+    }
+  }
+  EXPECT_GE(files, 10);
+}
+
+// Units at the edge: degrees and millimetres in the file, SI in the config.
+TEST(ScenarioLoaderTest, ConvertsEdgeUnitsToSi) {
+  const ScenarioConfig c = testing::LoadScene("servo_pid_backlash.yaml");
+  EXPECT_DOUBLE_EQ(c.servo.train.motor_load.backlash_rad, DegToRad(1.0));
+  EXPECT_DOUBLE_EQ(c.reference.step_size_rad(), DegToRad(50.0));
+  EXPECT_DOUBLE_EQ(c.servo.train.load_gear.module_m, 0.5e-3);
+  EXPECT_EQ(c.time.substeps, 10);
+  EXPECT_EQ(c.servo.disturbance.volts, 0.5);
+}
+
+TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
+  const ScenarioConfig c = testing::LoadScene(
+      "servo_pid.yaml", {"plant.meshes.motor_load.backlash_deg=2", "controller.kp=3.5"});
+  EXPECT_DOUBLE_EQ(c.servo.train.motor_load.backlash_rad, DegToRad(2.0));
+  EXPECT_EQ(c.controller.pid.kp, 3.5);
+  try {
+    testing::LoadScene("servo_pid.yaml", {"plant.meshes.motor_load.backlash_deg=-1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--set plant.meshes.motor_load.backlash_deg=-1: "
+                 "plant.meshes.motor_load.backlash_deg: must be >= 0, got -1");
+  }
+  try {
+    testing::LoadScene("servo_pid.yaml", {"plant.meshes.motor_load.backlash_mm=1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--set plant.meshes.motor_load.backlash_mm=1: plant.meshes.motor_load.backlash_mm: "
+              "unknown key; expected one of backlash_deg, backlash_rad, damping_Nm_s_per_rad, law, "
+              "restitution, stiffness_Nm_per_rad");
+  }
+}
+
+// Every key the loader accepts is documented in scenes/README.md (as `dotted.path`).
+TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
+  std::set<std::string> keys;
+  const std::vector<std::vector<std::string>> variants = {
+      {},
+      {"reference={type: steps, steps: [{time_s: 1, value_deg: 10}]}"},
+      {"reference={type: sine, amplitude_deg: 5, offset_deg: 1, frequency_Hz: 1}"},
+      {"plant.meshes.motor_load.law=elastic", "plant.meshes.motor_load.stiffness_Nm_per_rad=10"},
+  };
+  for (const auto& sets : variants) {
+    LoadScenarioText(ReadFile(testing::ScenePath("servo_pid_backlash.yaml")), "x.yaml", sets, &keys);
+  }
+  const std::string readme = ReadFile(testing::ScenePath("README.md"));
+  for (const std::string& key : keys) {
+    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key << " is not in scenes/README.md";
+  }
+  EXPECT_GT(keys.size(), 50u);
+}
+
+}  // namespace
+}  // namespace gearsim::sim
