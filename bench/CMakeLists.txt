@@ -1,1 +1,5 @@
-
+find_package(benchmark REQUIRED)
+add_executable(servo_bench servo_bench.cc)
+gearsim_target_defaults(servo_bench)
+target_compile_definitions(servo_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(servo_bench PRIVATE gearsim_sim benchmark::benchmark)

@@ -25,8 +25,8 @@ void PidParams::Validate() const {
   DemandFiniteNonNegative("derivative_filter_s", derivative_filter_s);
   DemandFiniteNonNegative("back_calculation_gain", back_calculation_gain);
   if (!(command_min < command_max)) {
-    throw std::invalid_argument(fmt::format(
-        "command_min: must be below command_max, got {} and {}", command_min, command_max));
+    throw std::invalid_argument(fmt::format("command_min: must be below command_max, got {} and {}",
+                                            command_min, command_max));
   }
 }
 

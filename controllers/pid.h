@@ -19,7 +19,8 @@ struct PidParams {
   double command_min = -kInfinity;   // actuator limits, e.g. amplifier range in V
   double command_max = +kInfinity;
   AntiWindup anti_windup = AntiWindup::kBackCalculation;
-  double back_calculation_gain = 0.0;  // Ka, per unit command: integrator input Ki (e - Ka (u - u_sat))
+  double back_calculation_gain =
+      0.0;  // Ka, per unit command: integrator input Ki (e - Ka (u - u_sat))
 
   /// Throws std::invalid_argument naming the field and showing the bad value.
   void Validate() const;

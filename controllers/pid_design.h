@@ -8,18 +8,18 @@
 namespace gearsim::controllers {
 
 struct PidDesignSpec {
-  double settling_time_s = 0.0;     // t_s
-  double damping = 0.0;             // xi
-  double phase_margin_rad = 0.0;    // m_phi
-  double derivative_ratio = 4.0;    // b >= 4:  kd = kp^2 / (b ki)
+  double settling_time_s = 0.0;   // t_s
+  double damping = 0.0;           // xi
+  double phase_margin_rad = 0.0;  // m_phi
+  double derivative_ratio = 4.0;  // b >= 4:  kd = kp^2 / (b ki)
 };
 
 struct PidDesign {
-  double crossover_rad_s = 0.0;     // w_a = w_a_min = 3 / (xi t_s)
-  double plant_magnitude = 0.0;     // |P(j w_a)|
-  double plant_phase_rad = 0.0;     // arg P(j w_a), in (-pi, pi]
-  double gain_a = 0.0;              // a = 1 / |P(j w_a)|
-  double theta_rad = 0.0;           // m_phi - pi - arg P(j w_a)
+  double crossover_rad_s = 0.0;  // w_a = w_a_min = 3 / (xi t_s)
+  double plant_magnitude = 0.0;  // |P(j w_a)|
+  double plant_phase_rad = 0.0;  // arg P(j w_a), in (-pi, pi]
+  double gain_a = 0.0;           // a = 1 / |P(j w_a)|
+  double theta_rad = 0.0;        // m_phi - pi - arg P(j w_a)
   double kp = 0.0;
   double ki = 0.0;
   double kd = 0.0;

@@ -8,8 +8,8 @@ BulletWorld::BulletWorld()
       broadphase(std::make_unique<btDbvtBroadphase>()),
       lcp(std::make_unique<SmallMlcpSolver>()),
       solver(std::make_unique<btMultiBodyMLCPConstraintSolver>(lcp.get())),
-      world(std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                       solver.get(), configuration.get())) {
+      world(std::make_unique<CollisionFreeMultiBodyWorld>(dispatcher.get(), broadphase.get(),
+                                                          solver.get(), configuration.get())) {
   world->setGravity(btVector3(0, 0, 0));
 }
 

@@ -5,14 +5,26 @@
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 
 #include <memory>
 
 #include "models/small_mlcp_solver.h"
 
 namespace gearsim::models {
+
+/// A multibody world for bodies that never collide (their colliders have group and mask 0):
+/// collision detection and the predicted transforms that feed it are skipped, which is about a
+/// tenth of a step of the gear train.
+class CollisionFreeMultiBodyWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void performDiscreteCollisionDetection() override {}
+
+ protected:
+  void predictUnconstraintMotion(btScalar) override {}
+};
 
 struct BulletWorld {
   BulletWorld();
@@ -27,7 +39,7 @@ struct BulletWorld {
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<SmallMlcpSolver> lcp;
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<CollisionFreeMultiBodyWorld> world;
 };
 
 }  // namespace gearsim::models

@@ -5,7 +5,7 @@ namespace gearsim::models {
 /// Immutable once validated.
 struct DcMotorParams {
   double resistance_ohm = 2.6;
-  double inductance_H = 0.0;                // 0 = the quasi-static design model, exactly
+  double inductance_H = 0.0;                  // 0 = the quasi-static design model, exactly
   double torque_constant_Nm_per_A = 7.67e-3;  // k_phi; also the back-EMF constant in V s/rad
   /// Throws std::invalid_argument naming the field.
   void Validate() const;

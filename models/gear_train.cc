@@ -50,12 +50,18 @@ const MeshSpec& SpecOf(const GearTrainParams& p, Mesh m) {
 }
 
 void ValidateGear(const char* name, const GearSpec& g) {
-  if (g.teeth < 6) throw std::invalid_argument(fmt::format("{}.teeth: must be >= 6, got {}", name, g.teeth));
-  if (!(g.module_m > 0.0)) throw std::invalid_argument(fmt::format("{}.module: must be > 0, got {}", name, g.module_m));
-  if (!(g.face_width_m > 0.0)) throw std::invalid_argument(fmt::format("{}.face_width: must be > 0, got {}", name, g.face_width_m));
-  if (!(g.mass_kg > 0.0)) throw std::invalid_argument(fmt::format("{}.mass_kg: must be > 0, got {}", name, g.mass_kg));
+  if (g.teeth < 6)
+    throw std::invalid_argument(fmt::format("{}.teeth: must be >= 6, got {}", name, g.teeth));
+  if (!(g.module_m > 0.0))
+    throw std::invalid_argument(fmt::format("{}.module: must be > 0, got {}", name, g.module_m));
+  if (!(g.face_width_m > 0.0))
+    throw std::invalid_argument(
+        fmt::format("{}.face_width: must be > 0, got {}", name, g.face_width_m));
+  if (!(g.mass_kg > 0.0))
+    throw std::invalid_argument(fmt::format("{}.mass_kg: must be > 0, got {}", name, g.mass_kg));
   if (g.inertia_kg_m2 && !(*g.inertia_kg_m2 > 0.0)) {
-    throw std::invalid_argument(fmt::format("{}.inertia_kg_m2: must be > 0, got {}", name, *g.inertia_kg_m2));
+    throw std::invalid_argument(
+        fmt::format("{}.inertia_kg_m2: must be > 0, got {}", name, *g.inertia_kg_m2));
   }
 }
 
@@ -101,7 +107,8 @@ double ReflectedFrictionAtLoad(const GearTrainParams& p) {
 
 void GearTrainParams::Validate(double physics_step_s) const {
   if (!(rotor_inertia_kg_m2 > 0.0)) {
-    throw std::invalid_argument(fmt::format("rotor_inertia_kg_m2: must be > 0, got {}", rotor_inertia_kg_m2));
+    throw std::invalid_argument(
+        fmt::format("rotor_inertia_kg_m2: must be > 0, got {}", rotor_inertia_kg_m2));
   }
   if (!(gearhead_ratio > 0.0)) {
     throw std::invalid_argument(fmt::format("gearhead.ratio: must be > 0, got {}", gearhead_ratio));
@@ -120,19 +127,25 @@ void GearTrainParams::Validate(double physics_step_s) const {
   for (int m = 0; m < kMeshes; ++m) {
     const MeshSpec& s = SpecOf(*this, static_cast<Mesh>(m));
     // Named as in the scenario file, so the loader can point at the key.
-    const std::string name = m == 0 ? std::string("gearhead") : std::string("meshes.") + kMeshNames[m];
+    const std::string name =
+        m == 0 ? std::string("gearhead") : std::string("meshes.") + kMeshNames[m];
     if (!(s.backlash_rad >= 0.0)) {
-      throw std::invalid_argument(fmt::format("{}.backlash: must be >= 0, got {}", name, s.backlash_rad));
+      throw std::invalid_argument(
+          fmt::format("{}.backlash: must be >= 0, got {}", name, s.backlash_rad));
     }
     if (!(s.restitution >= 0.0 && s.restitution <= 1.0)) {
-      throw std::invalid_argument(fmt::format("{}.restitution: must be in [0, 1], got {}", name, s.restitution));
+      throw std::invalid_argument(
+          fmt::format("{}.restitution: must be in [0, 1], got {}", name, s.restitution));
     }
     if (s.law != ContactLaw::kElastic || s.backlash_rad == 0.0) continue;
     if (!(s.stiffness_Nm_per_rad > 0.0)) {
-      throw std::invalid_argument(fmt::format("{}.stiffness_Nm_per_rad: must be > 0 for the elastic law, got {}", name, s.stiffness_Nm_per_rad));
+      throw std::invalid_argument(
+          fmt::format("{}.stiffness_Nm_per_rad: must be > 0 for the elastic law, got {}", name,
+                      s.stiffness_Nm_per_rad));
     }
     if (!(s.damping_Nm_s_per_rad >= 0.0)) {
-      throw std::invalid_argument(fmt::format("{}.damping_Nm_s_per_rad: must be >= 0, got {}", name, s.damping_Nm_s_per_rad));
+      throw std::invalid_argument(fmt::format("{}.damping_Nm_s_per_rad: must be >= 0, got {}", name,
+                                              s.damping_Nm_s_per_rad));
     }
     // Reduced inertia of the two sides of the mesh, in driven-wheel coordinates; each side is
     // every body joined to it through zero-play (rigid) meshes.
@@ -156,12 +169,14 @@ void GearTrainParams::Validate(double physics_step_s) const {
       const double d_max = j_reduced * kMaxElasticStepProduct / physics_step_s;
       throw std::invalid_argument(fmt::format(
           "{}.stiffness_Nm_per_rad: too stiff for physics_step_s = {:g} (the explicit contact "
-          "would go unstable); expected stiffness <= {:.4g} and damping <= {:.4g}, got {:g} and {:g}",
+          "would go unstable); expected stiffness <= {:.4g} and damping <= {:.4g}, got {:g} and "
+          "{:g}",
           name, physics_step_s, k_max, d_max, s.stiffness_Nm_per_rad, s.damping_Nm_s_per_rad));
     }
   }
   if (solver_iterations < 1) {
-    throw std::invalid_argument(fmt::format("solver_iterations: must be >= 1, got {}", solver_iterations));
+    throw std::invalid_argument(
+        fmt::format("solver_iterations: must be >= 1, got {}", solver_iterations));
   }
 }
 
@@ -171,8 +186,8 @@ struct GearTrain::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<MeshConstraint>> constraints;  // only rigid meshes
-  std::array<MeshConstraint*, kMeshes> rigid_mesh{};        // null for elastic meshes
-  std::array<double, kMeshes> elastic_torque_Nm{};          // along +delta on the driven wheel
+  std::array<MeshConstraint*, kMeshes> rigid_mesh{};         // null for elastic meshes
+  std::array<double, kMeshes> elastic_torque_Nm{};           // along +delta on the driven wheel
   std::array<double, 4> ratio{};
   std::array<double, 4> sense = PhysicalSense();
   std::array<double, kMeshes> coefficient_driver{};  // d(delta)/d(q_driver), physical q
@@ -214,9 +229,9 @@ GearTrain::GearTrain(const GearTrainParams& params)
   const double r_motor = params_.motor_gear.pitch_radius_m();
   const double r_load = params_.load_gear.pitch_radius_m();
   const double r_sensor = params_.sensor_gear.pitch_radius_m();
-  const std::array<btVector3, 4> centre = {
-      btVector3(0, 0, -0.03), btVector3(0, 0, 0), btVector3(r_motor + r_load, 0, 0),
-      btVector3(r_motor + r_load, r_load + r_sensor, 0)};
+  const std::array<btVector3, 4> centre = {btVector3(0, 0, -0.03), btVector3(0, 0, 0),
+                                           btVector3(r_motor + r_load, 0, 0),
+                                           btVector3(r_motor + r_load, r_load + r_sensor, 0)};
 
   s.body = new btMultiBody(kBodies, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
                            /*canSleep=*/false);
@@ -299,8 +314,10 @@ void GearTrain::PreStep() {
     const double torque_along_delta = -flank * push;  // on the driven wheel, along +delta
     s.elastic_torque_Nm[m] = torque_along_delta;
     // Generalized forces -dV/dq = torque_along_delta * d(delta)/dq for both wheels.
-    s.body->addJointTorque(Index(kMeshEnds[m].driven), torque_along_delta * s.coefficient_driven[m]);
-    s.body->addJointTorque(Index(kMeshEnds[m].driver), torque_along_delta * s.coefficient_driver[m]);
+    s.body->addJointTorque(Index(kMeshEnds[m].driven),
+                           torque_along_delta * s.coefficient_driven[m]);
+    s.body->addJointTorque(Index(kMeshEnds[m].driver),
+                           torque_along_delta * s.coefficient_driver[m]);
   }
 }
 

@@ -31,9 +31,9 @@ enum class ContactLaw {
 struct MeshSpec {
   double backlash_rad = 0.0;  // total play, measured as angle at the driven wheel
   ContactLaw law = ContactLaw::kDeadZone;
-  double restitution = 0.0;                  // dead_zone: e in [0, 1]
-  double stiffness_Nm_per_rad = 0.0;         // elastic: k (torque at the driven wheel)
-  double damping_Nm_s_per_rad = 0.0;         // elastic: d
+  double restitution = 0.0;           // dead_zone: e in [0, 1]
+  double stiffness_Nm_per_rad = 0.0;  // elastic: k (torque at the driven wheel)
+  double damping_Nm_s_per_rad = 0.0;  // elastic: d
 };
 
 enum class InertiaMode {

@@ -12,7 +12,10 @@ constexpr btScalar kMaxImpulse = SIMD_INFINITY;
 MeshConstraint::MeshConstraint(btMultiBody* body, int driver_link, int driven_link,
                                double coefficient_driver, double coefficient_driven,
                                double backlash_rad, double restitution)
-    : btMultiBodyConstraint(body, body, driver_link, driven_link, 1, backlash_rad > 0.0,
+    // Both links belong to `body`, so the whole row lives in body A's Jacobian and side B is the
+    // fixed world (as in Bullet's point-to-point rows): the solver then computes the response of
+    // the multibody to the row once instead of twice.
+    : btMultiBodyConstraint(body, nullptr, driver_link, driven_link, 1, backlash_rad > 0.0,
                             MULTIBODY_CONSTRAINT_GEAR),
       coefficient_driver_(coefficient_driver),
       coefficient_driven_(coefficient_driven),
@@ -46,21 +49,22 @@ double MeshConstraint::driven_torque_Nm(double dt_s) const {
   return direction * m_data[0] / dt_s;
 }
 
-void MeshConstraint::AddRow(double direction, double target_speed,
-                            btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
-                            const btContactSolverInfo& info, double lower) {
+void MeshConstraint::AddRow(double direction, double target_speed, btMultiBodyConstraintArray& rows,
+                            btMultiBodyJacobianData& data, const btContactSolverInfo& info,
+                            double lower) {
   const int offset_driver = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
   const int offset_driven = 6 + m_bodyA->getLink(m_linkB).m_dofOffset;
-  btScalar* jac_driver = jacobianA(0);
-  btScalar* jac_driven = jacobianB(0);
-  jac_driver[offset_driver] = direction * coefficient_driver_;
-  jac_driven[offset_driven] = direction * coefficient_driven_;
+  btScalar* jacobian = jacobianA(0);
+  jacobian[offset_driver] = direction * coefficient_driver_;
+  jacobian[offset_driven] = direction * coefficient_driven_;
 
   btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
+  solver_row.m_solverBodyIdA = data.m_fixedBodyId;
+  solver_row.m_solverBodyIdB = data.m_fixedBodyId;
   const btVector3 zero(0, 0, 0);
   // Position error 0: the whole target (including any position correction) is target_speed.
-  fillMultiBodyConstraint(solver_row, data, jac_driver, jac_driven, zero, zero, zero, zero, 0.0,
-                          info, lower, kMaxImpulse, false, 1.0, false, target_speed);
+  fillMultiBodyConstraint(solver_row, data, jacobian, nullptr, zero, zero, zero, zero, 0.0, info,
+                          lower, kMaxImpulse, false, 1.0, false, target_speed);
   solver_row.m_orgConstraint = this;
   solver_row.m_orgDofIndex = 0;
   // The row acts on joint coordinates only: no Cartesian normals for the rigid-body path.

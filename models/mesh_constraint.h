@@ -5,7 +5,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 
-
 namespace gearsim::models {
 
 /// Couples two revolute links of one multibody through the gap coordinate

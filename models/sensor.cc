@@ -10,7 +10,8 @@ namespace gearsim::models {
 
 void PotentiometerParams::Validate() const {
   if (!(gain_V_per_rad != 0.0) || !std::isfinite(gain_V_per_rad)) {
-    throw std::invalid_argument(fmt::format("gain_V_per_rad: must be non-zero, got {}", gain_V_per_rad));
+    throw std::invalid_argument(
+        fmt::format("gain_V_per_rad: must be non-zero, got {}", gain_V_per_rad));
   }
   if (adc_bits < 0 || adc_bits > 32) {
     throw std::invalid_argument(fmt::format("adc_bits: must be in [0, 32], got {}", adc_bits));

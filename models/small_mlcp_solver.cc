@@ -1,17 +1,81 @@
 #include "models/small_mlcp_solver.h"
 
 #include <Eigen/Dense>
-
+#include <array>
 #include <cmath>
-#include <vector>
 
 namespace gearsim::models {
 namespace {
 
 enum class RowState { kFree = 0, kAtLower = 1, kAtUpper = 2 };
 
-// Relative slack when checking bounds and complementarity: round-off of a 4x4 solve.
+// Relative slack when checking bounds and complementarity: round-off of a small dense solve.
 constexpr double kTolerance = 1e-9;
+
+// Fixed capacity, so a step allocates nothing.
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, SmallMlcpSolver::kMaxRows,
+                             SmallMlcpSolver::kMaxRows>;
+using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, SmallMlcpSolver::kMaxRows, 1>;
+
+struct Problem {
+  Matrix a;
+  Vector b, lo, hi;
+  std::array<int, SmallMlcpSolver::kMaxRows> bounded{};
+  int bounded_count = 0;
+  double scale_a = 0.0, scale_b = 0.0;
+};
+
+// Solves the rows for one assignment `code` (base 3 over the bounded rows); true if consistent.
+bool TryAssignment(const Problem& p, int code, Vector& x) {
+  const int n = static_cast<int>(p.a.rows());
+  std::array<RowState, SmallMlcpSolver::kMaxRows> state{};
+  for (int i = 0, c = code; i < p.bounded_count; ++i, c /= 3) {
+    const int row = p.bounded[i];
+    state[row] = static_cast<RowState>(c % 3);
+    if (state[row] == RowState::kAtLower && !std::isfinite(p.lo[row])) return false;
+    if (state[row] == RowState::kAtUpper && !std::isfinite(p.hi[row])) return false;
+  }
+  std::array<int, SmallMlcpSolver::kMaxRows> free_rows{};
+  int f = 0;
+  x.setZero(n);
+  for (int i = 0; i < n; ++i) {
+    if (state[i] == RowState::kFree) {
+      free_rows[f++] = i;
+    } else {
+      x[i] = state[i] == RowState::kAtLower ? p.lo[i] : p.hi[i];
+    }
+  }
+  if (f > 0) {
+    Matrix a_ff(f, f);
+    Vector r(f);
+    for (int i = 0; i < f; ++i) {
+      r[i] = p.b[free_rows[i]] - p.a.row(free_rows[i]).dot(x);  // x is 0 on the free rows
+      for (int j = 0; j < f; ++j) a_ff(i, j) = p.a(free_rows[i], free_rows[j]);
+    }
+    const Vector x_free = a_ff.partialPivLu().solve(r);
+    if (!x_free.allFinite()) return false;
+    for (int i = 0; i < f; ++i) x[free_rows[i]] = x_free[i];
+  }
+  const Vector w = p.a * x - p.b;
+  const double x_scale = std::max(x.cwiseAbs().maxCoeff(), 1e-300);
+  const double x_tol = kTolerance * x_scale;
+  const double w_tol = kTolerance * (p.scale_a * x_scale + p.scale_b);
+  for (int i = 0; i < n; ++i) {
+    switch (state[i]) {
+      case RowState::kFree:
+        if (x[i] < p.lo[i] - x_tol || x[i] > p.hi[i] + x_tol || std::abs(w[i]) > w_tol)
+          return false;
+        break;
+      case RowState::kAtLower:
+        if (w[i] < -w_tol) return false;
+        break;
+      case RowState::kAtUpper:
+        if (w[i] > w_tol) return false;
+        break;
+    }
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -20,87 +84,39 @@ bool SmallMlcpSolver::solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVect
                                 const btAlignedObjectArray<int>& limitDependency, int, bool) {
   const int n = A.rows();
   if (n == 0) return true;
-  std::vector<int> bounded;
+  if (n > kMaxRows) return false;
+  Problem p;
+  p.a.resize(n, n);
+  p.b.resize(n);
+  p.lo.resize(n);
+  p.hi.resize(n);
   for (int i = 0; i < n; ++i) {
     if (limitDependency.size() > i && limitDependency[i] >= 0) return false;
-    if (std::isfinite(lo[i]) || std::isfinite(hi[i])) bounded.push_back(i);
-  }
-  if (static_cast<int>(bounded.size()) > kMaxBoundedRows) return false;
-
-  Eigen::MatrixXd a(n, n);
-  Eigen::VectorXd rhs(n);
-  double scale_a = 0.0, scale_b = 0.0;
-  for (int i = 0; i < n; ++i) {
-    rhs[i] = b[i];
-    scale_b = std::max(scale_b, std::abs(b[i]));
+    p.b[i] = b[i];
+    p.lo[i] = lo[i];
+    p.hi[i] = hi[i];
+    p.scale_b = std::max(p.scale_b, std::abs(b[i]));
     for (int j = 0; j < n; ++j) {
-      a(i, j) = A(i, j);
-      scale_a = std::max(scale_a, std::abs(A(i, j)));
+      p.a(i, j) = A(i, j);
+      p.scale_a = std::max(p.scale_a, std::abs(A(i, j)));
+    }
+    if (std::isfinite(lo[i]) || std::isfinite(hi[i])) {
+      if (p.bounded_count == kMaxBoundedRows) return false;
+      p.bounded[p.bounded_count++] = i;
     }
   }
-
-  std::vector<RowState> state(n, RowState::kFree);
-  const int k = static_cast<int>(bounded.size());
   int combinations = 1;
-  for (int i = 0; i < k; ++i) combinations *= 3;
-  Eigen::VectorXd solution(n);
-  for (int code = 0; code < combinations; ++code) {
-    // Decode the assignment; skip states at an infinite bound.
-    bool usable = true;
-    for (int i = 0, c = code; i < k; ++i, c /= 3) {
-      const int row = bounded[i];
-      state[row] = static_cast<RowState>(c % 3);
-      if (state[row] == RowState::kAtLower && !std::isfinite(lo[row])) usable = false;
-      if (state[row] == RowState::kAtUpper && !std::isfinite(hi[row])) usable = false;
-    }
-    if (!usable) continue;
+  for (int i = 0; i < p.bounded_count; ++i) combinations *= 3;
 
-    std::vector<int> free_rows;
-    solution.setZero();
-    for (int i = 0; i < n; ++i) {
-      if (state[i] == RowState::kFree) {
-        free_rows.push_back(i);
-      } else {
-        solution[i] = state[i] == RowState::kAtLower ? lo[i] : hi[i];
-      }
-    }
-    const int f = static_cast<int>(free_rows.size());
-    if (f > 0) {
-      Eigen::MatrixXd a_ff(f, f);
-      Eigen::VectorXd r(f);
-      for (int p = 0; p < f; ++p) {
-        r[p] = rhs[free_rows[p]];
-        for (int q = 0; q < n; ++q) {
-          if (state[q] != RowState::kFree) r[p] -= a(free_rows[p], q) * solution[q];
-        }
-        for (int q = 0; q < f; ++q) a_ff(p, q) = a(free_rows[p], free_rows[q]);
-      }
-      const Eigen::VectorXd x_free = a_ff.partialPivLu().solve(r);
-      if (!x_free.allFinite()) continue;
-      for (int p = 0; p < f; ++p) solution[free_rows[p]] = x_free[p];
-    }
-
-    const Eigen::VectorXd w = a * solution - rhs;
-    const double x_scale = std::max(solution.cwiseAbs().maxCoeff(), 1e-300);
-    const double w_tol = kTolerance * (scale_a * x_scale + scale_b);
-    bool consistent = true;
-    for (int i = 0; i < n && consistent; ++i) {
-      const double x_tol = kTolerance * x_scale;
-      switch (state[i]) {
-        case RowState::kFree:
-          consistent = solution[i] >= lo[i] - x_tol && solution[i] <= hi[i] + x_tol &&
-                       std::abs(w[i]) <= w_tol;
-          break;
-        case RowState::kAtLower:
-          consistent = w[i] >= -w_tol;
-          break;
-        case RowState::kAtUpper:
-          consistent = w[i] <= w_tol;
-          break;
-      }
-    }
-    if (!consistent) continue;
+  Vector solution;
+  const bool warm = previous_rows_ == n && previous_code_ < combinations;
+  for (int attempt = warm ? -1 : 0; attempt < combinations; ++attempt) {
+    const int code = attempt < 0 ? previous_code_ : attempt;
+    if (attempt >= 0 && warm && code == previous_code_) continue;
+    if (!TryAssignment(p, code, solution)) continue;
     for (int i = 0; i < n; ++i) x[i] = solution[i];
+    previous_rows_ = n;
+    previous_code_ = code;
     return true;
   }
   return false;

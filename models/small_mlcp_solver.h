@@ -17,14 +17,20 @@ namespace gearsim::models {
 /// rows to {free, at lo, at hi} (unbounded rows are always free) and returning the first that is
 /// consistent to a relative tolerance. Returns false (Bullet then falls back to Gauss-Seidel)
 /// for more than kMaxBoundedRows bounded rows, for friction-style limit dependencies, or when no
-/// assignment is consistent (a singular A).
+/// assignment is consistent (a singular A). The assignment that solved the previous call is
+/// tried first: the contact state rarely changes between steps.
 class SmallMlcpSolver final : public btMLCPSolverInterface {
  public:
-  static constexpr int kMaxBoundedRows = 8;
+  static constexpr int kMaxRows = 8;
+  static constexpr int kMaxBoundedRows = 6;
 
   bool solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVectorXu& x, const btVectorXu& lo,
                  const btVectorXu& hi, const btAlignedObjectArray<int>& limitDependency,
                  int numIterations, bool useSparsity = true) override;
+
+ private:
+  int previous_rows_ = -1;
+  int previous_code_ = 0;
 };
 
 }  // namespace gearsim::models

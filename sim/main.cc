@@ -1,8 +1,8 @@
 // The gearsim command line.
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides,
                   "Override a scenario key, e.g. --set controller.kp=12 (repeatable; same "
                   "validation as the file)")
-      ->take_all();
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_flag("-q,--quiet", quiet, "Print nothing on success");
 
   try {

@@ -27,8 +27,8 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
   const double step = s.final_reference_rad - s.initial_rad;
   const double sign = step >= 0.0 ? 1.0 : -1.0;
   const double magnitude = std::abs(step);
-  m.settling_band_rad = config.settling_band_rad.value_or(
-      magnitude * config.settling_band_pct.value_or(1.0) / 100.0);
+  m.settling_band_rad =
+      config.settling_band_rad.value_or(magnitude * config.settling_band_pct.value_or(1.0) / 100.0);
 
   std::optional<double> t10, t90;
   double peak = -INFINITY;
@@ -39,7 +39,8 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
     m.peak_current_A = std::max(m.peak_current_A, std::abs(s.current_A[k]));
     if (t < s.step_time_s) continue;
     // Progress along the step: 0 at the initial level, 1 at the reference.
-    const double progress = magnitude > 0.0 ? sign * (s.output_rad[k] - s.initial_rad) / magnitude : 1.0;
+    const double progress =
+        magnitude > 0.0 ? sign * (s.output_rad[k] - s.initial_rad) / magnitude : 1.0;
     if (!t10 && progress >= 0.1) t10 = t;
     if (!t90 && progress >= 0.9) t90 = t;
     peak = std::max(peak, progress);

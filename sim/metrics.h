@@ -13,10 +13,10 @@ namespace gearsim::sim {
 struct StepResponse {
   std::span<const double> time_s;
   std::span<const double> output_rad;
-  std::span<const double> command_V;        // unsaturated controller output
+  std::span<const double> command_V;  // unsaturated controller output
   std::span<const double> current_A;
   double step_time_s = 0.0;
-  double initial_rad = 0.0;   // reference before the step
+  double initial_rad = 0.0;  // reference before the step
   double final_reference_rad = 0.0;
   double saturation_limit_V = 0.0;
 };
@@ -34,15 +34,15 @@ struct SpecCheck {
 /// reference minus the mean output over the final window; IAE, ISE, ITAE of e = r - y in rad
 /// (rectangle rule at the control period); saturation time: total time |u| > limit.
 struct Metrics {
-  std::optional<double> rise_time_s;        // empty when the 90 % level is never reached
-  std::optional<double> settling_time_s;    // empty when still outside the band at the end
+  std::optional<double> rise_time_s;      // empty when the 90 % level is never reached
+  std::optional<double> settling_time_s;  // empty when still outside the band at the end
   double settling_band_rad = 0.0;
   double overshoot_pct = 0.0;
   double steady_state_error_rad = 0.0;
   double iae_rad_s = 0.0;
   double ise_rad2_s = 0.0;
   double itae_rad_s2 = 0.0;
-  double control_energy_V2_s = 0.0;         // integral of u^2
+  double control_energy_V2_s = 0.0;  // integral of u^2
   double saturation_time_s = 0.0;
   double peak_current_A = 0.0;
   std::vector<SpecCheck> checks;

@@ -20,7 +20,9 @@ class Recorder final : public SignalSink {
   const std::vector<double>& times() const { return times_; }
   /// One column; throws std::out_of_range for an unknown name.
   std::vector<double> Column(std::string_view name) const;
-  double At(std::size_t row, std::size_t column) const { return values_[row * names_.size() + column]; }
+  double At(std::size_t row, std::size_t column) const {
+    return values_[row * names_.size() + column];
+  }
 
   /// Writes "t_s,<names...>" and one line per row; doubles as the shortest text that reads back
   /// to the same value, so the file is exact and byte-identical across identical runs.

@@ -104,8 +104,8 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   j["units"] = {{"iae", "rad s"}, {"ise", "rad^2 s"}, {"itae", "rad s^2"}};
   nlohmann::json checks = nlohmann::json::array();
   for (const SpecCheck& c : m.checks) {
-    checks.push_back({{"metric", c.name}, {"value", c.value}, {"limit", c.limit},
-                      {"passed", c.passed}});
+    checks.push_back(
+        {{"metric", c.name}, {"value", c.value}, {"limit", c.limit}, {"passed", c.passed}});
   }
   j["specs"] = checks;
   j["passed"] = m.passed;
@@ -138,8 +138,9 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
                      RadToDeg(m.settling_band_rad));
   out += fmt::format("overshoot  {:.3f} %\n", m.overshoot_pct);
   out += fmt::format("ss error   {:.5f} deg\n", RadToDeg(m.steady_state_error_rad));
-  out += fmt::format("IAE {:.5f} rad s   ISE {:.6f} rad^2 s   saturated {:.3f} s   peak current {:.3f} A\n",
-                     m.iae_rad_s, m.ise_rad2_s, m.saturation_time_s, m.peak_current_A);
+  out += fmt::format(
+      "IAE {:.5f} rad s   ISE {:.6f} rad^2 s   saturated {:.3f} s   peak current {:.3f} A\n",
+      m.iae_rad_s, m.ise_rad2_s, m.saturation_time_s, m.peak_current_A);
   for (const SpecCheck& c : m.checks) {
     out += fmt::format("spec {:<24} {:>10.4f} <= {:<8g} {}\n", c.name, c.value, c.limit,
                        c.passed ? "PASS" : "FAIL");

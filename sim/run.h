@@ -2,9 +2,8 @@
 // One scenario run end to end: simulate, compute metrics, write the outputs.
 
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "sim/metrics.h"
 #include "sim/recorder.h"

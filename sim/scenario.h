@@ -25,11 +25,11 @@ struct Reference {
     double value_rad = 0.0;
   };
   Kind kind = Kind::kStep;
-  std::vector<Step> steps;      // kStep: one entry; kSteps: in time order, each holds until the next
-  double amplitude_rad = 0.0;   // kSine
-  double frequency_Hz = 0.0;    // kSine
-  double offset_rad = 0.0;      // kSine
-  double start_s = 0.0;         // kSine starts here (r = offset before)
+  std::vector<Step> steps;     // kStep: one entry; kSteps: in time order, each holds until the next
+  double amplitude_rad = 0.0;  // kSine
+  double frequency_Hz = 0.0;   // kSine
+  double offset_rad = 0.0;     // kSine
+  double start_s = 0.0;        // kSine starts here (r = offset before)
 
   double At(double time_s) const;
   /// The time the metrics measure from and the size of the step they judge.

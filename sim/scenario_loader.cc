@@ -34,7 +34,8 @@ void ValidateAt(YamlMap& map, Check&& check) {
 void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source) {
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0) {
-    throw ConfigError("--set " + text, text, "expected key=value, e.g. plant.meshes.motor_load.backlash_deg=1");
+    throw ConfigError("--set " + text, text,
+                      "expected key=value, e.g. plant.meshes.motor_load.backlash_deg=1");
   }
   const std::string path = text.substr(0, equals);
   YAML::Node value;
@@ -71,12 +72,15 @@ MeshSpec ReadMesh(YamlMap map) {
   map.Require(mesh.restitution >= 0.0 && mesh.restitution <= 1.0, "restitution", "in [0, 1]",
               mesh.restitution);
   const bool elastic = mesh.law == ContactLaw::kElastic;
-  mesh.stiffness_Nm_per_rad = map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0));
+  mesh.stiffness_Nm_per_rad =
+      map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0));
   mesh.damping_Nm_s_per_rad = map.Number("damping_Nm_s_per_rad", 0.0);
   if (elastic) {
-    map.Require(mesh.stiffness_Nm_per_rad > 0.0, "stiffness_Nm_per_rad", "> 0", mesh.stiffness_Nm_per_rad);
+    map.Require(mesh.stiffness_Nm_per_rad > 0.0, "stiffness_Nm_per_rad", "> 0",
+                mesh.stiffness_Nm_per_rad);
   }
-  map.Require(mesh.damping_Nm_s_per_rad >= 0.0, "damping_Nm_s_per_rad", ">= 0", mesh.damping_Nm_s_per_rad);
+  map.Require(mesh.damping_Nm_s_per_rad >= 0.0, "damping_Nm_s_per_rad", ">= 0",
+              mesh.damping_Nm_s_per_rad);
   map.Finish();
   return mesh;
 }
@@ -86,7 +90,8 @@ GearSpec ReadGear(YamlMap map) {
   gear.teeth = map.Integer("teeth", gear.teeth);
   map.Require(gear.teeth >= 6, "teeth", "an integer >= 6", gear.teeth);
   gear.module_m = map.Length("module").value_or(gear.module_m);
-  map.Require(gear.module_m > 0.0, map.Has("module_mm") ? "module_mm" : "module_m", "> 0", gear.module_m);
+  map.Require(gear.module_m > 0.0, map.Has("module_mm") ? "module_mm" : "module_m", "> 0",
+              gear.module_m);
   gear.face_width_m = map.Length("face_width").value_or(gear.face_width_m);
   map.Require(gear.face_width_m > 0.0, map.Has("face_width_mm") ? "face_width_mm" : "face_width_m",
               "> 0", gear.face_width_m);
@@ -108,7 +113,8 @@ models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
 
   YamlMap motor = plant.Map("motor");
   servo.motor.resistance_ohm = motor.Number("resistance_ohm", 2.6);
-  motor.Require(servo.motor.resistance_ohm > 0.0, "resistance_ohm", "> 0", servo.motor.resistance_ohm);
+  motor.Require(servo.motor.resistance_ohm > 0.0, "resistance_ohm", "> 0",
+                servo.motor.resistance_ohm);
   servo.motor.inductance_H = motor.Number("inductance_H", 0.0);
   motor.Require(servo.motor.inductance_H >= 0.0, "inductance_H", ">= 0", servo.motor.inductance_H);
   servo.motor.torque_constant_Nm_per_A = motor.Number("torque_constant_Nm_per_A", 7.67e-3);
@@ -116,7 +122,8 @@ models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
                 servo.motor.torque_constant_Nm_per_A);
   models::GearTrainParams& train = servo.train;
   train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", 3.87e-7);
-  motor.Require(train.rotor_inertia_kg_m2 > 0.0, "rotor_inertia_kg_m2", "> 0", train.rotor_inertia_kg_m2);
+  motor.Require(train.rotor_inertia_kg_m2 > 0.0, "rotor_inertia_kg_m2", "> 0",
+                train.rotor_inertia_kg_m2);
   train.rotor_friction_Nm_s_per_rad = motor.Number("friction_Nm_s_per_rad", 0.0);
   motor.Require(train.rotor_friction_Nm_s_per_rad >= 0.0, "friction_Nm_s_per_rad", ">= 0",
                 train.rotor_friction_Nm_s_per_rad);
@@ -133,11 +140,13 @@ models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
   train.sensor_gear = ReadGear(gears.Map("sensor"));
   gears.Finish();
 
-  const std::string mode = plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
-  train.inertia_mode = mode == "per_wheel" ? models::InertiaMode::kPerWheel
-                                           : models::InertiaMode::kReflectedTotal;
+  const std::string mode =
+      plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
+  train.inertia_mode =
+      mode == "per_wheel" ? models::InertiaMode::kPerWheel : models::InertiaMode::kReflectedTotal;
   train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", 3.42e-5);
-  plant.Require(train.load_axis_inertia_kg_m2 > 0.0, "load_inertia_kg_m2", "> 0", train.load_axis_inertia_kg_m2);
+  plant.Require(train.load_axis_inertia_kg_m2 > 0.0, "load_inertia_kg_m2", "> 0",
+                train.load_axis_inertia_kg_m2);
   train.load_friction_Nm_s_per_rad = plant.Number("load_friction_Nm_s_per_rad", 0.0);
   plant.Require(train.load_friction_Nm_s_per_rad >= 0.0, "load_friction_Nm_s_per_rad", ">= 0",
                 train.load_friction_Nm_s_per_rad);
@@ -248,7 +257,8 @@ ControllerConfig ReadController(YamlMap map, double limit_V) {
   pid.ki = map.Number("ki", 0.0);
   pid.kd = map.Number("kd", 0.0);
   pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0);
-  const std::string aw = map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
+  const std::string aw =
+      map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
   pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
                     : aw == "clamp" ? controllers::AntiWindup::kClamp
                                     : controllers::AntiWindup::kBackCalculation;
@@ -265,11 +275,13 @@ MetricsConfig ReadMetrics(YamlMap map) {
   const auto band = map.Angle("settling_band");
   if (band) {
     m.settling_band_rad = *band;
-    map.Require(*band > 0.0, map.Has("settling_band_deg") ? "settling_band_deg" : "settling_band_rad",
-                "> 0", *band);
+    map.Require(*band > 0.0,
+                map.Has("settling_band_deg") ? "settling_band_deg" : "settling_band_rad", "> 0",
+                *band);
   }
   if (map.Has("settling_band_pct")) {
-    if (band) map.Fail("settling_band_pct", "give either settling_band_pct or settling_band_deg, not both");
+    if (band)
+      map.Fail("settling_band_pct", "give either settling_band_pct or settling_band_deg, not both");
     m.settling_band_pct = map.Number("settling_band_pct", std::nullopt);
     map.Require(*m.settling_band_pct > 0.0, "settling_band_pct", "> 0", *m.settling_band_pct);
   } else {
@@ -277,7 +289,8 @@ MetricsConfig ReadMetrics(YamlMap map) {
     if (!band) m.settling_band_pct = 1.0;
   }
   m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s);
-  map.Require(m.steady_state_window_s > 0.0, "steady_state_window_s", "> 0", m.steady_state_window_s);
+  map.Require(m.steady_state_window_s > 0.0, "steady_state_window_s", "> 0",
+              m.steady_state_window_s);
   YamlMap specs = map.Map("specs");
   auto optional_number = [&](const char* key) -> std::optional<double> {
     if (!specs.Has(key)) {
@@ -325,7 +338,8 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   config.time = ReadTime(top.Map("simulation"));
   config.reference = ReadReference(top.Map("reference"));
   config.servo = ReadServo(top.Map("plant"), config.time.physics_step_s);
-  config.servo.disturbance = ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s());
+  config.servo.disturbance =
+      ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s());
   config.controller = ReadController(top.Map("controller"), config.servo.amplifier_limit_V);
   config.metrics = ReadMetrics(top.Map("metrics"));
   top.Finish();

@@ -49,7 +49,8 @@ YamlMap::YamlMap(const YAML::Node& node, std::string path, const YamlSource& sou
                  const YAML::Node& parent)
     : node_(node), anchor_(node.IsMap() ? node : parent), path_(std::move(path)), source_(&source) {
   if (node_ && !node_.IsNull() && !node_.IsMap()) {
-    throw ConfigError(gearsim::sim::LocationOf(node_, path_, source), path_.empty() ? "(top)" : path_,
+    throw ConfigError(gearsim::sim::LocationOf(node_, path_, source),
+                      path_.empty() ? "(top)" : path_,
                       "expected a mapping of keys, got " + Shown(node_));
   }
 }
@@ -132,7 +133,8 @@ int YamlMap::Integer(const std::string& key, std::optional<int> fallback) {
   int value = 0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) Fail(key, fmt::format("expected an integer, got '{}'", text));
+  if (ec != std::errc() || ptr != end)
+    Fail(key, fmt::format("expected an integer, got '{}'", text));
   return value;
 }
 

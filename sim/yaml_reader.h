@@ -15,7 +15,7 @@ namespace gearsim::sim {
 /// Where the tree came from; nodes set by --set are reported as "--set key=value".
 struct YamlSource {
   std::string file;
-  std::set<std::string> overridden_paths;  // dotted paths that a --set replaced
+  std::set<std::string> overridden_paths;   // dotted paths that a --set replaced
   std::vector<std::string> override_texts;  // the "key=value" texts of those overrides
   /// When set, every key path the loader asks for is added (list indices written as []): the
   /// complete schema, which tests compare with scenes/README.md.

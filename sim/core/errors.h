@@ -8,7 +8,8 @@
 namespace gearsim {
 
 /// Bad input: a scenario file, a --set override or a command-line value. The message always
-/// starts with the location, e.g. "scenes/x.yaml:14:7: plant.gears.load.teeth: must be > 0, got -3".
+/// starts with the location, e.g. "scenes/x.yaml:14:7: plant.gears.load.teeth: must be > 0, got
+/// -3".
 class ConfigError : public std::runtime_error {
  public:
   /// `location` is "file:line:col" (or "--set key=value"), `key` the dotted path of the entry.

@@ -1,5 +1,6 @@
 #pragma once
-// Unit conversions for the edges of the program (scenario files, reports). Inside, everything is SI.
+// Unit conversions for the edges of the program (scenario files, reports). Inside, everything is
+// SI.
 
 #include <numbers>
 

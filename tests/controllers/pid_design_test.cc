@@ -49,7 +49,8 @@ TEST(PidDesignTest, ServoPidSceneHoldsTheLabGains) {
     const std::complex<double> s(0.0, w);
     return m.numerator / (s * (m.denominator[0] * s + m.denominator[1]));
   };
-  const PidDesign d = DesignPidFrequencyMethod(plant, {0.3, 0.7, 65.0 * std::numbers::pi / 180.0, 4.0});
+  const PidDesign d =
+      DesignPidFrequencyMethod(plant, {0.3, 0.7, 65.0 * std::numbers::pi / 180.0, 4.0});
   std::ifstream in(std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid.yaml");
   ASSERT_TRUE(in);
   std::map<std::string, double> gains;

@@ -76,7 +76,9 @@ ReferenceResult EventDrivenReference(double j1, double j2, double p, double c, d
     }
     FirstOrder driver{j1, p, c, v, theta1, w1};
     FirstOrder driven{j2, 0.0, 0.0, v, theta2, w2};
-    auto excess = [&](double s, int side) { return side * (driven.Angle(s) - driver.Angle(s)) - half; };
+    auto excess = [&](double s, int side) {
+      return side * (driven.Angle(s) - driver.Angle(s)) - half;
+    };
     const double span = segment_end - t;
     double hit = -1.0;
     int side = 0;
@@ -176,7 +178,8 @@ TEST(BacklashTest, DeadZoneImpactsMatchTheEventDrivenReference) {
   ASSERT_EQ(run.separation_times_s.size(), reference.separation_times_s.size());
   for (std::size_t i = 0; i < reference.impact_times_s.size(); ++i) {
     EXPECT_NEAR(run.impact_times_s[i], reference.impact_times_s[i], dt) << "impact " << i;
-    EXPECT_NEAR(run.separation_times_s[i], reference.separation_times_s[i], dt) << "separation " << i;
+    EXPECT_NEAR(run.separation_times_s[i], reference.separation_times_s[i], dt)
+        << "separation " << i;
     // Free flight time: the load needs this long to cross the play.
     const double free_reference = reference.impact_times_s[i] - reference.separation_times_s[i];
     const double free_bullet = run.impact_times_s[i] - run.separation_times_s[i];
@@ -232,7 +235,8 @@ TEST(BacklashTest, StiffElasticConvergesToDeadZone) {
     const BulletRun run = RunBullet(elastic, dt);
     double deviation = 0.0;
     for (std::size_t k = 0; k < run.load_angle_rad.size(); ++k) {
-      deviation = std::max(deviation, std::abs(run.load_angle_rad[k] - reference.load_angle_rad[k]));
+      deviation =
+          std::max(deviation, std::abs(run.load_angle_rad[k] - reference.load_angle_rad[k]));
     }
     EXPECT_LT(deviation, 0.7 * previous) << "k = " << stiffness;
     previous = deviation;

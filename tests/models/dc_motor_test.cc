@@ -14,12 +14,13 @@ TEST(DcMotorTest, LockedRotorCurrentIsTheExactExponential) {
   const DcMotorParams params{2.6, 0.18e-3, 7.67e-3};
   DcMotor motor(params);
   const double volts = 5.0;
-  const double dt_s = 1e-4;  // 1.44 electrical time constants per step
+  const double dt_s = 1e-4;                // 1.44 electrical time constants per step
   constexpr double kCurrentTol_A = 1e-14;  // observed ~1e-16
   for (int k = 1; k <= 50; ++k) {
     motor.Step(volts, 0.0, dt_s);
     const double t = k * dt_s;
-    const double expected = volts / params.resistance_ohm * -std::expm1(-params.resistance_ohm * t / params.inductance_H);
+    const double expected = volts / params.resistance_ohm *
+                            -std::expm1(-params.resistance_ohm * t / params.inductance_H);
     EXPECT_NEAR(motor.current_A(), expected, kCurrentTol_A) << "step " << k;
   }
 }

@@ -57,7 +57,7 @@ TEST(GearTrainTest, OpenLoopStepMatchesTheLinearModel) {
 // error is rounding of q += dt qd: relative 1e-9 is three orders above what is observed.
 TEST(GearTrainTest, ZeroPlayKeepsEveryRatioExact) {
   ServoParams params;
-  params.train.motor_gear.teeth = 30;   // non-trivial ratios: 40/30 and 40/52
+  params.train.motor_gear.teeth = 30;  // non-trivial ratios: 40/30 and 40/52
   params.train.sensor_gear.teeth = 52;
   ServoPlant plant(params);
   const auto ratio = RatiosToLoad(params.train);

@@ -1,7 +1,6 @@
 // The gearsim binary end to end: exit codes, outputs, and nothing written on bad input.
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -51,9 +51,9 @@ TEST(CliTest, RunWritesTimeSeriesAndMetrics) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("settling"), std::string::npos);
   const auto metrics = nlohmann::json::parse(ReadFile(out / "metrics.json"));
-  for (const char* key : {"rise_time_s", "settling_time_s", "overshoot_pct", "steady_state_error_deg",
-                          "iae", "ise", "saturation_time_s", "peak_current_A", "scenario",
-                          "gearsim_version", "input_hash"}) {
+  for (const char* key :
+       {"rise_time_s", "settling_time_s", "overshoot_pct", "steady_state_error_deg", "iae", "ise",
+        "saturation_time_s", "peak_current_A", "scenario", "gearsim_version", "input_hash"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   EXPECT_EQ(metrics["scenario"]["controller"]["type"], "pid");
@@ -82,9 +82,11 @@ TEST(CliTest, BadScenarioExitsTwoAndWritesNothing) {
 
 TEST(CliTest, BadOverrideExitsTwoAndWritesNothing) {
   const fs::path out = FreshDir("bad_set");
-  const Result r = RunCli("run scenes/servo_pid.yaml --set controller.kp=fast --out " + out.string());
+  const Result r =
+      RunCli("run scenes/servo_pid.yaml --set controller.kp=fast --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("--set controller.kp=fast: controller.kp: expected a finite number, got 'fast'"),
+  EXPECT_NE(r.output.find(
+                "--set controller.kp=fast: controller.kp: expected a finite number, got 'fast'"),
             std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out));

@@ -31,9 +31,9 @@ struct LoopError {
 };
 
 LoopError CompareWithSampledDataLoop(const std::string& physics_step) {
-  const ScenarioConfig config = LoadScene(
-      "servo_pid.yaml", {"reference.amplitude_deg=1", "disturbance.type=none",
-                         "simulation.physics_step_s=" + physics_step});
+  const ScenarioConfig config =
+      LoadScene("servo_pid.yaml", {"reference.amplitude_deg=1", "disturbance.type=none",
+                                   "simulation.physics_step_s=" + physics_step});
   Simulator simulator(config);
   simulator.Run();
   const auto y = simulator.recorder().Column("y_rad");
@@ -87,7 +87,8 @@ double Overshoot(const ScenarioConfig& config) { return RunScenario(config).metr
 // winds up and the overshoot is larger than with back-calculation.
 TEST(ClosedLoopTest, BackCalculationReducesOvershootUnderSaturation) {
   const auto with = LoadScene("servo_pid.yaml", {"reference.amplitude_deg=120"});
-  const auto without = LoadScene("servo_pid.yaml", {"reference.amplitude_deg=120", "controller.anti_windup=none"});
+  const auto without =
+      LoadScene("servo_pid.yaml", {"reference.amplitude_deg=120", "controller.anti_windup=none"});
   const RunResult saturated = RunScenario(with);
   EXPECT_GT(saturated.metrics.saturation_time_s, 0.02);
   const double overshoot_with = saturated.metrics.overshoot_pct;
@@ -101,7 +102,8 @@ TEST(ClosedLoopTest, BackCalculationReducesOvershootUnderSaturation) {
 // changes the 50 deg response by a small fraction of a degree. Observed: 0.0058 deg.
 TEST(ClosedLoopTest, InductanceAgreesWithTheQuasiStaticModel) {
   const auto quasi_static = RunScenario(LoadScene("servo_pid.yaml"));
-  const auto inductive = RunScenario(LoadScene("servo_pid.yaml", {"plant.motor.inductance_H=0.18e-3"}));
+  const auto inductive =
+      RunScenario(LoadScene("servo_pid.yaml", {"plant.motor.inductance_H=0.18e-3"}));
   const auto y0 = quasi_static.recorder.Column("y_deg");
   const auto y1 = inductive.recorder.Column("y_deg");
   const auto i1 = inductive.recorder.Column("motor.current_A");
@@ -122,11 +124,13 @@ std::string Csv(const RunResult& result) {
 }
 
 TEST(ClosedLoopTest, SameSceneGivesByteIdenticalCsv) {
-  const std::vector<std::string> sets = {"plant.sensor.noise_std_V=0.002", "plant.sensor.adc_bits=12"};
+  const std::vector<std::string> sets = {"plant.sensor.noise_std_V=0.002",
+                                         "plant.sensor.adc_bits=12"};
   const auto first = Csv(RunScenario(LoadScene("servo_pid_backlash.yaml", sets)));
   const auto second = Csv(RunScenario(LoadScene("servo_pid_backlash.yaml", sets)));
   EXPECT_EQ(first, second);
-  const auto other_seed = Csv(RunScenario(LoadScene("servo_pid_backlash.yaml",
+  const auto other_seed = Csv(RunScenario(LoadScene(
+      "servo_pid_backlash.yaml",
       {"plant.sensor.noise_std_V=0.002", "plant.sensor.adc_bits=12", "plant.sensor.seed=2"})));
   EXPECT_NE(first, other_seed);  // the noise is real and seeded
 }

@@ -59,7 +59,8 @@ TEST(MetricsTest, FirstOrderResponseHasItsClosedForms) {
 TEST(MetricsTest, UnderdampedOvershootMatchesTheFormula) {
   const double zeta = 0.3, wn = 20.0, wd = wn * std::sqrt(1 - zeta * zeta);
   const Series s = Make([&](double t) {
-    return 1.0 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
+    return 1.0 - std::exp(-zeta * wn * t) *
+                     (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
   });
   MetricsConfig config;
   config.settling_band_rad = 0.05;

@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -39,7 +38,9 @@ TEST(ScenarioLoaderTest, EveryMalformedFileGivesItsExactMessage) {
       if (line.rfind("# set: ", 0) == 0) sets.push_back(line.substr(7));
     }
     ASSERT_FALSE(expected.empty()) << path << " has no '# expect:' line";
-    expected = std::regex_replace(expected, std::regex("\\{file\\}"), path);
+    if (const auto at = expected.find("{file}"); at != std::string::npos) {
+      expected.replace(at, 6, path);
+    }
     try {
       LoadScenario(path, sets);
       ADD_FAILURE() << path << " loaded without error";
@@ -94,11 +95,13 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
       {"plant.meshes.motor_load.law=elastic", "plant.meshes.motor_load.stiffness_Nm_per_rad=10"},
   };
   for (const auto& sets : variants) {
-    LoadScenarioText(ReadFile(testing::ScenePath("servo_pid_backlash.yaml")), "x.yaml", sets, &keys);
+    LoadScenarioText(ReadFile(testing::ScenePath("servo_pid_backlash.yaml")), "x.yaml", sets,
+                     &keys);
   }
   const std::string readme = ReadFile(testing::ScenePath("README.md"));
   for (const std::string& key : keys) {
-    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key << " is not in scenes/README.md";
+    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos)
+        << key << " is not in scenes/README.md";
   }
   EXPECT_GT(keys.size(), 50u);
 }

@@ -13,7 +13,8 @@ inline std::string ScenePath(const std::string& name) {
   return std::string(GEARSIM_SOURCE_DIR) + "/scenes/" + name;
 }
 
-inline ScenarioConfig LoadScene(const std::string& name, const std::vector<std::string>& sets = {}) {
+inline ScenarioConfig LoadScene(const std::string& name,
+                                const std::vector<std::string>& sets = {}) {
   return LoadScenario(ScenePath(name), sets);
 }
 

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# README command (b): install, build with warnings as errors, run the whole test suite.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+"$root/scripts/install_deps.sh"
+"$root/scripts/build.sh" "$root/build"
+ctest --test-dir "$root/build" --output-on-failure --parallel "$(nproc)" --timeout 300
