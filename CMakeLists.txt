@@ -76,3 +76,20 @@ add_subdirectory(tests)
 if(GEARSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Every header must compile on its own (STYLE.md: headers stand alone): one tiny translation unit
+# per header, built with the rest.
+file(GLOB_RECURSE GEARSIM_HEADERS CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/sim/*.h ${PROJECT_SOURCE_DIR}/models/*.h
+     ${PROJECT_SOURCE_DIR}/controllers/*.h)
+set(GEARSIM_HEADER_UNITS "")
+foreach(header ${GEARSIM_HEADERS})
+  file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR} ${header})
+  string(MAKE_C_IDENTIFIER ${relative} unit)
+  set(unit_file ${PROJECT_BINARY_DIR}/header_check/${unit}.cc)
+  file(CONFIGURE OUTPUT ${unit_file} CONTENT "#include \"${relative}\"\n")
+  list(APPEND GEARSIM_HEADER_UNITS ${unit_file})
+endforeach()
+add_library(gearsim_header_check OBJECT ${GEARSIM_HEADER_UNITS})
+gearsim_target_defaults(gearsim_header_check)
+target_link_libraries(gearsim_header_check PRIVATE gearsim_sim)

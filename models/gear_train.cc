@@ -18,9 +18,6 @@ namespace {
 
 constexpr int kBodies = 4;
 constexpr int kMeshes = 3;
-// Far above any speed the rotor reaches (5 V / k_phi is about 650 rad/s); Bullet's default
-// clamp of 100 rad/s would silently cap the rotor.
-constexpr double kMaxJointSpeed_rad_s = 1e5;
 // Stability of the explicit elastic mesh torque in Bullet's symplectic Euler: w_n dt and
 // d dt / J_reduced must stay well below the limit 2.
 constexpr double kMaxElasticStepProduct = 1.0;

@@ -57,6 +57,10 @@ struct GearTrainParams {
   void Validate(double physics_step_s) const;
 };
 
+/// Bullet clamps every joint speed to this (its default, 100 rad/s, would silently cap the rotor,
+/// which reaches 5 V / k_phi = 650 rad/s). Reaching it is reported as a failed run.
+inline constexpr double kMaxJointSpeed_rad_s = 1e5;
+
 /// The bodies of the train, in the order of the kinematic chain.
 enum class Body { kRotor = 0, kMotorGear, kLoadGear, kSensorGear };
 inline constexpr std::array<const char*, 4> kBodyNames = {"rotor", "motor_gear", "load_gear",

@@ -1,5 +1,7 @@
 #include "models/servo_plant.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -27,9 +29,16 @@ void ServoPlant::StepPhysics(double dt_s) { train_.StepPhysics(dt_s); }
 void ServoPlant::PostStep(double time_s) {
   for (std::size_t i = 0; i < kBodyNames.size(); ++i) {
     const Body body = static_cast<Body>(i);
-    if (!std::isfinite(train_.angle_rad(body)) || !std::isfinite(train_.speed_rad_s(body))) {
+    const double speed = train_.speed_rad_s(body);
+    if (!std::isfinite(train_.angle_rad(body)) || !std::isfinite(speed)) {
       throw SimulationError(time_s, std::string(kBodyNames[i]) + ".angle_rad",
                             "the gear train state is not finite");
+    }
+    // Bullet would clamp the speed here without a word.
+    if (std::abs(speed) >= 0.999 * kMaxJointSpeed_rad_s) {
+      throw SimulationError(
+          time_s, std::string(kBodyNames[i]) + ".speed_rad_s",
+          fmt::format("{:.4g} rad/s reaches the engine's joint speed limit", speed));
     }
   }
   if (!std::isfinite(motor_.current_A())) {

@@ -107,35 +107,29 @@ YAML::Node YamlMap::Scalar(const std::string& key) const {
   return value;
 }
 
-double YamlMap::Number(const std::string& key, std::optional<double> fallback) {
+template <typename T>
+T YamlMap::Parse(const std::string& key, std::optional<T> fallback, const char* expected) {
   Use(key);
   if (!Has(key)) {
-    if (!fallback) Fail(key, "missing; expected a number");
+    if (!fallback) Fail(key, fmt::format("missing; expected {}", expected));
     return *fallback;
   }
   const std::string text = Scalar(key).Scalar();
-  double value = 0.0;
+  T value{};
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value)) {
-    Fail(key, fmt::format("expected a finite number, got '{}'", text));
+  if (ec != std::errc() || ptr != end || !std::isfinite(static_cast<double>(value))) {
+    Fail(key, fmt::format("expected {}, got '{}'", expected, text));
   }
   return value;
 }
 
+double YamlMap::Number(const std::string& key, std::optional<double> fallback) {
+  return Parse<double>(key, fallback, "a finite number");
+}
+
 int YamlMap::Integer(const std::string& key, std::optional<int> fallback) {
-  Use(key);
-  if (!Has(key)) {
-    if (!fallback) Fail(key, "missing; expected an integer");
-    return *fallback;
-  }
-  const std::string text = Scalar(key).Scalar();
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end)
-    Fail(key, fmt::format("expected an integer, got '{}'", text));
-  return value;
+  return Parse<int>(key, fallback, "an integer");
 }
 
 std::string YamlMap::Text(const std::string& key, std::optional<std::string> fallback) {

@@ -61,6 +61,8 @@ class YamlMap {
  private:
   YAML::Node Scalar(const std::string& key) const;
   void Use(const std::string& key);
+  template <typename T>
+  T Parse(const std::string& key, std::optional<T> fallback, const char* expected);
 
   YAML::Node node_;
   YAML::Node anchor_;  // node_ if present, else the parent: what locations point at

@@ -92,6 +92,17 @@ TEST(CliTest, BadOverrideExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CliTest, DivergedRunExitsThreeAndWritesNothing) {
+  const fs::path out = FreshDir("diverged");
+  const Result r = RunCli(
+      "run --set plant.amplifier.limit_V=1e12 --set controller.kp=1e5 scenes/servo_pid.yaml "
+      "--out " +
+      out.string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_EQ(r.output.rfind("simulation failed: t = 1.0", 0), 0u) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(CliTest, HelpTeachesTheUsage) {
   const Result top = RunCli("--help");
   EXPECT_EQ(top.exit_code, 0);

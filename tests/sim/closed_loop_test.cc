@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "models/servo_linear_model.h"
+#include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/simulator.h"
 #include "tests/sim/test_scenes.h"
@@ -145,6 +146,22 @@ TEST(ClosedLoopTest, BacklashRunRecordsEveryContactState) {
   EXPECT_TRUE(seen[0] && seen[1] && seen[2]);
   const auto gap = result.recorder.Column("motor_load.gap_rad");
   for (double g : gap) ASSERT_LE(std::abs(g), DegToRad(0.5) + 1e-12);
+}
+
+// An unstable loop with an amplifier that never saturates runs away: the run stops with a
+// SimulationError naming the time and the first bad signal, instead of writing nonsense.
+TEST(ClosedLoopTest, RunawayLoopIsASimulationError) {
+  const auto config =
+      LoadScene("servo_pid.yaml", {"plant.amplifier.limit_V=1.0e12", "controller.kp=1.0e5",
+                                   "controller.kd=0", "controller.ki=0"});
+  try {
+    RunScenario(config);
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_GT(e.time_s(), 1.0);  // it starts at the step
+    EXPECT_LT(e.time_s(), 1.1);
+    EXPECT_NE(std::string(e.what()).find("rotor.speed_rad_s: "), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
