@@ -7,6 +7,12 @@
 //                  stepSimulation(dt, 0): no controller, no motor, no recording
 // Counters: us_per_step, real_time_factor (simulated s per wall s). The ratio of the two
 // us_per_step values is gearsim's overhead.
+//
+// Wall time on a shared 2-core machine varies by 10-20 % between runs; for a repeatable ratio
+// count instructions of one run of each with callgrind (the "/single" variants run once):
+//   valgrind --tool=callgrind --toggle-collect='*BM_GearsimRun*'
+//            build/bench/servo_bench --benchmark_filter=GearsimRun/single
+// and the same with BareBullet; divide the totals by 50000 steps.
 
 #include <benchmark/benchmark.h>
 
@@ -45,6 +51,7 @@ void BM_GearsimRun(benchmark::State& state) {
   Report(state, steps);
 }
 BENCHMARK(BM_GearsimRun)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_GearsimRun)->Name("GearsimRun/single")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_BareBullet(benchmark::State& state) {
   const long steps = static_cast<long>(kDuration_s / kDt_s);
@@ -57,6 +64,7 @@ void BM_BareBullet(benchmark::State& state) {
   Report(state, steps);
 }
 BENCHMARK(BM_BareBullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_BareBullet)->Name("BareBullet/single")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
