@@ -343,12 +343,17 @@ ContactState GearTrain::contact_state(Mesh mesh) const {
   const int m = Index(mesh);
   const double torque = mesh_torque_Nm(mesh);
   const bool touching =
-      impl_->rigid_mesh[m] ? impl_->rigid_mesh[m]->in_contact() && torque != 0.0 : torque != 0.0;
+      impl_->rigid_mesh[m] ? impl_->rigid_mesh[m]->in_contact(impl_->last_dt_s) : torque != 0.0;
   if (!touching) return ContactState::kFree;
   // Driving: the mesh torque pushes the driven wheel along its motion (or, at rest, along +).
   const double speed = speed_rad_s(kMeshEnds[m].driven);
   const double direction = speed != 0.0 ? speed : 1.0;
   return torque * direction >= 0.0 ? ContactState::kDriving : ContactState::kBraking;
+}
+
+int GearTrain::impacts(Mesh mesh) const {
+  const MeshConstraint* rigid = impl_->rigid_mesh[Index(mesh)];
+  return rigid ? rigid->impacts() : 0;
 }
 
 void GearTrain::SetState(Body body, double angle_rad, double speed_rad_s) {

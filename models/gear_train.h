@@ -111,6 +111,9 @@ class GearTrain {
   /// Torque the mesh transmits to its driven wheel in the last step (signal sense, N m).
   double mesh_torque_Nm(Mesh mesh) const;
   ContactState contact_state(Mesh mesh) const;
+  /// Dead-zone impacts of a mesh so far (teeth that crossed the play and hit a flank); the
+  /// elastic law and zero play have none.
+  int impacts(Mesh mesh) const;
 
   /// Sets angles and speeds (signal sense) directly, for tests and initial conditions.
   void SetState(Body body, double angle_rad, double speed_rad_s);

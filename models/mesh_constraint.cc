@@ -90,11 +90,15 @@ void MeshConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
   const double flank = gap + gap_speed * dt >= 0.0 ? 1.0 : -1.0;
   const double distance = half_backlash_rad_ - flank * gap;
   // A separated row on this flank that took impulse last step caught an impact: bounce now.
-  const bool impacted = flank == flank_ && was_separated_ && m_data[0] > 0.0;
+  const bool impacted = flank == flank_ && was_separated_ && in_contact(dt);
   double target = distance > 0.0 ? -distance / dt : -info.m_erp * distance / dt;
-  if (impacted) target = std::max(target, restitution_ * approach_speed_);
+  if (impacted) {
+    target = std::max(target, restitution_ * approach_speed_);
+    ++impacts_;
+    last_impact_speed_rad_s_ = approach_speed_;
+  }
   flank_ = flank;
-  was_separated_ = distance > 0.0;
+  was_separated_ = distance > kTouching_rad;
   approach_speed_ = std::max(0.0, flank * gap_speed);
   // Along the row, c = b/2 - flank * delta grows with -flank * delta.
   AddRow(-flank, target, rows, data, info, 0.0);

@@ -5,6 +5,8 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 
+#include <cmath>
+
 namespace gearsim::models {
 
 /// Couples two revolute links of one multibody through the gap coordinate
@@ -28,8 +30,18 @@ class MeshConstraint final : public btMultiBodyConstraint {
   double gap_rad() const;
   /// Generalized torque the rows applied on the driven link in the last solve, along +delta.
   double driven_torque_Nm(double dt_s) const;
-  /// True while the row carried an impulse in the last solve.
-  bool in_contact() const { return m_data[0] != 0.0; }
+  /// True while the row carried a torque above round-off in the last solve.
+  bool in_contact(double dt_s) const {
+    return std::abs(driven_torque_Nm(dt_s)) > kMinContactTorque_Nm;
+  }
+  /// Impacts so far (a separated flank that caught an approach), and the last approach speed.
+  int impacts() const { return impacts_; }
+  double last_impact_speed_rad_s() const { return last_impact_speed_rad_s_; }
+
+  /// Below this the row's torque is solver round-off (motor torques are 1e-4..1e-1 N m).
+  static constexpr double kMinContactTorque_Nm = 1e-12;
+  /// Flank distances below this count as touching: rounding of the angles, not a gap.
+  static constexpr double kTouching_rad = 1e-12;
 
   void finalizeMultiDof() override;
   int getIslandIdA() const override;
@@ -52,6 +64,8 @@ class MeshConstraint final : public btMultiBodyConstraint {
   double flank_ = 0.0;
   bool was_separated_ = true;
   double approach_speed_ = 0.0;
+  int impacts_ = 0;
+  double last_impact_speed_rad_s_ = 0.0;
 };
 
 }  // namespace gearsim::models

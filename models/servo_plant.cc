@@ -70,6 +70,7 @@ void ServoPlant::Record(SignalSink& sink) const {
     sink.Add(name + ".gap_rad", train_.gap_rad(mesh));
     sink.Add(name + ".torque_Nm", train_.mesh_torque_Nm(mesh));
     sink.Add(name + ".contact", static_cast<double>(train_.contact_state(mesh)));
+    sink.Add(name + ".impacts", train_.impacts(mesh));
   }
 }
 
