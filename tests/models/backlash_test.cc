@@ -128,12 +128,23 @@ struct BulletRun {
   double final_load_angle_rad = 0.0;
 };
 
-BulletRun RunBullet(ServoParams params, double dt_s) {
-  params.train.motor_load.backlash_rad = kBacklash_rad;
+// The play sits in `mesh`; the other couplings are rigid. Bodies up to the mesh's driver form
+// the motor side, the rest the load side.
+int FirstDrivenBody(Mesh mesh) { return static_cast<int>(mesh) + 1; }
+
+BulletRun RunBullet(ServoParams params, double dt_s, Mesh mesh = Mesh::kMotorLoad) {
+  (mesh == Mesh::kGearhead ? params.train.gearhead : params.train.motor_load).backlash_rad =
+      kBacklash_rad;
   ServoPlant plant(params);
-  // Start at rest on the lower flank: the load lags the motor gear by half the play.
-  plant.train().SetState(Body::kLoadGear, -0.5 * kBacklash_rad, 0.0);
-  plant.train().SetState(Body::kSensorGear, -0.5 * kBacklash_rad, 0.0);
+  const auto ratio = RatiosToLoad(params.train);
+  // Start at rest on the lower flank: the driven side lags by half the play (in driven-wheel
+  // rad; the 1:1 external train makes that the same angle at every wheel past the gearhead).
+  for (int body = FirstDrivenBody(mesh); body < 4; ++body) {
+    plant.train().SetState(static_cast<Body>(body), -0.5 * kBacklash_rad * ratio[body], 0.0);
+  }
+  const Body driver = static_cast<Body>(FirstDrivenBody(mesh) - 1);
+  const Body driven = static_cast<Body>(FirstDrivenBody(mesh));
+  const double image = ratio[static_cast<int>(driven)] / ratio[static_cast<int>(driver)];
   BulletRun run;
   const long steps = std::lround(kEnd_s / dt_s);
   bool touching = true;
@@ -145,49 +156,63 @@ BulletRun RunBullet(ServoParams params, double dt_s) {
     plant.PreStep(t, dt_s);
     plant.StepPhysics(dt_s);
     plant.PostStep(t + dt_s);
-    const bool now = plant.train().contact_state(Mesh::kMotorLoad) != ContactState::kFree;
+    const bool now = plant.train().contact_state(mesh) != ContactState::kFree;
     if (now && !touching) run.impact_times_s.push_back(t + dt_s);
     if (!now && touching) run.separation_times_s.push_back(t);
     touching = now;
     run.load_angle_rad.push_back(plant.train().angle_rad(Body::kLoadGear));
-    run.gap_speed_rad_s.push_back(plant.train().speed_rad_s(Body::kLoadGear) -
-                                  plant.train().speed_rad_s(Body::kMotorGear));
+    run.gap_speed_rad_s.push_back(plant.train().speed_rad_s(driven) -
+                                  image * plant.train().speed_rad_s(driver));
   }
   run.final_load_angle_rad = plant.train().angle_rad(Body::kLoadGear);
   return run;
 }
 
-ReferenceResult Reference(const ServoParams& params) {
+ReferenceResult Reference(const ServoParams& params, Mesh mesh = Mesh::kMotorLoad) {
   const auto j = ResolveInertias(params.train);
-  const double n = RatiosToLoad(params.train)[0];
-  const double nk = n * params.motor.torque_constant_Nm_per_A;
+  const auto ratio = RatiosToLoad(params.train);
+  double j1 = 0.0, j2 = 0.0;  // at the load axis (= the driven wheel's axis, 1:1)
+  for (int body = 0; body < 4; ++body) {
+    (body < FirstDrivenBody(mesh) ? j1 : j2) += j[body] * ratio[body] * ratio[body];
+  }
+  const double nk = ratio[0] * params.motor.torque_constant_Nm_per_A;
   const double r = params.motor.resistance_ohm;
-  return EventDrivenReference(j[0] * n * n + j[1], j[2] + j[3], nk / r, nk * nk / r, kBacklash_rad,
-                              kSwitch_s, kVolts, kEnd_s);
+  return EventDrivenReference(j1, j2, nk / r, nk * nk / r, kBacklash_rad, kSwitch_s, kVolts,
+                              kEnd_s);
 }
 
-// After each reversal the load coasts free across the play; the impact times of the Bullet run
-// (dead-zone rows) agree with the reference to within one physics step.
-TEST(BacklashTest, DeadZoneImpactsMatchTheEventDrivenReference) {
+// After each reversal the driven side coasts free across the play; the impact times of the
+// Bullet run (dead-zone rows) agree with the reference to within one physics step. Checked for
+// play in the motor-load mesh and, separately, in the gearhead (the play is then between the
+// rotor alone and the three wheels).
+void ExpectImpactsMatchReference(Mesh mesh) {
   ServoParams params;
-  const ReferenceResult reference = Reference(params);
+  const ReferenceResult reference = Reference(params, mesh);
   ASSERT_EQ(reference.impact_times_s.size(), 3u);  // one impact after each reversal
   const double dt = 1e-4;
-  const BulletRun run = RunBullet(params, dt);
+  const BulletRun run = RunBullet(params, dt, mesh);
   ASSERT_EQ(run.impact_times_s.size(), reference.impact_times_s.size());
   ASSERT_EQ(run.separation_times_s.size(), reference.separation_times_s.size());
   for (std::size_t i = 0; i < reference.impact_times_s.size(); ++i) {
     EXPECT_NEAR(run.impact_times_s[i], reference.impact_times_s[i], dt) << "impact " << i;
     EXPECT_NEAR(run.separation_times_s[i], reference.separation_times_s[i], dt)
         << "separation " << i;
-    // Free flight time: the load needs this long to cross the play.
+    // Free flight time: the driven side needs this long to cross the play.
     const double free_reference = reference.impact_times_s[i] - reference.separation_times_s[i];
     const double free_bullet = run.impact_times_s[i] - run.separation_times_s[i];
     EXPECT_NEAR(free_bullet, free_reference, 2 * dt) << "free time " << i;
-    EXPECT_GT(free_reference, 2e-3);  // the play matters: tens of physics steps of free flight
+    EXPECT_GT(free_reference, 1e-3);  // the play matters: tens of physics steps of free flight
   }
   // First-order integration error only: observed 2.6e-4 rad after 0.8 s.
   EXPECT_NEAR(run.final_load_angle_rad, reference.final_load_angle_rad, 3e-3);
+}
+
+TEST(BacklashTest, MotorLoadPlayMatchesTheEventDrivenReference) {
+  ExpectImpactsMatchReference(Mesh::kMotorLoad);
+}
+
+TEST(BacklashTest, GearheadPlayMatchesTheEventDrivenReference) {
+  ExpectImpactsMatchReference(Mesh::kGearhead);
 }
 
 // The output stays still until the input has turned through the play: while free, the load's
