@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -57,8 +58,7 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
     chain.push_back(next);
   }
   chain.back()[keys.back()] = value;
-  source.overridden_paths.insert(path);
-  source.override_texts.push_back(text);
+  source.Attribute(path, {"--set " + text, false});
 }
 
 MeshSpec ReadMesh(YamlMap map) {
@@ -308,19 +308,81 @@ MetricsConfig ReadMetrics(YamlMap map) {
   return m;
 }
 
+// Deep-merges `derived` over `base`: mappings merge key by key, anything else replaces.
+void MergeOver(YAML::Node base, const YAML::Node& derived, const std::string& prefix,
+               const std::string& file, YamlSource& source) {
+  for (const auto& entry : derived) {
+    const std::string key = entry.first.Scalar();
+    if (prefix.empty() && key == "extends") continue;
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    if (base[key].IsMap() && entry.second.IsMap()) {
+      MergeOver(base[key], entry.second, path, file, source);
+      continue;
+    }
+    base.remove(key);
+    base.force_insert(entry.first, entry.second);  // keeps the key's own line and column
+    source.Attribute(path, {file, true});
+  }
+}
+
+YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}:{}", file, e.mark.line + 1, e.mark.column + 1),
+                      "YAML syntax", e.msg);
+  }
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+constexpr int kMaxExtendsDepth = 8;
+
+// A scene may start from another: `extends: other.yaml` (relative to the scene's own folder).
+YAML::Node ResolveExtends(const YAML::Node& root, const std::string& file, YamlSource& source,
+                          int depth) {
+  if (!root.IsMap() || !root["extends"]) {
+    source.Attribute("", {file, true});
+    return root;
+  }
+  const YAML::Node extends = root["extends"];
+  const std::string location =
+      fmt::format("{}:{}:{}", file, extends.Mark().line + 1, extends.Mark().column + 1);
+  if (!extends.IsScalar()) throw ConfigError(location, "extends", "expected a scenario file name");
+  if (depth >= kMaxExtendsDepth) {
+    throw ConfigError(location, "extends",
+                      fmt::format("more than {} levels of extends (a cycle?)", kMaxExtendsDepth));
+  }
+  const std::string base_file =
+      (std::filesystem::path(file).parent_path() / extends.Scalar()).lexically_normal().string();
+  std::string text;
+  try {
+    text = ReadText(base_file);
+  } catch (const std::runtime_error&) {
+    throw ConfigError(location, "extends", fmt::format("cannot open '{}'", base_file));
+  }
+  YAML::Node base = ResolveExtends(ParseYaml(text, base_file), base_file, source, depth + 1);
+  if (!base.IsMap()) throw ConfigError(base_file, "(top level)", "expected a mapping");
+  MergeOver(base, root, "", file, source);
+  return base;
+}
+
 }  // namespace
 
 ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file,
                                 const std::vector<std::string>& overrides,
                                 std::set<std::string>* queried_keys) {
-  YamlSource source{file, {}, {}, queried_keys};
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}:{}", file, e.mark.line + 1, e.mark.column + 1),
-                      "YAML syntax", e.msg);
-  }
+  YamlSource source;
+  source.queried_keys = queried_keys;
+  const YAML::Node parsed = ParseYaml(text, file);
+  if (queried_keys && parsed.IsMap() && parsed["extends"]) queried_keys->insert("extends");
+  YAML::Node root = ResolveExtends(parsed, file, source, 0);
   if (!root.IsMap()) {
     throw ConfigError(file, "(top level)",
                       "expected a mapping with plant, reference, controller, ...");
@@ -347,11 +409,13 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
 }
 
 ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "(file)", "cannot open the scenario file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadScenarioText(text.str(), path, overrides);
+  std::string text;
+  try {
+    text = ReadText(path);
+  } catch (const std::runtime_error&) {
+    throw ConfigError(path, "(file)", "cannot open the scenario file");
+  }
+  return LoadScenarioText(text, path, overrides);
 }
 
 }  // namespace gearsim::sim

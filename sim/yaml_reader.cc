@@ -26,23 +26,31 @@ std::string Shown(const YAML::Node& node) {
 
 }  // namespace
 
-std::string YamlSource::OverrideText(const std::string& path) const {
-  for (const auto& text : override_texts) {
-    if (text.compare(0, path.size() + 1, path + "=") == 0) return text;
+const YamlOrigin& YamlSource::OriginOf(std::string path) const {
+  for (;;) {
+    const auto found = origins.find(path);
+    if (found != origins.end()) return found->second;
+    GEARSIM_DEMAND(!path.empty());  // the root always has an origin
+    const auto cut = path.find_last_of(".[");
+    path.erase(cut == std::string::npos ? 0 : cut);
   }
-  return path;
+}
+
+void YamlSource::Attribute(const std::string& path, YamlOrigin origin) {
+  for (auto it = origins.begin(); it != origins.end();) {
+    const std::string& key = it->first;
+    const bool below = !path.empty() && key.size() > path.size() && key.rfind(path, 0) == 0 &&
+                       (key[path.size()] == '.' || key[path.size()] == '[');
+    it = below || (path.empty() && !key.empty()) ? origins.erase(it) : std::next(it);
+  }
+  origins[path] = std::move(origin);
 }
 
 std::string LocationOf(const YAML::Node& node, const std::string& path, const YamlSource& source) {
-  // An override, or anything under it, is reported as the --set that made it.
-  for (const auto& overridden : source.overridden_paths) {
-    if (path == overridden || path.rfind(overridden + ".", 0) == 0) {
-      return "--set " + source.OverrideText(overridden);
-    }
-  }
+  const YamlOrigin& origin = source.OriginOf(path);
   const YAML::Mark mark = node.Mark();
-  if (mark.is_null()) return source.file;
-  return fmt::format("{}:{}:{}", source.file, mark.line + 1, mark.column + 1);
+  if (!origin.has_lines || mark.is_null()) return origin.label;
+  return fmt::format("{}:{}:{}", origin.label, mark.line + 1, mark.column + 1);
 }
 
 YamlMap::YamlMap(const YAML::Node& node, std::string path, const YamlSource& source,

@@ -4,7 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -12,15 +12,25 @@
 
 namespace gearsim::sim {
 
-/// Where the tree came from; nodes set by --set are reported as "--set key=value".
+/// Where a part of the scenario tree came from: a file (then nodes carry line and column) or a
+/// command-line override.
+struct YamlOrigin {
+  std::string label;  // "scenes/x.yaml" or "--set key=value"
+  bool has_lines = true;
+};
+
+/// Where the tree came from. A node's origin is that of the longest prefix of its dotted path in
+/// `origins` ("" is the top-level file): a scene that extends another, or a --set, replaces whole
+/// subtrees, and each keeps the place it was written.
 struct YamlSource {
-  std::string file;
-  std::set<std::string> overridden_paths;   // dotted paths that a --set replaced
-  std::vector<std::string> override_texts;  // the "key=value" texts of those overrides
+  std::map<std::string, YamlOrigin> origins;
   /// When set, every key path the loader asks for is added (list indices written as []): the
   /// complete schema, which tests compare with scenes/README.md.
   std::set<std::string>* queried_keys = nullptr;
-  std::string OverrideText(const std::string& path) const;
+
+  const YamlOrigin& OriginOf(std::string path) const;
+  /// Records that `path` and everything below it now comes from `origin`.
+  void Attribute(const std::string& path, YamlOrigin origin);
 };
 
 class YamlMap {

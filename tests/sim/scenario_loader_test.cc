@@ -61,6 +61,21 @@ TEST(ScenarioLoaderTest, ConvertsEdgeUnitsToSi) {
   EXPECT_EQ(c.servo.disturbance.volts, 0.5);
 }
 
+// servo_pid_backlash.yaml extends servo_pid.yaml: the same scenario but for its own keys.
+TEST(ScenarioLoaderTest, ExtendsMergesOverTheBaseScene) {
+  const ScenarioConfig base = testing::LoadScene("servo_pid.yaml");
+  const ScenarioConfig derived = testing::LoadScene("servo_pid_backlash.yaml");
+  EXPECT_EQ(derived.name, "servo_pid_backlash");
+  EXPECT_DOUBLE_EQ(derived.servo.train.motor_load.backlash_rad, DegToRad(1.0));
+  EXPECT_EQ(base.servo.train.motor_load.backlash_rad, 0.0);
+  EXPECT_EQ(derived.controller.pid.kp, base.controller.pid.kp);
+  EXPECT_EQ(derived.controller.pid.back_calculation_gain,
+            base.controller.pid.back_calculation_gain);
+  EXPECT_EQ(derived.servo.train.load_sensor.backlash_rad, 0.0);  // merged, not replaced
+  EXPECT_EQ(derived.servo.disturbance.volts, 0.5);
+  EXPECT_EQ(derived.resolved_yaml.find("extends"), std::string::npos);
+}
+
 TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
   const ScenarioConfig c = testing::LoadScene(
       "servo_pid.yaml", {"plant.meshes.motor_load.backlash_deg=2", "controller.kp=3.5"});
@@ -95,8 +110,8 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
       {"plant.meshes.motor_load.law=elastic", "plant.meshes.motor_load.stiffness_Nm_per_rad=10"},
   };
   for (const auto& sets : variants) {
-    LoadScenarioText(ReadFile(testing::ScenePath("servo_pid_backlash.yaml")), "x.yaml", sets,
-                     &keys);
+    const std::string scene = testing::ScenePath("servo_pid_backlash.yaml");
+    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
   }
   const std::string readme = ReadFile(testing::ScenePath("README.md"));
   for (const std::string& key : keys) {
