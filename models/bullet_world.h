@@ -34,11 +34,14 @@ struct BulletWorld {
   /// fixed-step accumulator, no dropped or added substep and no interpolated state.
   void StepOnce(double dt_s) { world->stepSimulation(dt_s, 0); }
 
+  /// Steps in which the exact row solver found no solution and Bullet fell back to Gauss-Seidel.
+  int solver_fallbacks() const { return solver->getNumFallbacks(); }
+
   std::unique_ptr<btDefaultCollisionConfiguration> configuration;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<SmallMlcpSolver> lcp;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyMLCPConstraintSolver> solver;
   std::unique_ptr<CollisionFreeMultiBodyWorld> world;
 };
 

@@ -351,6 +351,8 @@ ContactState GearTrain::contact_state(Mesh mesh) const {
   return torque * direction >= 0.0 ? ContactState::kDriving : ContactState::kBraking;
 }
 
+int GearTrain::solver_fallbacks() const { return impl_->bullet.solver_fallbacks(); }
+
 int GearTrain::impacts(Mesh mesh) const {
   const MeshConstraint* rigid = impl_->rigid_mesh[Index(mesh)];
   return rigid ? rigid->impacts() : 0;

@@ -115,6 +115,10 @@ class GearTrain {
   /// elastic law and zero play have none.
   int impacts(Mesh mesh) const;
 
+  /// Steps whose mesh rows the exact solver could not solve (Bullet then used its approximate
+  /// Gauss-Seidel); 0 in a healthy run.
+  int solver_fallbacks() const;
+
   /// Sets angles and speeds (signal sense) directly, for tests and initial conditions.
   void SetState(Body body, double angle_rad, double speed_rad_s);
 

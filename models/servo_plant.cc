@@ -41,6 +41,10 @@ void ServoPlant::PostStep(double time_s) {
           fmt::format("{:.4g} rad/s reaches the engine's joint speed limit", speed));
     }
   }
+  if (train_.solver_fallbacks() > 0) {
+    throw SimulationError(time_s, "gear_train.rows",
+                          "the mesh rows had no exact solution (Bullet fell back to Gauss-Seidel)");
+  }
   if (!std::isfinite(motor_.current_A())) {
     throw SimulationError(time_s, "motor.current_A", "the armature current is not finite");
   }

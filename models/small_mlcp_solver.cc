@@ -12,6 +12,9 @@ enum class RowState { kFree = 0, kAtLower = 1, kAtUpper = 2 };
 // Relative slack when checking bounds and complementarity: round-off of a small dense solve.
 constexpr double kTolerance = 1e-9;
 
+// Bullet writes "no bound" as SIMD_INFINITY, which is DBL_MAX (finite) in double builds.
+bool IsBound(double limit) { return std::abs(limit) < 1e300; }
+
 // Fixed capacity, so a step allocates nothing.
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, SmallMlcpSolver::kMaxRows,
                              SmallMlcpSolver::kMaxRows>;
@@ -32,8 +35,8 @@ bool TryAssignment(const Problem& p, int code, Vector& x) {
   for (int i = 0, c = code; i < p.bounded_count; ++i, c /= 3) {
     const int row = p.bounded[i];
     state[row] = static_cast<RowState>(c % 3);
-    if (state[row] == RowState::kAtLower && !std::isfinite(p.lo[row])) return false;
-    if (state[row] == RowState::kAtUpper && !std::isfinite(p.hi[row])) return false;
+    if (state[row] == RowState::kAtLower && !IsBound(p.lo[row])) return false;
+    if (state[row] == RowState::kAtUpper && !IsBound(p.hi[row])) return false;
   }
   std::array<int, SmallMlcpSolver::kMaxRows> free_rows{};
   int f = 0;
@@ -100,7 +103,7 @@ bool SmallMlcpSolver::solveMLCP(const btMatrixXu& A, const btVectorXu& b, btVect
       p.a(i, j) = A(i, j);
       p.scale_a = std::max(p.scale_a, std::abs(A(i, j)));
     }
-    if (std::isfinite(lo[i]) || std::isfinite(hi[i])) {
+    if (IsBound(lo[i]) || IsBound(hi[i])) {
       if (p.bounded_count == kMaxBoundedRows) return false;
       p.bounded[p.bounded_count++] = i;
     }
