@@ -8,7 +8,7 @@
 // Counters: us_per_step, real_time_factor (simulated s per wall s). The ratio of the two
 // us_per_step values is gearsim's overhead.
 //
-// Wall time on a shared 2-core machine varies by 10-20 % between runs; for a repeatable ratio
+// Wall time on a shared 2-core machine varies by up to 50 % between runs; for a repeatable ratio
 // count instructions of one run of each with callgrind (the "/single" variants run once):
 //   valgrind --tool=callgrind --toggle-collect='*BM_GearsimRun*'
 //            build/bench/servo_bench --benchmark_filter=GearsimRun/single
