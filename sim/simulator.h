@@ -27,7 +27,7 @@ class Simulator {
  private:
   void RecordRow(double time_s, double reference_rad, double output_rad);
 
-  const ScenarioConfig& config_;
+  const ScenarioConfig config_;  // a copy: the simulator may outlive the caller's config
   std::unique_ptr<models::ServoPlant> plant_;
   std::unique_ptr<controllers::Controller> controller_;
   Recorder recorder_;

@@ -15,7 +15,7 @@ TEST(DcMotorTest, LockedRotorCurrentIsTheExactExponential) {
   DcMotor motor(params);
   const double volts = 5.0;
   const double dt_s = 1e-4;                // 1.44 electrical time constants per step
-  constexpr double kCurrentTol_A = 1e-14;  // observed ~1e-16
+  constexpr double kCurrentTol_A = 1e-14;  // observed 2.2e-16
   for (int k = 1; k <= 50; ++k) {
     motor.Step(volts, 0.0, dt_s);
     const double t = k * dt_s;

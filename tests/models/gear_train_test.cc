@@ -26,9 +26,10 @@ void Step(ServoPlant& plant, double volts, double time_s) {
 //
 //   V --> [ armature ] --tau--> rotor ==N=14==> motor gear ==1:1==> load gear ==1:1==> sensor
 //
-// Bullet integrates with symplectic Euler and the back-EMF torque is explicit over each step,
-// so w lags by about |a| dt / 2 of its transient and theta by w_ss dt / 2: with dt = 1e-4 that is
-// 0.2 % of the transient speed and ~2.5e-3 rad on 230 rad. Observed: 4.6e-3 rad/s and 2.4e-3 rad.
+// Bullet integrates with symplectic Euler and the back-EMF torque is explicit over each step:
+// for w' = a w + b V that is explicit Euler, whose speed error is (dt/2) a^2 t e^(a t) w_ss to
+// first order, largest at t = 1/|a|: (dt/2) |a| w_ss / e = 0.0345 rad/s (observed 0.0346). The
+// angle integrates it: observed 4.7e-3 rad on 230 rad.
 TEST(GearTrainTest, OpenLoopStepMatchesTheLinearModel) {
   ServoParams params;
   ServoPlant plant(params);
@@ -36,8 +37,9 @@ TEST(GearTrainTest, OpenLoopStepMatchesTheLinearModel) {
   const double volts = 5.0;
   const double a = model.a_per_s;
   const double w_ss = -model.b_rad_per_V_s2 * volts / a;
-  constexpr double kSpeedTol_rad_s = 5e-2;  // of 46.6 rad/s; observed residual noted above
-  constexpr double kAngleTol_rad = 2e-2;    // of 230 rad
+  const double predicted_speed_error = 0.5 * kDt_s * std::abs(a) * w_ss / std::exp(1.0);
+  const double speed_tol_rad_s = 1.2 * predicted_speed_error;
+  constexpr double kAngleTol_rad = 1e-2;
   double worst_speed = 0.0, worst_angle = 0.0;
   for (int k = 0; k < 50000; ++k) {
     Step(plant, volts, k * kDt_s);
@@ -47,14 +49,15 @@ TEST(GearTrainTest, OpenLoopStepMatchesTheLinearModel) {
     worst_speed = std::max(worst_speed, std::abs(plant.train().speed_rad_s(Body::kLoadGear) - w));
     worst_angle = std::max(worst_angle, std::abs(plant.train().angle_rad(Body::kLoadGear) - theta));
   }
-  EXPECT_LT(worst_speed, kSpeedTol_rad_s);
+  EXPECT_LT(worst_speed, speed_tol_rad_s);
+  EXPECT_GT(worst_speed, 0.8 * predicted_speed_error);  // the error is the integrator's, as derived
   EXPECT_LT(worst_angle, kAngleTol_rad);
   EXPECT_NEAR(plant.train().speed_rad_s(Body::kLoadGear), w_ss, 1e-9 * w_ss);
 }
 
 // Zero play: every body angle stays at its kinematic ratio to the load angle, with reversals
 // at full voltage (the rotor turns back and forth by ~1300 rad). The rows are exact, so the only
-// error is rounding of q += dt qd: relative 1e-9 is three orders above what is observed.
+// error is rounding of q += dt qd: observed 8e-16 relative, far inside 1e-9.
 TEST(GearTrainTest, ZeroPlayKeepsEveryRatioExact) {
   ServoParams params;
   params.train.motor_gear.teeth = 30;  // non-trivial ratios: 40/30 and 40/52

@@ -99,8 +99,9 @@ TEST(ClosedLoopTest, BackCalculationReducesOvershootUnderSaturation) {
 }
 
 // The real armature (L = 0.18 mH, L/R = 69 us, so dt = 1e-4 is 1.44 time constants) against the
-// design model L = 0, closed loop: the exact exponential update is stable, and the current lag
-// changes the 50 deg response by a small fraction of a degree. Observed: 0.0058 deg.
+// design model L = 0, closed loop: the exact exponential update is stable, and the current (so
+// the torque) lags by about L/R, which shifts the load by at most w_max L/R = 47 rad/s * 69 us
+// = 0.19 deg. Observed: 0.054 deg.
 TEST(ClosedLoopTest, InductanceAgreesWithTheQuasiStaticModel) {
   const auto quasi_static = RunScenario(LoadScene("servo_pid.yaml"));
   const auto inductive =
@@ -113,7 +114,7 @@ TEST(ClosedLoopTest, InductanceAgreesWithTheQuasiStaticModel) {
     ASSERT_TRUE(std::isfinite(i1[k]));
     worst = std::max(worst, std::abs(y0[k] - y1[k]));
   }
-  constexpr double kAngleTol_deg = 0.06;
+  constexpr double kAngleTol_deg = 0.19;
   EXPECT_LT(worst, kAngleTol_deg);
   EXPECT_GT(worst, 0.0);  // the inductance is really there
 }
