@@ -5,7 +5,7 @@ gearsim_add_test(controllers_test
 gearsim_add_test(models_test
   SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
           models/backlash_test.cc models/sensor_test.cc models/impact_conservation_test.cc
-          models/small_mlcp_solver_test.cc
+          models/small_mlcp_solver_test.cc models/maglev_ball_test.cc
   DEPS gearsim_models)
 gearsim_add_test(sim_test
   SOURCES sim/closed_loop_test.cc sim/metrics_test.cc sim/scenario_loader_test.cc sim/cli_test.cc
