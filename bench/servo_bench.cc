@@ -45,7 +45,7 @@ void BM_GearsimRun(benchmark::State& state) {
   long steps = 0;
   for (auto _ : state) {
     const gearsim::sim::RunResult result = gearsim::sim::RunScenario(Scene());
-    benchmark::DoNotOptimize(result.metrics.iae_rad_s);
+    benchmark::DoNotOptimize(result.metrics.iae);
     steps = result.physics_steps;
   }
   Report(state, steps);

@@ -193,6 +193,14 @@ void MaglevBall::PostStep(double time_s) {
   if (!std::isfinite(gap) || !std::isfinite(impl_->Speed()) || !std::isfinite(current_A_)) {
     throw SimulationError(time_s, "ball.gap_m", "the ball's state is not finite");
   }
+  // The contact keeps the ball between the plates; past them the force outran the contact
+  // solver (a huge current at a tiny gap) and the state means nothing any more.
+  if (gap < -params_.ball_radius_m || gap > params_.floor_gap_m) {
+    throw SimulationError(time_s, "ball.gap_m",
+                          fmt::format("the ball left the space between the magnet and the floor "
+                                      "(h = {:.4g} m)",
+                                      gap));
+  }
   const bool magnet = gap <= kTouching_m;
   const bool floor = gap >= params_.floor_gap_m - 2.0 * params_.ball_radius_m - kTouching_m;
   if (magnet && !touching_magnet_) events_.push_back({time_s, "ball touched the magnet"});

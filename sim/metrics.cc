@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "sim/core/errors.h"
-#include "sim/core/units.h"
 
 namespace gearsim::sim {
 namespace {
@@ -20,15 +19,15 @@ void Judge(Metrics& m, const std::string& name, std::optional<double> value,
 }  // namespace
 
 Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
-  GEARSIM_DEMAND(s.time_s.size() == s.output_rad.size() && s.time_s.size() >= 2);
+  GEARSIM_DEMAND(s.time_s.size() == s.output.size() && s.time_s.size() >= 2);
   Metrics m;
   const std::size_t n = s.time_s.size();
   const double dt = s.time_s[1] - s.time_s[0];
-  const double step = s.final_reference_rad - s.initial_rad;
+  const double step = s.final_reference - s.initial;
   const double sign = step >= 0.0 ? 1.0 : -1.0;
   const double magnitude = std::abs(step);
-  m.settling_band_rad =
-      config.settling_band_rad.value_or(magnitude * config.settling_band_pct.value_or(1.0) / 100.0);
+  m.settling_band =
+      config.settling_band.value_or(magnitude * config.settling_band_pct.value_or(1.0) / 100.0);
 
   std::optional<double> t10, t90;
   double peak = -INFINITY;
@@ -39,23 +38,23 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
     m.peak_current_A = std::max(m.peak_current_A, std::abs(s.current_A[k]));
     if (t < s.step_time_s) continue;
     // Progress along the step: 0 at the initial level, 1 at the reference.
-    const double progress =
-        magnitude > 0.0 ? sign * (s.output_rad[k] - s.initial_rad) / magnitude : 1.0;
+    const double progress = magnitude > 0.0 ? sign * (s.output[k] - s.initial) / magnitude : 1.0;
     if (!t10 && progress >= 0.1) t10 = t;
     if (!t90 && progress >= 0.9) t90 = t;
     peak = std::max(peak, progress);
-    const double error = s.final_reference_rad - s.output_rad[k];
-    if (std::abs(error) > m.settling_band_rad) {
+    const double error = s.final_reference - s.output[k];
+    if (std::abs(error) > m.settling_band) {
       last_outside = t;
       ever_outside = true;
     }
-    m.iae_rad_s += std::abs(error) * dt;
-    m.ise_rad2_s += error * error * dt;
-    m.itae_rad_s2 += (t - s.step_time_s) * std::abs(error) * dt;
+    m.iae += std::abs(error) * dt;
+    m.ise += error * error * dt;
+    m.itae += (t - s.step_time_s) * std::abs(error) * dt;
     m.control_energy_V2_s += s.command_V[k] * s.command_V[k] * dt;
-    if (std::abs(s.command_V[k]) > s.saturation_limit_V) m.saturation_time_s += dt;
+    if (s.command_V[k] > s.command_max || s.command_V[k] < s.command_min) m.saturation_time_s += dt;
   }
-  if (t10 && t90) m.rise_time_s = *t90 - *t10;
+  // A regulation run (no step) has no rise time.
+  if (t10 && t90 && magnitude > 0.0) m.rise_time_s = *t90 - *t10;
   const double end_time = s.time_s[n - 1];
   // Still outside at the last sample means it never settled within the run.
   if (!ever_outside) {
@@ -69,18 +68,19 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
   int count = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (s.time_s[k] >= end_time - config.steady_state_window_s + 0.5 * dt) {
-      sum += s.output_rad[k];
+      sum += s.output[k];
       ++count;
     }
   }
-  m.steady_state_error_rad = s.final_reference_rad - sum / std::max(count, 1);
+  m.steady_state_error = s.final_reference - sum / std::max(count, 1);
 
   Judge(m, "settling_time_s", m.settling_time_s, config.specs.settling_time_s);
   Judge(m, "overshoot_pct", m.overshoot_pct, config.specs.overshoot_pct);
   Judge(m, "rise_time_s", m.rise_time_s, config.specs.rise_time_s);
-  if (config.specs.steady_state_error_rad) {
-    Judge(m, "steady_state_error_deg", RadToDeg(std::abs(m.steady_state_error_rad)),
-          RadToDeg(*config.specs.steady_state_error_rad));
+  if (config.specs.steady_state_error) {
+    Judge(m, std::string("steady_state_error_") + s.units.edge,
+          s.units.edge_per_si * std::abs(m.steady_state_error),
+          s.units.edge_per_si * *config.specs.steady_state_error);
   }
   return m;
 }

@@ -12,13 +12,15 @@ namespace gearsim::sim {
 /// The recorded signals the metrics are computed from, sampled at the control steps.
 struct StepResponse {
   std::span<const double> time_s;
-  std::span<const double> output_rad;
+  std::span<const double> output;
   std::span<const double> command_V;  // unsaturated controller output
   std::span<const double> current_A;
   double step_time_s = 0.0;
-  double initial_rad = 0.0;  // reference before the step
-  double final_reference_rad = 0.0;
-  double saturation_limit_V = 0.0;
+  double initial = 0.0;  // reference before the step
+  double final_reference = 0.0;
+  double command_min = 0.0;  // the controller's output limits: beyond them is saturation
+  double command_max = 0.0;
+  LoopUnits units{"rad", "deg", 180.0 / 3.141592653589793};  // for naming and scaling specs
 };
 
 struct SpecCheck {
@@ -36,12 +38,12 @@ struct SpecCheck {
 struct Metrics {
   std::optional<double> rise_time_s;      // empty when the 90 % level is never reached
   std::optional<double> settling_time_s;  // empty when still outside the band at the end
-  double settling_band_rad = 0.0;
+  double settling_band = 0.0;
   double overshoot_pct = 0.0;
-  double steady_state_error_rad = 0.0;
-  double iae_rad_s = 0.0;
-  double ise_rad2_s = 0.0;
-  double itae_rad_s2 = 0.0;
+  double steady_state_error = 0.0;
+  double iae = 0.0;
+  double ise = 0.0;
+  double itae = 0.0;
   double control_energy_V2_s = 0.0;  // integral of u^2
   double saturation_time_s = 0.0;
   double peak_current_A = 0.0;

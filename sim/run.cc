@@ -7,7 +7,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/core/units.h"
 #include "sim/simulator.h"
 
 namespace gearsim::sim {
@@ -59,20 +58,29 @@ RunResult RunScenario(const ScenarioConfig& config) {
   RunResult result;
   result.recorder = simulator.recorder();
   result.physics_steps = simulator.physics_steps();
+  result.events = simulator.events();
   const Recorder& rec = result.recorder;
+  const LoopUnits units = UnitsOf(config.plant);
   const auto time = rec.times();
-  const auto output = rec.Column("y_rad");
+  const auto output = rec.Column(std::string("y_") + units.si);
   const auto command = rec.Column("controller.u_V");
-  const auto current = rec.Column("motor.current_A");
+  const auto current =
+      rec.Column(config.plant == PlantKind::kServo ? "motor.current_A" : "coil.current_A");
   StepResponse response;
   response.time_s = time;
-  response.output_rad = output;
+  response.output = output;
   response.command_V = command;
   response.current_A = current;
   response.step_time_s = config.reference.step_time_s();
-  response.final_reference_rad = config.reference.At(response.step_time_s);
-  response.initial_rad = response.final_reference_rad - config.reference.step_size_rad();
-  response.saturation_limit_V = config.servo.amplifier_limit_V;
+  response.final_reference = config.reference.At(response.step_time_s);
+  response.initial = response.final_reference - config.reference.step_size();
+  response.command_min = config.controller.kind == ControllerConfig::Kind::kPid
+                             ? config.controller.pid.command_min
+                             : config.controller.limits.min;
+  response.command_max = config.controller.kind == ControllerConfig::Kind::kPid
+                             ? config.controller.pid.command_max
+                             : config.controller.limits.max;
+  response.units = units;
   result.metrics = ComputeMetrics(response, config.metrics);
   return result;
 }
@@ -89,19 +97,25 @@ std::string InputHash(const ScenarioConfig& config) {
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
   const Metrics& m = result.metrics;
+  const LoopUnits u = UnitsOf(config.plant);
+  const std::string edge = u.edge;
   nlohmann::json j;
   j["rise_time_s"] = Optional(m.rise_time_s);
   j["settling_time_s"] = Optional(m.settling_time_s);
-  j["settling_band_deg"] = RadToDeg(m.settling_band_rad);
+  j["settling_band_" + edge] = u.edge_per_si * m.settling_band;
   j["overshoot_pct"] = m.overshoot_pct;
-  j["steady_state_error_deg"] = RadToDeg(m.steady_state_error_rad);
-  j["iae"] = m.iae_rad_s;
-  j["ise"] = m.ise_rad2_s;
-  j["itae"] = m.itae_rad_s2;
+  j["steady_state_error_" + edge] = u.edge_per_si * m.steady_state_error;
+  j["iae"] = m.iae;
+  j["ise"] = m.ise;
+  j["itae"] = m.itae;
   j["control_energy_V2_s"] = m.control_energy_V2_s;
   j["saturation_time_s"] = m.saturation_time_s;
   j["peak_current_A"] = m.peak_current_A;
-  j["units"] = {{"iae", "rad s"}, {"ise", "rad^2 s"}, {"itae", "rad s^2"}};
+  const std::string si = u.si;
+  j["units"] = {{"iae", si + " s"}, {"ise", si + "^2 s"}, {"itae", si + " s^2"}};
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : result.events) events.push_back({{"time_s", e.time_s}, {"event", e.what}});
+  j["events"] = events;
   nlohmann::json checks = nlohmann::json::array();
   for (const SpecCheck& c : m.checks) {
     checks.push_back(
@@ -128,19 +142,22 @@ void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& con
 
 std::string Summary(const ScenarioConfig& config, const RunResult& result) {
   const Metrics& m = result.metrics;
+  const LoopUnits u = UnitsOf(config.plant);
   auto seconds = [](const std::optional<double>& v) {
     return v ? fmt::format("{:.4f} s", *v) : std::string("not reached");
   };
   std::string out = fmt::format("scenario   {}{}\n", config.source_file,
                                 config.name.empty() ? "" : " (" + config.name + ")");
   out += fmt::format("rise time  {}   (10-90 %)\n", seconds(m.rise_time_s));
-  out += fmt::format("settling   {}   (band +-{:.4g} deg)\n", seconds(m.settling_time_s),
-                     RadToDeg(m.settling_band_rad));
+  out += fmt::format("settling   {}   (band +-{:.4g} {})\n", seconds(m.settling_time_s),
+                     u.edge_per_si * m.settling_band, u.edge);
   out += fmt::format("overshoot  {:.3f} %\n", m.overshoot_pct);
-  out += fmt::format("ss error   {:.5f} deg\n", RadToDeg(m.steady_state_error_rad));
+  out += fmt::format("ss error   {:.5f} {}\n", u.edge_per_si * m.steady_state_error, u.edge);
   out += fmt::format(
-      "IAE {:.5f} rad s   ISE {:.6f} rad^2 s   saturated {:.3f} s   peak current {:.3f} A\n",
-      m.iae_rad_s, m.ise_rad2_s, m.saturation_time_s, m.peak_current_A);
+      "IAE {:.5g} {} s   ISE {:.5g} {}^2 s   saturated {:.3f} s   peak current {:.3f} A\n", m.iae,
+      u.si, m.ise, u.si, m.saturation_time_s, m.peak_current_A);
+  for (const auto& e : result.events)
+    out += fmt::format("event      {} at t = {:.5f} s\n", e.what, e.time_s);
   for (const SpecCheck& c : m.checks) {
     out += fmt::format("spec {:<24} {:>10.4f} <= {:<8g} {}\n", c.name, c.value, c.limit,
                        c.passed ? "PASS" : "FAIL");

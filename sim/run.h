@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "models/maglev_ball.h"
 #include "sim/metrics.h"
 #include "sim/recorder.h"
 #include "sim/scenario.h"
@@ -13,6 +14,7 @@ namespace gearsim::sim {
 
 struct RunResult {
   Recorder recorder;
+  std::vector<models::MaglevEvent> events;
   Metrics metrics;
   long physics_steps = 0;
 };

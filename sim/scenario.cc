@@ -5,15 +5,20 @@
 
 namespace gearsim::sim {
 
+LoopUnits UnitsOf(PlantKind plant) {
+  if (plant == PlantKind::kMaglev) return {"m", "mm", 1e3};
+  return {"rad", "deg", 180.0 / std::numbers::pi};
+}
+
 double Reference::At(double time_s) const {
   if (kind == Kind::kSine) {
-    if (time_s < start_s) return offset_rad;
-    return offset_rad +
-           amplitude_rad * std::sin(2.0 * std::numbers::pi * frequency_Hz * (time_s - start_s));
+    if (time_s < start_s) return offset;
+    return offset +
+           amplitude * std::sin(2.0 * std::numbers::pi * frequency_Hz * (time_s - start_s));
   }
   double value = 0.0;
   for (const Step& step : steps) {
-    if (time_s >= step.time_s) value = step.value_rad;
+    if (time_s >= step.time_s) value = step.value;
   }
   return value;
 }
@@ -23,11 +28,11 @@ double Reference::step_time_s() const {
   return steps.back().time_s;
 }
 
-double Reference::step_size_rad() const {
-  if (kind == Kind::kSine) return amplitude_rad;
+double Reference::step_size() const {
+  if (kind == Kind::kSine) return amplitude;
   if (steps.empty()) return 0.0;
-  const double before = steps.size() > 1 ? steps[steps.size() - 2].value_rad : 0.0;
-  return steps.back().value_rad - before;
+  const double before = steps.size() > 1 ? steps[steps.size() - 2].value : 0.0;
+  return steps.back().value - before;
 }
 
 }  // namespace gearsim::sim

@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "controllers/lti_controller.h"
 #include "controllers/pid.h"
+#include "models/maglev_ball.h"
 #include "models/servo_plant.h"
 
 namespace gearsim::sim {
@@ -17,43 +19,58 @@ struct TimeConfig {
   int substeps = 10;               // control_period_s / physics_step_s
 };
 
-/// Reference r(t) in rad of load angle.
+enum class PlantKind { kServo, kMaglev };
+
+/// The loop's output quantity: SI inside (rad of load angle for the servo, m of gap deviation
+/// from h_eq for the maglev), an edge unit in scenario keys, CSV columns and reports.
+struct LoopUnits {
+  const char* si;      // "rad", "m"
+  const char* edge;    // "deg", "mm"
+  double edge_per_si;  // 180/pi, 1000
+};
+LoopUnits UnitsOf(PlantKind plant);
+
+/// Reference r(t) in the loop's SI unit (see LoopUnits).
 struct Reference {
   enum class Kind { kStep, kSteps, kSine };
   struct Step {
     double time_s = 0.0;
-    double value_rad = 0.0;
+    double value = 0.0;
   };
   Kind kind = Kind::kStep;
-  std::vector<Step> steps;     // kStep: one entry; kSteps: in time order, each holds until the next
-  double amplitude_rad = 0.0;  // kSine
-  double frequency_Hz = 0.0;   // kSine
-  double offset_rad = 0.0;     // kSine
-  double start_s = 0.0;        // kSine starts here (r = offset before)
+  std::vector<Step> steps;    // kStep: one entry; kSteps: in time order, each holds until the next
+  double amplitude = 0.0;     // kSine
+  double frequency_Hz = 0.0;  // kSine
+  double offset = 0.0;        // kSine
+  double start_s = 0.0;       // kSine starts here (r = offset before)
 
   double At(double time_s) const;
   /// The time the metrics measure from and the size of the step they judge.
   double step_time_s() const;
-  double step_size_rad() const;
+  double step_size() const;
 };
 
 struct ControllerConfig {
-  enum class Kind { kPid };
+  enum class Kind { kPid, kTransferFunction, kCascade };
   Kind kind = Kind::kPid;
   controllers::PidParams pid;
+  controllers::TransferFunction transfer_function;  // kTransferFunction
+  controllers::TransferFunction inner, outer;       // kCascade: v = inner(outer(r - y) - y)
+  controllers::DiscretizationSpec discretization;
+  controllers::CommandLimits limits;  // transfer-function kinds
 };
 
 /// Pass/fail limits; an empty one is not judged.
 struct Specs {
   std::optional<double> settling_time_s;
   std::optional<double> overshoot_pct;
-  std::optional<double> steady_state_error_rad;
+  std::optional<double> steady_state_error;
   std::optional<double> rise_time_s;
 };
 
 struct MetricsConfig {
-  // The settling band: absolute (rad) or relative to the step size (percent). Exactly one is set.
-  std::optional<double> settling_band_rad;
+  // The settling band: absolute (loop SI unit) or relative to the step size (percent).
+  std::optional<double> settling_band;
   std::optional<double> settling_band_pct;
   double steady_state_window_s = 0.5;  // the mean over the last window is the final value
   Specs specs;
@@ -63,7 +80,9 @@ struct ScenarioConfig {
   std::string name;
   std::string source_file;
   std::string resolved_yaml;  // the scenario tree after --set overrides, as YAML text
-  models::ServoParams servo;
+  PlantKind plant = PlantKind::kServo;
+  models::ServoParams servo;    // plant == kServo
+  models::MaglevParams maglev;  // plant == kMaglev
   TimeConfig time;
   Reference reference;
   ControllerConfig controller;

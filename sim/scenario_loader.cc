@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -107,9 +108,17 @@ GearSpec ReadGear(YamlMap map) {
   return gear;
 }
 
+// The loop's output quantity in a key: an angle for the servo, a length for the maglev.
+std::optional<double> LoopQuantity(YamlMap& map, const std::string& base, PlantKind plant) {
+  return plant == PlantKind::kServo ? map.Angle(base) : map.Length(base);
+}
+
+std::string LoopKey(const std::string& base, PlantKind plant) {
+  return base + "_" + UnitsOf(plant).edge;
+}
+
 models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
   models::ServoParams servo;
-  plant.Choice("type", {"servo"}, std::nullopt);
 
   YamlMap motor = plant.Map("motor");
   servo.motor.resistance_ohm = motor.Number("resistance_ohm", 2.6);
@@ -176,6 +185,62 @@ models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
   return servo;
 }
 
+models::MaglevParams ReadMaglev(YamlMap plant) {
+  models::MaglevParams p;
+  // SPEC.md's values plus the per-student offsets alpha, beta, gamma.
+  p.mass_kg = plant.Number("mass_kg", p.mass_kg);
+  p.inductance_H = plant.Number("inductance_H", p.inductance_H) + plant.Number("alpha_H", 0.0);
+  p.resistance_ohm =
+      plant.Number("resistance_ohm", p.resistance_ohm) + plant.Number("beta_ohm", 0.0);
+  p.force_constant_N_m2_per_A2 =
+      plant.Number("force_constant_N_m2_per_A2", p.force_constant_N_m2_per_A2) +
+      plant.Number("gamma_N_m2_per_A2", 0.0);
+  p.damping_N_s_per_m = plant.Number("damping_N_s_per_m", p.damping_N_s_per_m);
+  p.gravity_m_s2 = plant.Number("gravity_m_s2", p.gravity_m_s2);
+  p.nominal_voltage_V = plant.Number("nominal_voltage_V", p.nominal_voltage_V);
+  p.ball_radius_m = plant.Length("ball_radius").value_or(p.ball_radius_m);
+  p.floor_gap_m = plant.Length("floor_gap").value_or(p.floor_gap_m);
+  p.min_gap_m = plant.Length("min_gap").value_or(p.min_gap_m);
+  p.restitution = plant.Number("restitution", p.restitution);
+  YamlMap amplifier = plant.Map("amplifier");
+  p.amplifier_min_V = amplifier.Number("min_V", p.amplifier_min_V);
+  p.amplifier_max_V = amplifier.Number("max_V", p.amplifier_max_V);
+  amplifier.Finish();
+  YamlMap initial = plant.Map("initial");
+  const auto offset = initial.Length("offset");
+  const auto gap = initial.Length("gap");
+  if (offset && gap)
+    initial.Fail("gap_mm", "give either offset_mm (from h_eq) or gap_mm, not both");
+  p.initial_speed_m_s = initial.Number("speed_m_s", 0.0);
+  if (initial.Has("current_A")) {
+    p.initial_current_A = initial.Number("current_A", std::nullopt);
+    initial.Require(p.initial_current_A >= 0.0, "current_A", ">= 0", p.initial_current_A);
+  } else {
+    initial.Number("current_A", 0.0);  // known key
+  }
+  // Validate the parameters first: h_eq needs them.
+  ValidateAt(plant, [&] {
+    models::MaglevParams copy = p;
+    copy.initial_gap_m = 0.0;
+    copy.Validate();
+  });
+  const double h_eq = models::OperatingPoint(p).gap_m;
+  if (gap || offset) {
+    p.initial_gap_m = gap ? *gap : h_eq + *offset;
+    const double room = p.floor_gap_m - 2.0 * p.ball_radius_m;
+    if (!(p.initial_gap_m > 0.0 && p.initial_gap_m < room)) {
+      initial.Fail(gap ? (initial.Has("gap_mm") ? "gap_mm" : "gap_m")
+                       : (initial.Has("offset_mm") ? "offset_mm" : "offset_m"),
+                   fmt::format("the ball must start between the magnet face and the floor, 0 < h "
+                               "< {:.4g} mm; got h = {:.4g} mm (h_eq = {:.4g} mm)",
+                               1e3 * room, 1e3 * p.initial_gap_m, 1e3 * h_eq));
+    }
+  }
+  initial.Finish();
+  plant.Finish();
+  return p;
+}
+
 TimeConfig ReadTime(YamlMap map) {
   TimeConfig time;
   time.duration_s = map.Number("duration_s", time.duration_s);
@@ -195,24 +260,27 @@ TimeConfig ReadTime(YamlMap map) {
   return time;
 }
 
-Reference ReadReference(YamlMap map) {
+Reference ReadReference(YamlMap map, PlantKind plant) {
   Reference r;
+  const std::string unit = UnitsOf(plant).edge;
   const std::string kind = map.Choice("type", {"step", "steps", "sine"}, std::nullopt);
   if (kind == "step") {
     r.kind = Reference::Kind::kStep;
     const double time_s = map.Number("time_s", 1.0);
     map.Require(time_s >= 0.0, "time_s", ">= 0", time_s);
-    const auto amplitude = map.Angle("amplitude");
-    if (!amplitude) map.Fail("amplitude_deg", "missing; expected the step size in deg");
+    const auto amplitude = LoopQuantity(map, "amplitude", plant);
+    if (!amplitude)
+      map.Fail(LoopKey("amplitude", plant), "missing; expected the step size in " + unit);
     r.steps = {{time_s, *amplitude}};
   } else if (kind == "steps") {
     r.kind = Reference::Kind::kSteps;
     for (YamlMap& item : map.MapList("steps")) {
       Reference::Step step;
       step.time_s = item.Number("time_s", std::nullopt);
-      const auto value = item.Angle("value");
-      if (!value) item.Fail("value_deg", "missing; expected the reference level in deg");
-      step.value_rad = *value;
+      const auto value = LoopQuantity(item, "value", plant);
+      if (!value)
+        item.Fail(LoopKey("value", plant), "missing; expected the reference level in " + unit);
+      step.value = *value;
       if (!r.steps.empty() && !(step.time_s > r.steps.back().time_s)) {
         item.Fail("time_s", fmt::format("must be later than the previous step's {:g} s, got {:g}",
                                         r.steps.back().time_s, step.time_s));
@@ -220,11 +288,12 @@ Reference ReadReference(YamlMap map) {
       item.Finish();
       r.steps.push_back(step);
     }
-    if (r.steps.empty()) map.Fail("steps", "missing; expected a list of {time_s, value_deg}");
+    if (r.steps.empty())
+      map.Fail("steps", "missing; expected a list of {time_s, value_" + unit + "}");
   } else {
     r.kind = Reference::Kind::kSine;
-    r.amplitude_rad = map.Angle("amplitude").value_or(0.0);
-    r.offset_rad = map.Angle("offset").value_or(0.0);
+    r.amplitude = LoopQuantity(map, "amplitude", plant).value_or(0.0);
+    r.offset = LoopQuantity(map, "offset", plant).value_or(0.0);
     r.frequency_Hz = map.Number("frequency_Hz", std::nullopt);
     map.Require(r.frequency_Hz > 0.0, "frequency_Hz", "> 0", r.frequency_Hz);
     r.start_s = map.Number("time_s", 1.0);
@@ -249,35 +318,96 @@ models::Disturbance ReadDisturbance(YamlMap map, double default_start_s) {
   return d;
 }
 
-ControllerConfig ReadController(YamlMap map, double limit_V) {
+// One transfer function: `num`/`den` (highest power first), or `zeros`/`poles`/`gain` (real
+// roots), or the time-constant form `gain`, `zeros_rad_s`, `integrators`, `poles_rad_s`.
+controllers::TransferFunction ReadTransferFunction(YamlMap map) {
+  controllers::TransferFunction tf;
+  const bool polynomial = map.Has("num") || map.Has("den");
+  const bool roots = map.Has("zeros") || map.Has("poles");
+  const bool corners = map.Has("zeros_rad_s") || map.Has("poles_rad_s") || map.Has("integrators");
+  if (polynomial + roots + corners > 1) {
+    map.Fail(
+        "num",
+        "give one form: num/den, zeros/poles/gain, or gain/zeros_rad_s/integrators/poles_rad_s");
+  }
+  if (roots) {
+    std::vector<std::complex<double>> zeros, poles;
+    for (double z : map.NumberList("zeros", true)) zeros.emplace_back(z, 0.0);
+    for (double p : map.NumberList("poles", true)) poles.emplace_back(p, 0.0);
+    tf = controllers::TransferFunction::FromZerosPolesGain(zeros, poles, map.Number("gain", 1.0));
+  } else if (corners) {
+    const double gain = map.Number("gain", 1.0);
+    const int integrators = map.Integer("integrators", 0);
+    map.Require(integrators >= 0 && integrators <= 3, "integrators", "in [0, 3]", integrators);
+    const auto zeros = map.NumberList("zeros_rad_s", true);
+    const auto poles = map.NumberList("poles_rad_s", true);
+    ValidateAt(map, [&] {
+      tf = controllers::TransferFunction::FromTimeConstants(gain, zeros, integrators, poles);
+    });
+  } else {
+    tf.num = map.NumberList("num", false);
+    tf.den = map.NumberList("den", false);
+  }
+  // The unused forms' keys are known keys too.
+  for (const char* key :
+       {"num", "den", "zeros", "poles", "gain", "zeros_rad_s", "poles_rad_s", "integrators"}) {
+    if (!map.Has(key)) map.NumberList(key, true);
+  }
+  ValidateAt(map, [&] { tf.Validate(); });
+  map.Finish();
+  return tf;
+}
+
+ControllerConfig ReadController(YamlMap map, double command_min, double command_max) {
   ControllerConfig c;
-  map.Choice("type", {"pid"}, std::nullopt);
-  controllers::PidParams& pid = c.pid;
-  pid.kp = map.Number("kp", std::nullopt);
-  pid.ki = map.Number("ki", 0.0);
-  pid.kd = map.Number("kd", 0.0);
-  pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0);
-  const std::string aw =
-      map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
-  pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
-                    : aw == "clamp" ? controllers::AntiWindup::kClamp
-                                    : controllers::AntiWindup::kBackCalculation;
-  pid.back_calculation_gain = map.Number("back_calculation_gain", 0.0);
-  pid.command_min = -limit_V;
-  pid.command_max = limit_V;
-  ValidateAt(map, [&] { pid.Validate(); });
+  const std::string kind =
+      map.Choice("type", {"pid", "transfer_function", "cascade"}, std::nullopt);
+  if (kind == "pid") {
+    controllers::PidParams& pid = c.pid;
+    pid.kp = map.Number("kp", std::nullopt);
+    pid.ki = map.Number("ki", 0.0);
+    pid.kd = map.Number("kd", 0.0);
+    pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0);
+    const std::string aw =
+        map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
+    pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
+                      : aw == "clamp" ? controllers::AntiWindup::kClamp
+                                      : controllers::AntiWindup::kBackCalculation;
+    pid.back_calculation_gain = map.Number("back_calculation_gain", 0.0);
+    pid.command_min = command_min;
+    pid.command_max = command_max;
+    ValidateAt(map, [&] { pid.Validate(); });
+    map.Finish();
+    return c;
+  }
+  if (kind == "transfer_function") {
+    c.kind = ControllerConfig::Kind::kTransferFunction;
+    c.transfer_function = ReadTransferFunction(map.Map("tf"));
+  } else {
+    c.kind = ControllerConfig::Kind::kCascade;
+    c.inner = ReadTransferFunction(map.Map("inner"));
+    c.outer = ReadTransferFunction(map.Map("outer"));
+  }
+  const std::string method = map.Choice("discretization", {"tustin", "zoh"}, "tustin");
+  c.discretization.method =
+      method == "zoh" ? controllers::Discretization::kZoh : controllers::Discretization::kTustin;
+  const double prewarp_Hz = map.Number("prewarp_Hz", 0.0);
+  map.Require(prewarp_Hz >= 0.0, "prewarp_Hz", ">= 0", prewarp_Hz);
+  c.discretization.prewarp_rad_s = 2.0 * kPi * prewarp_Hz;
+  const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
+  c.limits = {command_min, command_max,
+              aw == "none" ? controllers::AntiWindup::kNone : controllers::AntiWindup::kClamp};
   map.Finish();
   return c;
 }
 
-MetricsConfig ReadMetrics(YamlMap map) {
+MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
   MetricsConfig m;
-  const auto band = map.Angle("settling_band");
+  const auto band = LoopQuantity(map, "settling_band", plant);
   if (band) {
-    m.settling_band_rad = *band;
-    map.Require(*band > 0.0,
-                map.Has("settling_band_deg") ? "settling_band_deg" : "settling_band_rad", "> 0",
-                *band);
+    m.settling_band = *band;
+    map.Require(*band > 0.0, map.Has("settling_band_deg") ? "settling_band_deg" : "settling_band",
+                "> 0", *band);
   }
   if (map.Has("settling_band_pct")) {
     if (band)
@@ -302,7 +432,7 @@ MetricsConfig ReadMetrics(YamlMap map) {
   m.specs.settling_time_s = optional_number("settling_time_s");
   m.specs.overshoot_pct = optional_number("overshoot_pct");
   m.specs.rise_time_s = optional_number("rise_time_s");
-  m.specs.steady_state_error_rad = specs.Angle("steady_state_error");
+  m.specs.steady_state_error = LoopQuantity(specs, "steady_state_error", plant);
   specs.Finish();
   map.Finish();
   return m;
@@ -398,12 +528,28 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   YamlMap top(root, "", source);
   config.name = top.Text("name", "");
   config.time = ReadTime(top.Map("simulation"));
-  config.reference = ReadReference(top.Map("reference"));
-  config.servo = ReadServo(top.Map("plant"), config.time.physics_step_s);
-  config.servo.disturbance =
+  YamlMap plant = top.Map("plant");
+  const std::string plant_type = plant.Choice("type", {"servo", "maglev"}, std::nullopt);
+  config.plant = plant_type == "maglev" ? PlantKind::kMaglev : PlantKind::kServo;
+  config.reference = ReadReference(top.Map("reference"), config.plant);
+  const models::Disturbance disturbance =
       ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s());
-  config.controller = ReadController(top.Map("controller"), config.servo.amplifier_limit_V);
-  config.metrics = ReadMetrics(top.Map("metrics"));
+  double command_min = 0.0, command_max = 0.0;
+  if (config.plant == PlantKind::kServo) {
+    config.servo = ReadServo(plant, config.time.physics_step_s);
+    config.servo.disturbance = disturbance;
+    command_min = -config.servo.amplifier_limit_V;
+    command_max = config.servo.amplifier_limit_V;
+  } else {
+    config.maglev = ReadMaglev(plant);
+    config.maglev.disturbance = disturbance;
+    // The controller works on deviations from the operating point's voltage.
+    const double v_eq = config.maglev.nominal_voltage_V;
+    command_min = config.maglev.amplifier_min_V - v_eq;
+    command_max = config.maglev.amplifier_max_V - v_eq;
+  }
+  config.controller = ReadController(top.Map("controller"), command_min, command_max);
+  config.metrics = ReadMetrics(top.Map("metrics"), config.plant);
   top.Finish();
   return config;
 }

@@ -2,32 +2,75 @@
 
 #include <cmath>
 
+#include "controllers/lti_controller.h"
 #include "controllers/pid.h"
+#include "models/servo_plant.h"
 #include "sim/core/errors.h"
-#include "sim/core/units.h"
 
 namespace gearsim::sim {
+namespace {
+
+std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& config) {
+  const ControllerConfig& c = config.controller;
+  const double period_s = config.time.control_period_s;
+  switch (c.kind) {
+    case ControllerConfig::Kind::kPid:
+      return std::make_unique<controllers::Pid>(c.pid);
+    case ControllerConfig::Kind::kTransferFunction:
+      return std::make_unique<controllers::LtiController>(c.transfer_function, period_s,
+                                                          c.discretization, c.limits);
+    case ControllerConfig::Kind::kCascade:
+      return std::make_unique<controllers::CascadeController>(c.inner, c.outer, period_s,
+                                                              c.discretization, c.limits);
+  }
+  GEARSIM_DEMAND(false);
+  return nullptr;
+}
+
+}  // namespace
 
 Simulator::Simulator(const ScenarioConfig& config)
-    : config_(config),
-      plant_(std::make_unique<models::ServoPlant>(config.servo)),
-      controller_(std::make_unique<controllers::Pid>(config.controller.pid)) {}
+    : config_(config), units_(UnitsOf(config.plant)) {
+  if (config_.plant == PlantKind::kServo) {
+    plant_ = std::make_unique<models::ServoPlant>(config_.servo);
+    measurement_.resize(1);
+  } else {
+    auto maglev = std::make_unique<models::MaglevBall>(config_.maglev);
+    maglev_ = maglev.get();
+    plant_ = std::move(maglev);
+    measurement_.resize(2);  // gap and current deviations
+  }
+  controller_ = MakeController(config_);
+  reference_si_ = std::string("r_") + units_.si;
+  output_si_ = std::string("y_") + units_.si;
+  reference_edge_ = std::string("r_") + units_.edge;
+  output_edge_ = std::string("y_") + units_.edge;
+}
+
+const std::vector<models::MaglevEvent>& Simulator::events() const {
+  static const std::vector<models::MaglevEvent> kNone;
+  return maglev_ ? maglev_->events() : kNone;
+}
+
+double Simulator::LoopOutput() const {
+  // The servo's PID compares angles in rad of load angle: the sensor volts over K_T.
+  if (config_.plant == PlantKind::kServo)
+    return measurement_[0] / config_.servo.sensor.gain_V_per_rad;
+  return measurement_[0];
+}
 
 void Simulator::Run() {
   const TimeConfig& time = config_.time;
   // Integer step counts: t = k * dt never drifts, and the last step lands on duration_s.
   const long control_steps = std::lround(time.duration_s / time.control_period_s);
-  const double sensor_gain = config_.servo.sensor.gain_V_per_rad;
-  double sensor_V = 0.0;
   for (long k = 0; k <= control_steps; ++k) {
     const double t = static_cast<double>(k) * time.control_period_s;
-    plant_->Measure({&sensor_V, 1});
-    const double output_rad = sensor_V / sensor_gain;
-    const double reference_rad = config_.reference.At(t);
-    controller_->Update(t, time.control_period_s, {&reference_rad, 1}, {&output_rad, 1},
-                        {&command_V_, 1});
-    plant_->ApplyCommand({&command_V_, 1});
-    RecordRow(t, reference_rad, output_rad);
+    plant_->Measure(measurement_);
+    const double output = LoopOutput();
+    const double reference = config_.reference.At(t);
+    controller_->Update(t, time.control_period_s, {&reference, 1}, {&output, 1}, {&command_, 1});
+    plant_->ApplyCommand({&command_, 1});
+    RecordRow(t, reference, output);
     if (k == control_steps) break;
     for (int s = 0; s < time.substeps; ++s) {
       const double t_physics = static_cast<double>(physics_steps_) * time.physics_step_s;
@@ -39,12 +82,12 @@ void Simulator::Run() {
   }
 }
 
-void Simulator::RecordRow(double time_s, double reference_rad, double output_rad) {
+void Simulator::RecordRow(double time_s, double reference, double output) {
   recorder_.BeginRow(time_s);
-  recorder_.Add("r_rad", reference_rad);
-  recorder_.Add("y_rad", output_rad);
-  recorder_.Add("r_deg", RadToDeg(reference_rad));
-  recorder_.Add("y_deg", RadToDeg(output_rad));
+  recorder_.Add(reference_si_, reference);
+  recorder_.Add(output_si_, output);
+  recorder_.Add(reference_edge_, units_.edge_per_si * reference);
+  recorder_.Add(output_edge_, units_.edge_per_si * output);
   controller_->Record(recorder_);
   plant_->Record(recorder_);
 }

@@ -1,9 +1,12 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "controllers/controller.h"
-#include "models/servo_plant.h"
+#include "models/maglev_ball.h"
+#include "models/plant.h"
 #include "sim/recorder.h"
 #include "sim/scenario.h"
 
@@ -14,24 +17,30 @@ class Simulator {
  public:
   explicit Simulator(const ScenarioConfig& config);
 
-  /// Runs the whole scenario. Every control step: sample the sensor, form the loop's output
-  /// (sensor volts / K_T = load angle in rad), update the controller, hold its command over
-  /// `substeps` physics steps (plant ODEs, one Bullet step, read back), record one row.
-  /// Throws SimulationError when the state stops being finite.
+  /// Runs the whole scenario. Every control step: sample the sensors, form the loop's output
+  /// (servo: sensor volts / K_T = load angle in rad; maglev: h - h_eq in m), update the
+  /// controller, hold its command over `substeps` physics steps (plant ODEs, one Bullet step,
+  /// read back), record one row. Throws SimulationError when the state stops being finite.
   void Run();
 
   const Recorder& recorder() const { return recorder_; }
-  models::ServoPlant& plant() { return *plant_; }
   long physics_steps() const { return physics_steps_; }
+  /// Contact events of the run ("ball touched the magnet", ...), in time order.
+  const std::vector<models::MaglevEvent>& events() const;
 
  private:
-  void RecordRow(double time_s, double reference_rad, double output_rad);
+  void RecordRow(double time_s, double reference, double output);
+  double LoopOutput() const;
 
   const ScenarioConfig config_;  // a copy: the simulator may outlive the caller's config
-  std::unique_ptr<models::ServoPlant> plant_;
+  std::unique_ptr<models::Plant> plant_;
+  const models::MaglevBall* maglev_ = nullptr;  // plant_ when it is the maglev
   std::unique_ptr<controllers::Controller> controller_;
   Recorder recorder_;
-  double command_V_ = 0.0;
+  LoopUnits units_;
+  std::string reference_si_, output_si_, reference_edge_, output_edge_;  // column names
+  std::vector<double> measurement_;
+  double command_ = 0.0;
   long physics_steps_ = 0;
 };
 

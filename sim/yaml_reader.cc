@@ -181,6 +181,30 @@ std::optional<double> YamlMap::Length(const std::string& base) {
   return std::nullopt;
 }
 
+std::vector<double> YamlMap::NumberList(const std::string& key, bool optional) {
+  Use(key);
+  std::vector<double> values;
+  if (!Has(key)) {
+    if (!optional) Fail(key, "missing; expected a list of numbers, e.g. [1, 0.5]");
+    return values;
+  }
+  const YAML::Node list = node_[key];
+  if (!list.IsSequence()) Fail(key, "expected a list of numbers, got " + Shown(list));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string text = list[i].IsScalar() ? list[i].Scalar() : "";
+    double value = 0.0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) {
+      throw ConfigError(gearsim::sim::LocationOf(list[i], PathOf(key), *source_),
+                        fmt::format("{}[{}]", PathOf(key), i),
+                        fmt::format("expected a finite number, got {}", Shown(list[i])));
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
 YamlMap YamlMap::Map(const std::string& key) {
   Use(key);
   if (!Has(key)) return YamlMap(YAML::Node(), PathOf(key), *source_, anchor_);

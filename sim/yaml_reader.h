@@ -52,6 +52,8 @@ class YamlMap {
   std::optional<double> Angle(const std::string& base);
   /// A length given as `<base>_mm` or `<base>_m`; returned in m.
   std::optional<double> Length(const std::string& base);
+  /// A list of numbers, e.g. `[1, 2.5, 3]`; absent gives {} when `optional`, else an error.
+  std::vector<double> NumberList(const std::string& key, bool optional);
   /// A child mapping; an absent key gives an empty map at this map's location.
   YamlMap Map(const std::string& key);
   /// A child sequence of mappings.

@@ -30,7 +30,7 @@ Series Make(Response f, double end_s = 6.0) {
 }
 
 Metrics Compute(const Series& s, const MetricsConfig& config) {
-  StepResponse r{s.t, s.y, s.u, s.i, 1.0, 0.0, 1.0, 5.0};
+  StepResponse r{s.t, s.y, s.u, s.i, 1.0, 0.0, 1.0, -5.0, 5.0};
   return ComputeMetrics(r, config);
 }
 
@@ -46,10 +46,10 @@ TEST(MetricsTest, FirstOrderResponseHasItsClosedForms) {
   EXPECT_NEAR(*m.rise_time_s, tau * std::log(9.0), kDt_s);
   EXPECT_NEAR(*m.settling_time_s, tau * std::log(50.0), kDt_s);
   EXPECT_EQ(m.overshoot_pct, 0.0);
-  EXPECT_NEAR(m.iae_rad_s, tau, 1e-3 * tau);
-  EXPECT_NEAR(m.ise_rad2_s, tau / 2, 1e-3 * tau);
-  EXPECT_NEAR(m.itae_rad_s2, tau * tau, 2e-3 * tau * tau);
-  EXPECT_NEAR(m.steady_state_error_rad, 0.0, 1e-12);
+  EXPECT_NEAR(m.iae, tau, 1e-3 * tau);
+  EXPECT_NEAR(m.ise, tau / 2, 1e-3 * tau);
+  EXPECT_NEAR(m.itae, tau * tau, 2e-3 * tau * tau);
+  EXPECT_NEAR(m.steady_state_error, 0.0, 1e-12);
   EXPECT_NEAR(m.saturation_time_s, 0.05, 1.5 * kDt_s);
   EXPECT_NEAR(m.control_energy_V2_s, 100.0 * 0.05, 100.0 * 1.5 * kDt_s);
   EXPECT_EQ(m.peak_current_A, 3.0);
@@ -63,7 +63,7 @@ TEST(MetricsTest, UnderdampedOvershootMatchesTheFormula) {
                      (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t));
   });
   MetricsConfig config;
-  config.settling_band_rad = 0.05;
+  config.settling_band = 0.05;
   config.specs.overshoot_pct = 30.0;
   config.specs.settling_time_s = 1.0;
   const Metrics m = Compute(s, config);

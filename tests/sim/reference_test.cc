@@ -21,7 +21,7 @@ TEST(ReferenceTest, StepSequenceHoldsEachLevelAndJudgesTheLastStep) {
   EXPECT_DOUBLE_EQ(r.At(1.99), DegToRad(10.0));
   EXPECT_DOUBLE_EQ(r.At(4.0), DegToRad(-20.0));
   EXPECT_EQ(r.step_time_s(), 2.0);
-  EXPECT_DOUBLE_EQ(r.step_size_rad(), DegToRad(-30.0));
+  EXPECT_DOUBLE_EQ(r.step_size(), DegToRad(-30.0));
   // The disturbance starts with the judged step unless told otherwise.
   EXPECT_EQ(c.servo.disturbance.start_s, 2.0);
 }

@@ -55,7 +55,7 @@ TEST(ScenarioLoaderTest, EveryMalformedFileGivesItsExactMessage) {
 TEST(ScenarioLoaderTest, ConvertsEdgeUnitsToSi) {
   const ScenarioConfig c = testing::LoadScene("servo_pid_backlash.yaml");
   EXPECT_DOUBLE_EQ(c.servo.train.motor_load.backlash_rad, DegToRad(1.0));
-  EXPECT_DOUBLE_EQ(c.reference.step_size_rad(), DegToRad(50.0));
+  EXPECT_DOUBLE_EQ(c.reference.step_size(), DegToRad(50.0));
   EXPECT_DOUBLE_EQ(c.servo.train.load_gear.module_m, 0.5e-3);
   EXPECT_EQ(c.time.substeps, 10);
   EXPECT_EQ(c.servo.disturbance.volts, 0.5);
@@ -113,6 +113,18 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
     const std::string scene = testing::ScenePath("servo_pid_backlash.yaml");
     LoadScenarioText(ReadFile(scene), scene, sets, &keys);
   }
+  const std::vector<std::vector<std::string>> maglev_variants = {
+      {},
+      {"controller={type: transfer_function, tf: {num: [1, 2], den: [1, 3]}}",
+       "plant.initial={gap_mm: 300, speed_m_s: 0, current_A: 0.1}"},
+      {"controller={type: transfer_function, tf: {zeros: [-2], poles: [-3], gain: 2}}"},
+  };
+  for (const auto& sets : maglev_variants) {
+    const std::string scene = testing::ScenePath("maglev_cascade.yaml");
+    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+  }
+  LoadScenarioText(ReadFile(testing::ScenePath("maglev_lead.yaml")),
+                   testing::ScenePath("maglev_lead.yaml"), {}, &keys);
   const std::string readme = ReadFile(testing::ScenePath("README.md"));
   for (const std::string& key : keys) {
     EXPECT_NE(readme.find("`" + key + "`"), std::string::npos)
