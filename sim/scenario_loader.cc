@@ -117,6 +117,24 @@ std::string LoopKey(const std::string& base, PlantKind plant) {
   return base + "_" + UnitsOf(plant).edge;
 }
 
+// A missing loop quantity, with a hint when it was given in the other plant's unit.
+[[noreturn]] void MissingLoopQuantity(const YamlMap& map, const std::string& base, PlantKind plant,
+                                      const std::string& what) {
+  const bool servo = plant == PlantKind::kServo;
+  const LoopUnits u = UnitsOf(plant);
+  std::string problem = fmt::format("missing; expected {} in {} ({}_{} or {}_{})", what, u.edge,
+                                    base, u.edge, base, u.si);
+  for (const char* other :
+       servo ? std::vector<const char*>{"_mm", "_m"} : std::vector<const char*>{"_deg", "_rad"}) {
+    if (map.Has(base + other)) {
+      problem += fmt::format("; {}{} is {}, for the {}", base, other,
+                             servo ? "a length" : "an angle", servo ? "maglev" : "servo");
+      break;
+    }
+  }
+  map.Fail(LoopKey(base, plant), problem);
+}
+
 models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
   models::ServoParams servo;
 
@@ -269,8 +287,7 @@ Reference ReadReference(YamlMap map, PlantKind plant) {
     const double time_s = map.Number("time_s", 1.0);
     map.Require(time_s >= 0.0, "time_s", ">= 0", time_s);
     const auto amplitude = LoopQuantity(map, "amplitude", plant);
-    if (!amplitude)
-      map.Fail(LoopKey("amplitude", plant), "missing; expected the step size in " + unit);
+    if (!amplitude) MissingLoopQuantity(map, "amplitude", plant, "the step size");
     r.steps = {{time_s, *amplitude}};
   } else if (kind == "steps") {
     r.kind = Reference::Kind::kSteps;
@@ -278,8 +295,7 @@ Reference ReadReference(YamlMap map, PlantKind plant) {
       Reference::Step step;
       step.time_s = item.Number("time_s", std::nullopt);
       const auto value = LoopQuantity(item, "value", plant);
-      if (!value)
-        item.Fail(LoopKey("value", plant), "missing; expected the reference level in " + unit);
+      if (!value) MissingLoopQuantity(item, "value", plant, "the reference level");
       step.value = *value;
       if (!r.steps.empty() && !(step.time_s > r.steps.back().time_s)) {
         item.Fail("time_s", fmt::format("must be later than the previous step's {:g} s, got {:g}",
