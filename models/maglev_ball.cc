@@ -44,6 +44,15 @@ void MaglevParams::Validate() const {
   DemandPositive("nominal_voltage_V", nominal_voltage_V);
   DemandPositive("ball_radius_m", ball_radius_m);
   DemandPositive("min_gap_m", min_gap_m);
+  DemandPositive("sample_period_s", sample_period_s);
+  if (!(sensor_noise.level_m >= 0.0)) {
+    throw std::invalid_argument(
+        fmt::format("sensor.noise level: must be >= 0, got {}", sensor_noise.level_m));
+  }
+  if (sensor_noise.kind == PositionNoiseParams::Kind::kSine)
+    DemandPositive("sensor.frequency_Hz", sensor_noise.frequency_Hz);
+  if (sensor_noise.kind == PositionNoiseParams::Kind::kBandLimited)
+    DemandPositive("sensor.cutoff_Hz", sensor_noise.cutoff_Hz);
   if (!(damping_N_s_per_m >= 0.0)) {
     throw std::invalid_argument(
         fmt::format("damping_N_s_per_m: must be >= 0, got {}", damping_N_s_per_m));
@@ -146,7 +155,9 @@ struct MaglevBall::Impl {
 };
 
 MaglevBall::MaglevBall(const MaglevParams& params)
-    : params_(params), operating_point_(OperatingPoint(params)) {
+    : params_(params),
+      operating_point_(OperatingPoint(params)),
+      noise_(params.sensor_noise, params.sample_period_s) {
   params_.Validate();
   impl_ = std::make_unique<Impl>(params_);
   const double gap = params_.initial_gap_m > 0.0 ? params_.initial_gap_m : operating_point_.gap_m;
@@ -189,6 +200,7 @@ void MaglevBall::PreStep(double time_s, double dt_s) {
 void MaglevBall::StepPhysics(double dt_s) { impl_->world.stepSimulation(dt_s, 0); }
 
 void MaglevBall::PostStep(double time_s) {
+  time_s_ = time_s;
   const double gap = impl_->Gap();
   if (!std::isfinite(gap) || !std::isfinite(impl_->Speed()) || !std::isfinite(current_A_)) {
     throw SimulationError(time_s, "ball.gap_m", "the ball's state is not finite");
@@ -210,7 +222,8 @@ void MaglevBall::PostStep(double time_s) {
 }
 
 void MaglevBall::Measure(std::span<double> measurement) {
-  measurement[0] = impl_->Gap() - operating_point_.gap_m;
+  measured_gap_m_ = impl_->Gap() + noise_.Sample(time_s_);
+  measurement[0] = measured_gap_m_ - operating_point_.gap_m;
   if (measurement.size() > 1) measurement[1] = current_A_ - operating_point_.current_A;
 }
 
@@ -218,6 +231,7 @@ void MaglevBall::Record(SignalSink& sink) const {
   sink.Add("ball.gap_m", impl_->Gap());
   sink.Add("ball.gap_mm", 1e3 * impl_->Gap());
   sink.Add("ball.speed_m_s", impl_->Speed());
+  sink.Add("sensor.gap_m", measured_gap_m_);
   sink.Add("coil.voltage_V", applied_V_);
   sink.Add("amplifier.u_sat_V", commanded_V_);
   sink.Add("coil.current_A", current_A_);

@@ -8,6 +8,7 @@
 
 #include "models/disturbance.h"
 #include "models/plant.h"
+#include "models/position_noise.h"
 
 namespace gearsim::models {
 
@@ -28,7 +29,9 @@ struct MaglevParams {
   double min_gap_m = 1e-4;
   double amplifier_min_V = 0.0;
   double amplifier_max_V = 12.0;
-  Disturbance disturbance;  // volts added after the amplifier
+  Disturbance disturbance;           // volts added after the amplifier
+  PositionNoiseParams sensor_noise;  // on the measured gap
+  double sample_period_s = 1e-4;     // the control period, at which the sensor is sampled
   // Initial state.
   double initial_gap_m = 0.0;  // 0 = the operating point h_eq
   double initial_speed_m_s = 0.0;
@@ -96,6 +99,9 @@ class MaglevBall final : public Plant {
   MaglevParams params_;
   MaglevOperatingPoint operating_point_;
   std::unique_ptr<Impl> impl_;
+  PositionNoise noise_;
+  double time_s_ = 0.0;  // of the last physics step's end, for the sensor noise
+  double measured_gap_m_ = 0.0;
   double commanded_V_ = 0.0;  // after the amplifier
   double applied_V_ = 0.0;    // plus the disturbance
   double current_A_ = 0.0;

@@ -5,9 +5,12 @@
 # The step is small on purpose: C1 C2 answer a step with a kick of about -500 V per mm, so with
 # the coil driver's 0..12 V a step of a few mm saturates it for the whole run (try
 # --set reference.amplitude_mm=2). Even 10 um touches the 0 V rail for 0.7 ms.
-# Variants by override, e.g.
-#   --set disturbance={type: constant, volts: 0.5}          (zero steady-state error: C2's integrator)
-#   --set disturbance={type: sine, volts: 0.6, frequency_Hz: 50, start_s: 0}
+# Variants by override (quote them for the shell), e.g.
+#   --set 'disturbance={type: constant, volts: 0.5, start_s: 0.12}'  (C2's integrator: zero error)
+#   --set 'disturbance={type: sine, volts: 0.6, frequency_Hz: 50, start_s: 0}'
+#       --set simulation.duration_s=0.5 --set metrics.late_window_s=0.2
+#   --set 'plant.sensor={noise: sine, level_mm: 0.01, frequency_Hz: 1500}'
+#   --set 'plant.sensor={noise: band_limited, level_mm: 0.01, cutoff_Hz: 1500}'
 name: maglev_cascade
 plant:
   type: maglev
@@ -24,6 +27,8 @@ controller:
 metrics:
   settling_band_pct: 2
   steady_state_window_s: 0.02
-  specs:
+  specs:                       # SPEC.md's design specs for the cascade
     overshoot_pct: 37
     settling_time_s: 0.030
+    disturbance_attenuation: 1.0e-3  # m of gap per V of a < 50 Hz input sine
+    noise_attenuation: 1.0e-5        # of sensor noise above 1.5 kHz

@@ -85,4 +85,38 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
   return m;
 }
 
+std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
+                                    double frequency_Hz, double window_s) {
+  const std::size_t n = time_s.size();
+  if (n < 2 || frequency_Hz <= 0.0) return std::nullopt;
+  const double dt = time_s[1] - time_s[0];
+  const double period = 1.0 / frequency_Hz;
+  if (period < 4.0 * dt) return std::nullopt;
+  const double periods = std::floor(std::min(window_s, time_s[n - 1] - time_s[0]) / period);
+  if (periods < 1.0) return std::nullopt;
+  // Whole periods in samples, as close as the sampling allows.
+  const std::size_t count = static_cast<std::size_t>(std::lround(periods * period / dt));
+  if (count < 4 || count > n) return std::nullopt;
+  const std::size_t first = n - count;
+  double mean = 0.0;
+  for (std::size_t k = first; k < n; ++k) mean += signal[k];
+  mean /= static_cast<double>(count);
+  double in_phase = 0.0, quadrature = 0.0;
+  for (std::size_t k = first; k < n; ++k) {
+    const double phase = 2.0 * 3.141592653589793 * frequency_Hz * time_s[k];
+    in_phase += (signal[k] - mean) * std::cos(phase);
+    quadrature += (signal[k] - mean) * std::sin(phase);
+  }
+  return 2.0 * std::hypot(in_phase, quadrature) / static_cast<double>(count);
+}
+
+void JudgeAttenuation(Metrics& m, const Specs& specs) {
+  if (specs.disturbance_attenuation) {
+    Judge(m, "disturbance_attenuation", m.disturbance_attenuation, specs.disturbance_attenuation);
+  }
+  if (specs.noise_attenuation) {
+    Judge(m, "noise_attenuation", m.noise_attenuation, specs.noise_attenuation);
+  }
+}
+
 }  // namespace gearsim::sim

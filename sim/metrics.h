@@ -47,9 +47,25 @@ struct Metrics {
   double control_energy_V2_s = 0.0;  // integral of u^2
   double saturation_time_s = 0.0;
   double peak_current_A = 0.0;
+  // Tone attenuation, when the scenario injects a sinusoidal input disturbance or sensor noise:
+  // the amplitude of the true output at that frequency over the late window (SI units of the
+  // loop output) and its ratio to the injected amplitude (per V, or per unit of noise).
+  std::optional<double> disturbance_output_amplitude;
+  std::optional<double> disturbance_attenuation;
+  std::optional<double> noise_output_amplitude;
+  std::optional<double> noise_attenuation;
   std::vector<SpecCheck> checks;
   bool passed = true;
 };
+
+/// Amplitude of the tone at `frequency_Hz` in `signal`: the single-bin DFT (in-phase and
+/// quadrature sums, mean removed) over the largest whole number of periods that fits in the last
+/// `window_s`. Empty when not even one period fits or the sampling is too coarse (< 4 per period).
+std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
+                                    double frequency_Hz, double window_s);
+
+/// Adds the pass/fail checks of the attenuation specs (call after filling the amplitudes).
+void JudgeAttenuation(Metrics& metrics, const Specs& specs);
 
 Metrics ComputeMetrics(const StepResponse& response, const MetricsConfig& config);
 

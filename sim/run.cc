@@ -52,6 +52,34 @@ void WriteAtomically(const std::filesystem::path& path, const std::string& conte
 
 const char* Version() { return GEARSIM_VERSION; }
 
+namespace {
+
+// The attenuation of an injected sinusoid (input voltage or sensor noise) at the true output:
+// the load angle for the servo, the ball's gap for the maglev.
+void MeasureTones(const ScenarioConfig& config, RunResult& result) {
+  const bool servo = config.plant == PlantKind::kServo;
+  const models::Disturbance& d = servo ? config.servo.disturbance : config.maglev.disturbance;
+  const auto output = result.recorder.Column(servo ? "load_gear.angle_rad" : "ball.gap_m");
+  const auto& t = result.recorder.times();
+  const double window = config.metrics.late_window_s;
+  Metrics& m = result.metrics;
+  if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
+    m.disturbance_output_amplitude = ToneAmplitude(t, output, d.frequency_Hz, window);
+    if (m.disturbance_output_amplitude) {
+      m.disturbance_attenuation = *m.disturbance_output_amplitude / std::abs(d.volts);
+    }
+  }
+  if (!servo && config.maglev.sensor_noise.kind == models::PositionNoiseParams::Kind::kSine &&
+      config.maglev.sensor_noise.level_m > 0.0) {
+    const auto& noise = config.maglev.sensor_noise;
+    m.noise_output_amplitude = ToneAmplitude(t, output, noise.frequency_Hz, window);
+    if (m.noise_output_amplitude) m.noise_attenuation = *m.noise_output_amplitude / noise.level_m;
+  }
+  JudgeAttenuation(m, config.metrics.specs);
+}
+
+}  // namespace
+
 RunResult RunScenario(const ScenarioConfig& config) {
   Simulator simulator(config);
   simulator.Run();
@@ -82,6 +110,7 @@ RunResult RunScenario(const ScenarioConfig& config) {
                              : config.controller.limits.max;
   response.units = units;
   result.metrics = ComputeMetrics(response, config.metrics);
+  MeasureTones(config, result);
   return result;
 }
 
@@ -111,8 +140,21 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   j["control_energy_V2_s"] = m.control_energy_V2_s;
   j["saturation_time_s"] = m.saturation_time_s;
   j["peak_current_A"] = m.peak_current_A;
+  j["disturbance_output_amplitude_" + edge] =
+      m.disturbance_output_amplitude
+          ? nlohmann::json(u.edge_per_si * *m.disturbance_output_amplitude)
+          : nlohmann::json(nullptr);
+  j["disturbance_attenuation"] = Optional(m.disturbance_attenuation);
+  j["noise_output_amplitude_" + edge] =
+      m.noise_output_amplitude ? nlohmann::json(u.edge_per_si * *m.noise_output_amplitude)
+                               : nlohmann::json(nullptr);
+  j["noise_attenuation"] = Optional(m.noise_attenuation);
   const std::string si = u.si;
-  j["units"] = {{"iae", si + " s"}, {"ise", si + "^2 s"}, {"itae", si + " s^2"}};
+  j["units"] = {{"iae", si + " s"},
+                {"ise", si + "^2 s"},
+                {"itae", si + " s^2"},
+                {"disturbance_attenuation", si + " per V"},
+                {"noise_attenuation", si + " per " + si}};
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : result.events) events.push_back({{"time_s", e.time_s}, {"event", e.what}});
   j["events"] = events;
@@ -158,8 +200,17 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
       u.si, m.ise, u.si, m.saturation_time_s, m.peak_current_A);
   for (const auto& e : result.events)
     out += fmt::format("event      {} at t = {:.5f} s\n", e.what, e.time_s);
+  if (m.disturbance_attenuation) {
+    out += fmt::format("input tone at the output  {:.4g} {} ({:.4g} {} per V)\n",
+                       u.edge_per_si * *m.disturbance_output_amplitude, u.edge,
+                       *m.disturbance_attenuation, u.si);
+  }
+  if (m.noise_attenuation) {
+    out += fmt::format("sensor-noise tone at the output  {:.4g} {} (attenuation {:.3g})\n",
+                       u.edge_per_si * *m.noise_output_amplitude, u.edge, *m.noise_attenuation);
+  }
   for (const SpecCheck& c : m.checks) {
-    out += fmt::format("spec {:<24} {:>10.4f} <= {:<8g} {}\n", c.name, c.value, c.limit,
+    out += fmt::format("spec {:<24} {:>10.4g} <= {:<8g} {}\n", c.name, c.value, c.limit,
                        c.passed ? "PASS" : "FAIL");
   }
   if (!m.checks.empty()) out += fmt::format("overall    {}\n", m.passed ? "PASS" : "FAIL");

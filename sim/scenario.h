@@ -66,6 +66,8 @@ struct Specs {
   std::optional<double> overshoot_pct;
   std::optional<double> steady_state_error;
   std::optional<double> rise_time_s;
+  std::optional<double> disturbance_attenuation;  // output amplitude (SI) per disturbance volt
+  std::optional<double> noise_attenuation;        // true output amplitude per noise amplitude
 };
 
 struct MetricsConfig {
@@ -73,6 +75,7 @@ struct MetricsConfig {
   std::optional<double> settling_band;
   std::optional<double> settling_band_pct;
   double steady_state_window_s = 0.5;  // the mean over the last window is the final value
+  double late_window_s = 0.05;         // tones are measured over whole periods in this window
   Specs specs;
 };
 

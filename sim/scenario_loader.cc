@@ -224,6 +224,29 @@ models::MaglevParams ReadMaglev(YamlMap plant) {
   p.amplifier_min_V = amplifier.Number("min_V", p.amplifier_min_V);
   p.amplifier_max_V = amplifier.Number("max_V", p.amplifier_max_V);
   amplifier.Finish();
+  YamlMap sensor = plant.Map("sensor");
+  const std::string noise =
+      sensor.Choice("noise", {"none", "white", "band_limited", "sine"}, "none");
+  using NoiseKind = models::PositionNoiseParams::Kind;
+  p.sensor_noise.kind = noise == "white"          ? NoiseKind::kWhite
+                        : noise == "band_limited" ? NoiseKind::kBandLimited
+                        : noise == "sine"         ? NoiseKind::kSine
+                                                  : NoiseKind::kNone;
+  p.sensor_noise.level_m = sensor.Length("level").value_or(0.0);
+  sensor.Require(p.sensor_noise.level_m >= 0.0, sensor.Has("level_mm") ? "level_mm" : "level_m",
+                 ">= 0", p.sensor_noise.level_m);
+  p.sensor_noise.frequency_Hz = sensor.Number("frequency_Hz", 0.0);
+  p.sensor_noise.cutoff_Hz = sensor.Number("cutoff_Hz", 0.0);
+  if (p.sensor_noise.kind == NoiseKind::kSine) {
+    sensor.Require(p.sensor_noise.frequency_Hz > 0.0, "frequency_Hz", "> 0 for sine noise",
+                   p.sensor_noise.frequency_Hz);
+  }
+  if (p.sensor_noise.kind == NoiseKind::kBandLimited) {
+    sensor.Require(p.sensor_noise.cutoff_Hz > 0.0, "cutoff_Hz", "> 0 for band-limited noise",
+                   p.sensor_noise.cutoff_Hz);
+  }
+  p.sensor_noise.seed = static_cast<std::uint64_t>(sensor.Integer("seed", 1));
+  sensor.Finish();
   YamlMap initial = plant.Map("initial");
   const auto offset = initial.Length("offset");
   const auto gap = initial.Length("gap");
@@ -435,6 +458,8 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
     if (!band) m.settling_band_pct = 1.0;
   }
   m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s);
+  m.late_window_s = map.Number("late_window_s", m.late_window_s);
+  map.Require(m.late_window_s > 0.0, "late_window_s", "> 0", m.late_window_s);
   map.Require(m.steady_state_window_s > 0.0, "steady_state_window_s", "> 0",
               m.steady_state_window_s);
   YamlMap specs = map.Map("specs");
@@ -448,6 +473,8 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
   m.specs.settling_time_s = optional_number("settling_time_s");
   m.specs.overshoot_pct = optional_number("overshoot_pct");
   m.specs.rise_time_s = optional_number("rise_time_s");
+  m.specs.disturbance_attenuation = optional_number("disturbance_attenuation");
+  m.specs.noise_attenuation = optional_number("noise_attenuation");
   m.specs.steady_state_error = LoopQuantity(specs, "steady_state_error", plant);
   specs.Finish();
   map.Finish();
@@ -558,6 +585,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     command_max = config.servo.amplifier_limit_V;
   } else {
     config.maglev = ReadMaglev(plant);
+    config.maglev.sample_period_s = config.time.control_period_s;
     config.maglev.disturbance = disturbance;
     // The controller works on deviations from the operating point's voltage.
     const double v_eq = config.maglev.nominal_voltage_V;

@@ -91,5 +91,24 @@ TEST(MetricsTest, NeverSettlingIsReportedAsNotReached) {
   EXPECT_FALSE(m.passed);
 }
 
+// 2 + 0.3 sin(2 pi 50 t + 0.7) + 1.0 sin(2 pi 1000 t), sampled at 10 kHz: over whole periods of
+// 50 Hz the other tone and the offset are orthogonal to the 50 Hz bin, so the estimate is exact
+// to rounding; likewise for the 1 kHz tone.
+TEST(MetricsTest, ToneAmplitudeIsolatesOneFrequency) {
+  std::vector<double> t, y;
+  for (int k = 0; k <= 5000; ++k) {
+    t.push_back(k * 1e-4);
+    y.push_back(2.0 + 0.3 * std::sin(2.0 * std::numbers::pi * 50.0 * t.back() + 0.7) +
+                std::sin(2.0 * std::numbers::pi * 1000.0 * t.back()));
+  }
+  const auto a50 = ToneAmplitude(t, y, 50.0, 0.2);
+  const auto a1000 = ToneAmplitude(t, y, 1000.0, 0.2);
+  ASSERT_TRUE(a50 && a1000);
+  EXPECT_NEAR(*a50, 0.3, 1e-12);
+  EXPECT_NEAR(*a1000, 1.0, 1e-12);
+  EXPECT_FALSE(ToneAmplitude(t, y, 2.0, 0.2));     // not one period in the window
+  EXPECT_FALSE(ToneAmplitude(t, y, 4000.0, 0.2));  // under 4 samples per period
+}
+
 }  // namespace
 }  // namespace gearsim::sim
