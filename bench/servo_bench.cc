@@ -66,6 +66,29 @@ void BM_BareBullet(benchmark::State& state) {
 BENCHMARK(BM_BareBullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_BareBullet)->Name("BareBullet/single")->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// The maglev cascade scene: 0.2 s at dt = 1e-5 (20000 steps), rigid-body ball with contacts, coil
+// ODE, cascade C1/C2 at 10 kHz, recorder and metrics.
+void BM_MaglevCascade(benchmark::State& state) {
+  static const gearsim::sim::ScenarioConfig config =
+      gearsim::sim::LoadScenario(std::string(GEARSIM_SOURCE_DIR) + "/scenes/maglev_cascade.yaml");
+  long steps = 0;
+  for (auto _ : state) {
+    const gearsim::sim::RunResult result = gearsim::sim::RunScenario(config);
+    benchmark::DoNotOptimize(result.metrics.iae);
+    steps = result.physics_steps;
+  }
+  const double total = static_cast<double>(steps) * state.iterations();
+  state.counters["us_per_step"] =
+      benchmark::Counter(total * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(total * config.time.physics_step_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MaglevCascade)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_MaglevCascade)
+    ->Name("MaglevCascade/single")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -1,10 +1,11 @@
 # Magnetic levitation in cascade (SPEC.md): inner lead C1 on the gap, outer C2 with an integrator,
 #   v = C1 (C2 (r - y) - y),   C1 = -20 (1 + 0.05 s) / (1 + 0.002 s),
 #   C2 = 4200 (1 + s/60)^2 / (s (1 + s/3300)^2).
-# A 10 um step of the gap reference at 0.1 s; 0.2 s in all; controller at 0.1 ms (Tustin).
+# A 5 um step of the gap reference at 0.1 s; 0.2 s in all; controller at 0.1 ms (Tustin).
 # The step is small on purpose: C1 C2 answer a step with a kick of about -500 V per mm, so with
 # the coil driver's 0..12 V a step of a few mm saturates it for the whole run (try
-# --set reference.amplitude_mm=2). Even 10 um touches the 0 V rail for 0.7 ms.
+# --set reference.amplitude_mm=2); 5 um is the largest that keeps v above the 0 V rail, so this
+# run shows the linear design (10 um already clips for 0.7 ms).
 # Variants by override (quote them for the shell), e.g.
 #   --set 'disturbance={type: constant, volts: 0.5, start_s: 0.12}'  (C2's integrator: zero error)
 #   --set 'disturbance={type: sine, volts: 0.6, frequency_Hz: 50, start_s: 0}'
@@ -18,7 +19,7 @@ simulation:
   duration_s: 0.2
   physics_step_s: 1.0e-5
   control_period_s: 1.0e-4
-reference: {type: step, time_s: 0.1, amplitude_mm: 0.01}
+reference: {type: step, time_s: 0.1, amplitude_mm: 0.005}
 controller:
   type: cascade
   inner: {gain: -20, zeros_rad_s: [20], poles_rad_s: [500]}

@@ -111,10 +111,11 @@ std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<co
 }
 
 void JudgeAttenuation(Metrics& m, const Specs& specs) {
-  if (specs.disturbance_attenuation) {
+  // Judged only in runs that inject the tone; others cannot tell.
+  if (specs.disturbance_attenuation && m.disturbance_attenuation) {
     Judge(m, "disturbance_attenuation", m.disturbance_attenuation, specs.disturbance_attenuation);
   }
-  if (specs.noise_attenuation) {
+  if (specs.noise_attenuation && m.noise_attenuation) {
     Judge(m, "noise_attenuation", m.noise_attenuation, specs.noise_attenuation);
   }
 }

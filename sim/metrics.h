@@ -64,7 +64,8 @@ struct Metrics {
 std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
                                     double frequency_Hz, double window_s);
 
-/// Adds the pass/fail checks of the attenuation specs (call after filling the amplitudes).
+/// Adds the pass/fail checks of the attenuation specs (call after filling the amplitudes); a spec
+/// whose tone the run did not inject is not judged.
 void JudgeAttenuation(Metrics& metrics, const Specs& specs);
 
 Metrics ComputeMetrics(const StepResponse& response, const MetricsConfig& config);

@@ -144,5 +144,29 @@ TEST(MaglevLoopTest, CascadeRejectsAConstantInputDisturbance) {
       cascade.metrics.steady_state_error, lead.recorder.Column("y_m").back());
 }
 
+// The physics step of the maglev scenes (1e-5 s, 10 per control period): the cascade's gap
+// trajectory converges at first order as the step shrinks (against the 5e-6 s run, first order
+// predicts errors 3:1 at 2e-5 and 1e-5 s; observed 1.3e-8 and 4.35e-9 m), and at 1e-5 s it is
+// within 0.1 % of the 5 um step.
+TEST(MaglevLoopTest, PhysicsStepConverges) {
+  auto run = [](const std::string& dt) {
+    return RunScenario(
+               testing::LoadScene("maglev_cascade.yaml", {"simulation.physics_step_s=" + dt}))
+        .recorder.Column("y_m");
+  };
+  const auto coarse = run("2.0e-5"), nominal = run("1.0e-5"), fine = run("5.0e-6");
+  double coarse_error = 0.0, nominal_error = 0.0;
+  for (std::size_t k = 0; k < fine.size(); ++k) {
+    coarse_error = std::max(coarse_error, std::abs(coarse[k] - fine[k]));
+    nominal_error = std::max(nominal_error, std::abs(nominal[k] - fine[k]));
+  }
+  const double step_m = 5e-6;
+  std::printf(
+      "physics step: max |y - y(5e-6)| = %.3g m at 2e-5 s, %.3g m at 1e-5 s (step %.0e m)\n",
+      coarse_error, nominal_error, step_m);
+  EXPECT_LT(nominal_error, 0.5 * coarse_error);  // first order: a third
+  EXPECT_LT(nominal_error, 1e-2 * step_m);
+}
+
 }  // namespace
 }  // namespace gearsim::sim
