@@ -359,7 +359,8 @@ models::Disturbance ReadDisturbance(YamlMap map, double default_start_s) {
 
 // One transfer function: `num`/`den` (highest power first), or `zeros`/`poles`/`gain` (real
 // roots), or the time-constant form `gain`, `zeros_rad_s`, `integrators`, `poles_rad_s`.
-controllers::TransferFunction ReadTransferFunction(YamlMap map) {
+// `validate` false for a factor of a series list: only the product must be proper.
+controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = true) {
   controllers::TransferFunction tf;
   const bool polynomial = map.Has("num") || map.Has("den");
   const bool roots = map.Has("zeros") || map.Has("poles");
@@ -392,9 +393,22 @@ controllers::TransferFunction ReadTransferFunction(YamlMap map) {
        {"num", "den", "zeros", "poles", "gain", "zeros_rad_s", "poles_rad_s", "integrators"}) {
     if (!map.Has(key)) map.NumberList(key, true);
   }
-  ValidateAt(map, [&] { tf.Validate(); });
+  if (validate) ValidateAt(map, [&] { tf.Validate(); });
   map.Finish();
   return tf;
+}
+
+// A block, or a list of blocks in series (their product).
+controllers::TransferFunction ReadBlock(YamlMap& map, const std::string& key) {
+  if (!map.IsList(key)) return ReadTransferFunction(map.Map(key));
+  controllers::TransferFunction product{{1.0}, {1.0}};
+  for (YamlMap& block : map.MapList(key)) product = product * ReadTransferFunction(block, false);
+  try {
+    product.Validate();
+  } catch (const std::invalid_argument& error) {
+    map.Fail(key, std::string("the series product: ") + error.what());
+  }
+  return product;
 }
 
 ControllerConfig ReadController(YamlMap map, double command_min, double command_max) {
@@ -421,11 +435,11 @@ ControllerConfig ReadController(YamlMap map, double command_min, double command_
   }
   if (kind == "transfer_function") {
     c.kind = ControllerConfig::Kind::kTransferFunction;
-    c.transfer_function = ReadTransferFunction(map.Map("tf"));
+    c.transfer_function = ReadBlock(map, "tf");
   } else {
     c.kind = ControllerConfig::Kind::kCascade;
-    c.inner = ReadTransferFunction(map.Map("inner"));
-    c.outer = ReadTransferFunction(map.Map("outer"));
+    c.inner = ReadBlock(map, "inner");
+    c.outer = ReadBlock(map, "outer");
   }
   const std::string method = map.Choice("discretization", {"tustin", "zoh"}, "tustin");
   c.discretization.method =

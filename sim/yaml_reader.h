@@ -41,6 +41,7 @@ class YamlMap {
           const YAML::Node& parent = YAML::Node());
 
   bool Has(const std::string& key) const;
+  bool IsList(const std::string& key) const { return Has(key) && node_[key].IsSequence(); }
   /// A number; `fallback` empty means the key is required.
   double Number(const std::string& key, std::optional<double> fallback);
   int Integer(const std::string& key, std::optional<int> fallback);

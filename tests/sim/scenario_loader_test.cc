@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -74,6 +75,21 @@ TEST(ScenarioLoaderTest, ExtendsMergesOverTheBaseScene) {
   EXPECT_EQ(derived.servo.train.load_sensor.backlash_rad, 0.0);  // merged, not replaced
   EXPECT_EQ(derived.servo.disturbance.volts, 0.5);
   EXPECT_EQ(derived.resolved_yaml.find("extends"), std::string::npos);
+}
+
+// A list of blocks is their series connection: C2 written as integrator, double lead, double lag
+// equals C2 in one time-constant block.
+TEST(ScenarioLoaderTest, BlockListIsTheSeriesProduct) {
+  const ScenarioConfig one = testing::LoadScene("maglev_cascade.yaml");
+  const ScenarioConfig series = testing::LoadScene(
+      "maglev_cascade.yaml",
+      {"controller.outer=[{gain: 4200, integrators: 1}, {zeros_rad_s: [60, 60]}, "
+       "{poles_rad_s: [3300, 3300]}]"});
+  for (double w : {1.0, 60.0, 1000.0, 5000.0}) {
+    const std::complex<double> s(0.0, w);
+    const auto a = one.controller.outer.At(s), b = series.controller.outer.At(s);
+    EXPECT_NEAR(std::abs(a - b), 0.0, 1e-12 * std::abs(a)) << w;
+  }
 }
 
 TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
