@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/linear_analysis.h"
 #include "models/maglev_ball.h"
 #include "sim/core/errors.h"
 #include "tests/sim/test_scenes.h"
@@ -15,43 +16,14 @@
 namespace gearsim::sim {
 namespace {
 
-using Poly = std::vector<double>;  // highest power first
-
-Poly Mul(const Poly& a, const Poly& b) {
-  Poly out(a.size() + b.size() - 1, 0.0);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    for (std::size_t j = 0; j < b.size(); ++j) out[i + j] += a[i] * b[j];
-  }
-  return out;
-}
+using controllers::IsHurwitz;
+using controllers::Multiply;
+using Poly = controllers::Polynomial;  // highest power first
 
 Poly Add(Poly a, const Poly& b) {
   const std::size_t offset = a.size() - b.size();
   for (std::size_t i = 0; i < b.size(); ++i) a[offset + i] += b[i];
   return a;
-}
-
-// Routh-Hurwitz: true if every root of p has a negative real part (first column of the Routh
-// array all of one sign, no zero).
-bool Hurwitz(const Poly& p) {
-  const std::size_t n = p.size();
-  std::vector<Poly> rows = {Poly(), Poly()};
-  for (std::size_t i = 0; i < n; ++i) rows[i % 2].push_back(p[i]);
-  rows[1].resize(rows[0].size(), 0.0);
-  for (std::size_t r = 2; r < n; ++r) {
-    const Poly& a = rows[r - 2];
-    const Poly& b = rows[r - 1];
-    if (b[0] == 0.0) return false;
-    Poly next(a.size(), 0.0);
-    for (std::size_t i = 0; i + 1 < a.size(); ++i) {
-      next[i] = (b[0] * a[i + 1] - a[0] * (i + 1 < b.size() ? b[i + 1] : 0.0)) / b[0];
-    }
-    rows.push_back(next);
-  }
-  for (const Poly& row : rows) {
-    if (!(row[0] * p[0] > 0.0)) return false;
-  }
-  return true;
 }
 
 // Inner loop u = k C1 (r - y) with C1 = -20 (1 + 0.05 s)/(1 + 0.002 s) (k = 1 nominal) around the
@@ -60,10 +32,10 @@ bool Hurwitz(const Poly& p) {
 Poly InnerCharacteristic(double k) {
   const models::MaglevParams p;
   const models::MaglevLinearModel m = models::LinearizeMaglev(p);
-  const Poly plant_den = Mul({1.0, -m.a[2][2]}, {1.0, -m.a[1][1], -m.a[1][0]});
+  const Poly plant_den = Multiply({1.0, -m.a[2][2]}, {1.0, -m.a[1][1], -m.a[1][0]});
   const double plant_num = m.a[1][2] * m.b[2];  // -(2g/i_eq)/L
   const Poly c1_num = {-20.0 * k * 0.05, -20.0 * k};
-  return Add(Mul({0.002, 1.0}, plant_den), Mul(c1_num, {plant_num}));
+  return Add(Multiply({0.002, 1.0}, plant_den), Multiply(c1_num, {plant_num}));
 }
 
 // The band of k for which the inner loop is stable, by bisection on the Hurwitz test.
@@ -74,7 +46,7 @@ Band StableBand() {
   auto edge = [](double stable, double unstable) {
     for (int i = 0; i < 200; ++i) {
       const double mid = std::sqrt(stable * unstable);
-      (Hurwitz(InnerCharacteristic(mid)) ? stable : unstable) = mid;
+      (IsHurwitz(InnerCharacteristic(mid)) ? stable : unstable) = mid;
     }
     return stable;
   };
@@ -89,11 +61,11 @@ RunResult RunLead(double k, double duration_s, std::vector<std::string> sets = {
 
 TEST(MaglevLoopTest, InnerLoopIsStableOnlyInsideItsGainBand) {
   const Band band = StableBand();
-  ASSERT_TRUE(Hurwitz(InnerCharacteristic(1.0)));  // the nominal C1
+  ASSERT_TRUE(IsHurwitz(InnerCharacteristic(1.0)));  // the nominal C1
   EXPECT_LT(band.low, 1.0);
   EXPECT_GT(band.high, 1.0);
-  EXPECT_FALSE(Hurwitz(InnerCharacteristic(0.9 * band.low)));
-  EXPECT_FALSE(Hurwitz(InnerCharacteristic(1.1 * band.high)));
+  EXPECT_FALSE(IsHurwitz(InnerCharacteristic(0.9 * band.low)));
+  EXPECT_FALSE(IsHurwitz(InnerCharacteristic(1.1 * band.high)));
   std::printf("inner-loop gain band: k in [%.4f, %.2f], C1 gain in [%.2f, %.1f]\n", band.low,
               band.high, -20.0 * band.low, -20.0 * band.high);
 
