@@ -7,24 +7,12 @@
 namespace gearsim::controllers {
 namespace {
 
-Polynomial Trim(const Polynomial& p) {
-  std::size_t first = 0;
-  while (first + 1 < p.size() && p[first] == 0.0) ++first;
-  return Polynomial(p.begin() + static_cast<long>(first), p.end());
-}
-
 Polynomial AddScaled(const Polynomial& a, const Polynomial& b, double k) {
   Polynomial out = a.size() >= b.size() ? a : Polynomial(b.size() - a.size(), 0.0);
   if (a.size() < b.size()) out.insert(out.end(), a.begin(), a.end());
   const std::size_t offset = out.size() - b.size();
   for (std::size_t i = 0; i < b.size(); ++i) out[offset + i] += k * b[i];
   return out;
-}
-
-std::complex<double> Evaluate(const Polynomial& p, std::complex<double> s) {
-  std::complex<double> v = 0.0;
-  for (double c : p) v = v * s + c;
-  return v;
 }
 
 // Phase wrapped to (-pi, pi] relative to -pi: distance of arg from -180 deg, in (-pi, pi].
@@ -54,7 +42,7 @@ double Bisect(F f, double lo, double hi) {
 }  // namespace
 
 std::vector<std::complex<double>> Roots(const Polynomial& raw) {
-  const Polynomial p = Trim(raw);
+  const Polynomial p = Trimmed(raw);
   const int n = static_cast<int>(p.size()) - 1;
   std::vector<std::complex<double>> roots;
   if (n <= 0) return roots;
@@ -67,7 +55,7 @@ std::vector<std::complex<double>> Roots(const Polynomial& raw) {
 }
 
 bool IsHurwitz(const Polynomial& raw) {
-  const Polynomial p = Trim(raw);
+  const Polynomial p = Trimmed(raw);
   const std::size_t n = p.size();
   if (n == 1) return true;
   std::vector<Polynomial> rows(2);

@@ -9,19 +9,6 @@
 namespace gearsim::controllers {
 namespace {
 
-// Strips leading zero coefficients (they do not change the degree's meaning).
-Polynomial Trimmed(const Polynomial& p) {
-  std::size_t first = 0;
-  while (first + 1 < p.size() && p[first] == 0.0) ++first;
-  return Polynomial(p.begin() + static_cast<long>(first), p.end());
-}
-
-std::complex<double> Evaluate(const Polynomial& p, std::complex<double> s) {
-  std::complex<double> value = 0.0;
-  for (double coefficient : p) value = value * s + coefficient;
-  return value;
-}
-
 // prod (s - r_i) with real coefficients (conjugate pairs multiply out to real quadratics).
 Polynomial FromRoots(const std::vector<std::complex<double>>& roots) {
   std::vector<std::complex<double>> p = {1.0};
@@ -45,6 +32,18 @@ Polynomial FromRoots(const std::vector<std::complex<double>>& roots) {
 }
 
 }  // namespace
+
+Polynomial Trimmed(const Polynomial& p) {
+  std::size_t first = 0;
+  while (first + 1 < p.size() && p[first] == 0.0) ++first;
+  return Polynomial(p.begin() + static_cast<long>(first), p.end());
+}
+
+std::complex<double> Evaluate(const Polynomial& p, std::complex<double> s) {
+  std::complex<double> value = 0.0;
+  for (double coefficient : p) value = value * s + coefficient;
+  return value;
+}
 
 Polynomial Multiply(const Polynomial& a, const Polynomial& b) {
   Polynomial out(a.size() + b.size() - 1, 0.0);

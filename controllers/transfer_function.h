@@ -38,6 +38,10 @@ struct TransferFunction {
 TransferFunction operator*(const TransferFunction& a, const TransferFunction& b);
 
 Polynomial Multiply(const Polynomial& a, const Polynomial& b);
+/// The polynomial without leading zero coefficients (at least one coefficient stays).
+Polynomial Trimmed(const Polynomial& p);
+/// p(s) by Horner's rule.
+std::complex<double> Evaluate(const Polynomial& p, std::complex<double> s);
 
 /// x' = A x + B u, y = C x + D u (SISO: B is n x 1, C is 1 x n, D is 1 x 1). The same struct holds
 /// discrete-time models (x_{k+1} = A x_k + B u_k).
