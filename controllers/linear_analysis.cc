@@ -42,9 +42,14 @@ double Bisect(F f, double lo, double hi) {
 }  // namespace
 
 std::vector<std::complex<double>> Roots(const Polynomial& raw) {
-  const Polynomial p = Trimmed(raw);
-  const int n = static_cast<int>(p.size()) - 1;
+  Polynomial p = Trimmed(raw);
+  // Exact factors s^k (integrators) give exact roots at 0, not a cluster of rounding.
   std::vector<std::complex<double>> roots;
+  while (p.size() > 1 && p.back() == 0.0) {
+    p.pop_back();
+    roots.emplace_back(0.0, 0.0);
+  }
+  const int n = static_cast<int>(p.size()) - 1;
   if (n <= 0) return roots;
   Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) companion(0, i) = -p[i + 1] / p[0];

@@ -1,5 +1,5 @@
 gearsim_add_library(gearsim_sim
-  SOURCES metrics.cc recorder.cc run.cc scenario.cc scenario_loader.cc simulator.cc yaml_reader.cc
+  SOURCES analysis.cc metrics.cc recorder.cc run.cc scenario.cc scenario_loader.cc simulator.cc yaml_reader.cc
   DEPS gearsim_core gearsim_models gearsim_controllers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(gearsim main.cc)

@@ -103,6 +103,15 @@ TEST(CliTest, DivergedRunExitsThreeAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CliTest, AnalyzePrintsAReportAndJson) {
+  const Result text = RunCli("analyze scenes/maglev_cascade.yaml");
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("velocity feedback v = K h' can stabilize it: no"), std::string::npos);
+  const Result json = RunCli("analyze scenes/servo_pid.yaml --json");
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  EXPECT_TRUE(nlohmann::json::parse(json.output).contains("loop"));
+}
+
 TEST(CliTest, HelpTeachesTheUsage) {
   const Result top = RunCli("--help");
   EXPECT_EQ(top.exit_code, 0);

@@ -1,0 +1,330 @@
+#include "sim/analysis.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "controllers/linear_analysis.h"
+#include "models/servo_linear_model.h"
+
+namespace gearsim::sim {
+namespace {
+
+using controllers::Multiply;
+using controllers::Polynomial;
+using controllers::TransferFunction;
+
+Polynomial Sum(Polynomial a, Polynomial b) {
+  if (a.size() < b.size()) std::swap(a, b);
+  const std::size_t offset = a.size() - b.size();
+  for (std::size_t i = 0; i < b.size(); ++i) a[offset + i] += b[i];
+  return a;
+}
+
+nlohmann::json Complexes(const std::vector<std::complex<double>>& values) {
+  std::vector<std::complex<double>> sorted = values;
+  std::sort(sorted.begin(), sorted.end(), [](auto a, auto b) {
+    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+  });
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& v : sorted) out.push_back({{"re", v.real()}, {"im", v.imag()}});
+  return out;
+}
+
+nlohmann::json Matrix(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The continuous PID as a transfer function: kp + ki/s + kd s / (1 + tau s).
+TransferFunction PidTransferFunction(const controllers::PidParams& p) {
+  const double tau = p.derivative_filter_s;
+  const Polynomial num =
+      Sum(Sum(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
+  return {num, Multiply({1.0, 0.0}, {tau, 1.0})};
+}
+
+nlohmann::json LoopDocument(const TransferFunction& loop, double w_min, double w_max) {
+  nlohmann::json j;
+  j["num"] = loop.num;
+  j["den"] = loop.den;
+  const auto margins = controllers::LoopMargins(
+      [&](double w) {
+        return loop.At({0.0, w});
+      },
+      w_min, w_max);
+  nlohmann::json gain = nlohmann::json::array(), phase = nlohmann::json::array();
+  for (const auto& c : margins.gain_crossovers) {
+    gain.push_back({{"frequency_rad_s", c.frequency_rad_s},
+                    {"phase_margin_deg", c.margin * 180.0 / std::numbers::pi}});
+  }
+  for (const auto& c : margins.phase_crossovers) {
+    phase.push_back({{"frequency_rad_s", c.frequency_rad_s},
+                     {"gain_margin", c.margin},
+                     {"gain_margin_dB", 20.0 * std::log10(c.margin)}});
+  }
+  j["gain_crossovers"] = gain;
+  j["phase_crossovers"] = phase;
+  const Polynomial closed = Sum(loop.den, loop.num);
+  j["closed_loop_poles"] = Complexes(controllers::Roots(closed));
+  j["closed_loop_stable"] = controllers::IsHurwitz(closed);
+  int open_rhp = 0;
+  double scale = 1.0;
+  for (const auto& p : controllers::Roots(loop.den)) scale = std::max(scale, std::abs(p));
+  for (const auto& p : controllers::Roots(loop.den)) open_rhp += p.real() > 1e-9 * scale;
+  j["open_loop_rhp_poles"] = open_rhp;
+  j["nyquist_encirclements"] = controllers::NyquistEncirclements(loop);
+  nlohmann::json bands = nlohmann::json::array();
+  for (const auto& b : controllers::StableGainBands(loop, 1e-4, 1e4)) {
+    bands.push_back({{"low", b.low}, {"high", b.high}});
+  }
+  j["stable_gain_bands"] = bands;  // scalar factors k on L for which 1 + k L is stable
+  return j;
+}
+
+// Step response of a stable continuous transfer function, sampled (ZOH is exact for a step).
+std::vector<double> StepResponse(const TransferFunction& t, double dt_s, int samples) {
+  const auto d = controllers::Discretize(controllers::Realize(t), dt_s,
+                                         {controllers::Discretization::kZoh, 0.0});
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(d.order());
+  std::vector<double> y;
+  for (int k = 0; k < samples; ++k) {
+    y.push_back((d.order() ? (d.c * x)(0, 0) : 0.0) + d.d(0, 0));
+    if (d.order()) x = d.a * x + d.b;
+  }
+  return y;
+}
+
+nlohmann::json Check(double value, double limit, const char* unit) {
+  return {{"value", value}, {"limit", limit}, {"unit", unit}, {"met", value <= limit}};
+}
+
+nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
+  nlohmann::json j;
+  const models::MaglevLinearModel m = models::LinearizeMaglev(config.maglev);
+  const models::MaglevOperatingPoint op = models::OperatingPoint(config.maglev);
+  Eigen::Matrix3d a;
+  Eigen::Vector3d b;
+  for (int r = 0; r < 3; ++r) {
+    b[r] = m.b[r];
+    for (int c = 0; c < 3; ++c) a(r, c) = m.a[r][c];
+  }
+  j["operating_point"] = {
+      {"gap_m", op.gap_m}, {"current_A", op.current_A}, {"voltage_V", op.voltage_V}};
+  j["plant"]["state"] = {"h - h_eq (m)", "h' (m/s)", "i - i_eq (A)"};
+  j["plant"]["A"] = Matrix(a);
+  j["plant"]["B"] = Matrix(b);
+  // y = h: P(s) = A[1][2] B[2] / ((s - A[2][2]) (s^2 - A[1][1] s - A[1][0])).
+  const TransferFunction plant{{m.a[1][2] * m.b[2]},
+                               Multiply({1.0, -m.a[2][2]}, {1.0, -m.a[1][1], -m.a[1][0]})};
+  j["plant"]["tf"] = {{"num", plant.num}, {"den", plant.den}};
+  j["open_loop_poles"] = Complexes(controllers::Roots(plant.den));
+  j["reachability_rank"] = controllers::NumericalRank(controllers::ReachabilityMatrix(a, b));
+  j["observability_rank"] = {{"h", controllers::NumericalRank(controllers::ObservabilityMatrix(
+                                       a, Eigen::RowVector3d(1, 0, 0)))},
+                             {"i", controllers::NumericalRank(controllers::ObservabilityMatrix(
+                                       a, Eigen::RowVector3d(0, 0, 1)))}};
+  j["observability_note"] =
+      "with i alone the rank is 1: the coil current obeys L di/dt + R i = v whatever the ball does "
+      "(the linear model has no back-EMF from the ball), so no current record reveals h";
+
+  // Pure velocity feedback v = K h': the loop K s P(s). For any K the closed loop keeps the
+  // negative constant term of the plant's denominator, so no K stabilizes it; the Nyquist count
+  // shows the same (N != P).
+  nlohmann::json velocity = nlohmann::json::array();
+  bool any_stable = false;
+  for (double k : {-100.0, -10.0, -1.0, -0.1, 0.1, 1.0, 10.0, 100.0}) {
+    const TransferFunction loop{Multiply({k, 0.0}, plant.num), plant.den};
+    const bool stable = controllers::IsHurwitz(Sum(loop.den, loop.num));
+    any_stable = any_stable || stable;
+    velocity.push_back({{"K", k},
+                        {"nyquist_encirclements", controllers::NyquistEncirclements(loop)},
+                        {"closed_loop_stable", stable}});
+  }
+  j["velocity_feedback"] = {{"open_loop_rhp_poles", 1},
+                            {"trials", velocity},
+                            {"can_stabilize", any_stable},
+                            {"why",
+                             "closed-loop stability needs N = P = 1 counter-clockwise "
+                             "encirclement of -1; K s P(s) has L(0) = 0 and the constant "
+                             "term of den + K s num stays negative"}};
+
+  const ControllerConfig& c = config.controller;
+  const double w_min = 1e-1, w_max = std::numbers::pi / config.time.control_period_s;
+  if (c.kind == ControllerConfig::Kind::kTransferFunction) {
+    j["loop"] = LoopDocument({Multiply(c.transfer_function.num, plant.num),
+                              Multiply(c.transfer_function.den, plant.den)},
+                             w_min, w_max);
+  } else if (c.kind == ControllerConfig::Kind::kCascade) {
+    const Polynomial n1 = Multiply(c.inner.num, plant.num), d1 = Multiply(c.inner.den, plant.den);
+    j["inner_loop"] = LoopDocument({n1, d1}, w_min, w_max);
+    // Outer loop: C2 T1 with T1 = n1 / (d1 + n1).
+    const Polynomial d1_closed = Sum(d1, n1);
+    const TransferFunction outer{Multiply(c.outer.num, n1), Multiply(c.outer.den, d1_closed)};
+    j["outer_loop"] = LoopDocument(outer, w_min, w_max);
+    // The whole loop seen by y: v = C1 C2 r - C1 (1 + C2) y_m, so L = C1 (1 + C2) P.
+    const Polynomial one_plus_c2 = Sum(c.outer.den, c.outer.num);
+    const TransferFunction total{Multiply(Multiply(c.inner.num, one_plus_c2), plant.num),
+                                 Multiply(Multiply(c.inner.den, c.outer.den), plant.den)};
+    const Polynomial closed = Sum(total.den, total.num);
+    // r -> y: P C1 C2 / (1 + L); the step response of the closed loop, judged like a run.
+    const TransferFunction reference_to_y{Multiply(Multiply(c.inner.num, c.outer.num), plant.num),
+                                          closed};
+    const double dt = 1e-5;
+    const auto y = StepResponse(reference_to_y, dt, 100000);
+    const double peak = *std::max_element(y.begin(), y.end());
+    const double final_value = y.back();
+    auto settling = [&](double band) {
+      for (int k = static_cast<int>(y.size()) - 1; k >= 0; --k) {
+        if (std::abs(y[k] - final_value) > band * std::abs(final_value)) return (k + 1) * dt;
+      }
+      return 0.0;
+    };
+    // d -> y = P / (1 + L) at low frequency, n -> y = -L / (1 + L) at high frequency.
+    double worst_disturbance = 0.0, worst_noise = 0.0;
+    for (int i = 0; i <= 400; ++i) {
+      const double w_d = 2.0 * std::numbers::pi * 50.0 * std::pow(10.0, -3.0 + 3.0 * i / 400.0);
+      const std::complex<double> s_d(0.0, w_d);
+      worst_disturbance =
+          std::max(worst_disturbance, std::abs(plant.At(s_d) / (1.0 + total.At(s_d))));
+      const double w_n = 2.0 * std::numbers::pi * 1500.0 * std::pow(10.0, 2.0 * i / 400.0);
+      const std::complex<double> s_n(0.0, w_n);
+      const std::complex<double> l = total.At(s_n);
+      worst_noise = std::max(worst_noise, std::abs(l / (1.0 + l)));
+    }
+    j["cascade"] = {
+        {"closed_loop_poles", Complexes(controllers::Roots(closed))},
+        {"closed_loop_stable", controllers::IsHurwitz(closed)},
+        {"specs",
+         {{"overshoot_pct", Check(100.0 * (peak / final_value - 1.0), 37.0, "%")},
+          {"settling_time_2pct_s", Check(settling(0.02), 0.030, "s")},
+          {"settling_time_5pct_s", Check(settling(0.05), 0.030, "s")},
+          {"steady_state_error_per_V_of_disturbance",
+           Check(std::abs(plant.At(1e-9) / (1.0 + total.At(1e-9))), 1e-12, "m/V")},
+          {"input_sine_below_50Hz_m_per_V", Check(worst_disturbance, 1e-3, "m/V")},
+          {"noise_above_1500Hz", Check(worst_noise, 1e-5, "-")}}},
+        {"note", "continuous design, no saturation: the specs as the linear model sees them"}};
+  }
+  return j;
+}
+
+nlohmann::json AnalyzeServo(const ScenarioConfig& config) {
+  nlohmann::json j;
+  const models::ServoLinearModel m = models::LinearizeServo(config.servo);
+  Eigen::Matrix2d a;
+  a << 0.0, 1.0, 0.0, m.a_per_s;
+  const Eigen::Vector2d b(0.0, m.b_rad_per_V_s2);
+  const Eigen::RowVector2d c(m.sensor_gain_V_per_rad, 0.0);
+  j["plant"]["state"] = {"theta_l (rad)", "w_l (rad/s)"};
+  j["plant"]["A"] = Matrix(a);
+  j["plant"]["B"] = Matrix(b);
+  j["plant"]["C"] = Matrix(c);
+  const TransferFunction plant{{m.numerator},
+                               {m.denominator[0], m.denominator[1], m.denominator[2]}};
+  j["plant"]["tf_rad_per_V"] = {{"num", plant.num}, {"den", plant.den}};
+  j["plant"]["J_eq_kg_m2"] = m.j_eq_kg_m2;
+  j["open_loop_poles"] = Complexes(controllers::Roots(plant.den));
+  j["reachability_rank"] = controllers::NumericalRank(controllers::ReachabilityMatrix(a, b));
+  j["observability_rank"] = {
+      {"potentiometer", controllers::NumericalRank(controllers::ObservabilityMatrix(a, c))}};
+  const ControllerConfig& ctl = config.controller;
+  TransferFunction controller;
+  if (ctl.kind == ControllerConfig::Kind::kPid) controller = PidTransferFunction(ctl.pid);
+  if (ctl.kind == ControllerConfig::Kind::kTransferFunction) controller = ctl.transfer_function;
+  if (!controller.den.empty()) {
+    j["controller_tf"] = {{"num", controller.num}, {"den", controller.den}};
+    j["loop"] =
+        LoopDocument({Multiply(controller.num, plant.num), Multiply(controller.den, plant.den)},
+                     1e-2, std::numbers::pi / config.time.control_period_s);
+  }
+  return j;
+}
+
+std::string Poles(const nlohmann::json& poles) {
+  std::string out;
+  for (const auto& p : poles) {
+    const double im = p["im"];
+    out += im == 0.0 ? fmt::format("{:.5g}  ", double(p["re"]))
+                     : fmt::format("{:.5g}{:+.5g}j  ", double(p["re"]), im);
+  }
+  return out;
+}
+
+std::string LoopText(const std::string& name, const nlohmann::json& loop) {
+  std::string out = fmt::format("{}:\n", name);
+  for (const auto& c : loop["gain_crossovers"]) {
+    out += fmt::format("  gain crossover  {:.5g} rad/s, phase margin {:.4g} deg\n",
+                       double(c["frequency_rad_s"]), double(c["phase_margin_deg"]));
+  }
+  for (const auto& c : loop["phase_crossovers"]) {
+    out += fmt::format("  phase crossover {:.5g} rad/s, gain margin {:.4g} ({:.3g} dB)\n",
+                       double(c["frequency_rad_s"]), double(c["gain_margin"]),
+                       double(c["gain_margin_dB"]));
+  }
+  out += fmt::format("  closed-loop poles {}\n  closed loop {}\n", Poles(loop["closed_loop_poles"]),
+                     loop["closed_loop_stable"] ? "stable" : "UNSTABLE");
+  out += fmt::format(
+      "  Nyquist: {} counter-clockwise encirclement(s) of -1, {} open-loop RHP pole(s)\n",
+      int(loop["nyquist_encirclements"]), int(loop["open_loop_rhp_poles"]));
+  for (const auto& band : loop["stable_gain_bands"]) {
+    out += fmt::format("  stable for loop gain factors k in [{:.5g}, {:.5g}]\n",
+                       double(band["low"]), double(band["high"]));
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
+  nlohmann::json j =
+      config.plant == PlantKind::kServo ? AnalyzeServo(config) : AnalyzeMaglev(config);
+  j["scenario_file"] = config.source_file;
+  j["plant_type"] = config.plant == PlantKind::kServo ? "servo" : "maglev";
+  return j;
+}
+
+std::string AnalysisReport(const nlohmann::json& j) {
+  std::string out = fmt::format("analysis of {} ({})\n", std::string(j["scenario_file"]),
+                                std::string(j["plant_type"]));
+  if (j.contains("operating_point")) {
+    out += fmt::format("operating point  h_eq = {:.6g} m, i_eq = {:.6g} A, V = {:.4g} V\n",
+                       double(j["operating_point"]["gap_m"]),
+                       double(j["operating_point"]["current_A"]),
+                       double(j["operating_point"]["voltage_V"]));
+  }
+  out += fmt::format("open-loop poles  {}\n", Poles(j["open_loop_poles"]));
+  out += fmt::format("reachability rank {}\n", int(j["reachability_rank"]));
+  for (const auto& [sensor, rank] : j["observability_rank"].items()) {
+    out += fmt::format("observability rank with {}: {}\n", sensor, int(rank));
+  }
+  if (j.contains("observability_note"))
+    out += fmt::format("  ({})\n", std::string(j["observability_note"]));
+  if (j.contains("velocity_feedback")) {
+    out += fmt::format("velocity feedback v = K h' can stabilize it: {}\n  ({})\n",
+                       j["velocity_feedback"]["can_stabilize"] ? "yes" : "no",
+                       std::string(j["velocity_feedback"]["why"]));
+  }
+  for (const char* loop : {"loop", "inner_loop", "outer_loop"}) {
+    if (j.contains(loop)) out += LoopText(loop, j[loop]);
+  }
+  if (j.contains("cascade")) {
+    out += fmt::format("cascade closed loop: {}, poles {}\n",
+                       j["cascade"]["closed_loop_stable"] ? "stable" : "UNSTABLE",
+                       Poles(j["cascade"]["closed_loop_poles"]));
+    for (const auto& [name, check] : j["cascade"]["specs"].items()) {
+      out += fmt::format("  spec {:<40} {:>11.4g} {} <= {:g}  {}\n", name, double(check["value"]),
+                         std::string(check["unit"]), double(check["limit"]),
+                         check["met"] ? "met" : "NOT met");
+    }
+  }
+  return out;
+}
+
+}  // namespace gearsim::sim
