@@ -1,3 +1,4 @@
 gearsim_add_library(gearsim_controllers
-  SOURCES linear_analysis.cc lti_controller.cc pid.cc pid_design.cc transfer_function.cc
+  SOURCES linear_analysis.cc lti_controller.cc pid.cc pid_design.cc pole_placement.cc
+          transfer_function.cc
   DEPS gearsim_core Eigen3::Eigen)

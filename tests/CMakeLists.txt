@@ -1,7 +1,7 @@
 gearsim_add_test(controllers_test
   SOURCES controllers/pid_test.cc controllers/pid_design_test.cc
           controllers/transfer_function_test.cc controllers/lti_controller_test.cc
-          controllers/linear_analysis_test.cc
+          controllers/linear_analysis_test.cc controllers/pole_placement_test.cc
   DEPS gearsim_controllers gearsim_models)
 gearsim_add_test(models_test
   SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
