@@ -14,10 +14,14 @@ Polynomial DesiredPolynomial(const std::vector<std::complex<double>>& poles) {
   return TransferFunction::FromZerosPolesGain({}, poles, 1.0).den;
 }
 
-void DemandReachable(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+void DemandPlaceable(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                     const std::vector<std::complex<double>>& poles) {
   if (NumericalRank(ReachabilityMatrix(a, b)) < a.rows()) {
     throw std::invalid_argument(
         "poles: the pair (A, B) is not reachable; no gain places every pole");
+  }
+  if (static_cast<long>(poles.size()) != a.rows()) {
+    throw std::invalid_argument("poles: need exactly one per state");
   }
 }
 
@@ -39,9 +43,8 @@ Polynomial Characteristic(const Eigen::MatrixXd& m) {
 
 Eigen::RowVectorXd PlaceAckermann(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                   const std::vector<std::complex<double>>& poles) {
-  DemandReachable(a, b);
+  DemandPlaceable(a, b, poles);
   const int n = static_cast<int>(a.rows());
-  if (static_cast<int>(poles.size()) != n) throw std::invalid_argument("poles: need one per state");
   const Polynomial phi = DesiredPolynomial(poles);
   Eigen::MatrixXd phi_a = Eigen::MatrixXd::Zero(n, n);
   for (double coefficient : phi) phi_a = phi_a * a + coefficient * Eigen::MatrixXd::Identity(n, n);
@@ -53,9 +56,8 @@ Eigen::RowVectorXd PlaceAckermann(const Eigen::MatrixXd& a, const Eigen::VectorX
 
 Eigen::RowVectorXd PlaceByCoefficients(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                        const std::vector<std::complex<double>>& poles) {
-  DemandReachable(a, b);
+  DemandPlaceable(a, b, poles);
   const int n = static_cast<int>(a.rows());
-  if (static_cast<int>(poles.size()) != n) throw std::invalid_argument("poles: need one per state");
   const Polynomial phi = DesiredPolynomial(poles);
   // det(sI - A + B K) = char(A) + sum_j K_j g_j(s): affine in K, so column j of the system is
   // char(A - B e_j^T) - char(A).

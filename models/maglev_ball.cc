@@ -92,11 +92,11 @@ MaglevOperatingPoint OperatingPoint(const MaglevParams& p) {
 MaglevLinearModel LinearizeMaglev(const MaglevParams& p) {
   const MaglevOperatingPoint op = OperatingPoint(p);
   MaglevLinearModel m;
-  m.a[0][1] = 1.0;
-  m.a[1][0] = 2.0 * p.gravity_m_s2 / op.gap_m;
-  m.a[1][1] = -p.damping_N_s_per_m / p.mass_kg;
-  m.a[1][2] = -2.0 * p.gravity_m_s2 / op.current_A;
-  m.a[2][2] = -p.resistance_ohm / p.inductance_H;
+  m.a(0, 1) = 1.0;
+  m.a(1, 0) = 2.0 * p.gravity_m_s2 / op.gap_m;
+  m.a(1, 1) = -p.damping_N_s_per_m / p.mass_kg;
+  m.a(1, 2) = -2.0 * p.gravity_m_s2 / op.current_A;
+  m.a(2, 2) = -p.resistance_ohm / p.inductance_H;
   m.b[2] = 1.0 / p.inductance_H;
   return m;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The magnetic levitation plant: a steel ball under an electromagnet (SPEC.md, Plant 2).
 
+#include <Eigen/Dense>
 #include <memory>
 #include <random>
 #include <string>
@@ -52,8 +53,8 @@ MaglevOperatingPoint OperatingPoint(const MaglevParams& params);
 /// The SPEC's linearization at the operating point, state [h, h', i], input v:
 ///   A = [[0, 1, 0], [2g/h_eq, -b/m, -2g/i_eq], [0, 0, -R/L]],  B = [0, 0, 1/L].
 struct MaglevLinearModel {
-  double a[3][3] = {};
-  double b[3] = {};
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
 };
 MaglevLinearModel LinearizeMaglev(const MaglevParams& params);
 

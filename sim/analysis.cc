@@ -110,20 +110,16 @@ nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
   nlohmann::json j;
   const models::MaglevLinearModel m = models::LinearizeMaglev(config.maglev);
   const models::MaglevOperatingPoint op = models::OperatingPoint(config.maglev);
-  Eigen::Matrix3d a;
-  Eigen::Vector3d b;
-  for (int r = 0; r < 3; ++r) {
-    b[r] = m.b[r];
-    for (int c = 0; c < 3; ++c) a(r, c) = m.a[r][c];
-  }
+  const Eigen::Matrix3d& a = m.a;
+  const Eigen::Vector3d& b = m.b;
   j["operating_point"] = {
       {"gap_m", op.gap_m}, {"current_A", op.current_A}, {"voltage_V", op.voltage_V}};
   j["plant"]["state"] = {"h - h_eq (m)", "h' (m/s)", "i - i_eq (A)"};
   j["plant"]["A"] = Matrix(a);
   j["plant"]["B"] = Matrix(b);
   // y = h: P(s) = A[1][2] B[2] / ((s - A[2][2]) (s^2 - A[1][1] s - A[1][0])).
-  const TransferFunction plant{{m.a[1][2] * m.b[2]},
-                               Multiply({1.0, -m.a[2][2]}, {1.0, -m.a[1][1], -m.a[1][0]})};
+  const TransferFunction plant{{m.a(1, 2) * m.b[2]},
+                               Multiply({1.0, -m.a(2, 2)}, {1.0, -m.a(1, 1), -m.a(1, 0)})};
   j["plant"]["tf"] = {{"num", plant.num}, {"den", plant.den}};
   j["open_loop_poles"] = Complexes(controllers::Roots(plant.den));
   j["reachability_rank"] = controllers::NumericalRank(controllers::ReachabilityMatrix(a, b));

@@ -58,21 +58,17 @@ TEST(LinearAnalysisTest, RootsAndHurwitzOfKnownPolynomials) {
 // not depend on the ball, so no current record reveals the position).
 TEST(LinearAnalysisTest, MaglevStructure) {
   const models::MaglevLinearModel m = models::LinearizeMaglev(models::MaglevParams{});
-  Eigen::Matrix3d a;
-  Eigen::Vector3d b;
-  for (int i = 0; i < 3; ++i) {
-    b[i] = m.b[i];
-    for (int j = 0; j < 3; ++j) a(i, j) = m.a[i][j];
-  }
+  const Eigen::Matrix3d& a = m.a;
+  const Eigen::Vector3d& b = m.b;
   EXPECT_EQ(NumericalRank(ReachabilityMatrix(a, b)), 3);
   EXPECT_EQ(NumericalRank(ObservabilityMatrix(a, Eigen::RowVector3d(1, 0, 0))), 3);
   EXPECT_EQ(NumericalRank(ObservabilityMatrix(a, Eigen::RowVector3d(0, 0, 1))), 1);
   // det(sI - A) = (s + R/L)(s^2 + (b/m) s - 2g/h_eq)
-  const Polynomial den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a[1][0]});
+  const Polynomial den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a(1, 0)});
   auto poles = Roots(den);
   std::sort(poles.begin(), poles.end(), [](auto x, auto y) { return x.real() < y.real(); });
   EXPECT_NEAR(poles[0].real(), -100.0, 1e-9);
-  EXPECT_NEAR(poles[2].real(), 0.5 * (-0.5 + std::sqrt(0.25 + 4.0 * m.a[1][0])), 1e-9);
+  EXPECT_NEAR(poles[2].real(), 0.5 * (-0.5 + std::sqrt(0.25 + 4.0 * m.a(1, 0))), 1e-9);
 }
 
 // Nyquist sign convention: L = 2/(s - 1) has one right-half-plane pole and closes stable
@@ -90,8 +86,8 @@ TEST(LinearAnalysisTest, NyquistCountsEncirclementsOfMinusOne) {
 // the negative constant term -2g/h_eq R/L), so velocity feedback alone cannot stabilize it.
 TEST(LinearAnalysisTest, VelocityFeedbackCannotStabilizeTheMaglev) {
   const models::MaglevLinearModel m = models::LinearizeMaglev(models::MaglevParams{});
-  const Polynomial den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a[1][0]});
-  const double plant_gain = m.a[1][2] * m.b[2];  // P(s) = plant_gain / den
+  const Polynomial den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a(1, 0)});
+  const double plant_gain = m.a(1, 2) * m.b[2];  // P(s) = plant_gain / den
   for (double k : {-10.0, -1.0, -0.1, 0.1, 1.0, 10.0}) {
     const TransferFunction loop{{k * plant_gain, 0.0}, den};
     EXPECT_NE(NyquistEncirclements(loop), 1) << k;
@@ -103,8 +99,8 @@ TEST(LinearAnalysisTest, VelocityFeedbackCannotStabilizeTheMaglev) {
 // band, the same one tests/sim/maglev_loop_test.cc finds with its own Routh code.
 TEST(LinearAnalysisTest, StableGainBandOfTheMaglevInnerLoop) {
   const models::MaglevLinearModel m = models::LinearizeMaglev(models::MaglevParams{});
-  const Polynomial plant_den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a[1][0]});
-  const TransferFunction loop{Multiply({-20.0 * 0.05, -20.0}, {m.a[1][2] * m.b[2]}),
+  const Polynomial plant_den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a(1, 0)});
+  const TransferFunction loop{Multiply({-20.0 * 0.05, -20.0}, {m.a(1, 2) * m.b[2]}),
                               Multiply({0.002, 1.0}, plant_den)};
   const auto bands = StableGainBands(loop, 1e-3, 1e4);
   ASSERT_EQ(bands.size(), 1u);

@@ -22,6 +22,17 @@ void ExpectPolesPlaced(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
   }
 }
 
+// Both methods place the poles and agree with each other; returns Ackermann's gain.
+Eigen::RowVectorXd PlaceBothWays(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                 const std::vector<std::complex<double>>& poles) {
+  const Eigen::RowVectorXd k1 = PlaceAckermann(a, b, poles);
+  const Eigen::RowVectorXd k2 = PlaceByCoefficients(a, b, poles);
+  ExpectPolesPlaced(a, b, k1, poles);
+  ExpectPolesPlaced(a, b, k2, poles);
+  EXPECT_LT((k1 - k2).norm(), 1e-9 * k1.norm());
+  return k1;
+}
+
 // SPEC.md's feedforward design on the servo: xi = 0.6, sigma = 3 / 0.15 s = 20 1/s, so
 // p = -20 +- j 26.67. Ackermann and coefficient matching give the same K; Nbar makes the DC gain
 // from r (sensor volts) to y one.
@@ -33,11 +44,7 @@ TEST(PolePlacementTest, ServoFeedforwardDesign) {
   const Eigen::RowVector2d c(m.sensor_gain_V_per_rad, 0.0);
   const auto poles = DominantPoles(0.15, 0.6);
   EXPECT_NEAR(poles[0].imag(), 20.0 * 0.8 / 0.6, 1e-12);
-  const Eigen::RowVectorXd k1 = PlaceAckermann(a, b, poles);
-  const Eigen::RowVectorXd k2 = PlaceByCoefficients(a, b, poles);
-  ExpectPolesPlaced(a, b, k1, poles);
-  ExpectPolesPlaced(a, b, k2, poles);
-  EXPECT_LT((k1 - k2).norm(), 1e-9 * k1.norm());
+  const Eigen::RowVectorXd k1 = PlaceBothWays(a, b, poles);
   // Closed form for this companion-like plant: K = [w_n^2 / b, (2 sigma + a) / b].
   const double wn2 = std::norm(poles[0]);
   EXPECT_NEAR(k1[0], wn2 / m.b_rad_per_V_s2, 1e-9 * std::abs(k1[0]));
@@ -58,27 +65,15 @@ TEST(PolePlacementTest, ServoIntegralDesign) {
   const double sigma = 20.0, wd = 20.0 * 0.8 / 0.6;
   const std::vector<std::complex<double>> poles = {
       {-2 * sigma, wd}, {-2 * sigma, -wd}, {-3 * sigma, 0.0}};
-  const Eigen::RowVectorXd k1 = PlaceAckermann(a, b, poles);
-  const Eigen::RowVectorXd k2 = PlaceByCoefficients(a, b, poles);
-  ExpectPolesPlaced(a, b, k1, poles);
-  ExpectPolesPlaced(a, b, k2, poles);
-  EXPECT_LT((k1 - k2).norm(), 1e-9 * k1.norm());
+  PlaceBothWays(a, b, poles);
 }
 
 TEST(PolePlacementTest, MaglevThreeStates) {
   const models::MaglevLinearModel m = models::LinearizeMaglev(models::MaglevParams{});
-  Eigen::Matrix3d a;
-  Eigen::Vector3d b;
-  for (int i = 0; i < 3; ++i) {
-    b[i] = m.b[i];
-    for (int j = 0; j < 3; ++j) a(i, j) = m.a[i][j];
-  }
+  const Eigen::Matrix3d& a = m.a;
+  const Eigen::Vector3d& b = m.b;
   const std::vector<std::complex<double>> poles = {{-30.0, 30.0}, {-30.0, -30.0}, {-150.0, 0.0}};
-  const Eigen::RowVectorXd k1 = PlaceAckermann(a, b, poles);
-  const Eigen::RowVectorXd k2 = PlaceByCoefficients(a, b, poles);
-  ExpectPolesPlaced(a, b, k1, poles);
-  ExpectPolesPlaced(a, b, k2, poles);
-  EXPECT_LT((k1 - k2).norm(), 1e-9 * k1.norm());
+  PlaceBothWays(a, b, poles);
 }
 
 TEST(PolePlacementTest, RefusesAnUnreachablePair) {

@@ -50,10 +50,7 @@ TEST(MaglevBallTest, StaysAtTheOperatingPoint) {
 TEST(MaglevBallTest, LeavesTheOperatingPointAtTheUnstablePole) {
   const MaglevParams params;
   const MaglevLinearModel m = LinearizeMaglev(params);
-  Eigen::Matrix3d a;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) a(i, j) = m.a[i][j];
-  }
+  const Eigen::Matrix3d& a = m.a;
   const double unstable = a.eigenvalues().real().maxCoeff();
   const double b_over_m = 0.5, two_g_over_h = 2.0 * 9.81 / 0.31622776601683794;
   EXPECT_NEAR(unstable, 0.5 * (-b_over_m + std::sqrt(b_over_m * b_over_m + 4.0 * two_g_over_h)),
@@ -106,8 +103,8 @@ TEST(MaglevBallTest, FiniteDifferenceLinearizationIsTheSpecModel) {
   const Eigen::Vector3d b = a * (phi - Eigen::Matrix3d::Identity()).inverse() * gamma;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      const double scale = std::max(std::abs(m.a[i][j]), 1.0);
-      EXPECT_NEAR(a(i, j), m.a[i][j], 2e-3 * scale) << "A(" << i << "," << j << ")";
+      const double scale = std::max(std::abs(m.a(i, j)), 1.0);
+      EXPECT_NEAR(a(i, j), m.a(i, j), 2e-3 * scale) << "A(" << i << "," << j << ")";
     }
     EXPECT_NEAR(b[i], m.b[i], 2e-3 * std::max(std::abs(m.b[i]), 1.0)) << "B(" << i << ")";
   }

@@ -32,8 +32,8 @@ Poly Add(Poly a, const Poly& b) {
 Poly InnerCharacteristic(double k) {
   const models::MaglevParams p;
   const models::MaglevLinearModel m = models::LinearizeMaglev(p);
-  const Poly plant_den = Multiply({1.0, -m.a[2][2]}, {1.0, -m.a[1][1], -m.a[1][0]});
-  const double plant_num = m.a[1][2] * m.b[2];  // -(2g/i_eq)/L
+  const Poly plant_den = Multiply({1.0, -m.a(2, 2)}, {1.0, -m.a(1, 1), -m.a(1, 0)});
+  const double plant_num = m.a(1, 2) * m.b[2];  // -(2g/i_eq)/L
   const Poly c1_num = {-20.0 * k * 0.05, -20.0 * k};
   return Add(Multiply({0.002, 1.0}, plant_den), Multiply(c1_num, {plant_num}));
 }
