@@ -7,14 +7,6 @@
 namespace gearsim::controllers {
 namespace {
 
-Polynomial AddScaled(const Polynomial& a, const Polynomial& b, double k) {
-  Polynomial out = a.size() >= b.size() ? a : Polynomial(b.size() - a.size(), 0.0);
-  if (a.size() < b.size()) out.insert(out.end(), a.begin(), a.end());
-  const std::size_t offset = out.size() - b.size();
-  for (std::size_t i = 0; i < b.size(); ++i) out[offset + i] += k * b[i];
-  return out;
-}
-
 // Phase wrapped to (-pi, pi] relative to -pi: distance of arg from -180 deg, in (-pi, pi].
 double FromMinus180(std::complex<double> l) {
   double d = std::arg(l) + std::numbers::pi;
@@ -179,7 +171,7 @@ int NyquistEncirclements(const TransferFunction& loop) {
 std::vector<GainInterval> StableGainBands(const TransferFunction& loop, double k_min,
                                           double k_max) {
   std::vector<GainInterval> bands;
-  auto stable = [&](double k) { return IsHurwitz(AddScaled(loop.den, loop.num, k)); };
+  auto stable = [&](double k) { return IsHurwitz(Add(loop.den, loop.num, k)); };
   auto edge = [&](double inside, double outside) {
     for (int i = 0; i < 200; ++i) {
       const double mid = std::sqrt(inside * outside);

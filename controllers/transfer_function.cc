@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -43,6 +44,13 @@ std::complex<double> Evaluate(const Polynomial& p, std::complex<double> s) {
   std::complex<double> value = 0.0;
   for (double coefficient : p) value = value * s + coefficient;
   return value;
+}
+
+Polynomial Add(const Polynomial& a, const Polynomial& b, double k) {
+  Polynomial out(std::max(a.size(), b.size()), 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i) out[out.size() - a.size() + i] += a[i];
+  for (std::size_t i = 0; i < b.size(); ++i) out[out.size() - b.size() + i] += k * b[i];
+  return out;
 }
 
 Polynomial Multiply(const Polynomial& a, const Polynomial& b) {

@@ -38,6 +38,8 @@ struct TransferFunction {
 TransferFunction operator*(const TransferFunction& a, const TransferFunction& b);
 
 Polynomial Multiply(const Polynomial& a, const Polynomial& b);
+/// a(s) + k b(s), aligned at the constant term.
+Polynomial Add(const Polynomial& a, const Polynomial& b, double k = 1.0);
 /// The polynomial without leading zero coefficients (at least one coefficient stays).
 Polynomial Trimmed(const Polynomial& p);
 /// p(s) by Horner's rule.

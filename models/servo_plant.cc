@@ -11,7 +11,11 @@
 namespace gearsim::models {
 
 ServoPlant::ServoPlant(const ServoParams& params)
-    : params_(params), motor_(params.motor), train_(params.train), sensor_(params.sensor) {}
+    : params_(params),
+      motor_(params.motor),
+      train_(params.train),
+      sensor_(params.sensor),
+      sensor_to_load_(1.0 / RatiosToLoad(params.train)[3]) {}
 
 void ServoPlant::ApplyCommand(std::span<const double> command) {
   saturated_V_ = std::clamp(command[0], -params_.amplifier_limit_V, params_.amplifier_limit_V);
@@ -52,8 +56,7 @@ void ServoPlant::PostStep(double time_s) {
 
 void ServoPlant::Measure(std::span<double> measurement) {
   // The potentiometer turns with the sensor gear; its gain is per rad of load angle.
-  const double seen_load_angle =
-      train_.angle_rad(Body::kSensorGear) / RatiosToLoad(params_.train)[3];
+  const double seen_load_angle = train_.angle_rad(Body::kSensorGear) * sensor_to_load_;
   sensor_V_ = sensor_.Sample(seen_load_angle);
   measurement[0] = sensor_V_;
 }

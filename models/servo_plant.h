@@ -39,6 +39,7 @@ class ServoPlant final : public Plant {
   DcMotor motor_;
   GearTrain train_;
   Potentiometer sensor_;
+  double sensor_to_load_ = 1.0;  // load angle per sensor-gear angle, z_s / z_l
   double saturated_V_ = 0.0;
   double applied_V_ = 0.0;
   double sensor_V_ = 0.0;

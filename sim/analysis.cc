@@ -12,16 +12,10 @@
 namespace gearsim::sim {
 namespace {
 
+using controllers::Add;
 using controllers::Multiply;
 using controllers::Polynomial;
 using controllers::TransferFunction;
-
-Polynomial Sum(Polynomial a, Polynomial b) {
-  if (a.size() < b.size()) std::swap(a, b);
-  const std::size_t offset = a.size() - b.size();
-  for (std::size_t i = 0; i < b.size(); ++i) a[offset + i] += b[i];
-  return a;
-}
 
 nlohmann::json Complexes(const std::vector<std::complex<double>>& values) {
   std::vector<std::complex<double>> sorted = values;
@@ -47,7 +41,7 @@ nlohmann::json Matrix(const Eigen::MatrixXd& m) {
 TransferFunction PidTransferFunction(const controllers::PidParams& p) {
   const double tau = p.derivative_filter_s;
   const Polynomial num =
-      Sum(Sum(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
+      Add(Add(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
   return {num, Multiply({1.0, 0.0}, {tau, 1.0})};
 }
 
@@ -72,7 +66,7 @@ nlohmann::json LoopDocument(const TransferFunction& loop, double w_min, double w
   }
   j["gain_crossovers"] = gain;
   j["phase_crossovers"] = phase;
-  const Polynomial closed = Sum(loop.den, loop.num);
+  const Polynomial closed = Add(loop.den, loop.num);
   j["closed_loop_poles"] = Complexes(controllers::Roots(closed));
   j["closed_loop_stable"] = controllers::IsHurwitz(closed);
   int open_rhp = 0;
@@ -138,7 +132,7 @@ nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
   bool any_stable = false;
   for (double k : {-100.0, -10.0, -1.0, -0.1, 0.1, 1.0, 10.0, 100.0}) {
     const TransferFunction loop{Multiply({k, 0.0}, plant.num), plant.den};
-    const bool stable = controllers::IsHurwitz(Sum(loop.den, loop.num));
+    const bool stable = controllers::IsHurwitz(Add(loop.den, loop.num));
     any_stable = any_stable || stable;
     velocity.push_back({{"K", k},
                         {"nyquist_encirclements", controllers::NyquistEncirclements(loop)},
@@ -162,14 +156,14 @@ nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
     const Polynomial n1 = Multiply(c.inner.num, plant.num), d1 = Multiply(c.inner.den, plant.den);
     j["inner_loop"] = LoopDocument({n1, d1}, w_min, w_max);
     // Outer loop: C2 T1 with T1 = n1 / (d1 + n1).
-    const Polynomial d1_closed = Sum(d1, n1);
+    const Polynomial d1_closed = Add(d1, n1);
     const TransferFunction outer{Multiply(c.outer.num, n1), Multiply(c.outer.den, d1_closed)};
     j["outer_loop"] = LoopDocument(outer, w_min, w_max);
     // The whole loop seen by y: v = C1 C2 r - C1 (1 + C2) y_m, so L = C1 (1 + C2) P.
-    const Polynomial one_plus_c2 = Sum(c.outer.den, c.outer.num);
+    const Polynomial one_plus_c2 = Add(c.outer.den, c.outer.num);
     const TransferFunction total{Multiply(Multiply(c.inner.num, one_plus_c2), plant.num),
                                  Multiply(Multiply(c.inner.den, c.outer.den), plant.den)};
-    const Polynomial closed = Sum(total.den, total.num);
+    const Polynomial closed = Add(total.den, total.num);
     // r -> y: P C1 C2 / (1 + L); the step response of the closed loop, judged like a run.
     const TransferFunction reference_to_y{Multiply(Multiply(c.inner.num, c.outer.num), plant.num),
                                           closed};

@@ -16,15 +16,10 @@
 namespace gearsim::sim {
 namespace {
 
+using controllers::Add;
 using controllers::IsHurwitz;
 using controllers::Multiply;
 using Poly = controllers::Polynomial;  // highest power first
-
-Poly Add(Poly a, const Poly& b) {
-  const std::size_t offset = a.size() - b.size();
-  for (std::size_t i = 0; i < b.size(); ++i) a[offset + i] += b[i];
-  return a;
-}
 
 // Inner loop u = k C1 (r - y) with C1 = -20 (1 + 0.05 s)/(1 + 0.002 s) (k = 1 nominal) around the
 // SPEC's plant y/v = -(2g/i_eq)(1/L) / ((s + R/L)(s^2 + (b/m) s - 2g/h_eq)):
