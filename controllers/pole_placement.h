@@ -13,12 +13,18 @@ namespace gearsim::controllers {
 Eigen::RowVectorXd PlaceAckermann(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                   const std::vector<std::complex<double>>& poles);
 
-/// The same gain by a second, numerically different route: det(sI - A + B K) is affine in K, so
-/// matching its coefficients with phi's is a linear system, solved with a column-pivoting QR and
-/// no inverse of the reachability matrix. For a single input the gain is unique, so the two
-/// methods must agree; they cross-check each other.
-Eigen::RowVectorXd PlaceByCoefficients(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
-                                       const std::vector<std::complex<double>>& poles);
+/// The eigenvector (Sylvester-equation) method, the basis of robust pole assignment: with F a
+/// real matrix whose eigenvalues are the poles and G a row making (F, G) observable, solve
+/// A X - X F = B G; then K = G X^-1 and (A - B K) X = X F. No reachability matrix is inverted, and
+/// cond(X), the condition number of the closed loop's eigenvector matrix, bounds how far the poles
+/// move under a perturbation of A - B K (Bauer-Fike): the robustness the method is judged by. For
+/// a single input K is unique, so this and Ackermann must agree: they cross-check each other.
+struct SylvesterPlacement {
+  Eigen::RowVectorXd gain;
+  double eigenvector_condition = 0.0;  // cond(X), 2-norm
+};
+SylvesterPlacement PlaceBySylvester(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                    const std::vector<std::complex<double>>& poles);
 
 /// Nbar = 1 / (-C (A - B K)^-1 B): the reference gain that makes the DC gain from r to y one.
 double ReferenceGain(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
@@ -27,5 +33,27 @@ double ReferenceGain(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
 /// Dominant poles from a settling time and damping (SPEC.md): sigma = 3 / t_s,
 /// p = -sigma +- j sigma sqrt(1 - xi^2) / xi.
 std::vector<std::complex<double>> DominantPoles(double settling_time_s, double damping);
+
+/// A state-feedback design from specs on x' = A x + B u, y = C x, with both placement methods.
+struct StateFeedbackDesign {
+  std::vector<std::complex<double>> poles;  // of the closed loop (augmented with an integrator)
+  Eigen::RowVectorXd gain;                  // K by Ackermann (the one used)
+  Eigen::RowVectorXd gain_sylvester;        // K by the eigenvector method (cross-check)
+  double eigenvector_condition = 0.0;
+  double reference_gain = 0.0;  // Nbar (feedforward)
+  double integral_gain = 0.0;   // K_I (integral)
+};
+
+/// u = -K x + Nbar r with the dominant pair from (t_s, xi); further states get real poles at
+/// -3 sigma, -4 sigma, ...
+StateFeedbackDesign DesignFeedforward(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                      const Eigen::RowVectorXd& c, double settling_time_s,
+                                      double damping);
+
+/// u = -K_I x_I - K x with x_I' = y - r: the augmented state z = [x_I; x] gets the poles
+/// -2 sigma +- j w_d and -3 sigma (SPEC.md), further ones at -4 sigma, -5 sigma, ...
+StateFeedbackDesign DesignIntegral(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                                   const Eigen::RowVectorXd& c, double settling_time_s,
+                                   double damping);
 
 }  // namespace gearsim::controllers

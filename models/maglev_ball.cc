@@ -227,6 +227,12 @@ void MaglevBall::Measure(std::span<double> measurement) {
   if (measurement.size() > 1) measurement[1] = current_A_ - operating_point_.current_A;
 }
 
+void MaglevBall::TrueState(std::span<double> state) const {
+  state[0] = gap_m() - operating_point_.gap_m;
+  state[1] = speed_m_s();
+  state[2] = current_A_ - operating_point_.current_A;
+}
+
 void MaglevBall::Record(SignalSink& sink) const {
   sink.Add("ball.gap_m", impl_->Gap());
   sink.Add("ball.gap_mm", 1e3 * impl_->Gap());

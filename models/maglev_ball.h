@@ -83,6 +83,7 @@ class MaglevBall final : public Plant {
   void StepPhysics(double dt_s) override;
   void PostStep(double time_s) override;
   void Measure(std::span<double> measurement) override;
+  void TrueState(std::span<double> state) const override;
   void Record(SignalSink& sink) const override;
 
   double gap_m() const;

@@ -20,6 +20,9 @@ class Plant {
   virtual void PostStep(double time_s) = 0;
   /// Samples the sensors (called once per control step; may draw seeded noise).
   virtual void Measure(std::span<double> measurement) = 0;
+  /// The state of the plant's reduced linear model, read from the simulation without a sensor
+  /// (for "ideal full state" comparisons): servo [theta_l, w_l], maglev [h - h_eq, h', i - i_eq].
+  virtual void TrueState(std::span<double> state) const = 0;
   virtual void Record(SignalSink& sink) const = 0;
 };
 

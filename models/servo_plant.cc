@@ -61,6 +61,11 @@ void ServoPlant::Measure(std::span<double> measurement) {
   measurement[0] = sensor_V_;
 }
 
+void ServoPlant::TrueState(std::span<double> state) const {
+  state[0] = train_.angle_rad(Body::kLoadGear);
+  state[1] = train_.speed_rad_s(Body::kLoadGear);
+}
+
 void ServoPlant::Record(SignalSink& sink) const {
   sink.Add("amplifier.u_sat_V", saturated_V_);
   sink.Add("motor.voltage_V", applied_V_);

@@ -7,6 +7,8 @@
 
 #include "controllers/lti_controller.h"
 #include "controllers/pid.h"
+#include "controllers/pole_placement.h"
+#include "controllers/state_feedback.h"
 #include "models/maglev_ball.h"
 #include "models/servo_plant.h"
 
@@ -50,14 +52,22 @@ struct Reference {
   double step_size() const;
 };
 
+/// How a state-feedback controller's gains came about, for reports.
+struct StateFeedbackOrigin {
+  std::optional<controllers::StateFeedbackDesign> design;  // from the scene's specs; else explicit
+  double observer_speedup = 0.0;  // observer poles = this times the slowest closed-loop poles
+};
+
 struct ControllerConfig {
-  enum class Kind { kPid, kTransferFunction, kCascade };
+  enum class Kind { kPid, kTransferFunction, kCascade, kStateFeedback };
   Kind kind = Kind::kPid;
   controllers::PidParams pid;
   controllers::TransferFunction transfer_function;  // kTransferFunction
   controllers::TransferFunction inner, outer;       // kCascade: v = inner(outer(r - y) - y)
   controllers::DiscretizationSpec discretization;
-  controllers::CommandLimits limits;  // transfer-function kinds
+  controllers::CommandLimits limits;                // transfer-function kinds
+  controllers::StateFeedbackParams state_feedback;  // kStateFeedback (limits inside)
+  StateFeedbackOrigin state_feedback_origin;
 };
 
 /// Pass/fail limits; an empty one is not judged.
@@ -84,7 +94,10 @@ struct ScenarioConfig {
   std::string source_file;
   std::string resolved_yaml;  // the scenario tree after --set overrides, as YAML text
   PlantKind plant = PlantKind::kServo;
-  models::ServoParams servo;    // plant == kServo
+  models::ServoParams servo;  // plant == kServo
+  /// Model error: the simulated servo's A[1][1] is this times the nominal one the controller was
+  /// designed on (folded into servo's load friction; 1 = none).
+  double servo_a_scale = 1.0;
   models::MaglevParams maglev;  // plant == kMaglev
   TimeConfig time;
   Reference reference;

@@ -9,8 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "models/servo_linear_model.h"
+#include "sim/controller_loader.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
+#include "sim/loop_model.h"
 #include "sim/yaml_reader.h"
 
 namespace gearsim::sim {
@@ -19,19 +22,6 @@ namespace {
 using models::ContactLaw;
 using models::GearSpec;
 using models::MeshSpec;
-
-// Reruns a model's own validation and reports its complaint at the scenario key it names.
-template <typename Check>
-void ValidateAt(YamlMap& map, Check&& check) {
-  try {
-    check();
-  } catch (const std::invalid_argument& error) {
-    const std::string message = error.what();
-    const auto colon = message.find(": ");
-    const std::string key = message.substr(0, colon);
-    map.Fail(key, message.substr(colon + 2));
-  }
-}
 
 void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source) {
   const auto equals = text.find('=');
@@ -135,8 +125,24 @@ std::string LoopKey(const std::string& base, PlantKind plant) {
   map.Fail(LoopKey(base, plant), problem);
 }
 
-models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
-  models::ServoParams servo;
+// The servo as the scene describes it, and the model error to apply to the simulated one.
+struct ServoReading {
+  models::ServoParams nominal;
+  double a_scale = 1.0;
+};
+
+// Model error a = s a_nom (a = A[1][1] = -(b_eq + (N k)^2 / R) / J_eq) with B unchanged: extra
+// viscous friction (s - 1) |a_nom| J_eq on the load axis.
+models::ServoParams WithModelError(const models::ServoParams& nominal, double a_scale) {
+  const models::ServoLinearModel m = models::LinearizeServo(nominal);
+  models::ServoParams actual = nominal;
+  actual.train.load_friction_Nm_s_per_rad += (a_scale - 1.0) * -m.a_per_s * m.j_eq_kg_m2;
+  return actual;
+}
+
+ServoReading ReadServo(YamlMap plant, double physics_step_s) {
+  ServoReading reading;
+  models::ServoParams& servo = reading.nominal;
 
   YamlMap motor = plant.Map("motor");
   servo.motor.resistance_ohm = motor.Number("resistance_ohm", 2.6);
@@ -199,8 +205,21 @@ models::ServoParams ReadServo(YamlMap plant, double physics_step_s) {
   amplifier.Finish();
 
   ValidateAt(plant, [&] { train.Validate(physics_step_s); });
+  YamlMap error = plant.Map("model_error");
+  reading.a_scale = error.Number("a_scale", 1.0);
+  // The friction the error adds must not be negative: s >= (N k)^2 / R / (b_eq + (N k)^2 / R).
+  const models::ServoLinearModel m = models::LinearizeServo(servo);
+  const double electrical = std::pow(m.total_ratio * servo.motor.torque_constant_Nm_per_A, 2) /
+                            servo.motor.resistance_ohm;
+  const double lowest = electrical / (m.b_eq_Nm_s_per_rad + electrical);
+  error.Require(reading.a_scale >= lowest && reading.a_scale <= 100.0, "a_scale",
+                fmt::format("in [{:.6g}, 100] (below, the friction it stands for would be "
+                            "negative)",
+                            lowest),
+                reading.a_scale);
+  error.Finish();
   plant.Finish();
-  return servo;
+  return reading;
 }
 
 models::MaglevParams ReadMaglev(YamlMap plant) {
@@ -357,103 +376,6 @@ models::Disturbance ReadDisturbance(YamlMap map, double default_start_s) {
   return d;
 }
 
-// One transfer function: `num`/`den` (highest power first), or `zeros`/`poles`/`gain` (real
-// roots), or the time-constant form `gain`, `zeros_rad_s`, `integrators`, `poles_rad_s`.
-// `validate` false for a factor of a series list: only the product must be proper.
-controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = true) {
-  controllers::TransferFunction tf;
-  const bool polynomial = map.Has("num") || map.Has("den");
-  const bool roots = map.Has("zeros") || map.Has("poles");
-  const bool corners = map.Has("zeros_rad_s") || map.Has("poles_rad_s") || map.Has("integrators");
-  if (polynomial + roots + corners > 1) {
-    map.Fail(
-        "num",
-        "give one form: num/den, zeros/poles/gain, or gain/zeros_rad_s/integrators/poles_rad_s");
-  }
-  if (roots) {
-    std::vector<std::complex<double>> zeros, poles;
-    for (double z : map.NumberList("zeros", true)) zeros.emplace_back(z, 0.0);
-    for (double p : map.NumberList("poles", true)) poles.emplace_back(p, 0.0);
-    tf = controllers::TransferFunction::FromZerosPolesGain(zeros, poles, map.Number("gain", 1.0));
-  } else if (corners) {
-    const double gain = map.Number("gain", 1.0);
-    const int integrators = map.Integer("integrators", 0);
-    map.Require(integrators >= 0 && integrators <= 3, "integrators", "in [0, 3]", integrators);
-    const auto zeros = map.NumberList("zeros_rad_s", true);
-    const auto poles = map.NumberList("poles_rad_s", true);
-    ValidateAt(map, [&] {
-      tf = controllers::TransferFunction::FromTimeConstants(gain, zeros, integrators, poles);
-    });
-  } else {
-    tf.num = map.NumberList("num", false);
-    tf.den = map.NumberList("den", false);
-  }
-  // The unused forms' keys are known keys too.
-  for (const char* key :
-       {"num", "den", "zeros", "poles", "gain", "zeros_rad_s", "poles_rad_s", "integrators"}) {
-    if (!map.Has(key)) map.NumberList(key, true);
-  }
-  if (validate) ValidateAt(map, [&] { tf.Validate(); });
-  map.Finish();
-  return tf;
-}
-
-// A block, or a list of blocks in series (their product).
-controllers::TransferFunction ReadBlock(YamlMap& map, const std::string& key) {
-  if (!map.IsList(key)) return ReadTransferFunction(map.Map(key));
-  controllers::TransferFunction product{{1.0}, {1.0}};
-  for (YamlMap& block : map.MapList(key)) product = product * ReadTransferFunction(block, false);
-  try {
-    product.Validate();
-  } catch (const std::invalid_argument& error) {
-    map.Fail(key, std::string("the series product: ") + error.what());
-  }
-  return product;
-}
-
-ControllerConfig ReadController(YamlMap map, double command_min, double command_max) {
-  ControllerConfig c;
-  const std::string kind =
-      map.Choice("type", {"pid", "transfer_function", "cascade"}, std::nullopt);
-  if (kind == "pid") {
-    controllers::PidParams& pid = c.pid;
-    pid.kp = map.Number("kp", std::nullopt);
-    pid.ki = map.Number("ki", 0.0);
-    pid.kd = map.Number("kd", 0.0);
-    pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0);
-    const std::string aw =
-        map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
-    pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
-                      : aw == "clamp" ? controllers::AntiWindup::kClamp
-                                      : controllers::AntiWindup::kBackCalculation;
-    pid.back_calculation_gain = map.Number("back_calculation_gain", 0.0);
-    pid.command_min = command_min;
-    pid.command_max = command_max;
-    ValidateAt(map, [&] { pid.Validate(); });
-    map.Finish();
-    return c;
-  }
-  if (kind == "transfer_function") {
-    c.kind = ControllerConfig::Kind::kTransferFunction;
-    c.transfer_function = ReadBlock(map, "tf");
-  } else {
-    c.kind = ControllerConfig::Kind::kCascade;
-    c.inner = ReadBlock(map, "inner");
-    c.outer = ReadBlock(map, "outer");
-  }
-  const std::string method = map.Choice("discretization", {"tustin", "zoh"}, "tustin");
-  c.discretization.method =
-      method == "zoh" ? controllers::Discretization::kZoh : controllers::Discretization::kTustin;
-  const double prewarp_Hz = map.Number("prewarp_Hz", 0.0);
-  map.Require(prewarp_Hz >= 0.0, "prewarp_Hz", ">= 0", prewarp_Hz);
-  c.discretization.prewarp_rad_s = 2.0 * kPi * prewarp_Hz;
-  const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
-  c.limits = {command_min, command_max,
-              aw == "none" ? controllers::AntiWindup::kNone : controllers::AntiWindup::kClamp};
-  map.Finish();
-  return c;
-}
-
 MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
   MetricsConfig m;
   const auto band = LoopQuantity(map, "settling_band", plant);
@@ -495,14 +417,20 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
   return m;
 }
 
-// Deep-merges `derived` over `base`: mappings merge key by key, anything else replaces.
+// Deep-merges `derived` over `base`: mappings merge key by key (unless their `type` differs),
+// anything else replaces.
 void MergeOver(YAML::Node base, const YAML::Node& derived, const std::string& prefix,
                const std::string& file, YamlSource& source) {
   for (const auto& entry : derived) {
     const std::string key = entry.first.Scalar();
     if (prefix.empty() && key == "extends") continue;
     const std::string path = prefix.empty() ? key : prefix + "." + key;
-    if (base[key].IsMap() && entry.second.IsMap()) {
+    // A section that changes its type (a PID replaced by state feedback) is a new section: none
+    // of the base's keys belong to it.
+    const bool retyped = base[key].IsMap() && entry.second.IsMap() && base[key]["type"] &&
+                         entry.second["type"] &&
+                         base[key]["type"].Scalar() != entry.second["type"].Scalar();
+    if (base[key].IsMap() && entry.second.IsMap() && !retyped) {
       MergeOver(base[key], entry.second, path, file, source);
       continue;
     }
@@ -592,8 +520,12 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   const models::Disturbance disturbance =
       ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s());
   double command_min = 0.0, command_max = 0.0;
+  controllers::StateSpace design_model;
   if (config.plant == PlantKind::kServo) {
-    config.servo = ReadServo(plant, config.time.physics_step_s);
+    const ServoReading servo = ReadServo(plant, config.time.physics_step_s);
+    design_model = ServoLoopModel(servo.nominal);
+    config.servo = WithModelError(servo.nominal, servo.a_scale);
+    config.servo_a_scale = servo.a_scale;
     config.servo.disturbance = disturbance;
     command_min = -config.servo.amplifier_limit_V;
     command_max = config.servo.amplifier_limit_V;
@@ -601,12 +533,13 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     config.maglev = ReadMaglev(plant);
     config.maglev.sample_period_s = config.time.control_period_s;
     config.maglev.disturbance = disturbance;
+    design_model = MaglevLoopModel(config.maglev);
     // The controller works on deviations from the operating point's voltage.
     const double v_eq = config.maglev.nominal_voltage_V;
     command_min = config.maglev.amplifier_min_V - v_eq;
     command_max = config.maglev.amplifier_max_V - v_eq;
   }
-  config.controller = ReadController(top.Map("controller"), command_min, command_max);
+  config.controller = ReadController(top.Map("controller"), command_min, command_max, design_model);
   config.metrics = ReadMetrics(top.Map("metrics"), config.plant);
   top.Finish();
   return config;

@@ -4,6 +4,7 @@
 
 #include "controllers/lti_controller.h"
 #include "controllers/pid.h"
+#include "controllers/state_feedback.h"
 #include "models/servo_plant.h"
 #include "sim/core/errors.h"
 
@@ -22,6 +23,8 @@ std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& co
     case ControllerConfig::Kind::kCascade:
       return std::make_unique<controllers::CascadeController>(c.inner, c.outer, period_s,
                                                               c.discretization, c.limits);
+    case ControllerConfig::Kind::kStateFeedback:
+      return std::make_unique<controllers::StateFeedbackController>(c.state_feedback, period_s);
   }
   GEARSIM_DEMAND(false);
   return nullptr;
@@ -41,6 +44,8 @@ Simulator::Simulator(const ScenarioConfig& config)
     measurement_.resize(2);  // gap and current deviations
   }
   controller_ = MakeController(config_);
+  // A controller that asks for more than one measurement gets the plant's true state.
+  controller_input_.resize(controller_->dims().measurements);
   reference_si_ = std::string("r_") + units_.si;
   output_si_ = std::string("y_") + units_.si;
   reference_edge_ = std::string("r_") + units_.edge;
@@ -68,7 +73,13 @@ void Simulator::Run() {
     plant_->Measure(measurement_);
     const double output = LoopOutput();
     const double reference = config_.reference.At(t);
-    controller_->Update(t, time.control_period_s, {&reference, 1}, {&output, 1}, {&command_, 1});
+    if (controller_input_.size() > 1) {
+      plant_->TrueState(controller_input_);
+    } else {
+      controller_input_[0] = output;
+    }
+    controller_->Update(t, time.control_period_s, {&reference, 1}, controller_input_,
+                        {&command_, 1});
     plant_->ApplyCommand({&command_, 1});
     RecordRow(t, reference, output);
     if (k == control_steps) break;

@@ -40,6 +40,7 @@ class Simulator {
   LoopUnits units_;
   std::string reference_si_, output_si_, reference_edge_, output_edge_;  // column names
   std::vector<double> measurement_;
+  std::vector<double> controller_input_;  // the loop output, or the true state (dims > 1)
   double command_ = 0.0;
   long physics_steps_ = 0;
 };

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,19 @@ class YamlMap {
   const YamlSource* source_;
   std::set<std::string> used_;
 };
+
+/// Reruns a model's own validation and reports its complaint at the scenario key it names: the
+/// check throws std::invalid_argument("<key>: <problem>").
+template <typename Check>
+void ValidateAt(YamlMap& map, Check&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& error) {
+    const std::string message = error.what();
+    const auto colon = message.find(": ");
+    map.Fail(message.substr(0, colon), message.substr(colon + 2));
+  }
+}
 
 /// The location string for a node.
 std::string LocationOf(const YAML::Node& node, const std::string& path, const YamlSource& source);

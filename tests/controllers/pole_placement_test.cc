@@ -26,7 +26,9 @@ void ExpectPolesPlaced(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
 Eigen::RowVectorXd PlaceBothWays(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                  const std::vector<std::complex<double>>& poles) {
   const Eigen::RowVectorXd k1 = PlaceAckermann(a, b, poles);
-  const Eigen::RowVectorXd k2 = PlaceByCoefficients(a, b, poles);
+  const SylvesterPlacement robust = PlaceBySylvester(a, b, poles);
+  const Eigen::RowVectorXd& k2 = robust.gain;
+  EXPECT_GE(robust.eigenvector_condition, 1.0);
   ExpectPolesPlaced(a, b, k1, poles);
   ExpectPolesPlaced(a, b, k2, poles);
   EXPECT_LT((k1 - k2).norm(), 1e-9 * k1.norm());
@@ -34,7 +36,7 @@ Eigen::RowVectorXd PlaceBothWays(const Eigen::MatrixXd& a, const Eigen::VectorXd
 }
 
 // SPEC.md's feedforward design on the servo: xi = 0.6, sigma = 3 / 0.15 s = 20 1/s, so
-// p = -20 +- j 26.67. Ackermann and coefficient matching give the same K; Nbar makes the DC gain
+// p = -20 +- j 26.67. Ackermann and the Sylvester method give the same K; Nbar makes the DC gain
 // from r (sensor volts) to y one.
 TEST(PolePlacementTest, ServoFeedforwardDesign) {
   const models::ServoLinearModel m = models::LinearizeServo(models::ServoParams{});
@@ -74,6 +76,28 @@ TEST(PolePlacementTest, MaglevThreeStates) {
   const Eigen::Vector3d& b = m.b;
   const std::vector<std::complex<double>> poles = {{-30.0, 30.0}, {-30.0, -30.0}, {-150.0, 0.0}};
   PlaceBothWays(a, b, poles);
+}
+
+// A repeated real pole needs a Jordan block in the Sylvester method's F; the gain still matches
+// Ackermann's and the closed loop has the double pole.
+TEST(PolePlacementTest, RepeatedRealPole) {
+  const models::ServoLinearModel m = models::LinearizeServo(models::ServoParams{});
+  Eigen::Matrix2d a;
+  a << 0.0, 1.0, 0.0, m.a_per_s;
+  const Eigen::Vector2d b(0.0, m.b_rad_per_V_s2);
+  const std::vector<std::complex<double>> poles = {{-30.0, 0.0}, {-30.0, 0.0}};
+  const Eigen::RowVectorXd k = PlaceBySylvester(a, b, poles).gain;
+  EXPECT_LT((k - PlaceAckermann(a, b, poles)).norm(), 1e-9 * k.norm());
+  // det(sI - A + B K) = s^2 + (b k2 - a) s + b k1 = (s + 30)^2.
+  EXPECT_NEAR(m.b_rad_per_V_s2 * k[0], 900.0, 1e-9 * 900.0);
+  EXPECT_NEAR(m.b_rad_per_V_s2 * k[1] - m.a_per_s, 60.0, 1e-9 * 60.0);
+}
+
+TEST(PolePlacementTest, SylvesterRefusesAnOpenLoopPole) {
+  Eigen::Matrix2d a;
+  a << 0.0, 1.0, 0.0, -3.0;
+  const Eigen::Vector2d b(0.0, 1.0);
+  EXPECT_THROW(PlaceBySylvester(a, b, {{0.0, 0.0}, {-5.0, 0.0}}), std::invalid_argument);
 }
 
 TEST(PolePlacementTest, RefusesAnUnreachablePair) {

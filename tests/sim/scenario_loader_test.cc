@@ -139,8 +139,20 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
     const std::string scene = testing::ScenePath("maglev_cascade.yaml");
     LoadScenarioText(ReadFile(scene), scene, sets, &keys);
   }
-  LoadScenarioText(ReadFile(testing::ScenePath("maglev_lead.yaml")),
-                   testing::ScenePath("maglev_lead.yaml"), {}, &keys);
+  const std::vector<std::vector<std::string>> state_feedback_variants = {
+      {"controller={type: state_feedback, gain: [3, 0.1], reference_gain: 3, estimator: {type: "
+       "observer, poles_re: [-100, -100], poles_im: [100, -100]}}"},
+      {"controller={type: integral_state_feedback, gain: [3, 0.1], integral_gain: 20, "
+       "anti_windup: none, estimator: {type: filtered_derivative, derivative_filter_s: 0.002}}"},
+  };
+  for (const auto& sets : state_feedback_variants) {
+    const std::string scene = testing::ScenePath("servo_feedforward.yaml");
+    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(testing::ScenePath(""))) {
+    if (entry.path().extension() != ".yaml") continue;
+    LoadScenarioText(ReadFile(entry.path().string()), entry.path().string(), {}, &keys);
+  }
   const std::string readme = ReadFile(testing::ScenePath("README.md"));
   for (const std::string& key : keys) {
     EXPECT_NE(readme.find("`" + key + "`"), std::string::npos)

@@ -1,0 +1,223 @@
+#include "controllers/state_feedback.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "controllers/linear_analysis.h"
+#include "controllers/pole_placement.h"
+
+namespace gearsim::controllers {
+
+void StateFeedbackParams::Validate() const {
+  const long n = model.a.rows();
+  if (n < 1 || model.a.cols() != n || model.b.rows() != n || model.b.cols() != 1 ||
+      model.c.rows() != 1 || model.c.cols() != n) {
+    throw std::invalid_argument("model: expected A n x n, B n x 1, C 1 x n");
+  }
+  if (gain.size() != n || !gain.allFinite()) {
+    throw std::invalid_argument(fmt::format("gain: expected {} finite entries, one per state", n));
+  }
+  if (!std::isfinite(reference_gain)) throw std::invalid_argument("reference_gain: not finite");
+  if (integral_gain && !std::isfinite(*integral_gain)) {
+    throw std::invalid_argument("integral_gain: not finite");
+  }
+  if (estimator == Estimator::kObserver) {
+    if (static_cast<long>(observer_poles.size()) != n) {
+      throw std::invalid_argument(fmt::format(
+          "poles_re: expected {} observer poles, one per state, got {}", n, observer_poles.size()));
+    }
+    for (const auto& p : observer_poles) {
+      if (!(p.real() < 0.0)) {
+        throw std::invalid_argument(
+            fmt::format("poles_re: every observer pole must have a negative real part, got {}{:+}j",
+                        p.real(), p.imag()));
+      }
+    }
+    if (NumericalRank(ObservabilityMatrix(model.a, model.c)) < n) {
+      throw std::invalid_argument(
+          "type: the model is not observable from its output; no observer exists");
+    }
+  }
+  if (estimator == Estimator::kFilteredDerivative) {
+    const bool rate_model = n == 2 && model.c(0, 0) != 0.0 && model.c(0, 1) == 0.0 &&
+                            model.a(0, 0) == 0.0 && model.a(0, 1) == 1.0;
+    if (!rate_model) {
+      throw std::invalid_argument(
+          "type: a filtered derivative needs x = [y / C0, its rate] (the servo's model); use an "
+          "observer");
+    }
+    if (!(derivative_filter_s > 0.0)) {
+      throw std::invalid_argument(
+          fmt::format("derivative_filter_s: must be > 0 for a filtered derivative, got {}",
+                      derivative_filter_s));
+    }
+  }
+  limits.Validate();
+}
+
+namespace {
+
+StateSpace Held(const StateSpace& continuous, double period_s) {
+  StateSpace model = continuous;
+  model.d = Eigen::MatrixXd::Zero(1, 1);
+  return Discretize(model, period_s, {Discretization::kZoh, 0.0});
+}
+
+}  // namespace
+
+Eigen::VectorXd ObserverGain(const StateSpace& discrete,
+                             const std::vector<std::complex<double>>& continuous_poles,
+                             double period_s) {
+  // Place eig(Ad - L C) by duality, then M = Ad^-1 L.
+  std::vector<std::complex<double>> z;
+  for (const auto& p : continuous_poles) z.push_back(std::exp(p * period_s));
+  const Eigen::VectorXd l =
+      PlaceAckermann(discrete.a.transpose(), discrete.c.transpose(), z).transpose();
+  return discrete.a.partialPivLu().solve(l);
+}
+
+SteadyStateGains LoopSteadyState(const StateFeedbackParams& params, const StateSpace& plant,
+                                 double period_s) {
+  // The unknowns at equilibrium: the plant state x, then the observer's prediction x- (with an
+  // observer), then x_I (integral form). The filtered derivative's rate settles to 0, so in
+  // equilibrium it estimates x exactly, like the ideal state.
+  const StateSpace p = Held(plant, period_s);
+  const StateSpace m = Held(params.model, period_s);
+  const long n = p.order();
+  const bool observer = params.estimator == Estimator::kObserver;
+  const bool integral = params.integral_gain.has_value();
+  const long unknowns = n + (observer ? n : 0) + (integral ? 1 : 0);
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
+  // x^ = E z with z the unknowns; u = -K x^ - K_I x_I + Nbar r.
+  Eigen::MatrixXd estimate = Eigen::MatrixXd::Zero(n, unknowns);
+  if (observer) {
+    const Eigen::VectorXd gain = ObserverGain(m, params.observer_poles, period_s);
+    estimate.leftCols(n) = gain * params.model.c;
+    estimate.middleCols(n, n) = identity - gain * params.model.c;
+  } else {
+    estimate.leftCols(n) = identity;
+  }
+  Eigen::RowVectorXd command = -params.gain * estimate;
+  if (integral) command[unknowns - 1] -= *params.integral_gain;
+  const double reference_gain = integral ? 0.0 : params.reference_gain;
+  // Rows: x = Ad x + Bd (u + d);  x- = Ad_m x^ + Bd_m u;  C x = r (integral).
+  Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(unknowns, unknowns);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);  // columns: r, d
+  lhs.topLeftCorner(n, n) = identity - p.a;
+  lhs.topRows(n) -= p.b * command;
+  rhs.topRows(n).col(0) = p.b * reference_gain;
+  rhs.topRows(n).col(1) = p.b;
+  if (observer) {
+    lhs.middleRows(n, n) = -m.a * estimate - m.b * command;
+    lhs.block(n, n, n, n) += identity;
+    rhs.middleRows(n, n).col(0) = m.b * reference_gain;
+  }
+  if (integral) {
+    lhs.block(unknowns - 1, 0, 1, n) = p.c;
+    rhs(unknowns - 1, 0) = 1.0;
+  }
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(lhs);
+  if (lu.rank() < unknowns) {
+    throw std::invalid_argument("the sampled loop has no unique equilibrium");
+  }
+  const Eigen::MatrixXd z = lu.solve(rhs);
+  const Eigen::RowVectorXd y = p.c * z.topRows(n);
+  return {y[0], y[1]};
+}
+
+StateFeedbackController::StateFeedbackController(const StateFeedbackParams& params, double period_s)
+    : params_(params), period_s_(period_s) {
+  params_.Validate();
+  discrete_ = Held(params_.model, period_s);
+  const long n = discrete_.order();
+  if (params_.estimator == Estimator::kObserver) {
+    observer_gain_ = ObserverGain(discrete_, params_.observer_poles, period_s);
+  }
+  predicted_ = Eigen::VectorXd::Zero(n);
+  estimate_ = Eigen::VectorXd::Zero(n);
+  for (long i = 0; i < n; ++i) estimate_names_.push_back(fmt::format("controller.x_hat_{}", i));
+}
+
+Dimensions StateFeedbackController::dims() const {
+  Dimensions d;
+  if (params_.estimator == Estimator::kIdealState) {
+    d.measurements = static_cast<std::size_t>(params_.model.a.rows());
+  }
+  return d;
+}
+
+void StateFeedbackController::Estimate(std::span<const double> measurement) {
+  const Eigen::RowVectorXd& c = params_.model.c;
+  switch (params_.estimator) {
+    case Estimator::kIdealState:
+      for (long i = 0; i < estimate_.size(); ++i) estimate_[i] = measurement[i];
+      break;
+    case Estimator::kObserver:
+      // Before the first sample the best guess is the state that explains y with least norm.
+      if (!started_) predicted_ = c.transpose() * (measurement[0] / c.squaredNorm());
+      estimate_ = predicted_ + observer_gain_ * (measurement[0] - (c * predicted_)(0, 0));
+      break;
+    case Estimator::kFilteredDerivative: {
+      const double position = measurement[0] / c(0, 0);
+      const double tau = params_.derivative_filter_s;
+      // Backward Euler of s / (1 + tau s): rate = (tau rate_prev + (p - p_prev)) / (tau + T).
+      estimate_[1] =
+          started_ ? (tau * estimate_[1] + (position - previous_output_)) / (tau + period_s_) : 0.0;
+      estimate_[0] = position;
+      previous_output_ = position;
+      break;
+    }
+  }
+}
+
+void StateFeedbackController::Update(double, double, std::span<const double> reference,
+                                     std::span<const double> measurement,
+                                     std::span<double> command) {
+  Estimate(measurement);
+  started_ = true;
+  const double r = reference[0];
+  const double y = params_.estimator == Estimator::kIdealState ? (params_.model.c * estimate_)(0, 0)
+                                                               : measurement[0];
+  const double feedback = (params_.gain * estimate_)(0, 0);
+  const CommandLimits& limits = params_.limits;
+  if (params_.integral_gain) {
+    unsaturated_ = -*params_.integral_gain * integral_ - feedback;
+  } else {
+    unsaturated_ = -feedback + params_.reference_gain * r;
+  }
+  const double u = std::clamp(unsaturated_, limits.min, limits.max);
+  command[0] = u;
+  if (params_.integral_gain) {
+    // Forward Euler of x_I' = y - r; clamp anti-windup holds x_I while the step would drive the
+    // saturated command further out.
+    const double step = period_s_ * (y - r);
+    const double push = -*params_.integral_gain * step;
+    const bool winding =
+        (unsaturated_ > limits.max && push > 0.0) || (unsaturated_ < limits.min && push < 0.0);
+    if (limits.anti_windup == AntiWindup::kNone || !winding) integral_ += step;
+  }
+  // The observer predicts with the command the amplifier actually applies.
+  if (params_.estimator == Estimator::kObserver) {
+    predicted_ = discrete_.a * estimate_ + discrete_.b * u;
+  }
+}
+
+void StateFeedbackController::Reset() {
+  predicted_.setZero();
+  estimate_.setZero();
+  integral_ = 0.0;
+  previous_output_ = 0.0;
+  started_ = false;
+  unsaturated_ = 0.0;
+}
+
+void StateFeedbackController::Record(SignalSink& sink) const {
+  sink.Add("controller.u_V", unsaturated_);
+  for (long i = 0; i < estimate_.size(); ++i) sink.Add(estimate_names_[i], estimate_[i]);
+  if (params_.integral_gain) sink.Add("controller.x_integral", integral_);
+}
+
+}  // namespace gearsim::controllers
