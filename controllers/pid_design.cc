@@ -5,6 +5,16 @@
 
 namespace gearsim::controllers {
 
+double DampingFromOvershoot(double overshoot_pct) {
+  const double l = std::log(overshoot_pct / 100.0);
+  return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+}
+
+double PhaseMarginFromDamping(double damping) {
+  const double x2 = damping * damping;
+  return std::atan(2.0 * damping / std::sqrt(std::sqrt(1.0 + 4.0 * x2 * x2) - 2.0 * x2));
+}
+
 PidDesign DesignPidFrequencyMethod(const std::function<std::complex<double>(double)>& plant,
                                    const PidDesignSpec& spec) {
   PidDesign d;

@@ -25,6 +25,14 @@ struct PidDesign {
   double kd = 0.0;
 };
 
+/// xi from the peak overshoot of a second-order step, S = exp(-pi xi / sqrt(1 - xi^2)):
+/// xi = -ln S / sqrt(pi^2 + ln^2 S), S = overshoot_pct / 100 in (0, 1).
+double DampingFromOvershoot(double overshoot_pct);
+
+/// Phase margin (rad) of the second-order loop w_n^2 / (s (s + 2 xi w_n)):
+/// atan(2 xi / sqrt(sqrt(1 + 4 xi^4) - 2 xi^2)).
+double PhaseMarginFromDamping(double damping);
+
 /// kp = a cos(theta), ki = (a w_a / 2)(sqrt(sin^2 theta + (4/b) cos^2 theta) - sin theta),
 /// kd = kp^2 / (b ki): the controller puts the loop's crossover at w_a with phase margin m_phi.
 PidDesign DesignPidFrequencyMethod(const std::function<std::complex<double>(double)>& plant,

@@ -6,6 +6,7 @@
 
 #include "controllers/linear_analysis.h"
 #include "controllers/transfer_function.h"
+#include "sim/core/units.h"
 
 namespace gearsim::controllers {
 namespace {
@@ -89,11 +90,16 @@ SylvesterPlacement PlaceBySylvester(const Eigen::MatrixXd& a, const Eigen::Vecto
   }
   const Eigen::VectorXd x_vec = lu.solve(Eigen::Map<const Eigen::VectorXd>(bg.data(), n * n));
   const Eigen::MatrixXd x = Eigen::Map<const Eigen::MatrixXd>(x_vec.data(), n, n);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x);
   SylvesterPlacement result;
-  result.eigenvector_condition =
-      svd.singularValues()[0] / svd.singularValues()[svd.singularValues().size() - 1];
   result.gain = g * x.inverse();
+  // The robustness measure: cond of the closed loop's unit-norm eigenvector matrix (independent
+  // of the arbitrary G; infinite for a defective, repeated pole).
+  const Eigen::EigenSolver<Eigen::MatrixXd> eigen(a - b * result.gain);
+  Eigen::MatrixXcd v = eigen.eigenvectors();
+  v.colwise().normalize();
+  const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(v);
+  const auto& sv = svd.singularValues();
+  result.eigenvector_condition = sv[sv.size() - 1] > 0.0 ? sv[0] / sv[sv.size() - 1] : kInfinity;
   return result;
 }
 

@@ -15,13 +15,14 @@ Eigen::RowVectorXd PlaceAckermann(const Eigen::MatrixXd& a, const Eigen::VectorX
 
 /// The eigenvector (Sylvester-equation) method, the basis of robust pole assignment: with F a
 /// real matrix whose eigenvalues are the poles and G a row making (F, G) observable, solve
-/// A X - X F = B G; then K = G X^-1 and (A - B K) X = X F. No reachability matrix is inverted, and
-/// cond(X), the condition number of the closed loop's eigenvector matrix, bounds how far the poles
-/// move under a perturbation of A - B K (Bauer-Fike): the robustness the method is judged by. For
-/// a single input K is unique, so this and Ackermann must agree: they cross-check each other.
+/// A X - X F = B G; then K = G X^-1 and (A - B K) X = X F. No reachability matrix is inverted.
+/// Reported with it: cond(V) of the closed loop's unit-norm eigenvectors, which bounds how far the
+/// poles move under a perturbation of A - B K (Bauer-Fike), the measure robust placement
+/// minimizes. For a single input K is unique, so this and Ackermann must agree: they cross-check
+/// each other, and cond(V) says how sensitive that unique loop is.
 struct SylvesterPlacement {
   Eigen::RowVectorXd gain;
-  double eigenvector_condition = 0.0;  // cond(X), 2-norm
+  double eigenvector_condition = 0.0;  // cond(V), 2-norm
 };
 SylvesterPlacement PlaceBySylvester(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                     const std::vector<std::complex<double>>& poles);

@@ -4,22 +4,42 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include "sim/analysis.h"
 #include "sim/core/errors.h"
+#include "sim/design.h"
 #include "sim/run.h"
 #include "sim/scenario_loader.h"
 
 namespace {
 
+constexpr int kExitSpecsNotMet = 1;
 constexpr int kExitConfigError = 2;
 constexpr int kExitSimulationError = 3;
+
+// Runs a subcommand, turning its errors into one message and an exit code.
+int Guarded(const std::function<int()>& command) {
+  using namespace gearsim;
+  try {
+    return command();
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitConfigError;
+  } catch (const SimulationError& e) {
+    std::cerr << "simulation failed: " << e.what() << "\n";
+    return kExitSimulationError;
+  } catch (const std::exception& e) {  // an output that cannot be written
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitConfigError;
+  }
+}
 
 int RunCommand(const std::string& scene, const std::string& out_dir,
                const std::vector<std::string>& overrides, bool quiet) {
   using namespace gearsim;
-  try {
+  return Guarded([&] {
     const sim::ScenarioConfig config = sim::LoadScenario(scene, overrides);
     const sim::RunResult result = sim::RunScenario(config);
     sim::WriteRunOutputs(out_dir, config, result);
@@ -28,26 +48,118 @@ int RunCommand(const std::string& scene, const std::string& out_dir,
       std::cout << fmt::format("wrote      {}/timeseries.csv, {}/metrics.json\n", out_dir, out_dir);
     }
     return 0;
-  } catch (const ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitConfigError;
-  } catch (const SimulationError& e) {
-    std::cerr << "simulation failed: " << e.what() << "\n";
-    return kExitSimulationError;
-  }
+  });
 }
 
 int AnalyzeCommand(const std::string& scene, const std::vector<std::string>& overrides, bool json) {
   using namespace gearsim;
-  try {
+  return Guarded([&] {
     const sim::ScenarioConfig config = sim::LoadScenario(scene, overrides);
     const nlohmann::json analysis = sim::AnalyzeScenario(config);
     std::cout << (json ? analysis.dump(2) + "\n" : sim::AnalysisReport(analysis));
     return 0;
-  } catch (const ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitConfigError;
+  });
+}
+
+// Loads the base scene, designs, writes the scene, and with `verify` runs it at once.
+int DesignCommand(const std::string& scene, const std::vector<std::string>& overrides,
+                  const gearsim::sim::DesignRequest& request, const std::string& write_scene,
+                  bool verify) {
+  using namespace gearsim;
+  return Guarded([&] {
+    const sim::ScenarioConfig base = sim::LoadScenario(scene, overrides);
+    const sim::DesignOutcome outcome = sim::Design(base, request);
+    std::cout << outcome.report;
+    if (!write_scene.empty()) {
+      sim::WriteFileAtomically(write_scene, outcome.scene_yaml);
+      std::cout << fmt::format("wrote      {}\n", write_scene);
+    }
+    if (!verify) return 0;
+    const std::string label = write_scene.empty() ? "(designed scene)" : write_scene;
+    const sim::ScenarioConfig designed = sim::LoadScenarioText(outcome.scene_yaml, label);
+    const sim::RunResult result = sim::RunScenario(designed);
+    std::cout << "\nverify: the Bullet run of the designed scene\n"
+              << sim::Summary(designed, result);
+    return result.metrics.passed ? 0 : kExitSpecsNotMet;
+  });
+}
+
+// One `gearsim design <kind>` subcommand and its options; defaults follow SPEC.md.
+struct DesignOptions {
+  std::string scene;
+  std::vector<std::string> overrides;
+  gearsim::sim::DesignRequest request;
+  std::vector<double> retune;
+  double damping = 0.0, phase_margin_deg = 0.0, derivative_filter_s = 0.0;
+  std::string write_scene;
+  bool verify = false;
+  CLI::App* command = nullptr;
+};
+
+void AddDesignCommand(CLI::App* design, const std::string& name, const std::string& help,
+                      gearsim::sim::DesignKind kind, const std::string& default_scene,
+                      DesignOptions& o) {
+  const bool pid = kind == gearsim::sim::DesignKind::kPid;
+  o.request.kind = kind;
+  o.scene = default_scene;
+  o.request.settling_time_s = pid ? 0.3 : 0.15;
+  o.request.overshoot_pct = pid ? 5.0 : 10.0;
+  CLI::App* c = design->add_subcommand(name, help);
+  o.command = c;
+  c->add_option("scene", o.scene, "Base scenario: its plant, loop timing, reference, disturbance")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  c->add_option("--set", o.overrides, "Override a key of the base scenario (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  c->add_option("--settling-time", o.request.settling_time_s, "t_s in s")->capture_default_str();
+  c->add_option("--overshoot", o.request.overshoot_pct, "Overshoot limit in % (judged by --verify)")
+      ->capture_default_str();
+  c->add_option(
+      "--damping", o.damping,
+      pid ? "xi (default: from the overshoot)" : "xi of the dominant poles (default 0.6)");
+  c->add_option(
+      "--band", o.request.settling_band_pct,
+      pid ? "Settling band in % of r (default 1)" : "Settling band in % of r (default 5)");
+  if (pid) {
+    c->add_option("--phase-margin", o.phase_margin_deg,
+                  "m_phi in deg (default: the second-order loop's for xi)");
+    c->add_option("--alpha", o.request.alpha, "tau_L = alpha / w_a_min, alpha in [1/10, 1/3]")
+        ->capture_default_str();
+    c->add_option("--b", o.request.derivative_ratio, "kd = kp^2 / (b ki), b >= 4")
+        ->capture_default_str();
+    c->add_option("--retune", o.retune,
+                  "Factors on kp,ki,kd after the design (the lab's: 9,10,4.5)")
+        ->delimiter(',')
+        ->expected(3);
+    c->add_option("--derivative-filter", o.derivative_filter_s,
+                  "tau_L in s instead of alpha / w_a_min (the lab's: 0.001)");
+  } else {
+    c->add_option("--observer-speedup", o.request.observer_speedup,
+                  "Observer poles = this x the slowest closed-loop poles")
+        ->capture_default_str();
   }
+  c->add_option("--write-scene", o.write_scene, "Write the designed scene to FILE");
+  c->add_flag("--verify", o.verify,
+              "Run the designed scene in the simulation and judge each spec (exit 1 if one fails)");
+}
+
+// The optional options that were given on the command line.
+gearsim::sim::DesignRequest Completed(const DesignOptions& o) {
+  gearsim::sim::DesignRequest r = o.request;
+  if (o.command->count("--damping")) r.damping = o.damping;
+  if (o.command->get_option_no_throw("--phase-margin") && o.command->count("--phase-margin"))
+    r.phase_margin_deg = o.phase_margin_deg;
+  if (o.command->get_option_no_throw("--derivative-filter") &&
+      o.command->count("--derivative-filter"))
+    r.derivative_filter_s = o.derivative_filter_s;
+  if (o.retune.size() == 3) {
+    r.retune_kp = o.retune[0];
+    r.retune_ki = o.retune[1];
+    r.retune_kd = o.retune[2];
+  }
+  return r;
 }
 
 // The scene file and its --set overrides, shared by the subcommands.
@@ -72,7 +184,8 @@ int main(int argc, char** argv) {
       "ball, simulated in Bullet and closed by real controllers at every control step.\n\n"
       "Example:\n  gearsim run scenes/servo_pid.yaml --out out/servo_pid\n"
       "  gearsim run scenes/servo_pid.yaml --set plant.meshes.motor_load.backlash_deg=1\n"
-      "  gearsim analyze scenes/maglev_cascade.yaml"};
+      "  gearsim analyze scenes/maglev_cascade.yaml\n"
+      "  gearsim design pid --damping 0.7 --phase-margin 65 --retune 9,10,4.5 --verify"};
   app.set_version_flag("--version", gearsim::sim::Version());
   app.require_subcommand(1);
 
@@ -99,6 +212,26 @@ int main(int argc, char** argv) {
   AddSceneOptions(analyze, scene, overrides);
   analyze->add_flag("--json", json, "Print the analysis as JSON");
 
+  CLI::App* design = app.add_subcommand(
+      "design",
+      "Design a controller from specs on a scene's linear model, print every step, write a ready "
+      "scene (--write-scene) and run it (--verify).\nExit codes: 0 done (and every spec met), 1 "
+      "a spec failed in the run, 2 bad option or scene, 3 the run diverged.");
+  design->require_subcommand(1);
+  DesignOptions pid_design, place_design, integral_design;
+  AddDesignCommand(design, "pid",
+                   "SPEC.md's frequency method: xi and m_phi from the overshoot, w_a_min = 3 / (xi "
+                   "t_s), a and theta from P(j w_a), then kp, ki, kd, tau_L and Ka",
+                   gearsim::sim::DesignKind::kPid, "scenes/servo_pid.yaml", pid_design);
+  AddDesignCommand(design, "place",
+                   "State feedback with feedforward: dominant poles from t_s and xi, K by "
+                   "Ackermann and by the eigenvector method, Nbar",
+                   gearsim::sim::DesignKind::kPlace, "scenes/servo_feedforward.yaml", place_design);
+  AddDesignCommand(design, "integral",
+                   "Integral state feedback: poles -2 sigma +- j w_d and -3 sigma, K_I and K",
+                   gearsim::sim::DesignKind::kIntegral, "scenes/servo_integral.yaml",
+                   integral_design);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,5 +240,10 @@ int main(int argc, char** argv) {
   }
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet);
   if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json);
+  for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
+    if (o->command->parsed()) {
+      return DesignCommand(o->scene, o->overrides, Completed(*o), o->write_scene, o->verify);
+    }
+  }
   return 0;
 }

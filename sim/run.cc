@@ -38,7 +38,9 @@ nlohmann::json Optional(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
-void WriteAtomically(const std::filesystem::path& path, const std::string& content) {
+}  // namespace
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& content) {
   const std::filesystem::path temporary = path.string() + ".partial";
   {
     std::ofstream out(temporary, std::ios::binary);
@@ -47,8 +49,6 @@ void WriteAtomically(const std::filesystem::path& path, const std::string& conte
   }
   std::filesystem::rename(temporary, path);
 }
-
-}  // namespace
 
 const char* Version() { return GEARSIM_VERSION; }
 
@@ -178,8 +178,8 @@ void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& con
   std::filesystem::create_directories(dir);
   std::ostringstream csv;
   result.recorder.WriteCsv(csv);
-  WriteAtomically(dir / "timeseries.csv", csv.str());
-  WriteAtomically(dir / "metrics.json", MetricsJson(config, result).dump(2) + "\n");
+  WriteFileAtomically(dir / "timeseries.csv", csv.str());
+  WriteFileAtomically(dir / "metrics.json", MetricsJson(config, result).dump(2) + "\n");
 }
 
 std::string Summary(const ScenarioConfig& config, const RunResult& result) {

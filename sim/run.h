@@ -36,6 +36,9 @@ void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& con
 /// A few lines for a person: the metrics and PASS/FAIL per spec.
 std::string Summary(const ScenarioConfig& config, const RunResult& result);
 
+/// Writes `content` to `path` through a temporary name, so a reader never sees half a file.
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
+
 const char* Version();
 
 }  // namespace gearsim::sim

@@ -41,6 +41,27 @@ TEST(PidDesignTest, PlacesCrossoverAndPhaseMargin) {
   EXPECT_NEAR(d.kd, d.kp * d.kp / (4.0 * d.ki), 1e-15);
 }
 
+// The spec conversions against their definitions: a second-order step with the damping from S
+// overshoots by S, and the loop w_n^2 / (s (s + 2 xi w_n)) has the phase margin given.
+TEST(PidDesignTest, DampingAndPhaseMarginFromOvershoot) {
+  for (double overshoot_pct : {1.0, 5.0, 10.0, 37.0}) {
+    const double xi = DampingFromOvershoot(overshoot_pct);
+    EXPECT_NEAR(100.0 * std::exp(-std::numbers::pi * xi / std::sqrt(1.0 - xi * xi)), overshoot_pct,
+                1e-12 * overshoot_pct);
+    // Crossover of |w_n^2 / (j w (j w + 2 xi w_n))| = 1 with w_n = 1, by bisection.
+    auto magnitude = [&](double w) { return 1.0 / (w * std::hypot(w, 2.0 * xi)); };
+    double low = 1e-3, high = 10.0;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (low + high);
+      (magnitude(mid) > 1.0 ? low : high) = mid;
+    }
+    const double margin = std::numbers::pi / 2.0 - std::atan(low / (2.0 * xi));
+    EXPECT_NEAR(PhaseMarginFromDamping(xi), margin, 1e-12);
+  }
+  // The lab's pair: xi = 0.7 gives the 65 deg it used (65.2).
+  EXPECT_NEAR(PhaseMarginFromDamping(0.7) * 180.0 / std::numbers::pi, 65.2, 0.05);
+}
+
 // scenes/servo_pid.yaml carries the lab's retuned gains: kp x9, ki x10, kd x4.5 of the design,
 // Ka = 3 / (t_r ki) with t_r = 1.8 / w_a. Read them from the file and recompute.
 TEST(PidDesignTest, ServoPidSceneHoldsTheLabGains) {

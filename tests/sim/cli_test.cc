@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -110,6 +111,46 @@ TEST(CliTest, AnalyzePrintsAReportAndJson) {
   const Result json = RunCli("analyze scenes/servo_pid.yaml --json");
   ASSERT_EQ(json.exit_code, 0) << json.output;
   EXPECT_TRUE(nlohmann::json::parse(json.output).contains("loop"));
+}
+
+// The number after `label` on the line that has it.
+double NumberAfter(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find(label);
+  EXPECT_NE(at, std::string::npos) << label << " not in:\n" << text;
+  return at == std::string::npos ? NAN : std::stod(text.substr(at + label.size()));
+}
+
+// design --write-scene --verify: the written scene runs on its own, and the run judges the specs.
+TEST(CliTest, DesignWritesASceneAndVerifiesIt) {
+  const fs::path dir = FreshDir("design");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "integral.yaml";
+  const Result r = RunCli("design integral --write-scene " + scene.string() + " --verify");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("overall    PASS"), std::string::npos) << r.output;
+  const Result again = RunCli("run -q " + scene.string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+}
+
+// Feedforward cannot reject d: --verify fails (exit 1) and the run's steady-state error is the
+// one the design predicted from the sampled linear loop.
+TEST(CliTest, DesignPlacePredictsTheRunsSteadyStateError) {
+  const Result r = RunCli("design place --verify");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const double predicted = NumberAfter(r.output, "final error r - y_ss = ");
+  const double measured = NumberAfter(r.output, "ss error   ");
+  EXPECT_NEAR(measured, predicted, 1e-5 * std::abs(predicted)) << r.output;
+  EXPECT_GT(std::abs(predicted), 2.5);  // outside the +-5 % band of the 50 deg step
+}
+
+TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
+  const fs::path dir = FreshDir("design_bad");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "pid.yaml";
+  const Result r = RunCli("design pid --alpha 0.5 --write-scene " + scene.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.output, "error: gearsim design: --alpha: in [1/10, 1/3] (SPEC.md), got 0.5\n");
+  EXPECT_FALSE(fs::exists(scene));
 }
 
 TEST(CliTest, HelpTeachesTheUsage) {
