@@ -79,52 +79,71 @@ Eigen::VectorXd ObserverGain(const StateSpace& discrete,
   return discrete.a.partialPivLu().solve(l);
 }
 
-SteadyStateGains LoopSteadyState(const StateFeedbackParams& params, const StateSpace& plant,
-                                 double period_s) {
-  // The unknowns at equilibrium: the plant state x, then the observer's prediction x- (with an
-  // observer), then x_I (integral form). The filtered derivative's rate settles to 0, so in
-  // equilibrium it estimates x exactly, like the ideal state.
+SampledLoop SampledClosedLoop(const StateFeedbackParams& params, const StateSpace& plant,
+                              double period_s) {
+  // z = [x (plant), then x- (observer) or [p_prev, rate_prev] (filtered derivative), then x_I].
   const StateSpace p = Held(plant, period_s);
   const StateSpace m = Held(params.model, period_s);
   const long n = p.order();
   const bool observer = params.estimator == Estimator::kObserver;
+  const bool derivative = params.estimator == Estimator::kFilteredDerivative;
   const bool integral = params.integral_gain.has_value();
-  const long unknowns = n + (observer ? n : 0) + (integral ? 1 : 0);
+  const long estimator_states = observer ? n : derivative ? 2 : 0;
+  const long size = n + estimator_states + (integral ? 1 : 0);
+  const long xi = size - 1;
   const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
-  // x^ = E z with z the unknowns; u = -K x^ - K_I x_I + Nbar r.
-  Eigen::MatrixXd estimate = Eigen::MatrixXd::Zero(n, unknowns);
+  // x^ = E z.
+  Eigen::MatrixXd estimate = Eigen::MatrixXd::Zero(n, size);
   if (observer) {
     const Eigen::VectorXd gain = ObserverGain(m, params.observer_poles, period_s);
     estimate.leftCols(n) = gain * params.model.c;
     estimate.middleCols(n, n) = identity - gain * params.model.c;
+  } else if (derivative) {
+    // position = C x / C0; rate = a rate_prev + (position - p_prev) / (tau + T).
+    const double tau = params.derivative_filter_s, c0 = params.model.c(0, 0);
+    estimate.block(0, 0, 1, n) = p.c / c0;
+    estimate.block(1, 0, 1, n) = p.c / (c0 * (tau + period_s));
+    estimate(1, n) = -1.0 / (tau + period_s);
+    estimate(1, n + 1) = tau / (tau + period_s);
   } else {
     estimate.leftCols(n) = identity;
   }
+  // u = -K x^ - K_I x_I + Nbar r.
   Eigen::RowVectorXd command = -params.gain * estimate;
-  if (integral) command[unknowns - 1] -= *params.integral_gain;
+  if (integral) command[xi] -= *params.integral_gain;
   const double reference_gain = integral ? 0.0 : params.reference_gain;
-  // Rows: x = Ad x + Bd (u + d);  x- = Ad_m x^ + Bd_m u;  C x = r (integral).
-  Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(unknowns, unknowns);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);  // columns: r, d
-  lhs.topLeftCorner(n, n) = identity - p.a;
-  lhs.topRows(n) -= p.b * command;
-  rhs.topRows(n).col(0) = p.b * reference_gain;
-  rhs.topRows(n).col(1) = p.b;
-  if (observer) {
-    lhs.middleRows(n, n) = -m.a * estimate - m.b * command;
-    lhs.block(n, n, n, n) += identity;
-    rhs.middleRows(n, n).col(0) = m.b * reference_gain;
+  SampledLoop loop;
+  loop.f = Eigen::MatrixXd::Zero(size, size);
+  loop.g = Eigen::MatrixXd::Zero(size, 2);
+  loop.h = Eigen::RowVectorXd::Zero(size);
+  loop.h.head(n) = p.c;
+  // x_next = Ad x + Bd (u + d).
+  loop.f.topLeftCorner(n, n) = p.a;
+  loop.f.topRows(n) += p.b * command;
+  loop.g.topRows(n).col(0) = p.b * reference_gain;
+  loop.g.topRows(n).col(1) = p.b;
+  if (observer) {  // x-_next = Ad_m x^ + Bd_m u
+    loop.f.middleRows(n, n) = m.a * estimate + m.b * command;
+    loop.g.middleRows(n, n).col(0) = m.b * reference_gain;
+  } else if (derivative) {  // p_prev_next = position, rate_prev_next = rate
+    loop.f.row(n) = estimate.row(0);
+    loop.f.row(n + 1) = estimate.row(1);
   }
-  if (integral) {
-    lhs.block(unknowns - 1, 0, 1, n) = p.c;
-    rhs(unknowns - 1, 0) = 1.0;
+  if (integral) {  // x_I_next = x_I + T (y - r)
+    loop.f.block(xi, 0, 1, n) = period_s * p.c;
+    loop.f(xi, xi) = 1.0;
+    loop.g(xi, 0) = -period_s;
   }
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(lhs);
-  if (lu.rank() < unknowns) {
-    throw std::invalid_argument("the sampled loop has no unique equilibrium");
-  }
-  const Eigen::MatrixXd z = lu.solve(rhs);
-  const Eigen::RowVectorXd y = p.c * z.topRows(n);
+  return loop;
+}
+
+SteadyStateGains LoopSteadyState(const StateFeedbackParams& params, const StateSpace& plant,
+                                 double period_s) {
+  const SampledLoop loop = SampledClosedLoop(params, plant, period_s);
+  const long size = loop.f.rows();
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(size, size) - loop.f);
+  if (lu.rank() < size) throw std::invalid_argument("the sampled loop has no unique equilibrium");
+  const Eigen::RowVectorXd y = loop.h * lu.solve(loop.g);
   return {y[0], y[1]};
 }
 

@@ -50,9 +50,18 @@ struct SteadyStateGains {
   double beta = 0.0;
 };
 
-/// The loop around `plant` (continuous, held over each period; it may differ from the design
-/// model, as a model error does), with the controller exactly as it runs. Throws
-/// std::invalid_argument when the sampled loop has no unique equilibrium.
+/// The sampled closed loop z_next = F z + G [r; d], y = H z around `plant` (continuous, held
+/// over each period; it may differ from the design model, as a model error does), with the
+/// controller exactly as it runs (estimator and integral state included, no saturation). Its
+/// eigenvalues are the closed-loop poles in z.
+struct SampledLoop {
+  Eigen::MatrixXd f, g;
+  Eigen::RowVectorXd h;
+};
+SampledLoop SampledClosedLoop(const StateFeedbackParams& params, const StateSpace& plant,
+                              double period_s);
+
+/// The equilibrium of that loop. Throws std::invalid_argument when it has none unique.
 SteadyStateGains LoopSteadyState(const StateFeedbackParams& params, const StateSpace& plant,
                                  double period_s);
 

@@ -8,6 +8,8 @@
 
 #include "controllers/linear_analysis.h"
 #include "models/servo_linear_model.h"
+#include "sim/loop_model.h"
+#include "sim/numeric_linearization.h"
 
 namespace gearsim::sim {
 namespace {
@@ -247,6 +249,16 @@ std::string Poles(const nlohmann::json& poles) {
   return out;
 }
 
+std::string MatrixText(const nlohmann::json& rows) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    out += i ? "; " : "";
+    for (std::size_t k = 0; k < rows[i].size(); ++k)
+      out += fmt::format("{}{:.6g}", k ? ", " : "", double(rows[i][k]));
+  }
+  return out + "]";
+}
+
 std::string LoopText(const std::string& name, const nlohmann::json& loop) {
   std::string out = fmt::format("{}:\n", name);
   for (const auto& c : loop["gain_crossovers"]) {
@@ -270,11 +282,34 @@ std::string LoopText(const std::string& name, const nlohmann::json& loop) {
   return out;
 }
 
+// The model measured on the simulation next to the analytic one, and how far apart they are.
+nlohmann::json NumericDocument(const ScenarioConfig& config) {
+  const NumericLinearization numeric = LinearizeNumerically(config);
+  const controllers::StateSpace analytic = config.plant == PlantKind::kServo
+                                               ? ServoLoopModel(config.servo)
+                                               : MaglevLoopModel(config.maglev);
+  auto relative = [](const Eigen::MatrixXd& measured, const Eigen::MatrixXd& model) {
+    return (measured - model).cwiseAbs().maxCoeff() / model.cwiseAbs().maxCoeff();
+  };
+  return {{"method", "central differences of the simulated plant over one control period"},
+          {"operating_point", numeric.operating_point},
+          {"period_s", numeric.period_s},
+          {"Ad", Matrix(numeric.ad)},
+          {"Bd", Matrix(numeric.bd)},
+          {"A", Matrix(numeric.a)},
+          {"B", Matrix(numeric.b)},
+          {"A_minus_analytic", Matrix(numeric.a - analytic.a)},
+          {"B_minus_analytic", Matrix(numeric.b - analytic.b)},
+          {"A_max_relative_difference", relative(numeric.a, analytic.a)},
+          {"B_max_relative_difference", relative(numeric.b, analytic.b)}};
+}
+
 }  // namespace
 
 nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
   nlohmann::json j =
       config.plant == PlantKind::kServo ? AnalyzeServo(config) : AnalyzeMaglev(config);
+  j["numeric_linearization"] = NumericDocument(config);
   j["scenario_file"] = config.source_file;
   j["plant_type"] = config.plant == PlantKind::kServo ? "servo" : "maglev";
   return j;
@@ -289,6 +324,14 @@ std::string AnalysisReport(const nlohmann::json& j) {
                        double(j["operating_point"]["current_A"]),
                        double(j["operating_point"]["voltage_V"]));
   }
+  out += fmt::format("analytic model   A = {}  B = {}\n", MatrixText(j["plant"]["A"]),
+                     MatrixText(j["plant"]["B"]));
+  const nlohmann::json& numeric = j["numeric_linearization"];
+  out += fmt::format(
+      "numeric model    A = {}  B = {}\n  (the simulation, {}; largest difference from the "
+      "analytic model: A {:.3g}, B {:.3g} relative)\n",
+      MatrixText(numeric["A"]), MatrixText(numeric["B"]), std::string(numeric["operating_point"]),
+      double(numeric["A_max_relative_difference"]), double(numeric["B_max_relative_difference"]));
   out += fmt::format("open-loop poles  {}\n", Poles(j["open_loop_poles"]));
   out += fmt::format("reachability rank {}\n", int(j["reachability_rank"]));
   for (const auto& [sensor, rank] : j["observability_rank"].items()) {

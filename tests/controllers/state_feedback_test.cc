@@ -61,6 +61,43 @@ double SimulateSampled(const StateFeedbackParams& params, const StateSpace& plan
   return (p.c * x)(0, 0);
 }
 
+// SampledClosedLoop's matrices are the controller as it runs: from rest, a step in r with a
+// constant d gives the same outputs, sample by sample, as the controller object on the sampled
+// plant, for every estimator and with the integral state.
+TEST(StateFeedbackTest, SampledClosedLoopIsTheControllerAsItRuns) {
+  for (Estimator estimator :
+       {Estimator::kObserver, Estimator::kFilteredDerivative, Estimator::kIdealState}) {
+    for (bool integral : {false, true}) {
+      StateFeedbackParams p = Feedforward(estimator);
+      p.limits = {-1e9, 1e9, AntiWindup::kClamp};
+      if (integral) {
+        const StateFeedbackDesign d = DesignIntegral(p.model.a, p.model.b, p.model.c, 0.15, 0.6);
+        p.gain = d.gain;
+        p.integral_gain = d.integral_gain;
+      }
+      const StateSpace plant = ServoModel(1.1);
+      const SampledLoop loop = SampledClosedLoop(p, plant, kPeriod);
+      StateFeedbackController controller(p, kPeriod);
+      const StateSpace held = Held(plant, kPeriod);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(2), z = Eigen::VectorXd::Zero(loop.f.rows());
+      const double r = 0.3, d = 0.1;
+      double worst = 0.0;
+      for (int k = 0; k < 300; ++k) {
+        const double y = (held.c * x)(0, 0), state[2] = {x[0], x[1]};
+        double u = 0.0;
+        controller.Update(0.0, kPeriod, {&r, 1},
+                          estimator == Estimator::kIdealState ? std::span<const double>(state)
+                                                              : std::span<const double>(&y, 1),
+                          {&u, 1});
+        x = held.a * x + held.b * (u + d);
+        z = loop.f * z + loop.g * Eigen::Vector2d(r, d);
+        worst = std::max(worst, std::abs((held.c * x)(0, 0) - (loop.h * z)(0, 0)));
+      }
+      EXPECT_LT(worst, 1e-12) << static_cast<int>(estimator) << " integral " << integral;
+    }
+  }
+}
+
 // The current estimator's error poles are exp(p Ts) of the requested continuous ones.
 TEST(StateFeedbackTest, ObserverGainPlacesTheDiscretePoles) {
   const StateSpace d = Held(ServoModel(), kPeriod);
