@@ -77,4 +77,20 @@ void Pid::Record(SignalSink& sink) const {
   sink.Add("controller.integral_V", integral_);
 }
 
+StateSpace DiscretePidModel(const PidParams& params, double period_s) {
+  // d_k = a d_{k-1} + c (e_k - e_{k-1}), a = tau / (tau + T), c = kd / (tau + T);
+  // u_k = kp e_k + I_k + d_k;  I_{k+1} = I_k + T ki e_k.
+  const double tau = params.derivative_filter_s;
+  const double a = tau / (tau + period_s), c = params.kd / (tau + period_s);
+  StateSpace m;
+  m.a = Eigen::MatrixXd(3, 3);
+  m.a << 1.0, 0.0, 0.0, 0.0, a, -c, 0.0, 0.0, 0.0;
+  m.b = Eigen::MatrixXd(3, 1);
+  m.b << period_s * params.ki, c, 1.0;
+  m.c = Eigen::MatrixXd(1, 3);
+  m.c << 1.0, a, -c;
+  m.d = Eigen::MatrixXd::Constant(1, 1, params.kp + c);
+  return m;
+}
+
 }  // namespace gearsim::controllers

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "controllers/controller.h"
+#include "controllers/transfer_function.h"
 #include "sim/core/units.h"
 
 namespace gearsim::controllers {
@@ -58,5 +59,9 @@ class Pid final : public Controller {
   double unsaturated_ = 0.0;
   double saturated_ = 0.0;
 };
+
+/// Pid's update as a discrete LTI model from e to u, valid while the output is not saturated:
+/// state [integral, derivative_prev, e_prev]. For analysis of the sampled loop.
+StateSpace DiscretePidModel(const PidParams& params, double period_s);
 
 }  // namespace gearsim::controllers

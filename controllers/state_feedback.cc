@@ -79,6 +79,21 @@ Eigen::VectorXd ObserverGain(const StateSpace& discrete,
   return discrete.a.partialPivLu().solve(l);
 }
 
+StateSpace LoopAtPlantInput(const StateFeedbackParams& params, const StateSpace& plant) {
+  const long n = plant.a.rows();
+  if (!params.integral_gain) return {plant.a, plant.b, params.gain, Eigen::MatrixXd::Zero(1, 1)};
+  StateSpace loop;
+  loop.a = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  loop.a.block(0, 1, 1, n) = plant.c;
+  loop.a.block(1, 1, n, n) = plant.a;
+  loop.b = Eigen::MatrixXd::Zero(n + 1, 1);
+  loop.b.bottomRows(n) = plant.b;
+  loop.c = Eigen::MatrixXd(1, n + 1);
+  loop.c << *params.integral_gain, params.gain;
+  loop.d = Eigen::MatrixXd::Zero(1, 1);
+  return loop;
+}
+
 SampledLoop SampledClosedLoop(const StateFeedbackParams& params, const StateSpace& plant,
                               double period_s) {
   // z = [x (plant), then x- (observer) or [p_prev, rate_prev] (filtered derivative), then x_I].

@@ -37,6 +37,11 @@ struct StateFeedbackParams {
   void Validate() const;
 };
 
+/// The loop broken at the plant input with the ideal state, u -> x -> K x (+ K_I x_I): for the
+/// integral form the model is augmented with x_I' = C x. Unit negative feedback around it is the
+/// state-feedback loop, so eig(A - B C) of the result are its continuous closed-loop poles.
+StateSpace LoopAtPlantInput(const StateFeedbackParams& params, const StateSpace& plant);
+
 /// The current estimator's gain M for x^ = x- + M (y - C x-) on a discrete model, so that the
 /// prediction error e_next = (Ad - Ad M C) e has the poles exp(p Ts).
 Eigen::VectorXd ObserverGain(const StateSpace& discrete,

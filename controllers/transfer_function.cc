@@ -199,6 +199,50 @@ StateSpace Discretize(const StateSpace& continuous, double period_s,
   return d;
 }
 
+namespace {
+
+Polynomial CharacteristicPolynomial(const Eigen::MatrixXd& m) {
+  if (m.rows() == 0) return {1.0};
+  const Eigen::VectorXcd eig = m.eigenvalues();
+  return FromRoots({eig.data(), eig.data() + eig.size()});
+}
+
+}  // namespace
+
+TransferFunction ToTransferFunction(const StateSpace& model) {
+  const Polynomial den = CharacteristicPolynomial(model.a);
+  const Polynomial shifted = CharacteristicPolynomial(model.a - model.b * model.c);
+  Polynomial num = Add(shifted, den, -1.0);
+  // Leading terms that cancel to round-off of what cancelled are zeros (the relative degree).
+  num[0] = 0.0;  // both monic: the s^n terms cancel exactly
+  for (std::size_t i = 1; i < num.size(); ++i) {
+    if (std::abs(num[i]) > 1e-10 * (std::abs(shifted[i]) + std::abs(den[i]))) break;
+    num[i] = 0.0;
+  }
+  num = Trimmed(Add(num, den, model.d(0, 0)));
+  return {num, den};
+}
+
+TransferFunction Feedback(const TransferFunction& forward, const TransferFunction& back) {
+  return {Multiply(forward.num, back.den),
+          Add(Multiply(forward.den, back.den), Multiply(forward.num, back.num))};
+}
+
+StateSpace Series(const StateSpace& first, const StateSpace& second) {
+  const int n1 = first.order(), n2 = second.order();
+  StateSpace s;
+  s.a = Eigen::MatrixXd::Zero(n1 + n2, n1 + n2);
+  s.a.topLeftCorner(n1, n1) = first.a;
+  s.a.bottomLeftCorner(n2, n1) = second.b * first.c;
+  s.a.bottomRightCorner(n2, n2) = second.a;
+  s.b = Eigen::MatrixXd(n1 + n2, 1);
+  s.b << first.b, second.b * first.d;
+  s.c = Eigen::MatrixXd(1, n1 + n2);
+  s.c << second.d * first.c, second.c;
+  s.d = second.d * first.d;
+  return s;
+}
+
 std::complex<double> DiscreteAt(const StateSpace& s, std::complex<double> z) {
   const int n = s.order();
   if (n == 0) return s.d(0, 0);

@@ -75,7 +75,20 @@ struct DiscretizationSpec {
 StateSpace Discretize(const StateSpace& continuous, double period_s,
                       const DiscretizationSpec& spec);
 
-/// H(z) of a discrete model at a point z (for checks): C (zI - A)^-1 B + D.
+/// The transfer function of a SISO model: den = det(sI - A), and since
+/// C adj(sI - A) B = det(sI - A + B C) - det(sI - A), num = det(sI - A + B C) - den + D den
+/// (characteristic polynomials from the eigenvalues). Valid for continuous (s) and discrete (z)
+/// models alike.
+TransferFunction ToTransferFunction(const StateSpace& model);
+
+/// Negative feedback: G / (1 + G H).
+TransferFunction Feedback(const TransferFunction& forward, const TransferFunction& back);
+
+/// `first` then `second` (the output of one drives the other), for continuous or discrete models.
+StateSpace Series(const StateSpace& first, const StateSpace& second);
+
+/// H(z) of a discrete model at a point z (for checks): C (zI - A)^-1 B + D. For a continuous
+/// model the same formula gives H(s) at z = s.
 std::complex<double> DiscreteAt(const StateSpace& discrete, std::complex<double> z);
 
 }  // namespace gearsim::controllers

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "controllers/linear_analysis.h"
+#include "controllers/state_feedback.h"
 #include "models/servo_linear_model.h"
 #include "sim/loop_model.h"
+#include "sim/loop_response.h"
 #include "sim/numeric_linearization.h"
 
 namespace gearsim::sim {
@@ -47,15 +50,10 @@ TransferFunction PidTransferFunction(const controllers::PidParams& p) {
   return {num, Multiply({1.0, 0.0}, {tau, 1.0})};
 }
 
-nlohmann::json LoopDocument(const TransferFunction& loop, double w_min, double w_max) {
-  nlohmann::json j;
-  j["num"] = loop.num;
-  j["den"] = loop.den;
-  const auto margins = controllers::LoopMargins(
-      [&](double w) {
-        return loop.At({0.0, w});
-      },
-      w_min, w_max);
+// Every gain and phase crossover of L between w_min and w_max, with its margin.
+void AddMargins(nlohmann::json& j, const std::function<std::complex<double>(double)>& loop,
+                double w_min, double w_max) {
+  const auto margins = controllers::LoopMargins(loop, w_min, w_max);
   nlohmann::json gain = nlohmann::json::array(), phase = nlohmann::json::array();
   for (const auto& c : margins.gain_crossovers) {
     gain.push_back({{"frequency_rad_s", c.frequency_rad_s},
@@ -68,6 +66,18 @@ nlohmann::json LoopDocument(const TransferFunction& loop, double w_min, double w
   }
   j["gain_crossovers"] = gain;
   j["phase_crossovers"] = phase;
+}
+
+nlohmann::json LoopDocument(const TransferFunction& loop, double w_min, double w_max) {
+  nlohmann::json j;
+  j["num"] = loop.num;
+  j["den"] = loop.den;
+  AddMargins(
+      j,
+      [&](double w) {
+        return loop.At({0.0, w});
+      },
+      w_min, w_max);
   const Polynomial closed = Add(loop.den, loop.num);
   j["closed_loop_poles"] = Complexes(controllers::Roots(closed));
   j["closed_loop_stable"] = controllers::IsHurwitz(closed);
@@ -282,6 +292,66 @@ std::string LoopText(const std::string& name, const nlohmann::json& loop) {
   return out;
 }
 
+// The loop as it runs: margins of L(e^(j w T)) up to the Nyquist frequency and the closed loop's
+// z-poles (with their s-plane equivalents ln(z) / T).
+nlohmann::json SampledDocument(const ScenarioLoop& loop, double w_min) {
+  nlohmann::json j;
+  const double t = loop.period_s;
+  j["period_s"] = t;
+  if (loop.sampled_open_loop) {
+    AddMargins(
+        j, [&](double w) { return SampledAt(*loop.sampled_open_loop, w, t); }, w_min,
+        std::numbers::pi / t * (1.0 - 1e-9));
+  }
+  const Eigen::VectorXcd z = loop.sampled_closed_loop.eigenvalues();
+  std::vector<std::complex<double>> zs(z.data(), z.data() + z.size()), ss;
+  double largest = 0.0;
+  for (const auto& p : zs) {
+    largest = std::max(largest, std::abs(p));
+    if (std::abs(p) > 1e-12) ss.push_back(std::log(p) / t);
+  }
+  j["closed_loop_z_poles"] = Complexes(zs);
+  j["closed_loop_s_equivalents"] = Complexes(ss);  // ln(z) / T; z = 0 poles left out
+  j["largest_z_pole_magnitude"] = largest;
+  j["closed_loop_stable"] = largest < 1.0;
+  return j;
+}
+
+// State feedback: the gains, where they put the poles, the observer, the steady state.
+nlohmann::json StateFeedbackDocument(const ScenarioConfig& config, const ScenarioLoop& loop) {
+  const controllers::StateFeedbackParams& sf = config.controller.state_feedback;
+  nlohmann::json j;
+  j["K"] = Matrix(sf.gain);
+  if (sf.integral_gain) {
+    j["K_I"] = *sf.integral_gain;
+  } else {
+    j["Nbar"] = sf.reference_gain;
+  }
+  const auto& origin = config.controller.state_feedback_origin;
+  if (origin.design) {
+    j["designed_poles"] = Complexes(origin.design->poles);
+    j["K_sylvester"] = Matrix(origin.design->gain_sylvester);
+    j["eigenvector_condition"] = origin.design->eigenvector_condition;
+  }
+  const char* estimators[] = {"observer", "filtered_derivative", "ideal_state"};
+  j["estimator"] = estimators[static_cast<int>(sf.estimator)];
+  if (sf.estimator == controllers::Estimator::kObserver) {
+    j["observer_poles"] = Complexes(sf.observer_poles);
+  }
+  // The loop with the ideal state, continuous, on the simulated plant.
+  const Eigen::VectorXcd eig =
+      (loop.open_loop.a - loop.open_loop.b * loop.open_loop.c).eigenvalues();
+  j["continuous_closed_loop_poles"] = Complexes({eig.data(), eig.data() + eig.size()});
+  const controllers::SteadyStateGains g =
+      controllers::LoopSteadyState(sf, loop.plant, loop.period_s);
+  j["steady_state"] = {{"alpha", g.alpha},
+                       {"beta_per_V", g.beta},
+                       {"meaning",
+                        "y_ss = alpha r + beta d for constant r and input voltage d, "
+                        "sampled loop with the estimator, on the simulated plant"}};
+  return j;
+}
+
 // The model measured on the simulation next to the analytic one, and how far apart they are.
 nlohmann::json NumericDocument(const ScenarioConfig& config) {
   const NumericLinearization numeric = LinearizeNumerically(config);
@@ -310,6 +380,15 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
   nlohmann::json j =
       config.plant == PlantKind::kServo ? AnalyzeServo(config) : AnalyzeMaglev(config);
   j["numeric_linearization"] = NumericDocument(config);
+  const ScenarioLoop loop = LoopOf(config);
+  j["sampled_loop"] = SampledDocument(loop, config.plant == PlantKind::kServo ? 1e-2 : 1e-1);
+  if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
+    j["state_feedback"] = StateFeedbackDocument(config, loop);
+    const TransferFunction open = controllers::ToTransferFunction(loop.open_loop);
+    j["loop"] = LoopDocument(open, 1e-2, std::numbers::pi / config.time.control_period_s);
+    j["loop"]["broken_at"] =
+        "the plant input, ideal state: L = K (sI - A)^-1 B (augmented with x_I)";
+  }
   j["scenario_file"] = config.source_file;
   j["plant_type"] = config.plant == PlantKind::kServo ? "servo" : "maglev";
   return j;
@@ -346,6 +425,38 @@ std::string AnalysisReport(const nlohmann::json& j) {
   }
   for (const char* loop : {"loop", "inner_loop", "outer_loop"}) {
     if (j.contains(loop)) out += LoopText(loop, j[loop]);
+  }
+  const nlohmann::json& sampled = j["sampled_loop"];
+  out += fmt::format("sampled loop (as it runs, Ts = {:g} s):\n", double(sampled["period_s"]));
+  if (sampled.contains("gain_crossovers")) {
+    for (const auto& c : sampled["gain_crossovers"]) {
+      out += fmt::format("  gain crossover  {:.5g} rad/s, phase margin {:.4g} deg\n",
+                         double(c["frequency_rad_s"]), double(c["phase_margin_deg"]));
+    }
+    for (const auto& c : sampled["phase_crossovers"]) {
+      out += fmt::format("  phase crossover {:.5g} rad/s, gain margin {:.4g} ({:.3g} dB)\n",
+                         double(c["frequency_rad_s"]), double(c["gain_margin"]),
+                         double(c["gain_margin_dB"]));
+    }
+  }
+  out +=
+      fmt::format("  closed-loop z-poles: largest |z| = {:.6g}, {}\n  s-equivalents ln(z)/Ts: {}\n",
+                  double(sampled["largest_z_pole_magnitude"]),
+                  sampled["closed_loop_stable"] ? "stable" : "UNSTABLE",
+                  Poles(sampled["closed_loop_s_equivalents"]));
+  if (j.contains("state_feedback")) {
+    const nlohmann::json& sf = j["state_feedback"];
+    out += fmt::format("state feedback: K = {}{}, estimator {}\n", MatrixText(sf["K"]),
+                       sf.contains("K_I") ? fmt::format(", K_I = {:.6g}", double(sf["K_I"]))
+                                          : fmt::format(", Nbar = {:.6g}", double(sf["Nbar"])),
+                       std::string(sf["estimator"]));
+    if (sf.contains("observer_poles"))
+      out += fmt::format("  observer poles {}\n", Poles(sf["observer_poles"]));
+    out += fmt::format("  continuous closed-loop poles (ideal state) {}\n",
+                       Poles(sf["continuous_closed_loop_poles"]));
+    out +=
+        fmt::format("  steady state y_ss = {:.10g} r + {:.6g} d (d in V)\n",
+                    double(sf["steady_state"]["alpha"]), double(sf["steady_state"]["beta_per_V"]));
   }
   if (j.contains("cascade")) {
     out += fmt::format("cascade closed loop: {}, poles {}\n",

@@ -116,16 +116,8 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
 
 // The closed loop's eigenvalues (with the integrator state for the integral form).
 std::vector<std::complex<double>> ClosedLoopPoles(const controllers::StateFeedbackParams& sf) {
-  const long n = sf.model.a.rows();
-  Eigen::MatrixXd closed = sf.model.a - sf.model.b * sf.gain;
-  if (sf.integral_gain) {
-    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);
-    augmented.block(0, 1, 1, n) = sf.model.c;
-    augmented.block(1, 1, n, n) = closed;
-    augmented.block(1, 0, n, 1) = -sf.model.b * *sf.integral_gain;
-    closed = augmented;
-  }
-  const Eigen::VectorXcd eig = closed.eigenvalues();
+  const controllers::StateSpace loop = controllers::LoopAtPlantInput(sf, sf.model);
+  const Eigen::VectorXcd eig = (loop.a - loop.b * loop.c).eigenvalues();
   return {eig.data(), eig.data() + eig.size()};
 }
 

@@ -10,6 +10,7 @@
 #include "sim/analysis.h"
 #include "sim/core/errors.h"
 #include "sim/design.h"
+#include "sim/loop_response.h"
 #include "sim/run.h"
 #include "sim/scenario_loader.h"
 
@@ -51,12 +52,18 @@ int RunCommand(const std::string& scene, const std::string& out_dir,
   });
 }
 
-int AnalyzeCommand(const std::string& scene, const std::vector<std::string>& overrides, bool json) {
+int AnalyzeCommand(const std::string& scene, const std::vector<std::string>& overrides, bool json,
+                   const std::string& bode) {
   using namespace gearsim;
   return Guarded([&] {
     const sim::ScenarioConfig config = sim::LoadScenario(scene, overrides);
     const nlohmann::json analysis = sim::AnalyzeScenario(config);
+    if (!bode.empty()) {
+      sim::WriteBode(bode, sim::LoopOf(config),
+                     config.plant == sim::PlantKind::kServo ? 1e-1 : 1.0);
+    }
     std::cout << (json ? analysis.dump(2) + "\n" : sim::AnalysisReport(analysis));
+    if (!bode.empty() && !json) std::cout << fmt::format("wrote      {}\n", bode);
     return 0;
   });
 }
@@ -211,6 +218,10 @@ int main(int argc, char** argv) {
       "stable gain bands); for the maglev also velocity feedback and the cascade's specs.");
   AddSceneOptions(analyze, scene, overrides);
   analyze->add_flag("--json", json, "Print the analysis as JSON");
+  std::string bode;
+  analyze->add_option("--bode", bode,
+                      "Write the frequency response (plant, open loop, sampled open loop; dB and "
+                      "unwrapped deg) to FILE.csv");
 
   CLI::App* design = app.add_subcommand(
       "design",
@@ -239,7 +250,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitConfigError;
   }
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet);
-  if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json);
+  if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json, bode);
   for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
     if (o->command->parsed()) {
       return DesignCommand(o->scene, o->overrides, Completed(*o), o->write_scene, o->verify);

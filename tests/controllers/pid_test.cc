@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -97,6 +98,31 @@ TEST(PidTest, RejectsNegativeGainsWithTheFieldName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "kd: must be a finite number >= 0, got -1");
   }
+}
+
+// The LTI model of the update gives the controller's own outputs while unsaturated.
+TEST(PidTest, DiscreteModelIsTheUpdate) {
+  PidParams p;
+  p.kp = 2.0;
+  p.ki = 30.0;
+  p.kd = 0.2;
+  p.derivative_filter_s = 2e-3;
+  p.command_min = -1e9;
+  p.command_max = 1e9;
+  Pid pid(p);
+  const StateSpace m = DiscretePidModel(p, 1e-3);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(3);
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double e = k == 0 ? 0.0 : std::sin(0.05 * k) + 0.3;  // e_0 = 0: both start at rest
+    const double r = e, y = 0.0;
+    double u = 0.0;
+    pid.Update(k * 1e-3, 1e-3, {&r, 1}, {&y, 1}, {&u, 1});
+    const double u_model = (m.c * x)(0, 0) + m.d(0, 0) * e;
+    x = m.a * x + m.b * e;
+    worst = std::max(worst, std::abs(u - u_model));
+  }
+  EXPECT_LT(worst, 1e-12);
 }
 
 }  // namespace

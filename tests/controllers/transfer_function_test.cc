@@ -121,6 +121,50 @@ TEST(TransferFunctionTest, FormsAgree) {
   EXPECT_THROW(TransferFunction::FromZerosPolesGain({}, {{-1.0, 2.0}}, 1.0), std::invalid_argument);
 }
 
+// Coefficients equal after normalizing both to a monic denominator.
+void ExpectSameFunction(const TransferFunction& a, const TransferFunction& b, double tolerance) {
+  ASSERT_EQ(a.den.size(), b.den.size());
+  ASSERT_EQ(Trimmed(a.num).size(), Trimmed(b.num).size());
+  const double sa = a.den[0], sb = b.den[0];
+  for (std::size_t i = 0; i < a.den.size(); ++i) {
+    EXPECT_NEAR(a.den[i] / sa, b.den[i] / sb, tolerance * (1.0 + std::abs(b.den[i] / sb))) << i;
+  }
+  const Polynomial na = Trimmed(a.num), nb = Trimmed(b.num);
+  for (std::size_t i = 0; i < na.size(); ++i) {
+    EXPECT_NEAR(na[i] / sa, nb[i] / sb, tolerance * (1.0 + std::abs(nb[i] / sb))) << i;
+  }
+}
+
+// tf -> ss -> tf returns the function; ss -> tf -> ss keeps the frequency response. The maglev
+// plant (one unstable pole, three decades apart) and a lead-lag with a feedthrough.
+TEST(TransferFunctionTest, StateSpaceRoundTrips) {
+  const TransferFunction maglev{{-392.4}, Multiply({1.0, 100.0}, {1.0, 0.5, -62.0425})};
+  const TransferFunction lead{{-1.0, -20.0}, {0.002, 1.0}};  // -20 (1 + 0.05 s) / (1 + 0.002 s)
+  for (const TransferFunction& tf : {maglev, lead}) {
+    const StateSpace ss = Realize(tf);
+    const TransferFunction back = ToTransferFunction(ss);
+    ExpectSameFunction(back, tf, 1e-12);
+    const StateSpace again = Realize(back);
+    for (double w : {0.1, 3.0, 70.0, 2000.0}) {
+      const std::complex<double> s(0.0, w);
+      EXPECT_LT(std::abs(DiscreteAt(again, s) - DiscreteAt(ss, s)), 1e-12 * std::abs(tf.At(s)));
+    }
+  }
+}
+
+// K / (s (s + 1) (s + 2)) in unit feedback: K / (s^3 + 3 s^2 + 2 s + K); series of realizations
+// is the product of the functions.
+TEST(TransferFunctionTest, FeedbackAndSeries) {
+  const double k = 4.0;
+  const TransferFunction loop{{k}, Multiply(Multiply({1.0, 0.0}, {1.0, 1.0}), {1.0, 2.0})};
+  const TransferFunction closed = Feedback(loop, {{1.0}, {1.0}});
+  ExpectSameFunction(closed, {{k}, {1.0, 3.0, 2.0, k}}, 1e-15);
+  const TransferFunction lag{{1.0}, {0.5, 1.0}};
+  const StateSpace series = Series(Realize(lag), Realize(loop));
+  const std::complex<double> s(0.0, 1.7);
+  EXPECT_LT(std::abs(DiscreteAt(series, s) - lag.At(s) * loop.At(s)), 1e-12);
+}
+
 TEST(TransferFunctionTest, RejectsImproperAndZeroDenominators) {
   try {
     TransferFunction{{1.0, 0.0, 0.0}, {1.0, 1.0}}.Validate();

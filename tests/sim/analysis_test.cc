@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
+#include "controllers/linear_analysis.h"
+#include "sim/loop_response.h"
 #include "tests/sim/test_scenes.h"
 
 namespace gearsim::sim {
@@ -52,6 +57,98 @@ TEST(AnalysisTest, ServoPlantAndLoop) {
   EXPECT_EQ(a["loop"]["nyquist_encirclements"], 0);
   ASSERT_EQ(a["loop"]["gain_crossovers"].size(), 1u);
   EXPECT_GT(double(a["loop"]["gain_crossovers"][0]["phase_margin_deg"]), 0.0);
+}
+
+std::vector<std::complex<double>> ComplexList(const nlohmann::json& list) {
+  std::vector<std::complex<double>> out;
+  for (const auto& p : list) out.emplace_back(double(p["re"]), double(p["im"]));
+  return out;
+}
+
+double Nearest(const std::vector<std::complex<double>>& set, std::complex<double> p) {
+  double best = INFINITY;
+  for (const auto& q : set) best = std::min(best, std::abs(q - p));
+  return best;
+}
+
+// The sampled loop's z-poles two ways: eigenvalues of the closed-loop matrix (the report) and
+// the roots of den + num of L(z) = C(z) P_zoh(z) (ss -> tf of the sampled open loop).
+TEST(AnalysisTest, SampledClosedLoopPolesTwoWays) {
+  for (const char* scene : {"servo_pid.yaml", "maglev_cascade.yaml"}) {
+    const ScenarioConfig config = testing::LoadScene(scene);
+    const nlohmann::json a = AnalyzeScenario(config);
+    const ScenarioLoop loop = LoopOf(config);
+    const controllers::TransferFunction l =
+        controllers::ToTransferFunction(*loop.sampled_open_loop);
+    const auto roots = controllers::Roots(controllers::Add(l.den, l.num));
+    const auto reported = ComplexList(a["sampled_loop"]["closed_loop_z_poles"]);
+    ASSERT_EQ(roots.size(), reported.size()) << scene;
+    // The maglev's seven z-poles crowd within 0.4 of z = 1, where polynomial roots lose about
+    // ten digits: 1e-5 there, 1e-9 for the servo.
+    const double tolerance = config.plant == PlantKind::kServo ? 1e-9 : 1e-5;
+    for (const auto& r : roots) EXPECT_LT(Nearest(reported, r), tolerance) << scene << " " << r;
+    EXPECT_TRUE(a["sampled_loop"]["closed_loop_stable"]);
+  }
+}
+
+// Separation principle in the sampled loop: with the nominal plant its poles are the
+// controller's (sampled) and the observer's, which sit exactly where they were placed.
+TEST(AnalysisTest, StateFeedbackObserverPolesAppearInTheSampledLoop) {
+  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("servo_integral.yaml"));
+  const auto poles = ComplexList(a["sampled_loop"]["closed_loop_s_equivalents"]);
+  for (const auto& p : ComplexList(a["state_feedback"]["observer_poles"])) {
+    EXPECT_LT(Nearest(poles, p), 1e-6 * std::abs(p)) << p;
+  }
+  // The ideal-state continuous loop has the designed poles -2 sigma +- j w_d, -3 sigma.
+  const auto continuous = ComplexList(a["state_feedback"]["continuous_closed_loop_poles"]);
+  for (const auto& p : ComplexList(a["state_feedback"]["designed_poles"])) {
+    EXPECT_LT(Nearest(continuous, p), 1e-9 * std::abs(p)) << p;
+  }
+  EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["alpha"]), 1.0, 1e-12);
+  EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["beta_per_V"]), 0.0, 1e-12);
+}
+
+// --bode: the plant columns are SPEC.md's P(s) = N k / (s (R J_eq s + N^2 k^2)) written out
+// again here, the phase is continuous, and at the row where |L| crosses 0 dB the phase is the
+// margin the analysis reports.
+TEST(AnalysisTest, BodeTableIsThePlantAndTheLoop) {
+  const ScenarioConfig config = testing::LoadScene("servo_pid.yaml");
+  const std::string path = ::testing::TempDir() + "gearsim_bode.csv";
+  WriteBode(path, LoopOf(config), 0.1);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("frequency_rad_s,frequency_Hz,plant_dB,plant_deg,loop_dB", 0), 0u);
+  const double n = 14.0, k = 7.67e-3, r = 2.6, j = 3.87e-7 * n * n + 3.42e-5;
+  std::vector<std::array<double, 8>> rows;
+  while (std::getline(in, line)) {
+    std::array<double, 8> row{};
+    std::stringstream fields(line);
+    for (double& v : row) {
+      std::string field;
+      std::getline(fields, field, ',');
+      v = std::stod(field);
+    }
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 400u);
+  double crossover_phase = NAN;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::complex<double> s(0.0, rows[i][0]);
+    const std::complex<double> p = n * k / (s * (r * j * s + n * n * k * k));
+    EXPECT_NEAR(rows[i][2], 20.0 * std::log10(std::abs(p)), 1e-9);
+    // Continuous phase, except that the sampled loop's ZOH sampling zero near z = -1 turns its
+    // phase by ~180 deg within the last octave below pi / T, faster than the grid.
+    if (i > 0 && rows[i][0] < 0.5 * 3141.59) {
+      for (int c : {3, 5, 7}) EXPECT_LT(std::abs(rows[i][c] - rows[i - 1][c]), 10.0) << i;
+    }
+    if (i > 0) {
+      if (rows[i - 1][4] > 0.0 && rows[i][4] <= 0.0) crossover_phase = rows[i][5];
+    }
+  }
+  const nlohmann::json a = AnalyzeScenario(config);
+  const double margin = a["loop"]["gain_crossovers"][0]["phase_margin_deg"];
+  EXPECT_NEAR(crossover_phase, margin - 180.0, 1.0);  // one row of the log grid is ~0.3 deg
 }
 
 }  // namespace
