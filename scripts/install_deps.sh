@@ -5,6 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libbullet-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
+  octave octave-control  # the independent cross-check of the linear analysis (tests/octave)
 )
 missing=()
 for p in "${packages[@]}"; do

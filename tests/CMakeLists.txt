@@ -15,3 +15,20 @@ gearsim_add_test(sim_test
           sim/state_feedback_loop_test.cc sim/design_test.cc sim/numeric_linearization_test.cc
   DEPS gearsim_sim)
 add_dependencies(sim_test gearsim)
+
+# GNU Octave's control package recomputes the linear analysis from SPEC.md's parameters and
+# compares it with `gearsim analyze --json` (tests/octave/cross_check.m).
+option(GEARSIM_REQUIRE_OCTAVE "Fail to configure without Octave (CI)" OFF)
+find_program(GEARSIM_OCTAVE octave)
+if(NOT GEARSIM_BUILD_TESTS)
+  # nothing to add
+elseif(GEARSIM_OCTAVE)
+  add_test(NAME OctaveCrossCheck
+           COMMAND ${GEARSIM_OCTAVE} --no-gui --quiet ${PROJECT_SOURCE_DIR}/tests/octave/cross_check.m
+                   $<TARGET_FILE:gearsim>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+elseif(GEARSIM_REQUIRE_OCTAVE)
+  message(FATAL_ERROR "octave not found: install octave and octave-control (scripts/install_deps.sh)")
+else()
+  message(STATUS "octave not found: the Octave cross-check is not part of this build")
+endif()
