@@ -303,7 +303,7 @@ nlohmann::json SampledDocument(const ScenarioLoop& loop, double w_min) {
         j, [&](double w) { return SampledAt(*loop.sampled_open_loop, w, t); }, w_min,
         std::numbers::pi / t * (1.0 - 1e-9));
   }
-  const Eigen::VectorXcd z = loop.sampled_closed_loop.eigenvalues();
+  const Eigen::VectorXcd z = loop.sampled_closed_loop.f.eigenvalues();
   std::vector<std::complex<double>> zs(z.data(), z.data() + z.size()), ss;
   double largest = 0.0;
   for (const auto& p : zs) {
@@ -382,6 +382,20 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
   j["numeric_linearization"] = NumericDocument(config);
   const ScenarioLoop loop = LoopOf(config);
   j["sampled_loop"] = SampledDocument(loop, config.plant == PlantKind::kServo ? 1e-2 : 1e-1);
+  // The step the scene makes, as the sampled linear loop answers it (no saturation, no d).
+  const double step = config.reference.step_size();
+  const double band = config.metrics.settling_band ? *config.metrics.settling_band / std::abs(step)
+                                                   : *config.metrics.settling_band_pct / 100.0;
+  const double duration = config.time.duration_s - config.reference.step_time_s();
+  const PredictedStep predicted = PredictStep(loop, band, duration);
+  auto optional = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  j["sampled_loop"]["predicted_step"] = {{"band_fraction", band},
+                                         {"final_value_per_unit_step", predicted.final_value},
+                                         {"overshoot_pct", predicted.overshoot_pct},
+                                         {"settling_time_s", optional(predicted.settling_time_s)},
+                                         {"rise_time_s", optional(predicted.rise_time_s)}};
   if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
     j["state_feedback"] = StateFeedbackDocument(config, loop);
     const TransferFunction open = controllers::ToTransferFunction(loop.open_loop);
@@ -444,6 +458,15 @@ std::string AnalysisReport(const nlohmann::json& j) {
                   double(sampled["largest_z_pole_magnitude"]),
                   sampled["closed_loop_stable"] ? "stable" : "UNSTABLE",
                   Poles(sampled["closed_loop_s_equivalents"]));
+  const nlohmann::json& step = sampled["predicted_step"];
+  auto seconds = [](const nlohmann::json& v) {
+    return v.is_null() ? std::string("never") : fmt::format("{:.4f} s", double(v));
+  };
+  out += fmt::format(
+      "  predicted step (no saturation, no d): overshoot {:.3f} %, settling {} (band +-{:g} %), "
+      "rise {}\n",
+      double(step["overshoot_pct"]), seconds(step["settling_time_s"]),
+      100.0 * double(step["band_fraction"]), seconds(step["rise_time_s"]));
   if (j.contains("state_feedback")) {
     const nlohmann::json& sf = j["state_feedback"];
     out += fmt::format("state feedback: K = {}{}, estimator {}\n", MatrixText(sf["K"]),

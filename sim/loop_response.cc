@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -33,41 +34,62 @@ StateSpace PlusOne(StateSpace s) {
   return s;
 }
 
-// The controller from e = -y (r = 0) to u, continuous and as discretized.
-void Controllers(const ScenarioConfig& config, StateSpace& continuous, StateSpace& sampled) {
+// The controller as it runs: states driven by r (b_r, d_r) and by -y (b_y, d_y), and the
+// continuous transfer from -y to u for the open loop.
+struct SampledController {
+  StateSpace from_minus_y;  // a, c shared; b, d for the input -y
+  Eigen::MatrixXd b_r, d_r;
+};
+
+void Controllers(const ScenarioConfig& config, StateSpace& continuous, SampledController& sampled) {
   const ControllerConfig& c = config.controller;
   const double t = config.time.control_period_s;
   switch (c.kind) {
     case ControllerConfig::Kind::kPid:
       continuous = PidContinuous(c.pid);
-      sampled = controllers::DiscretePidModel(c.pid, t);
-      return;
+      sampled.from_minus_y = controllers::DiscretePidModel(c.pid, t);
+      break;
     case ControllerConfig::Kind::kTransferFunction:
       continuous = Continuous(c.transfer_function);
-      sampled = controllers::Discretize(continuous, t, c.discretization);
-      return;
+      sampled.from_minus_y = controllers::Discretize(continuous, t, c.discretization);
+      break;
     case ControllerConfig::Kind::kCascade: {
-      // v = C1 (C2 (r - y) - y) = -C1 (1 + C2) y for r = 0; each block discretized on its own.
+      // v = C1 (C2 (r - y) - y): from -y it is C1 (1 + C2), from r it is C1 C2; each block is
+      // discretized on its own, and the two series connections share A and C.
       const StateSpace inner = Continuous(c.inner), outer = Continuous(c.outer);
       continuous = controllers::Series(PlusOne(outer), inner);
-      sampled = controllers::Series(PlusOne(controllers::Discretize(outer, t, c.discretization)),
-                                    controllers::Discretize(inner, t, c.discretization));
+      const StateSpace inner_d = controllers::Discretize(inner, t, c.discretization);
+      const StateSpace outer_d = controllers::Discretize(outer, t, c.discretization);
+      sampled.from_minus_y = controllers::Series(PlusOne(outer_d), inner_d);
+      const StateSpace from_r = controllers::Series(outer_d, inner_d);
+      sampled.b_r = from_r.b;
+      sampled.d_r = from_r.d;
       return;
     }
     case ControllerConfig::Kind::kStateFeedback:
       return;
   }
+  sampled.b_r = sampled.from_minus_y.b;  // a single block acts on e = r - y
+  sampled.d_r = sampled.from_minus_y.d;
 }
 
-// Negative unit feedback around the sampled plant (D = 0) and controller.
-Eigen::MatrixXd ClosedLoop(const StateSpace& plant, const StateSpace& controller) {
-  const int n = plant.order(), m = controller.order();
-  Eigen::MatrixXd f(n + m, n + m);
-  f.topLeftCorner(n, n) = plant.a - plant.b * controller.d * plant.c;
-  f.topRightCorner(n, m) = plant.b * controller.c;
-  f.bottomLeftCorner(m, n) = -controller.b * plant.c;
-  f.bottomRightCorner(m, m) = controller.a;
-  return f;
+// The sampled plant (D = 0) and controller in the loop.
+controllers::SampledLoop ClosedLoop(const StateSpace& plant, const SampledController& sampled) {
+  const StateSpace& k = sampled.from_minus_y;
+  const int n = plant.order(), m = k.order();
+  controllers::SampledLoop loop;
+  loop.f = Eigen::MatrixXd(n + m, n + m);
+  loop.f.topLeftCorner(n, n) = plant.a - plant.b * k.d * plant.c;
+  loop.f.topRightCorner(n, m) = plant.b * k.c;
+  loop.f.bottomLeftCorner(m, n) = -k.b * plant.c;
+  loop.f.bottomRightCorner(m, m) = k.a;
+  loop.g = Eigen::MatrixXd::Zero(n + m, 2);
+  loop.g.block(0, 0, n, 1) = plant.b * sampled.d_r;
+  loop.g.block(n, 0, m, 1) = sampled.b_r;
+  loop.g.block(0, 1, n, 1) = plant.b;
+  loop.h = Eigen::RowVectorXd::Zero(n + m);
+  loop.h.head(n) = plant.c;
+  return loop;
 }
 
 }  // namespace
@@ -82,15 +104,49 @@ ScenarioLoop LoopOf(const ScenarioConfig& config) {
   if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
     const controllers::StateFeedbackParams& sf = config.controller.state_feedback;
     loop.open_loop = controllers::LoopAtPlantInput(sf, loop.plant);
-    loop.sampled_closed_loop = controllers::SampledClosedLoop(sf, loop.plant, loop.period_s).f;
+    loop.sampled_closed_loop = controllers::SampledClosedLoop(sf, loop.plant, loop.period_s);
     return loop;
   }
-  StateSpace continuous, sampled;
+  StateSpace continuous;
+  SampledController sampled;
   Controllers(config, continuous, sampled);
   loop.open_loop = controllers::Series(continuous, loop.plant);
-  loop.sampled_open_loop = controllers::Series(sampled, held);
+  loop.sampled_open_loop = controllers::Series(sampled.from_minus_y, held);
   loop.sampled_closed_loop = ClosedLoop(held, sampled);
   return loop;
+}
+
+PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s) {
+  const controllers::SampledLoop& s = loop.sampled_closed_loop;
+  const long samples = std::lround(duration_s / loop.period_s);
+  std::vector<double> y;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(s.f.rows());
+  for (long k = 0; k <= samples; ++k) {
+    y.push_back((s.h * z)(0, 0));
+    z = s.f * z + s.g.col(0);
+  }
+  // The final value is the loop's equilibrium, not the last sample (a slow pole may not be over).
+  PredictedStep p;
+  const long size = s.f.rows();
+  p.final_value =
+      (s.h * (Eigen::MatrixXd::Identity(size, size) - s.f).fullPivLu().solve(s.g.col(0)))(0, 0);
+  const double peak = *std::max_element(y.begin(), y.end());
+  p.overshoot_pct = std::max(0.0, 100.0 * (peak / p.final_value - 1.0));
+  const double band = band_fraction * std::abs(p.final_value);
+  for (long k = samples; k >= 0; --k) {
+    if (std::abs(y[k] - p.final_value) > band) {
+      if (k < samples) p.settling_time_s = (k + 1) * loop.period_s;
+      break;
+    }
+    if (k == 0) p.settling_time_s = 0.0;
+  }
+  std::optional<long> low, high;
+  for (long k = 0; k <= samples && !high; ++k) {
+    if (!low && y[k] >= 0.1 * p.final_value) low = k;
+    if (y[k] >= 0.9 * p.final_value) high = k;
+  }
+  if (low && high) p.rise_time_s = (*high - *low) * loop.period_s;
+  return p;
 }
 
 std::complex<double> ContinuousAt(const StateSpace& model, double w_rad_s) {

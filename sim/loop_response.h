@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "controllers/state_feedback.h"
 #include "controllers/transfer_function.h"
 #include "sim/scenario.h"
 
@@ -21,11 +22,22 @@ struct ScenarioLoop {
   /// The sampled L(z): the controller as discretized times the plant's exact ZOH model; empty for
   /// state feedback, whose estimator is not a single block (see sampled_closed_loop).
   std::optional<controllers::StateSpace> sampled_open_loop;
-  Eigen::MatrixXd sampled_closed_loop;  // z_next = F z: its eigenvalues are the loop's z-poles
+  /// The loop as it runs, z_next = F z + G [r; d], y = H z (d: a voltage added to the command):
+  /// eig(F) are its z-poles.
+  controllers::SampledLoop sampled_closed_loop;
   double period_s = 0.0;
 };
 
 ScenarioLoop LoopOf(const ScenarioConfig& config);
+
+/// The sampled loop's response to a step of r (from rest, no saturation), judged like a run.
+struct PredictedStep {
+  double final_value = 0.0;
+  double overshoot_pct = 0.0;             // of the final value
+  std::optional<double> settling_time_s;  // last exit from the band, empty if never settled
+  std::optional<double> rise_time_s;      // 10 % to 90 % of the final value
+};
+PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s);
 
 /// L(j w) and L(e^(j w T)).
 std::complex<double> ContinuousAt(const controllers::StateSpace& model, double w_rad_s);

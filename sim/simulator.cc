@@ -9,7 +9,6 @@
 #include "sim/core/errors.h"
 
 namespace gearsim::sim {
-namespace {
 
 std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& config) {
   const ControllerConfig& c = config.controller;
@@ -29,8 +28,6 @@ std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& co
   GEARSIM_DEMAND(false);
   return nullptr;
 }
-
-}  // namespace
 
 Simulator::Simulator(const ScenarioConfig& config)
     : config_(config), units_(UnitsOf(config.plant)) {

@@ -13,6 +13,9 @@
 namespace gearsim::sim {
 
 /// The plant, controller and recorder of one run, built from a scenario. Owns its Bullet world.
+/// The scene's controller, as the simulator runs it.
+std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& config);
+
 class Simulator {
  public:
   explicit Simulator(const ScenarioConfig& config);

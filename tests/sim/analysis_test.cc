@@ -9,6 +9,7 @@
 
 #include "controllers/linear_analysis.h"
 #include "sim/loop_response.h"
+#include "sim/simulator.h"
 #include "tests/sim/test_scenes.h"
 
 namespace gearsim::sim {
@@ -69,6 +70,72 @@ double Nearest(const std::vector<std::complex<double>>& set, std::complex<double
   double best = INFINITY;
   for (const auto& q : set) best = std::min(best, std::abs(q - p));
   return best;
+}
+
+// The sampled closed loop (F, G, H) is the scene's controller object as it runs around the
+// plant's exact ZOH model: a reference step and an input offset, sample by sample.
+TEST(AnalysisTest, SampledLoopIsTheControllerAsItRuns) {
+  for (const char* scene : {"servo_pid.yaml", "maglev_cascade.yaml", "maglev_lead.yaml"}) {
+    ScenarioConfig config = testing::LoadScene(scene);
+    config.controller.pid.command_min = config.controller.limits.min = -1e9;
+    config.controller.pid.command_max = config.controller.limits.max = 1e9;
+    const ScenarioLoop loop = LoopOf(config);
+    const controllers::StateSpace held = controllers::Discretize(
+        loop.plant, loop.period_s, {controllers::Discretization::kZoh, 0.0});
+    std::unique_ptr<controllers::Controller> controller = MakeController(config);
+    const controllers::SampledLoop& s = loop.sampled_closed_loop;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(held.order()), z = Eigen::VectorXd::Zero(s.f.rows());
+    const double d = 0.01;
+    double worst = 0.0, largest = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      // The step after the first sample (the PID takes its first error as the previous one).
+      const double r = k < 10 ? 0.0 : 1e-3;
+      const double y = (held.c * x)(0, 0);
+      double u = 0.0;
+      controller->Update(k * loop.period_s, loop.period_s, {&r, 1}, {&y, 1}, {&u, 1});
+      x = held.a * x + held.b * (u + d);
+      z = s.f * z + s.g * Eigen::Vector2d(r, d);
+      worst = std::max(worst, std::abs((held.c * x)(0, 0) - (s.h * z)(0, 0)));
+      largest = std::max(largest, std::abs((held.c * x)(0, 0)));
+    }
+    EXPECT_LT(worst, 1e-9 * largest) << scene;
+  }
+}
+
+// The step the sampled linear loop predicts is the Bullet run's, for steps small enough to stay
+// linear (no saturation; for the maglev a 0.05 um step keeps the coil current within 1 % of
+// i_eq, while the scene's 5 um step swings it by tens of percent and lowers the overshoot by
+// 1.7 points). What remains is Bullet's first-order integration error: 0.1 to 0.2 points of
+// overshoot, a sample or two of settling.
+TEST(AnalysisTest, PredictedStepIsTheSmallStepRun) {
+  struct Case {
+    const char* scene;
+    std::vector<std::string> sets;
+    double overshoot_points, settling_s;
+  };
+  const std::vector<Case> cases = {
+      {"servo_pid.yaml", {"reference.amplitude_deg=1"}, 0.3, 2e-3},
+      {"servo_feedforward.yaml", {"reference.amplitude_deg=1"}, 0.3, 2e-3},
+      {"servo_integral.yaml", {"reference.amplitude_deg=1"}, 0.3, 2e-3},
+      {"maglev_cascade.yaml", {"reference.amplitude_mm=0.00005"}, 0.5, 5e-4},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> sets = c.sets;
+    sets.push_back("disturbance.type=none");
+    sets.push_back("metrics.settling_band_pct=2");
+    const ScenarioConfig config = testing::LoadScene(c.scene, sets);
+    const nlohmann::json step = AnalyzeScenario(config)["sampled_loop"]["predicted_step"];
+    const RunResult run = RunScenario(config);
+    ASSERT_TRUE(run.metrics.settling_time_s) << c.scene;
+    EXPECT_NEAR(double(step["overshoot_pct"]), run.metrics.overshoot_pct, c.overshoot_points)
+        << c.scene;
+    EXPECT_NEAR(double(step["settling_time_s"]), *run.metrics.settling_time_s, c.settling_s)
+        << c.scene;
+    EXPECT_NEAR(double(step["rise_time_s"]), *run.metrics.rise_time_s,
+                1.01 * config.time.control_period_s)
+        << c.scene;
+    EXPECT_NEAR(double(step["final_value_per_unit_step"]), 1.0, 1e-9) << c.scene;
+  }
 }
 
 // The sampled loop's z-poles two ways: eigenvalues of the closed-loop matrix (the report) and
