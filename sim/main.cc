@@ -78,6 +78,8 @@ int DesignCommand(const std::string& scene, const std::vector<std::string>& over
     const sim::DesignOutcome outcome = sim::Design(base, request);
     std::cout << outcome.report;
     if (!write_scene.empty()) {
+      const std::filesystem::path folder = std::filesystem::path(write_scene).parent_path();
+      if (!folder.empty()) std::filesystem::create_directories(folder);
       sim::WriteFileAtomically(write_scene, outcome.scene_yaml);
       std::cout << fmt::format("wrote      {}\n", write_scene);
     }
