@@ -70,6 +70,7 @@ endfunction()
 
 add_subdirectory(sim/core)
 add_subdirectory(controllers)
+add_subdirectory(render)
 add_subdirectory(models)
 add_subdirectory(sim)
 add_subdirectory(tests)
@@ -81,7 +82,7 @@ endif()
 # per header, built with the rest.
 file(GLOB_RECURSE GEARSIM_HEADERS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/sim/*.h ${PROJECT_SOURCE_DIR}/models/*.h
-     ${PROJECT_SOURCE_DIR}/controllers/*.h)
+     ${PROJECT_SOURCE_DIR}/controllers/*.h ${PROJECT_SOURCE_DIR}/render/*.h)
 set(GEARSIM_HEADER_UNITS "")
 foreach(header ${GEARSIM_HEADERS})
   file(RELATIVE_PATH relative ${PROJECT_SOURCE_DIR} ${header})

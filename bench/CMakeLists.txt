@@ -3,3 +3,8 @@ add_executable(servo_bench servo_bench.cc)
 gearsim_target_defaults(servo_bench)
 target_compile_definitions(servo_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(servo_bench PRIVATE gearsim_sim benchmark::benchmark)
+
+add_executable(render_bench render_bench.cc)
+gearsim_target_defaults(render_bench)
+target_compile_definitions(render_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(render_bench PRIVATE gearsim_sim benchmark::benchmark)

@@ -3,6 +3,7 @@
 
 #include <span>
 
+#include "render/snapshot.h"
 #include "sim/core/signal_sink.h"
 
 namespace gearsim::models {
@@ -24,6 +25,8 @@ class Plant {
   /// (for "ideal full state" comparisons): servo [theta_l, w_l], maglev [h - h_eq, h', i - i_eq].
   virtual void TrueState(std::span<double> state) const = 0;
   virtual void Record(SignalSink& sink) const = 0;
+  /// Adds the plant's shapes in their current poses (metres, y up) and the camera's focus.
+  virtual void AddShapes(render::Snapshot& snapshot) const = 0;
 };
 
 }  // namespace gearsim::models

@@ -6,6 +6,8 @@ packages=(
   libbullet-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
   octave octave-control  # the independent cross-check of the linear analysis (tests/octave)
+  libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
+  libfreetype-dev fonts-dejavu-core  # off-screen rendering, video, PNG, HUD text
 )
 missing=()
 for p in "${packages[@]}"; do

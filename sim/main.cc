@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <sstream>
 
 #include "sim/analysis.h"
 #include "sim/core/errors.h"
@@ -13,6 +14,7 @@
 #include "sim/loop_response.h"
 #include "sim/run.h"
 #include "sim/scenario_loader.h"
+#include "sim/video_export.h"
 
 namespace {
 
@@ -37,16 +39,62 @@ int Guarded(const std::function<int()>& command) {
   }
 }
 
+// What `run` draws, when it draws: --video, --frames and their settings.
+struct PictureOptions {
+  std::string video, frames, size = "1280x720", camera;
+  int fps = 30, crf = 23;
+  std::string preset = "veryfast";
+  double slow_motion = 1.0;
+};
+
+gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
+                                       const gearsim::sim::ScenarioConfig& config) {
+  using gearsim::ConfigError;
+  gearsim::sim::ExportOptions e;
+  if (!p.video.empty()) e.video = p.video;
+  if (!p.frames.empty()) e.frames = p.frames;
+  int width = 0, height = 0;
+  char x = 0;
+  std::istringstream size(p.size);
+  if (!(size >> width >> x >> height) || x != 'x' || !size.eof() || width < 16 || height < 16 ||
+      width % 2 || height % 2) {
+    throw ConfigError("--size " + p.size, "size", "expected WIDTHxHEIGHT, even, e.g. 1280x720");
+  }
+  e.video_settings = {width, height, p.fps, p.crf, p.preset};
+  if (p.fps < 1 || p.fps > 240) throw ConfigError("--fps", "fps", "expected 1..240");
+  if (p.crf < 0 || p.crf > 51) throw ConfigError("--crf", "crf", "expected 0..51");
+  if (!(p.slow_motion > 0.0)) throw ConfigError("--slow-motion", "slow_motion", "expected > 0");
+  e.slow_motion = p.slow_motion;
+  e.camera = config.camera;
+  if (p.camera == "front") e.camera.preset = gearsim::render::CameraPreset::kFront;
+  if (p.camera == "top") e.camera.preset = gearsim::render::CameraPreset::kTop;
+  if (p.camera == "iso") e.camera.preset = gearsim::render::CameraPreset::kIso;
+  return e;
+}
+
 int RunCommand(const std::string& scene, const std::string& out_dir,
-               const std::vector<std::string>& overrides, bool quiet) {
+               const std::vector<std::string>& overrides, bool quiet,
+               const PictureOptions& pictures) {
   using namespace gearsim;
   return Guarded([&] {
     const sim::ScenarioConfig config = sim::LoadScenario(scene, overrides);
-    const sim::RunResult result = sim::RunScenario(config);
+    const bool draw = !pictures.video.empty() || !pictures.frames.empty();
+    sim::ExportStats stats;
+    const sim::RunResult result =
+        draw ? sim::RunScenarioWithPictures(config, ExportFrom(pictures, config), &stats)
+             : sim::RunScenario(config);
     sim::WriteRunOutputs(out_dir, config, result);
     if (!quiet) {
       std::cout << sim::Summary(config, result);
       std::cout << fmt::format("wrote      {}/timeseries.csv, {}/metrics.json\n", out_dir, out_dir);
+      if (!pictures.video.empty()) std::cout << fmt::format("wrote      {}\n", pictures.video);
+      if (!pictures.frames.empty()) {
+        std::cout << fmt::format("wrote      {}/frame_*.png\n", pictures.frames);
+      }
+      if (draw) {
+        std::cout << fmt::format("frames     {} ({:.1f} fps drawn; {})\n", stats.frames,
+                                 stats.frames / std::max(stats.render_s, 1e-9), stats.renderer);
+      }
     }
     return 0;
   });
@@ -212,6 +260,20 @@ int main(int argc, char** argv) {
   AddSceneOptions(run, scene, overrides);
   run->add_option("--out", out_dir, "Output folder")->capture_default_str();
   run->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  PictureOptions pictures;
+  run->add_option("--video", pictures.video, "Write an H.264 MP4 of the run (yuv420p)");
+  run->add_option("--frames", pictures.frames, "Write PNG frames to this folder");
+  run->add_option("--fps", pictures.fps, "Video frames per second")->capture_default_str();
+  run->add_option("--size", pictures.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+  run->add_option("--slow-motion", pictures.slow_motion,
+                  "Video seconds per simulated second (10: 0.1 s of run fills 1 s of video)")
+      ->capture_default_str();
+  run->add_option("--crf", pictures.crf, "libx264 quality, 0..51 (lower: better, larger)")
+      ->capture_default_str();
+  run->add_option("--preset", pictures.preset, "libx264 speed preset")->capture_default_str();
+  run->add_option("--camera", pictures.camera,
+                  "Camera preset, overriding the scene's render.camera")
+      ->check(CLI::IsMember({"front", "top", "iso"}));
 
   CLI::App* analyze = app.add_subcommand(
       "analyze",
@@ -251,7 +313,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitConfigError;
   }
-  if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet);
+  if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures);
   if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json, bode);
   for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
     if (o->command->parsed()) {

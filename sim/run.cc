@@ -83,6 +83,10 @@ void MeasureTones(const ScenarioConfig& config, RunResult& result) {
 RunResult RunScenario(const ScenarioConfig& config) {
   Simulator simulator(config);
   simulator.Run();
+  return ResultOf(config, simulator);
+}
+
+RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   RunResult result;
   result.recorder = simulator.recorder();
   result.physics_steps = simulator.physics_steps();

@@ -19,8 +19,12 @@ struct RunResult {
   long physics_steps = 0;
 };
 
+class Simulator;
+
 /// Simulates the scenario and computes its metrics. Throws SimulationError on divergence.
 RunResult RunScenario(const ScenarioConfig& config);
+/// The result of a finished simulation: its record, metrics and events.
+RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator);
 
 /// FNV-1a 64 of the resolved scenario text and the gearsim version, as 16 hex digits.
 std::string InputHash(const ScenarioConfig& config);

@@ -11,6 +11,7 @@
 #include "controllers/state_feedback.h"
 #include "models/maglev_ball.h"
 #include "models/servo_plant.h"
+#include "render/renderer.h"
 
 namespace gearsim::sim {
 
@@ -103,6 +104,7 @@ struct ScenarioConfig {
   Reference reference;
   ControllerConfig controller;
   MetricsConfig metrics;
+  render::Camera camera;  // `render:` section: the view of --video and --frames
 };
 
 }  // namespace gearsim::sim

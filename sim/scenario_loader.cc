@@ -417,6 +417,31 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
   return m;
 }
 
+render::Camera ReadCamera(YamlMap map) {
+  render::Camera camera;
+  const std::string preset = map.Choice("camera", {"front", "top", "iso"}, "iso");
+  camera.preset = preset == "front" ? render::CameraPreset::kFront
+                  : preset == "top" ? render::CameraPreset::kTop
+                                    : render::CameraPreset::kIso;
+  auto point = [&](const char* key) -> std::optional<std::array<double, 3>> {
+    const std::vector<double> p = map.NumberList(key, true);
+    if (p.empty()) return std::nullopt;
+    if (p.size() != 3)
+      map.Fail(key, fmt::format("expected [x, y, z] in m, got {} numbers", p.size()));
+    return std::array<double, 3>{p[0], p[1], p[2]};
+  };
+  camera.eye = point("eye_m");
+  camera.target = point("target_m");
+  if (camera.eye.has_value() != camera.target.has_value()) {
+    map.Fail(camera.eye ? "target_m" : "eye_m", "give eye_m and target_m together");
+  }
+  camera.field_of_view_deg = map.Number("field_of_view_deg", camera.field_of_view_deg);
+  map.Require(camera.field_of_view_deg > 1.0 && camera.field_of_view_deg < 150.0,
+              "field_of_view_deg", "in (1, 150)", camera.field_of_view_deg);
+  map.Finish();
+  return camera;
+}
+
 // Deep-merges `derived` over `base`: mappings merge key by key (unless their `type` differs),
 // anything else replaces.
 void MergeOver(YAML::Node base, const YAML::Node& derived, const std::string& prefix,
@@ -541,6 +566,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   }
   config.controller = ReadController(top.Map("controller"), command_min, command_max, design_model);
   config.metrics = ReadMetrics(top.Map("metrics"), config.plant);
+  config.camera = ReadCamera(top.Map("render"));
   top.Finish();
   return config;
 }

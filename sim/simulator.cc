@@ -79,6 +79,7 @@ void Simulator::Run() {
                         {&command_, 1});
     plant_->ApplyCommand({&command_, 1});
     RecordRow(t, reference, output);
+    if (k == 0) MaybeFrame();  // the frame at t = 0 shows the first row
     if (k == control_steps) break;
     for (int s = 0; s < time.substeps; ++s) {
       const double t_physics = static_cast<double>(physics_steps_) * time.physics_step_s;
@@ -86,8 +87,26 @@ void Simulator::Run() {
       plant_->StepPhysics(time.physics_step_s);
       ++physics_steps_;
       plant_->PostStep(static_cast<double>(physics_steps_) * time.physics_step_s);
+      MaybeFrame();
     }
   }
+}
+
+void Simulator::SetFrameHook(double interval_s, std::function<void(double)> frame) {
+  frame_interval_s_ = interval_s;
+  frame_ = std::move(frame);
+  frames_ = 0;
+  next_frame_step_ = 0;
+}
+
+void Simulator::MaybeFrame() {
+  if (!frame_ || physics_steps_ != next_frame_step_) return;
+  const double dt = config_.time.physics_step_s;
+  frame_(static_cast<double>(physics_steps_) * dt);
+  ++frames_;
+  next_frame_step_ = std::lround(static_cast<double>(frames_) * frame_interval_s_ / dt);
+  // Frames closer than a physics step would fall on the same step: take the next one.
+  if (next_frame_step_ <= physics_steps_) next_frame_step_ = physics_steps_ + 1;
 }
 
 void Simulator::RecordRow(double time_s, double reference, double output) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,10 +13,10 @@
 
 namespace gearsim::sim {
 
-/// The plant, controller and recorder of one run, built from a scenario. Owns its Bullet world.
 /// The scene's controller, as the simulator runs it.
 std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& config);
 
+/// The plant, controller and recorder of one run, built from a scenario. Owns its Bullet world.
 class Simulator {
  public:
   explicit Simulator(const ScenarioConfig& config);
@@ -25,6 +26,11 @@ class Simulator {
   /// controller, hold its command over `substeps` physics steps (plant ODEs, one Bullet step,
   /// read back), record one row. Throws SimulationError when the state stops being finite.
   void Run();
+
+  /// Calls `frame(t)` at t = 0 and then every `interval_s` of simulated time, each time on the
+  /// physics step k = round(i interval / dt) (integer counts: no drift), after that step.
+  void SetFrameHook(double interval_s, std::function<void(double time_s)> frame);
+  const models::Plant& plant() const { return *plant_; }
 
   const Recorder& recorder() const { return recorder_; }
   long physics_steps() const { return physics_steps_; }
@@ -46,6 +52,12 @@ class Simulator {
   std::vector<double> controller_input_;  // the loop output, or the true state (dims > 1)
   double command_ = 0.0;
   long physics_steps_ = 0;
+  double frame_interval_s_ = 0.0;
+  std::function<void(double)> frame_;
+  long frames_ = 0;
+  long next_frame_step_ = 0;
+
+  void MaybeFrame();
 };
 
 }  // namespace gearsim::sim

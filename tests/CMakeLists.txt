@@ -32,3 +32,11 @@ elseif(GEARSIM_REQUIRE_OCTAVE)
 else()
   message(STATUS "octave not found: the Octave cross-check is not part of this build")
 endif()
+
+gearsim_add_test(render_test
+  SOURCES render/meshes_test.cc render/render_test.cc
+  DEPS gearsim_sim gearsim_render)
+if(GEARSIM_BUILD_TESTS)
+  target_compile_definitions(render_test PRIVATE
+                             GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+endif()

@@ -124,6 +124,7 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
       {"reference={type: steps, steps: [{time_s: 1, value_deg: 10}]}"},
       {"reference={type: sine, amplitude_deg: 5, offset_deg: 1, frequency_Hz: 1}"},
       {"plant.meshes.motor_load.law=elastic", "plant.meshes.motor_load.stiffness_Nm_per_rad=10"},
+      {"render={camera: front, eye_m: [0, 0, 0.1], target_m: [0, 0, 0], field_of_view_deg: 30}"},
   };
   for (const auto& sets : variants) {
     const std::string scene = testing::ScenePath("servo_pid_backlash.yaml");

@@ -1,0 +1,103 @@
+// Frames per second of the renderer (draw + readback) and of draw + H.264 encode, at 640x480 and
+// 1280x720, on the servo scene (three 40-tooth gears, about 10k triangles), and the whole export
+// of the 5 s servo run at 30 fps, 1280x720 (simulation + render + encode).
+//
+//   build/bench/render_bench
+//   GEARSIM_BENCH_DEFAULT_MALLOC=1 build/bench/render_bench   # without the mmap-threshold fix
+// Counter fps = frames per wall second.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "render/renderer.h"
+#include "render/video_encoder.h"
+#include "sim/scenario_loader.h"
+#include "sim/simulator.h"
+#include "sim/video_export.h"
+
+namespace {
+
+using namespace gearsim;
+
+bool MallocFix() { return std::getenv("GEARSIM_BENCH_DEFAULT_MALLOC") == nullptr; }
+
+sim::ScenarioConfig Scene(double duration_s) {
+  return sim::LoadScenario(std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid_backlash.yaml",
+                           {"simulation.duration_s=" + std::to_string(duration_s)});
+}
+
+// The servo 0.1 s into its step and a renderer of the benchmark's size.
+struct Fixture {
+  sim::ScenarioConfig config = Scene(1.1);
+  sim::Simulator simulator{config};
+  render::Snapshot snapshot;
+  render::RenderOptions options;
+  std::unique_ptr<render::Renderer> renderer;
+  render::Camera camera;
+
+  explicit Fixture(const benchmark::State& state) {
+    simulator.Run();
+    snapshot = sim::SnapshotOf(config, simulator, config.time.duration_s);
+    options.width = static_cast<int>(state.range(0));
+    options.height = static_cast<int>(state.range(1));
+    options.malloc_fix = MallocFix();
+    renderer = std::make_unique<render::Renderer>(options);
+  }
+  // The next frame: the gears turned a little.
+  render::Image Next() {
+    for (auto& shape : snapshot.shapes) shape.angle_rad += 0.01;
+    return renderer->Draw(snapshot, camera);
+  }
+};
+
+void BM_DrawReadback(benchmark::State& state) {
+  Fixture f(state);
+  long frames = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.Next());
+    ++frames;
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DrawReadback)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_DrawEncode(benchmark::State& state) {
+  Fixture f(state);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "gearsim_bench.mp4";
+  long frames = 0;
+  for (auto _ : state) {
+    render::VideoEncoder encoder(path, {f.options.width, f.options.height, 30, 23, "veryfast"});
+    for (int i = 0; i < 60; ++i) encoder.Push(f.Next());
+    encoder.Finish();
+    frames += 60;
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DrawEncode)
+    ->Args({640, 480})
+    ->Args({1280, 720})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+
+// The target: a 5 s servo run exported at 30 fps, 1280x720, in under 5 s of wall time.
+void BM_ExportServoRun(benchmark::State& state) {
+  const auto config = Scene(5.0);
+  sim::ExportOptions options;
+  options.video = std::filesystem::temp_directory_path() / "gearsim_bench_run.mp4";
+  for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenarioWithPictures(config, options));
+}
+BENCHMARK(BM_ExportServoRun)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,58 @@
+#pragma once
+// Draws a Snapshot off-screen: lit, depth-tested, back-face-culled meshes with MSAA, then the
+// HUD (FreeType text and a strip chart of r and y), read back as an RGB image.
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "render/image.h"
+#include "render/snapshot.h"
+
+namespace gearsim::render {
+
+enum class CameraPreset { kFront, kTop, kIso };
+
+/// A preset framed on the snapshot's focus and extent, or an explicit eye and target (m).
+struct Camera {
+  CameraPreset preset = CameraPreset::kIso;
+  std::optional<std::array<double, 3>> eye, target;
+  double field_of_view_deg = 35.0;
+};
+
+struct RenderOptions {
+  int width = 640;
+  int height = 480;
+  int samples = 4;  // MSAA samples (clamped to what the context offers)
+  bool hud = true;
+  std::string font = "";   // empty: kDefaultFont
+  bool malloc_fix = true;  // KeepLargeAllocationsOnTheHeap (off only to measure its effect)
+};
+
+class Renderer {
+ public:
+  /// Creates its own off-screen context. Throws std::runtime_error when OpenGL or the font is not
+  /// available.
+  explicit Renderer(const RenderOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  Image Draw(const Snapshot& snapshot, const Camera& camera);
+  /// The context's description (version, renderer), for reports.
+  std::string Description() const;
+  int samples() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// glibc serves allocations above its mmap threshold with fresh mmap()s; llvmpipe allocates its
+/// large per-frame buffers that way, and the page faults halve the frame rate. Raising the
+/// threshold to its maximum (and the trim threshold with it) keeps them on the heap. Called by
+/// Renderer; returns false if glibc refused.
+bool KeepLargeAllocationsOnTheHeap();
+
+}  // namespace gearsim::render

@@ -1,0 +1,41 @@
+#pragma once
+// H.264 (yuv420p) in MP4 through libavcodec, libswscale and libavformat. Frames are converted and
+// encoded on a second thread, so the simulation and the renderer only wait when it falls behind
+// by more than a few frames.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "render/image.h"
+
+namespace gearsim::render {
+
+struct VideoSettings {
+  int width = 1280, height = 720;  // even, as yuv420p needs
+  int fps = 30;
+  int crf = 23;                     // libx264 constant rate factor, 0..51 (lower: better)
+  std::string preset = "veryfast";  // libx264 speed preset
+};
+
+class VideoEncoder {
+ public:
+  /// Opens `path` (written as path + ".partial" and renamed by Finish). Throws std::runtime_error
+  /// naming the file and the libav error.
+  VideoEncoder(const std::filesystem::path& path, const VideoSettings& settings);
+  ~VideoEncoder();  // without Finish the partial file is removed
+  VideoEncoder(const VideoEncoder&) = delete;
+  VideoEncoder& operator=(const VideoEncoder&) = delete;
+
+  /// Queues one frame of the settings' size; frame i is shown at i / fps.
+  void Push(Image frame);
+  /// Drains the queue, flushes the encoder, writes the trailer and renames the file into place.
+  void Finish();
+  int frames_pushed() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gearsim::render

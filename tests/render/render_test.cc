@@ -1,0 +1,179 @@
+// The renderer on the real plants: golden images, determinism, the pointer read back from the
+// picture, and the MP4 read back with libavformat.
+
+#include <gtest/gtest.h>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+}
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+
+#include "render/image.h"
+#include "render/renderer.h"
+#include "sim/scenario_loader.h"
+#include "sim/simulator.h"
+#include "sim/video_export.h"
+
+namespace gearsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+sim::ScenarioConfig Scene(const std::string& name, std::vector<std::string> sets) {
+  return sim::LoadScenario(std::string(GEARSIM_SOURCE_DIR) + "/scenes/" + name, sets);
+}
+
+// The scene run up to its duration, drawn once.
+Image DrawAtEnd(const sim::ScenarioConfig& config, const RenderOptions& options,
+                CameraPreset preset) {
+  sim::Simulator simulator(config);
+  simulator.Run();
+  Renderer renderer(options);
+  Camera camera;
+  camera.preset = preset;
+  return renderer.Draw(sim::SnapshotOf(config, simulator, config.time.duration_s), camera);
+}
+
+// Golden images: per channel within `tolerance`, and at most `fraction` of the pixels outside
+// it (llvmpipe's rasterization is exact, but a new Mesa may round a few edge pixels otherwise).
+// GEARSIM_UPDATE_GOLDEN=1 (scripts/update_golden.sh) rewrites them instead of comparing.
+void ExpectLikeGolden(const Image& image, const std::string& name) {
+  const fs::path golden = fs::path(GEARSIM_SOURCE_DIR) / "tests/data/golden" / (name + ".png");
+  if (std::getenv("GEARSIM_UPDATE_GOLDEN")) {
+    WritePng(golden, image);
+    GTEST_SKIP() << "rewrote " << golden;
+  }
+  ASSERT_TRUE(fs::exists(golden)) << golden << " is missing: run scripts/update_golden.sh";
+  const Image expected = ReadPng(golden);
+  ASSERT_EQ(expected.width, image.width);
+  ASSERT_EQ(expected.height, image.height);
+  constexpr int kTolerance = 12;
+  constexpr double kFraction = 0.005;
+  Image diff = image;
+  long differing = 0;
+  for (std::size_t p = 0; p < image.rgb.size(); p += 3) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(image.rgb[p + c] - expected.rgb[p + c]));
+    differing += worst > kTolerance;
+    for (int c = 0; c < 3; ++c)
+      diff.rgb[p + c] = static_cast<std::uint8_t>(std::min(255, 4 * worst));
+  }
+  const double fraction = static_cast<double>(differing) / (image.width * image.height);
+  if (fraction > kFraction) {
+    const fs::path out = fs::path(GEARSIM_TEST_OUTPUT_DIR);
+    WritePng(out / (name + ".actual.png"), image);
+    WritePng(out / (name + ".diff.png"), diff);
+    ADD_FAILURE() << name << ": " << 100.0 * fraction << " % of pixels differ by more than "
+                  << kTolerance << "; wrote " << (out / (name + ".actual.png")) << " and the diff";
+  }
+}
+
+RenderOptions Small() {
+  RenderOptions o;
+  o.width = 160;
+  o.height = 120;
+  return o;
+}
+
+TEST(RenderTest, ServoGolden) {
+  ExpectLikeGolden(DrawAtEnd(Scene("servo_pid_backlash.yaml", {"simulation.duration_s=1.1"}),
+                             Small(), CameraPreset::kIso),
+                   "servo_pid_backlash_1.1s");
+}
+
+TEST(RenderTest, MaglevGolden) {
+  ExpectLikeGolden(DrawAtEnd(Scene("maglev_cascade.yaml", {"simulation.duration_s=0.12"}), Small(),
+                             CameraPreset::kFront),
+                   "maglev_cascade_0.12s");
+}
+
+TEST(RenderTest, SameRunSameImage) {
+  const auto config = Scene("servo_pid_backlash.yaml", {"simulation.duration_s=1.05"});
+  EXPECT_TRUE(DrawAtEnd(config, Small(), CameraPreset::kIso) ==
+              DrawAtEnd(config, Small(), CameraPreset::kIso));
+}
+
+// The red pointer on the load gear, found in a front view without the HUD, points where the
+// simulation's load angle says (the load gear sits at the image centre for equal wheels).
+TEST(RenderTest, PointerInTheImageIsTheLoadAngle) {
+  for (const char* t : {"1.03", "1.2", "2.0"}) {
+    const auto config = Scene("servo_pid.yaml", {std::string("simulation.duration_s=") + t});
+    sim::Simulator simulator(config);
+    simulator.Run();
+    RenderOptions options;
+    options.width = 320;
+    options.height = 240;
+    options.hud = false;
+    Renderer renderer(options);
+    Camera camera;
+    camera.preset = CameraPreset::kFront;
+    const Image image =
+        renderer.Draw(sim::SnapshotOf(config, simulator, config.time.duration_s), camera);
+    double sx = 0.0, sy = 0.0;
+    long n = 0;
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
+        if (p[0] > 140 && p[1] < 70 && p[2] < 70) {
+          sx += x + 0.5 - 0.5 * image.width;
+          sy += 0.5 * image.height - (y + 0.5);
+          ++n;
+        }
+      }
+    }
+    ASSERT_GT(n, 20) << t;
+    const double measured = std::atan2(sy, sx);
+    const double load = simulator.recorder().Column("load_gear.angle_rad").back();
+    const double expected = std::remainder(load, 2.0 * std::numbers::pi);
+    EXPECT_NEAR(std::remainder(measured - expected, 2.0 * std::numbers::pi), 0.0,
+                3.0 * std::numbers::pi / 180.0)
+        << "t = " << t;
+  }
+}
+
+// The MP4 as a player sees it: H.264, yuv420p, the size, 30 fps x 0.5 s = 15 frames, 0.5 s.
+TEST(RenderTest, VideoOpensWithLibavformat) {
+  const fs::path path = fs::path(GEARSIM_TEST_OUTPUT_DIR) / "servo_short.mp4";
+  fs::remove(path);
+  sim::ExportOptions options;
+  options.video = path;
+  options.video_settings = {160, 120, 30, 23, "veryfast"};
+  sim::ExportStats stats;
+  sim::RunScenarioWithPictures(Scene("servo_pid.yaml", {"simulation.duration_s=0.5"}), options,
+                               &stats);
+  EXPECT_EQ(stats.frames, 15);
+  AVFormatContext* format = nullptr;
+  ASSERT_EQ(avformat_open_input(&format, path.c_str(), nullptr, nullptr), 0);
+  ASSERT_GE(avformat_find_stream_info(format, nullptr), 0);
+  ASSERT_EQ(format->nb_streams, 1u);
+  const AVCodecParameters* p = format->streams[0]->codecpar;
+  EXPECT_EQ(p->codec_id, AV_CODEC_ID_H264);
+  EXPECT_EQ(p->width, 160);
+  EXPECT_EQ(p->height, 120);
+  EXPECT_EQ(p->format, AV_PIX_FMT_YUV420P);
+  int packets = 0;
+  AVPacket* packet = av_packet_alloc();
+  while (av_read_frame(format, packet) >= 0) {
+    packets += packet->stream_index == 0;
+    av_packet_unref(packet);
+  }
+  av_packet_free(&packet);
+  EXPECT_EQ(packets, 15);
+  EXPECT_NEAR(format->duration / static_cast<double>(AV_TIME_BASE), 0.5, 1e-3);
+  avformat_close_input(&format);
+}
+
+TEST(RenderTest, RefusesAnOddVideoSize) {
+  EXPECT_THROW(VideoEncoder("/tmp/never.mp4", {161, 120, 30, 23, "veryfast"}), std::runtime_error);
+  EXPECT_FALSE(fs::exists("/tmp/never.mp4"));
+  EXPECT_FALSE(fs::exists("/tmp/never.mp4.partial"));
+}
+
+}  // namespace
+}  // namespace gearsim::render
