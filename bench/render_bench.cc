@@ -4,6 +4,7 @@
 //
 //   build/bench/render_bench
 //   GEARSIM_BENCH_DEFAULT_MALLOC=1 build/bench/render_bench   # without the mmap-threshold fix
+//   GEARSIM_BENCH_SAMPLES=0 build/bench/render_bench          # MSAA samples (default 4)
 // Counter fps = frames per wall second.
 
 #include <benchmark/benchmark.h>
@@ -44,6 +45,8 @@ struct Fixture {
     options.width = static_cast<int>(state.range(0));
     options.height = static_cast<int>(state.range(1));
     options.malloc_fix = MallocFix();
+    if (const char* samples = std::getenv("GEARSIM_BENCH_SAMPLES"))
+      options.samples = std::atoi(samples);
     renderer = std::make_unique<render::Renderer>(options);
   }
   // The next frame: the gears turned a little.
@@ -94,6 +97,8 @@ void BM_ExportServoRun(benchmark::State& state) {
   const auto config = Scene(5.0);
   sim::ExportOptions options;
   options.video = std::filesystem::temp_directory_path() / "gearsim_bench_run.mp4";
+  if (const char* samples = std::getenv("GEARSIM_BENCH_SAMPLES"))
+    options.samples = std::atoi(samples);
   for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenarioWithPictures(config, options));
 }
 BENCHMARK(BM_ExportServoRun)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);

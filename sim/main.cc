@@ -42,7 +42,7 @@ int Guarded(const std::function<int()>& command) {
 // What `run` draws, when it draws: --video, --frames and their settings.
 struct PictureOptions {
   std::string video, frames, size = "1280x720", camera;
-  int fps = 30, crf = 23;
+  int fps = 30, crf = 23, samples = 4;
   std::string preset = "veryfast";
   double slow_motion = 1.0;
 };
@@ -65,6 +65,8 @@ gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
   if (p.crf < 0 || p.crf > 51) throw ConfigError("--crf", "crf", "expected 0..51");
   if (!(p.slow_motion > 0.0)) throw ConfigError("--slow-motion", "slow_motion", "expected > 0");
   e.slow_motion = p.slow_motion;
+  if (p.samples < 0 || p.samples > 16) throw ConfigError("--samples", "samples", "expected 0..16");
+  e.samples = p.samples;
   e.camera = config.camera;
   if (p.camera == "front") e.camera.preset = gearsim::render::CameraPreset::kFront;
   if (p.camera == "top") e.camera.preset = gearsim::render::CameraPreset::kTop;
@@ -267,6 +269,9 @@ int main(int argc, char** argv) {
   run->add_option("--size", pictures.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   run->add_option("--slow-motion", pictures.slow_motion,
                   "Video seconds per simulated second (10: 0.1 s of run fills 1 s of video)")
+      ->capture_default_str();
+  run->add_option("--samples", pictures.samples,
+                  "MSAA samples per pixel (0: none; on llvmpipe 4x costs about 3x the frame time)")
       ->capture_default_str();
   run->add_option("--crf", pictures.crf, "libx264 quality, 0..51 (lower: better, larger)")
       ->capture_default_str();

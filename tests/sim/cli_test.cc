@@ -153,6 +153,25 @@ TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
   EXPECT_FALSE(fs::exists(scene));
 }
 
+// --video end to end: the MP4 and the run's outputs appear; a bad size writes nothing at all.
+TEST(CliTest, RunWritesAVideoOrNothing) {
+  const fs::path out = FreshDir("video");
+  const Result r = RunCli(
+      "run scenes/servo_pid.yaml --set simulation.duration_s=0.2 --size 160x120 "
+      "--video " +
+      (out / "v.mp4").string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GT(fs::file_size(out / "v.mp4"), 1000u);
+  EXPECT_TRUE(fs::exists(out / "metrics.json"));
+  EXPECT_NE(r.output.find("frames     6 ("), std::string::npos) << r.output;  // 0.2 s x 30 fps
+  const fs::path bad = FreshDir("video_bad");
+  const Result b = RunCli("run scenes/servo_pid.yaml --size 161x120 --video " +
+                          (bad / "v.mp4").string() + " --out " + bad.string());
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_EQ(b.output, "error: --size 161x120: size: expected WIDTHxHEIGHT, even, e.g. 1280x720\n");
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 TEST(CliTest, HelpTeachesTheUsage) {
   const Result top = RunCli("--help");
   EXPECT_EQ(top.exit_code, 0);
