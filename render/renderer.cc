@@ -181,6 +181,7 @@ struct Renderer::Impl {
   GlyphAtlas atlas;
   GLuint atlas_texture = 0;
   GLuint overlay_vao = 0, overlay_vbo = 0;
+  std::vector<std::uint8_t> readback;  // RGBA, bottom row first
 
   explicit Impl(const RenderOptions& o)
       : options(o),
@@ -389,15 +390,20 @@ struct Renderer::Impl {
     Image image;
     image.width = options.width;
     image.height = options.height;
-    std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(options.width) * options.height *
-                                        3);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, options.width, options.height, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data());
-    image.rgb.resize(bottom_up.size());
-    const std::size_t row = static_cast<std::size_t>(options.width) * 3;
+    // RGBA is llvmpipe's own layout, so the read is a copy; alpha is dropped while flipping rows.
+    readback.resize(static_cast<std::size_t>(options.width) * options.height * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, options.width, options.height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    image.rgb.resize(static_cast<std::size_t>(options.width) * options.height * 3);
     for (int y = 0; y < options.height; ++y) {
-      std::copy_n(bottom_up.data() + (options.height - 1 - y) * row, row,
-                  image.rgb.data() + y * row);
+      const std::uint8_t* source =
+          readback.data() + static_cast<std::size_t>(options.height - 1 - y) * options.width * 4;
+      std::uint8_t* target = image.rgb.data() + static_cast<std::size_t>(y) * options.width * 3;
+      for (int x = 0; x < options.width; ++x, source += 4, target += 3) {
+        target[0] = source[0];
+        target[1] = source[1];
+        target[2] = source[2];
+      }
     }
     if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL: error while drawing");
     return image;

@@ -11,6 +11,8 @@ extern "C" {
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "render/image.h"
@@ -93,10 +95,21 @@ TEST(RenderTest, MaglevGolden) {
                    "maglev_cascade_0.12s");
 }
 
-TEST(RenderTest, SameRunSameImage) {
+std::string Bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Two runs, two renderers: the same pixels and byte-identical PNG files.
+TEST(RenderTest, SameRunSamePng) {
   const auto config = Scene("servo_pid_backlash.yaml", {"simulation.duration_s=1.05"});
-  EXPECT_TRUE(DrawAtEnd(config, Small(), CameraPreset::kIso) ==
-              DrawAtEnd(config, Small(), CameraPreset::kIso));
+  const fs::path out(GEARSIM_TEST_OUTPUT_DIR);
+  const Image first = DrawAtEnd(config, Small(), CameraPreset::kIso);
+  const Image second = DrawAtEnd(config, Small(), CameraPreset::kIso);
+  EXPECT_TRUE(first == second);
+  WritePng(out / "same_run_1.png", first);
+  WritePng(out / "same_run_2.png", second);
+  EXPECT_EQ(Bytes(out / "same_run_1.png"), Bytes(out / "same_run_2.png"));
 }
 
 // The red pointer on the load gear, found in a front view without the HUD, points where the
