@@ -90,9 +90,11 @@ std::string YamlMap::LocationOf(const std::string& key) const {
     const std::size_t dot = key.find('.', begin);
     const std::string part = key.substr(begin, dot == std::string::npos ? dot : dot - begin);
     if (!node[part]) break;
-    node = node[part];
+    // reset() rebinds the handle; `node = ...` would overwrite the node it refers to (yaml-cpp's
+    // assignment writes through), corrupting the document.
+    node.reset(node[part]);
     path = path.empty() ? part : path + "." + part;
-    deepest = node;
+    deepest.reset(node);
     deepest_path = path;
     if (dot == std::string::npos) break;
     begin = dot + 1;
