@@ -1,14 +1,18 @@
 // The gearsim command line.
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "sim/analysis.h"
+#include "sim/batch.h"
 #include "sim/core/errors.h"
 #include "sim/design.h"
 #include "sim/loop_response.h"
@@ -140,6 +144,40 @@ int DesignCommand(const std::string& scene, const std::vector<std::string>& over
     std::cout << "\nverify: the Bullet run of the designed scene\n"
               << sim::Summary(designed, result);
     return result.metrics.passed ? 0 : kExitSpecsNotMet;
+  });
+}
+
+// A progress bar on a terminal, plain lines otherwise: done/total, rate, ETA.
+void ShowProgress(std::size_t done, std::size_t total,
+                  std::chrono::steady_clock::time_point start) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double rate = done / std::max(elapsed, 1e-9);
+  const double eta = rate > 0 ? (total - done) / rate : 0.0;
+  if (isatty(STDERR_FILENO)) {
+    const int width = 30, filled = static_cast<int>(width * done / std::max<std::size_t>(total, 1));
+    std::cerr << fmt::format("\r[{}{}] {}/{}  {:.2f} runs/s  ETA {:.0f} s ",
+                             std::string(filled, '='), std::string(width - filled, ' '), done,
+                             total, rate, eta)
+              << (done == total ? "\n" : "") << std::flush;
+  } else {
+    std::cerr << fmt::format("{}/{} done, {:.2f} runs/s, ETA {:.0f} s\n", done, total, rate, eta);
+  }
+}
+
+int BatchCommand(const std::string& sweep_file, const std::string& out, int jobs) {
+  using namespace gearsim;
+  return Guarded([&] {
+    const sim::Sweep sweep = sim::LoadSweep(sweep_file);
+    const auto start = std::chrono::steady_clock::now();
+    sim::BatchOptions options{
+        out, jobs, [&](std::size_t done, std::size_t total) { ShowProgress(done, total, start); }};
+    const sim::BatchCounts c = sim::RunBatch(sweep, options);
+    std::cout << fmt::format(
+        "{} points: {} ok, {} spec_failed, {} diverged, {} error ({} already done)\n"
+        "wrote      {}/summary.csv, {}/manifest.json\n",
+        c.total, c.ok, c.spec_failed, c.diverged, c.error, c.skipped, out, out);
+    return 0;
   });
 }
 
@@ -312,6 +350,16 @@ int main(int argc, char** argv) {
                    gearsim::sim::DesignKind::kIntegral, "scenes/servo_integral.yaml",
                    integral_design);
 
+  std::string sweep_file, batch_out = "out/batch";
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* batch = app.add_subcommand(
+      "batch",
+      "Run every point of a sweep file in parallel processes; resumable (finished points are "
+      "kept in DIR/runs/), writes DIR/summary.csv and DIR/manifest.json.");
+  batch->add_option("sweep", sweep_file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  batch->add_option("-j,--jobs", jobs, "Worker processes")->capture_default_str();
+  batch->add_option("--out", batch_out, "Output folder")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -319,6 +367,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitConfigError;
   }
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures);
+  if (batch->parsed()) return BatchCommand(sweep_file, batch_out, jobs);
   if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json, bode);
   for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
     if (o->command->parsed()) {
