@@ -77,6 +77,13 @@ void Pid::Record(SignalSink& sink) const {
   sink.Add("controller.integral_V", integral_);
 }
 
+TransferFunction PidTransferFunction(const PidParams& p) {
+  const double tau = p.derivative_filter_s;
+  const Polynomial num =
+      Add(Add(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
+  return {num, Multiply({1.0, 0.0}, {tau, 1.0})};
+}
+
 StateSpace DiscretePidModel(const PidParams& params, double period_s) {
   // d_k = a d_{k-1} + c (e_k - e_{k-1}), a = tau / (tau + T), c = kd / (tau + T);
   // u_k = kp e_k + I_k + d_k;  I_{k+1} = I_k + T ki e_k.

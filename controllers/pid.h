@@ -60,6 +60,9 @@ class Pid final : public Controller {
   double saturated_ = 0.0;
 };
 
+/// The continuous controller kp + ki/s + kd s / (1 + tau_L s), for the linear analysis.
+TransferFunction PidTransferFunction(const PidParams& params);
+
 /// Pid's update as a discrete LTI model from e to u, valid while the output is not saturated:
 /// state [integral, derivative_prev, e_prev]. For analysis of the sampled loop.
 StateSpace DiscretePidModel(const PidParams& params, double period_s);

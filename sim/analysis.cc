@@ -42,14 +42,6 @@ nlohmann::json Matrix(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-// The continuous PID as a transfer function: kp + ki/s + kd s / (1 + tau s).
-TransferFunction PidTransferFunction(const controllers::PidParams& p) {
-  const double tau = p.derivative_filter_s;
-  const Polynomial num =
-      Add(Add(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
-  return {num, Multiply({1.0, 0.0}, {tau, 1.0})};
-}
-
 // Every gain and phase crossover of L between w_min and w_max, with its margin.
 void AddMargins(nlohmann::json& j, const std::function<std::complex<double>(double)>& loop,
                 double w_min, double w_max) {
@@ -238,7 +230,8 @@ nlohmann::json AnalyzeServo(const ScenarioConfig& config) {
       {"potentiometer", controllers::NumericalRank(controllers::ObservabilityMatrix(a, c))}};
   const ControllerConfig& ctl = config.controller;
   TransferFunction controller;
-  if (ctl.kind == ControllerConfig::Kind::kPid) controller = PidTransferFunction(ctl.pid);
+  if (ctl.kind == ControllerConfig::Kind::kPid)
+    controller = controllers::PidTransferFunction(ctl.pid);
   if (ctl.kind == ControllerConfig::Kind::kTransferFunction) controller = ctl.transfer_function;
   if (!controller.den.empty()) {
     j["controller_tf"] = {{"num", controller.num}, {"den", controller.den}};

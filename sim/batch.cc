@@ -61,10 +61,6 @@ nlohmann::json RunPoint(const Sweep& sweep, const SweepPoint& point) {
   return r;
 }
 
-void WriteAtomically(const fs::path& path, const std::string& text) {
-  WriteFileAtomically(path, text);
-}
-
 // The file a point's result lives in: keyed by its resolved scenario, so a changed base scene
 // or axis value is a new point, and a rerun finds what is done.
 std::string KeyOf(const Sweep& sweep, const SweepPoint& point) {
@@ -121,7 +117,7 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
       r["reason"] = WIFSIGNALED(status)
                         ? fmt::format("the run crashed (signal {})", WTERMSIG(status))
                         : fmt::format("the run exited with {}", WEXITSTATUS(status));
-      WriteAtomically(file, r.dump() + "\n");
+      WriteFileAtomically(file, r.dump() + "\n");
     }
     ++done;
     if (options.progress) options.progress(done, counts.total);
@@ -134,8 +130,8 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
       if (pid == 0) {
         int code = 0;
         try {
-          WriteAtomically(runs / (keys[index] + ".json"),
-                          RunPoint(sweep, sweep.points[index]).dump() + "\n");
+          WriteFileAtomically(runs / (keys[index] + ".json"),
+                              RunPoint(sweep, sweep.points[index]).dump() + "\n");
         } catch (...) {
           code = 1;
         }
@@ -176,7 +172,7 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
     csv += fmt::format("{}\n", row);
     timings.push_back({{"index", p.index}, {"wall_s", r.value("wall_s", 0.0)}});
   }
-  WriteAtomically(options.out / "summary.csv", csv);
+  WriteFileAtomically(options.out / "summary.csv", csv);
   nlohmann::json manifest;
   manifest["sweep"] = sweep.file;
   manifest["base_scene"] = sweep.base_scene;
@@ -190,7 +186,7 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   manifest["finished"] = Now();
   manifest["jobs"] = options.jobs;
   manifest["wall_s_per_point"] = timings;
-  WriteAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
+  WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
   return counts;
 }
 

@@ -18,16 +18,6 @@ using controllers::TransferFunction;
 
 StateSpace Continuous(const TransferFunction& tf) { return controllers::Realize(tf); }
 
-StateSpace PidContinuous(const controllers::PidParams& p) {
-  // kp + ki / s + kd s / (1 + tau s)
-  const double tau = p.derivative_filter_s;
-  const controllers::Polynomial num =
-      controllers::Add(controllers::Add(controllers::Multiply({p.kp, 0.0}, {tau, 1.0}),
-                                        controllers::Multiply({p.ki}, {tau, 1.0})),
-                       {p.kd, 0.0, 0.0});
-  return Continuous({num, controllers::Multiply({1.0, 0.0}, {tau, 1.0})});
-}
-
 // 1 + H: the same model with D + 1.
 StateSpace PlusOne(StateSpace s) {
   s.d(0, 0) += 1.0;
@@ -46,7 +36,7 @@ void Controllers(const ScenarioConfig& config, StateSpace& continuous, SampledCo
   const double t = config.time.control_period_s;
   switch (c.kind) {
     case ControllerConfig::Kind::kPid:
-      continuous = PidContinuous(c.pid);
+      continuous = Continuous(controllers::PidTransferFunction(c.pid));
       sampled.from_minus_y = controllers::DiscretePidModel(c.pid, t);
       break;
     case ControllerConfig::Kind::kTransferFunction:
