@@ -165,18 +165,41 @@ void ShowProgress(std::size_t done, std::size_t total,
   }
 }
 
-int BatchCommand(const std::string& sweep_file, const std::string& out, int jobs) {
+void PrintCounts(const gearsim::sim::BatchCounts& c, const std::string& out) {
+  std::cout << fmt::format(
+      "{} points: {} ok, {} spec_failed, {} diverged, {} error ({} already done)\n"
+      "wrote      {}/summary.csv, {}/manifest.json\n",
+      c.total, c.ok, c.spec_failed, c.diverged, c.error, c.skipped, out, out);
+}
+
+struct BatchArguments {
+  std::string sweep_file, out = "out/batch", shard = "1/1";
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool save_runs = false;
+};
+
+int BatchCommand(const BatchArguments& a) {
   using namespace gearsim;
   return Guarded([&] {
-    const sim::Sweep sweep = sim::LoadSweep(sweep_file);
+    sim::BatchOptions options;
+    options.shard = sim::ParseShard(a.shard);
+    const sim::Sweep sweep = sim::LoadSweep(a.sweep_file);
     const auto start = std::chrono::steady_clock::now();
-    sim::BatchOptions options{
-        out, jobs, [&](std::size_t done, std::size_t total) { ShowProgress(done, total, start); }};
-    const sim::BatchCounts c = sim::RunBatch(sweep, options);
-    std::cout << fmt::format(
-        "{} points: {} ok, {} spec_failed, {} diverged, {} error ({} already done)\n"
-        "wrote      {}/summary.csv, {}/manifest.json\n",
-        c.total, c.ok, c.spec_failed, c.diverged, c.error, c.skipped, out, out);
+    options.out = a.out;
+    options.jobs = a.jobs;
+    options.save_runs = a.save_runs;
+    options.progress = [&](std::size_t done, std::size_t total) {
+      ShowProgress(done, total, start);
+    };
+    PrintCounts(sim::RunBatch(sweep, options), a.out);
+    return 0;
+  });
+}
+
+int MergeCommand(const std::vector<std::string>& dirs, const std::string& out) {
+  using namespace gearsim;
+  return Guarded([&] {
+    PrintCounts(sim::MergeBatches({dirs.begin(), dirs.end()}, out), out);
     return 0;
   });
 }
@@ -350,15 +373,30 @@ int main(int argc, char** argv) {
                    gearsim::sim::DesignKind::kIntegral, "scenes/servo_integral.yaml",
                    integral_design);
 
-  std::string sweep_file, batch_out = "out/batch";
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  BatchArguments b;
   CLI::App* batch = app.add_subcommand(
       "batch",
       "Run every point of a sweep file in parallel processes; resumable (finished points are "
       "kept in DIR/runs/), writes DIR/summary.csv and DIR/manifest.json.");
-  batch->add_option("sweep", sweep_file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
-  batch->add_option("-j,--jobs", jobs, "Worker processes")->capture_default_str();
-  batch->add_option("--out", batch_out, "Output folder")->capture_default_str();
+  batch->add_option("sweep", b.sweep_file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  batch->add_option("-j,--jobs", b.jobs, "Worker processes")->capture_default_str();
+  batch->add_option("--out", b.out, "Output folder")->capture_default_str();
+  batch
+      ->add_option("--shard", b.shard,
+                   "Run only share K of N (points i with i % N == K-1); join with merge")
+      ->capture_default_str();
+  batch->add_flag("--save-runs", b.save_runs,
+                  "Also write DIR/runs/<hash>/timeseries.csv and metrics.json per point");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out = "out/merged";
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "Join the folders of a sharded batch (gearsim batch --shard K/N) into one: result files, "
+      "summary.csv as an unsharded batch writes it, manifest.json. Fails, writing nothing, if a "
+      "point is missing or a folder is from another sweep.");
+  merge->add_option("dirs", merge_dirs, "Batch folders")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("--out", merge_out, "Output folder")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -367,7 +405,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitConfigError;
   }
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures);
-  if (batch->parsed()) return BatchCommand(sweep_file, batch_out, jobs);
+  if (batch->parsed()) return BatchCommand(b);
+  if (merge->parsed()) return MergeCommand(merge_dirs, merge_out);
   if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json, bode);
   for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
     if (o->command->parsed()) {

@@ -1,6 +1,7 @@
 #include "sim/run.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -41,7 +42,8 @@ nlohmann::json Optional(const std::optional<double>& value) {
 }  // namespace
 
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content) {
-  const std::filesystem::path temporary = path.string() + ".partial";
+  // The writer's pid in the temporary name: shards of a batch on a shared folder never collide.
+  const std::filesystem::path temporary = path.string() + fmt::format(".partial.{}", getpid());
   {
     std::ofstream out(temporary, std::ios::binary);
     out << content;
@@ -51,6 +53,13 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
 }
 
 const char* Version() { return GEARSIM_VERSION; }
+
+nlohmann::json BuildInfo() {
+  return {{"build_type", GEARSIM_BUILD_TYPE},
+          {"compiler", GEARSIM_COMPILER},
+          {"cxx_flags", GEARSIM_CXX_FLAGS},
+          {"sanitize", GEARSIM_SANITIZERS}};
+}
 
 namespace {
 
@@ -118,14 +127,17 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   return result;
 }
 
-std::string InputHash(const ScenarioConfig& config) {
+std::string HashText(const std::string& text) {
   std::uint64_t hash = 1469598103934665603ull;
-  const std::string text = config.resolved_yaml + "\ngearsim " + Version();
   for (const unsigned char c : text) {
     hash ^= c;
     hash *= 1099511628211ull;
   }
   return fmt::format("{:016x}", hash);
+}
+
+std::string InputHash(const ScenarioConfig& config) {
+  return HashText(config.resolved_yaml + "\ngearsim " + Version());
 }
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {

@@ -26,6 +26,8 @@ RunResult RunScenario(const ScenarioConfig& config);
 /// The result of a finished simulation: its record, metrics and events.
 RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator);
 
+/// FNV-1a 64 of `text` as 16 hex digits.
+std::string HashText(const std::string& text);
 /// FNV-1a 64 of the resolved scenario text and the gearsim version, as 16 hex digits.
 std::string InputHash(const ScenarioConfig& config);
 
@@ -44,5 +46,7 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result);
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
 
 const char* Version();
+/// How this binary was built: build type, compiler, flags, sanitizers (for batch manifests).
+nlohmann::json BuildInfo();
 
 }  // namespace gearsim::sim
