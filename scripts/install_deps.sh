@@ -8,6 +8,8 @@ packages=(
   octave octave-control  # the independent cross-check of the linear analysis (tests/octave)
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
   libfreetype-dev fonts-dejavu-core  # off-screen rendering, video, PNG, HUD text
+  gnuplot-nox  # the backlash study's plots (PNG and SVG)
+  slurm-wlm munge  # the job-array scripts' test on a one-node cluster (tests/slurm)
 )
 missing=()
 for p in "${packages[@]}"; do

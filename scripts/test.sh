@@ -3,5 +3,5 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/install_deps.sh"
-"$root/scripts/build.sh" "$root/build" -DGEARSIM_REQUIRE_OCTAVE=ON
+"$root/scripts/build.sh" "$root/build" -DGEARSIM_REQUIRE_OCTAVE=ON -DGEARSIM_REQUIRE_SLURM=ON
 ctest --test-dir "$root/build" --output-on-failure --parallel "$(nproc)" --timeout 300

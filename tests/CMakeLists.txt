@@ -41,3 +41,13 @@ if(GEARSIM_BUILD_TESTS)
   target_compile_definitions(render_test PRIVATE
                              GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 endif()
+
+# A one-node Slurm cluster runs a sweep as a job array and merges it (tests/slurm/).
+option(GEARSIM_REQUIRE_SLURM "Fail the Slurm test instead of skipping it without Slurm (CI)" OFF)
+if(GEARSIM_BUILD_TESTS)
+  add_test(NAME SlurmJobArray
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/job_array_test.sh $<TARGET_FILE:gearsim>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(SlurmJobArray PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL ON
+                       ENVIRONMENT "GEARSIM_REQUIRE_SLURM=$<BOOL:${GEARSIM_REQUIRE_SLURM}>")
+endif()
