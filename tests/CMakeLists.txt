@@ -2,7 +2,7 @@ gearsim_add_test(controllers_test
   SOURCES controllers/pid_test.cc controllers/pid_design_test.cc
           controllers/transfer_function_test.cc controllers/lti_controller_test.cc
           controllers/linear_analysis_test.cc controllers/pole_placement_test.cc
-          controllers/state_feedback_test.cc
+          controllers/state_feedback_test.cc controllers/describing_function_test.cc
   DEPS gearsim_controllers gearsim_models)
 gearsim_add_test(models_test
   SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
@@ -13,7 +13,7 @@ gearsim_add_test(sim_test
   SOURCES sim/closed_loop_test.cc sim/metrics_test.cc sim/scenario_loader_test.cc sim/cli_test.cc
           sim/reference_test.cc sim/maglev_loop_test.cc sim/analysis_test.cc
           sim/state_feedback_loop_test.cc sim/design_test.cc sim/numeric_linearization_test.cc sim/sweep_test.cc
-          sim/batch_test.cc
+          sim/batch_test.cc sim/limit_cycle_test.cc
   DEPS gearsim_sim)
 add_dependencies(sim_test gearsim)
 
