@@ -190,6 +190,7 @@ struct GearTrain::Impl {
   std::array<double, kMeshes> coefficient_driver{};  // d(delta)/d(q_driver), physical q
   std::array<double, kMeshes> coefficient_driven{};
   double motor_torque_Nm = 0.0;
+  double load_torque_Nm = 0.0;
   double last_dt_s = 1.0;
 
   ~Impl() {
@@ -283,6 +284,7 @@ GearTrain::GearTrain(const GearTrainParams& params)
 GearTrain::~GearTrain() = default;
 
 void GearTrain::SetMotorTorque(double torque_Nm) { impl_->motor_torque_Nm = torque_Nm; }
+void GearTrain::SetLoadTorque(double torque_Nm) { impl_->load_torque_Nm = torque_Nm; }
 
 void GearTrain::PreStep() {
   Impl& s = *impl_;
@@ -290,7 +292,8 @@ void GearTrain::PreStep() {
   const int load = Index(Body::kLoadGear);
   s.body->addJointTorque(rotor, s.sense[rotor] * s.motor_torque_Nm -
                                     params_.rotor_friction_Nm_s_per_rad * s.qd(rotor));
-  s.body->addJointTorque(load, -params_.load_friction_Nm_s_per_rad * s.qd(load));
+  s.body->addJointTorque(
+      load, s.sense[load] * s.load_torque_Nm - params_.load_friction_Nm_s_per_rad * s.qd(load));
 
   for (int m = 0; m < kMeshes; ++m) {
     s.elastic_torque_Nm[m] = 0.0;

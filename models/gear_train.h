@@ -101,6 +101,8 @@ class GearTrain {
   /// Torque on the rotor in the motor's sense (positive drives the load positive), held for the
   /// next physics step. Friction and elastic mesh torques are added in PreStep.
   void SetMotorTorque(double torque_Nm);
+  /// An external torque on the load gear (signal sense), held for the next physics steps.
+  void SetLoadTorque(double torque_Nm);
   void PreStep();
   void StepPhysics(double dt_s);
 

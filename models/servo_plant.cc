@@ -15,7 +15,11 @@ ServoPlant::ServoPlant(const ServoParams& params)
       motor_(params.motor),
       train_(params.train),
       sensor_(params.sensor),
-      sensor_to_load_(1.0 / RatiosToLoad(params.train)[3]) {}
+      sensor_to_load_(1.0 / RatiosToLoad(params.train)[3]) {
+  const auto inertia = ResolveInertias(params.train);
+  const auto ratio = RatiosToLoad(params.train);
+  load_side_inertia_ = inertia[2] + inertia[3] * ratio[3] * ratio[3];
+}
 
 void ServoPlant::ApplyCommand(std::span<const double> command) {
   saturated_V_ = std::clamp(command[0], -params_.amplifier_limit_V, params_.amplifier_limit_V);
@@ -25,6 +29,10 @@ void ServoPlant::PreStep(double time_s, double dt_s) {
   applied_V_ = saturated_V_ + params_.disturbance.At(time_s);
   const double rotor_speed = train_.speed_rad_s(Body::kRotor);
   train_.SetMotorTorque(motor_.Step(applied_V_, rotor_speed, dt_s));
+  const LoadKick& kick = params_.load_kick;
+  const bool kicked =
+      kick.speed_rad_s != 0.0 && time_s <= kick.time_s && kick.time_s < time_s + dt_s;
+  train_.SetLoadTorque(kicked ? load_side_inertia_ * kick.speed_rad_s / dt_s : 0.0);
   train_.PreStep();
 }
 

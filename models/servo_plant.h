@@ -8,12 +8,21 @@
 
 namespace gearsim::models {
 
+/// A kick of the load: the angular impulse that would change the speed of the load side (load
+/// and sensor gears) by speed_rad_s if the motor-load mesh were open, applied as a torque over
+/// the one physics step that contains time_s. To knock a settled loop off its rest state.
+struct LoadKick {
+  double time_s = 0.0;
+  double speed_rad_s = 0.0;  // 0: no kick
+};
+
 struct ServoParams {
   DcMotorParams motor;
   GearTrainParams train;
   PotentiometerParams sensor;
   double amplifier_limit_V = 5.0;  // linear amplifier saturated to +-limit
   Disturbance disturbance;
+  LoadKick load_kick;
 };
 
 /// The DC servo: amplifier -> (+ disturbance) -> armature circuit -> rotor torque -> gear train
@@ -41,7 +50,8 @@ class ServoPlant final : public Plant {
   DcMotor motor_;
   GearTrain train_;
   Potentiometer sensor_;
-  double sensor_to_load_ = 1.0;  // load angle per sensor-gear angle, z_s / z_l
+  double sensor_to_load_ = 1.0;     // load angle per sensor-gear angle, z_s / z_l
+  double load_side_inertia_ = 0.0;  // load and sensor gears at the load axis, kg m^2
   double saturated_V_ = 0.0;
   double applied_V_ = 0.0;
   double sensor_V_ = 0.0;

@@ -205,6 +205,11 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   amplifier.Finish();
 
   ValidateAt(plant, [&] { train.Validate(physics_step_s); });
+  YamlMap kick = plant.Map("load_kick");
+  servo.load_kick.time_s = kick.Number("time_s", 0.0);
+  kick.Require(servo.load_kick.time_s >= 0.0, "time_s", ">= 0", servo.load_kick.time_s);
+  servo.load_kick.speed_rad_s = kick.Number("speed_deg_s", 0.0) * kPi / 180.0;
+  kick.Finish();
   YamlMap error = plant.Map("model_error");
   reading.a_scale = error.Number("a_scale", 1.0);
   // The friction the error adds must not be negative: s >= (N k)^2 / R / (b_eq + (N k)^2 / R).

@@ -271,5 +271,43 @@ TEST(BacklashTest, StiffElasticConvergesToDeadZone) {
   EXPECT_LT(previous, 3e-3);  // rad, against a 17 mrad play
 }
 
+// A load kick is an angular impulse J2 dw on the load side: inside the play only the load side
+// takes it (speed dw exactly); with no play the whole train shares it, J2 dw / (J1 + J2)
+// (angular momentum; the back-EMF brakes with the speed at the start of a step, zero here).
+TEST(BacklashTest, LoadKickIsAnImpulseOnTheLoadSide) {
+  const double kick = 0.5, dt = 1e-4;
+  for (const double play : {kBacklash_rad, 0.0}) {
+    ServoParams params;
+    params.train.motor_load.backlash_rad = play;
+    params.load_kick = {3 * dt + 0.5 * dt, kick};
+    ServoPlant plant(params);
+    const double zero = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      plant.ApplyCommand({&zero, 1});
+      plant.PreStep(k * dt, dt);
+      plant.StepPhysics(dt);
+      plant.PostStep((k + 1) * dt);
+      const double load = plant.train().speed_rad_s(Body::kLoadGear);
+      const double motor = plant.train().speed_rad_s(Body::kMotorGear);
+      if (k < 3) {
+        EXPECT_EQ(load, 0.0) << k;
+        continue;
+      }
+      const auto j = ResolveInertias(params.train);
+      const auto ratio = RatiosToLoad(params.train);
+      double j1 = 0.0, j2 = 0.0;
+      for (int body = 0; body < 4; ++body)
+        (body < 2 ? j1 : j2) += j[body] * ratio[body] * ratio[body];
+      if (play > 0) {
+        EXPECT_NEAR(load, kick, 1e-9 * kick) << k;
+        EXPECT_NEAR(motor, 0.0, 1e-12) << k;
+      } else if (k == 3) {
+        EXPECT_NEAR(load, kick * j2 / (j1 + j2), 1e-9 * kick) << k;
+        EXPECT_NEAR(motor, load, 1e-9) << k;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gearsim::models
