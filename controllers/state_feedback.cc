@@ -152,6 +152,49 @@ SampledLoop SampledClosedLoop(const StateFeedbackParams& params, const StateSpac
   return loop;
 }
 
+StateSpace MeasurementToCommand(const StateFeedbackParams& params, double period_s) {
+  if (params.estimator == Estimator::kIdealState) {
+    throw std::invalid_argument("an ideal-state controller has no measurement-to-command model");
+  }
+  const StateSpace m = Held(params.model, period_s);
+  const long n = m.order();
+  const bool observer = params.estimator == Estimator::kObserver;
+  const bool integral = params.integral_gain.has_value();
+  const long estimator_states = observer ? n : 2;
+  const long size = estimator_states + (integral ? 1 : 0);
+  // x^ = E s + e y.
+  Eigen::MatrixXd estimate = Eigen::MatrixXd::Zero(n, size);
+  Eigen::VectorXd direct = Eigen::VectorXd::Zero(n);
+  if (observer) {
+    const Eigen::VectorXd gain = ObserverGain(m, params.observer_poles, period_s);
+    estimate.leftCols(n) = Eigen::MatrixXd::Identity(n, n) - gain * params.model.c;
+    direct = gain;
+  } else {  // position = y / C0; rate = a rate_prev + (position - p_prev) / (tau + T)
+    const double tau = params.derivative_filter_s, c0 = params.model.c(0, 0);
+    direct << 1.0 / c0, 1.0 / (c0 * (tau + period_s));
+    estimate(1, 0) = -1.0 / (tau + period_s);
+    estimate(1, 1) = tau / (tau + period_s);
+  }
+  StateSpace c;
+  c.c = -params.gain * estimate;
+  if (integral) c.c(0, size - 1) -= *params.integral_gain;
+  c.d = Eigen::MatrixXd::Constant(1, 1, -params.gain.dot(direct));
+  c.a = Eigen::MatrixXd::Zero(size, size);
+  c.b = Eigen::MatrixXd::Zero(size, 1);
+  if (observer) {  // x-_next = Ad x^ + Bd u
+    c.a.topRows(n) = m.a * estimate + m.b * c.c;
+    c.b.topRows(n) = m.a * direct + m.b * c.d;
+  } else {  // (p_prev, rate_prev)_next = x^
+    c.a.topRows(2) = estimate;
+    c.b.topRows(2) = direct;
+  }
+  if (integral) {  // x_I_next = x_I + T y
+    c.a(size - 1, size - 1) = 1.0;
+    c.b(size - 1, 0) = period_s;
+  }
+  return c;
+}
+
 SteadyStateGains LoopSteadyState(const StateFeedbackParams& params, const StateSpace& plant,
                                  double period_s) {
   const SampledLoop loop = SampledClosedLoop(params, plant, period_s);

@@ -66,6 +66,12 @@ struct SampledLoop {
 SampledLoop SampledClosedLoop(const StateFeedbackParams& params, const StateSpace& plant,
                               double period_s);
 
+/// The controller alone as it runs, from the measurement y to the command u with r = 0 (no
+/// saturation), a discrete model at the period: states [x- or (p_prev, rate_prev), x_I].
+/// Closing it around the held plant gives SampledClosedLoop's poles. Throws std::invalid_argument
+/// for kIdealState (its input is the whole state, not y).
+StateSpace MeasurementToCommand(const StateFeedbackParams& params, double period_s);
+
 /// The equilibrium of that loop. Throws std::invalid_argument when it has none unique.
 SteadyStateGains LoopSteadyState(const StateFeedbackParams& params, const StateSpace& plant,
                                  double period_s);

@@ -10,6 +10,7 @@
 #include "controllers/linear_analysis.h"
 #include "controllers/state_feedback.h"
 #include "models/servo_linear_model.h"
+#include "sim/backlash_prediction.h"
 #include "sim/loop_model.h"
 #include "sim/loop_response.h"
 #include "sim/numeric_linearization.h"
@@ -396,6 +397,9 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
     j["loop"]["broken_at"] =
         "the plant input, ideal state: L = K (sI - A)^-1 B (augmented with x_I)";
   }
+  if (config.plant == PlantKind::kServo && config.servo.train.motor_load.backlash_rad > 0.0) {
+    j["backlash_limit_cycle"] = ToJson(PredictBacklashCycle(config));
+  }
   j["scenario_file"] = config.source_file;
   j["plant_type"] = config.plant == PlantKind::kServo ? "servo" : "maglev";
   return j;
@@ -473,6 +477,17 @@ std::string AnalysisReport(const nlohmann::json& j) {
     out +=
         fmt::format("  steady state y_ss = {:.10g} r + {:.6g} d (d in V)\n",
                     double(sf["steady_state"]["alpha"]), double(sf["steady_state"]["beta_per_V"]));
+  }
+  if (j.contains("backlash_limit_cycle")) {
+    const nlohmann::json& b = j["backlash_limit_cycle"];
+    out += fmt::format("backlash limit cycle (describing function): {}\n",
+                       std::string(b["formulation"]));
+    if (b["available"] && b["cycles"].empty()) out += "  no intersection: no cycle predicted\n";
+    for (const auto& c : b["cycles"]) {
+      out += fmt::format("  {:.4g} Hz, load-angle first harmonic {:.4g} deg, gap {:.4g} deg ({})\n",
+                         double(c["frequency_Hz"]), double(c["output_amplitude_deg"]),
+                         double(c["gap_amplitude_deg"]), c["stable"] ? "attracting" : "repelling");
+    }
   }
   if (j.contains("cascade")) {
     out += fmt::format("cascade closed loop: {}, poles {}\n",

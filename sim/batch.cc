@@ -21,9 +21,17 @@ namespace {
 namespace fs = std::filesystem;
 
 // The columns every row has, in this order, after index and the parameters.
-const char* const kMetrics[] = {
-    "rise_time_s", "settling_time_s",     "overshoot_pct",     "steady_state_error", "iae", "ise",
-    "itae",        "control_energy_V2_s", "saturation_time_s", "peak_current_A"};
+const char* const kMetrics[] = {"rise_time_s",
+                                "settling_time_s",
+                                "overshoot_pct",
+                                "steady_state_error_deg",
+                                "steady_state_error_mm",
+                                "iae",
+                                "ise",
+                                "itae",
+                                "control_energy_V2_s",
+                                "saturation_time_s",
+                                "peak_current_A"};
 
 std::string Text(const nlohmann::json& v) {
   if (v.is_null()) return "";
@@ -108,7 +116,6 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
     for (const char* key : kMetrics) {
       if (m.contains(key)) r["metrics"][key] = m[key];
     }
-    r["metrics"]["steady_state_error"] = result.metrics.steady_state_error;
     r["status"] = result.metrics.passed ? "ok" : "spec_failed";
     std::string failed;
     for (const SpecCheck& c : result.metrics.checks) {
@@ -317,7 +324,8 @@ BatchCounts MergeBatches(const std::vector<fs::path>& dirs, const fs::path& out)
 
 std::vector<nlohmann::json> ReadBatchResults(const fs::path& dir) {
   std::vector<nlohmann::json> results;
-  for (const nlohmann::json& p : ReadJson(dir / "manifest.json")["points"]) {
+  const nlohmann::json manifest = ReadJson(dir / "manifest.json");
+  for (const nlohmann::json& p : manifest["points"]) {
     results.push_back(ReadJson(ResultFile(dir, p)));
   }
   return results;

@@ -18,6 +18,7 @@
 #include "sim/loop_response.h"
 #include "sim/run.h"
 #include "sim/scenario_loader.h"
+#include "sim/study.h"
 #include "sim/video_export.h"
 
 namespace {
@@ -200,6 +201,51 @@ int MergeCommand(const std::vector<std::string>& dirs, const std::string& out) {
   using namespace gearsim;
   return Guarded([&] {
     PrintCounts(sim::MergeBatches({dirs.begin(), dirs.end()}, out), out);
+    return 0;
+  });
+}
+
+struct StudyArguments {
+  std::vector<std::string> scenes, controllers, overrides;
+  std::string play = "0:2:0.1", mesh = "motor_load", out = "out/backlash_study";
+  double kick_deg_s = 20.0, window_s = 1.5;
+  std::uint64_t seed = 1;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool video_worst = false;
+};
+
+int StudyCommand(const StudyArguments& a, const std::string& command_line) {
+  using namespace gearsim;
+  return Guarded([&] {
+    sim::StudyOptions o;
+    o.scenes = a.scenes;
+    std::vector<std::string> controllers = a.controllers;
+    if (o.scenes.empty() && controllers.empty()) controllers = {"pid", "feedforward", "integral"};
+    for (const std::string& c : controllers) {
+      const std::string scene = fmt::format("scenes/servo_{}.yaml", c);
+      if (!std::filesystem::exists(scene)) {
+        throw ConfigError("--controllers", "controllers",
+                          fmt::format("{}: no {} here (run from the gearsim folder, or give the "
+                                      "scene files)",
+                                      c, scene));
+      }
+      o.scenes.push_back(scene);
+    }
+    o.play_deg = sim::ParsePlayRange(a.play);
+    o.mesh = a.mesh;
+    o.overrides = a.overrides;
+    o.kick_deg_s = a.kick_deg_s;
+    o.seed = a.seed;
+    o.window_s = a.window_s;
+    o.jobs = a.jobs;
+    o.out = a.out;
+    o.video_worst = a.video_worst;
+    o.command_line = command_line;
+    const sim::StudyResult r = sim::RunBacklashStudy(o);
+    std::cout << fmt::format("{} controllers x {} plays x 2 runs\nworst case {}\n", o.scenes.size(),
+                             o.play_deg.size(), r.worst_case);
+    std::cout << fmt::format("wrote      {0}/report.md, {0}/summary.csv, {0}/plots/\n", a.out);
+    if (r.worst_video) std::cout << fmt::format("wrote      {}\n", r.worst_video->string());
     return 0;
   });
 }
@@ -398,6 +444,42 @@ int main(int argc, char** argv) {
   merge->add_option("dirs", merge_dirs, "Batch folders")->required()->check(CLI::ExistingDirectory);
   merge->add_option("--out", merge_out, "Output folder")->capture_default_str();
 
+  StudyArguments st;
+  CLI::App* study = app.add_subcommand("study", "Sensitivity studies over many runs");
+  study->require_subcommand(1);
+  CLI::App* backlash = study->add_subcommand(
+      "backlash",
+      "Sweep the gear play for one or more servo controllers: every point as the scene is and "
+      "after a seeded load kick; limit cycles in the late window next to the describing "
+      "function's prediction; writes DIR/summary.csv, DIR/plots/ (gnuplot PNG + SVG and their "
+      ".gp scripts), DIR/report.md. Resumable like batch.");
+  backlash->add_option("scenes", st.scenes, "Servo scenes, one per controller")
+      ->check(CLI::ExistingFile);
+  backlash
+      ->add_option("--controllers", st.controllers,
+                   "Shorthand for scenes/servo_<name>.yaml, e.g. pid,feedforward,integral (the "
+                   "default when no scene is given)")
+      ->delimiter(',');
+  backlash->add_option("--play-deg", st.play, "START:STOP:STEP, deg at the driven wheel")
+      ->capture_default_str();
+  backlash->add_option("--mesh", st.mesh, "The mesh whose play is swept")
+      ->check(CLI::IsMember({"motor_load", "load_sensor"}))
+      ->capture_default_str();
+  backlash
+      ->add_option("--kick-deg-s", st.kick_deg_s,
+                   "Load kick size: uniform in [0.5, 1] of this, random sign (seeded)")
+      ->capture_default_str();
+  backlash->add_option("--seed", st.seed, "Seed of the kicks")->capture_default_str();
+  backlash->add_option("--window-s", st.window_s, "Late window: the last this many seconds")
+      ->capture_default_str();
+  backlash->add_option("-j,--jobs", st.jobs, "Worker processes")->capture_default_str();
+  backlash->add_option("--out", st.out, "Report folder")->capture_default_str();
+  backlash->add_flag("--video-worst", st.video_worst, "Export DIR/worst.mp4 of the worst case");
+  backlash->add_option("--set", st.overrides, "Override a key of every scene (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -407,6 +489,11 @@ int main(int argc, char** argv) {
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures);
   if (batch->parsed()) return BatchCommand(b);
   if (merge->parsed()) return MergeCommand(merge_dirs, merge_out);
+  if (backlash->parsed()) {
+    std::string command_line = "gearsim";
+    for (int i = 1; i < argc; ++i) command_line += fmt::format(" {}", argv[i]);
+    return StudyCommand(st, command_line);
+  }
   if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json, bode);
   for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
     if (o->command->parsed()) {

@@ -98,6 +98,42 @@ TEST(StateFeedbackTest, SampledClosedLoopIsTheControllerAsItRuns) {
   }
 }
 
+// MeasurementToCommand is the controller as it runs with r = 0: fed the same measurements
+// (an arbitrary sequence from rest), it gives the same commands, for both estimators, with and
+// without the integral state.
+TEST(StateFeedbackTest, MeasurementToCommandIsTheControllerAsItRuns) {
+  for (Estimator estimator : {Estimator::kObserver, Estimator::kFilteredDerivative}) {
+    for (bool integral : {false, true}) {
+      StateFeedbackParams p = Feedforward(estimator);
+      p.limits = {-1e9, 1e9, AntiWindup::kClamp};
+      if (integral) {
+        const StateFeedbackDesign d = DesignIntegral(p.model.a, p.model.b, p.model.c, 0.15, 0.6);
+        p.gain = d.gain;
+        p.integral_gain = d.integral_gain;
+      }
+      const StateSpace model = MeasurementToCommand(p, kPeriod);
+      StateFeedbackController controller(p, kPeriod);
+      Eigen::VectorXd s = Eigen::VectorXd::Zero(model.order());
+      double worst = 0.0, largest = 0.0;
+      for (int k = 0; k < 200; ++k) {
+        // From y = 0 (the controller's first call seeds its estimator from the first sample).
+        const double y = k < 3 ? 0.0 : 0.01 * std::sin(0.37 * k) + 0.004 * std::cos(2.1 * k * k);
+        const double r = 0.0;
+        double u = 0.0;
+        controller.Update(0.0, kPeriod, {&r, 1}, {&y, 1}, {&u, 1});
+        const double predicted = (model.c * s)(0, 0) + model.d(0, 0) * y;
+        s = model.a * s + model.b * y;
+        worst = std::max(worst, std::abs(u - predicted));
+        largest = std::max(largest, std::abs(u));
+      }
+      EXPECT_LT(worst, 1e-12 * largest) << static_cast<int>(estimator) << " integral " << integral;
+      EXPECT_GT(largest, 0.0);
+    }
+  }
+  EXPECT_THROW(MeasurementToCommand(Feedforward(Estimator::kIdealState), kPeriod),
+               std::invalid_argument);
+}
+
 // The current estimator's error poles are exp(p Ts) of the requested continuous ones.
 TEST(StateFeedbackTest, ObserverGainPlacesTheDiscretePoles) {
   const StateSpace d = Held(ServoModel(), kPeriod);
