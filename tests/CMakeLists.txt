@@ -13,7 +13,7 @@ gearsim_add_test(sim_test
   SOURCES sim/closed_loop_test.cc sim/metrics_test.cc sim/scenario_loader_test.cc sim/cli_test.cc
           sim/reference_test.cc sim/maglev_loop_test.cc sim/analysis_test.cc
           sim/state_feedback_loop_test.cc sim/design_test.cc sim/numeric_linearization_test.cc sim/sweep_test.cc
-          sim/batch_test.cc sim/limit_cycle_test.cc
+          sim/batch_test.cc sim/limit_cycle_test.cc sim/backlash_prediction_test.cc sim/study_test.cc
   DEPS gearsim_sim)
 add_dependencies(sim_test gearsim)
 

@@ -34,6 +34,27 @@ TEST(DescribingFunctionTest, DeadZoneMatchesTheFirstHarmonicOfItsOutput) {
   EXPECT_NEAR(DeadZoneDf(1e6, delta, k), k, 1e-5);  // large cycles see the bare spring
 }
 
+// A contact that is a spring k and a damper d, both acting only outside the gap: for
+// x = A sin(wt) its first harmonic is (k + j w d) times the unit dead zone's DF (the damper's
+// share has the same contact fraction, a quarter period out of phase). The backlash prediction
+// solves the harmonic balance in that factored form.
+TEST(DescribingFunctionTest, SpringDamperContactIsTheDeadZoneTimesKPlusJwD) {
+  const double delta = 0.3, k = 4.0, d = 0.05, w = 30.0;
+  for (double a : {0.32, 0.6, 2.0}) {
+    const int samples = 1 << 16;
+    std::vector<double> out;
+    for (int i = 0; i < samples; ++i) {
+      const double theta = 2.0 * kPi * i / samples;
+      const double x = a * std::sin(theta), rate = a * w * std::cos(theta);
+      out.push_back(std::abs(x) <= delta ? 0.0 : k * (x - std::copysign(delta, x)) + d * rate);
+    }
+    const std::complex<double> h = FirstHarmonic(out) / a;
+    const std::complex<double> n = std::complex<double>(k, w * d) * DeadZoneDf(a, delta, 1.0);
+    EXPECT_NEAR(h.real(), n.real(), 1e-4 * k) << a;
+    EXPECT_NEAR(h.imag(), n.imag(), 1e-4 * k) << a;
+  }
+}
+
 TEST(DescribingFunctionTest, HysteresisBacklashMatchesTheFirstHarmonicOfItsOutput) {
   const double delta = 0.2;
   for (double a : {0.25, 0.4, 0.8, 2.0, 10.0}) {
