@@ -8,3 +8,8 @@ add_executable(render_bench render_bench.cc)
 gearsim_target_defaults(render_bench)
 target_compile_definitions(render_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_bench PRIVATE gearsim_sim benchmark::benchmark)
+
+add_executable(batch_bench batch_bench.cc)
+gearsim_target_defaults(batch_bench)
+target_compile_definitions(batch_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(batch_bench PRIVATE gearsim_sim benchmark::benchmark)

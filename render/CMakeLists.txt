@@ -6,5 +6,5 @@ find_package(Threads REQUIRED)
 
 gearsim_add_library(gearsim_render
   SOURCES glyph_atlas.cc image.cc meshes.cc osmesa_context.cc renderer.cc video_encoder.cc
-  DEPS Eigen3::Eigen PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::LIBPNG
+  DEPS gearsim_core Eigen3::Eigen PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::LIBPNG
        Threads::Threads)

@@ -1,7 +1,5 @@
 #include "render/renderer.h"
 
-#include <malloc.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -14,6 +12,7 @@
 #include "render/gl_context.h"
 #include "render/glyph_atlas.h"
 #include "render/meshes.h"
+#include "sim/core/memory.h"
 
 namespace gearsim::render {
 namespace {
@@ -164,12 +163,6 @@ Eigen::Vector3f ToVector(const std::array<double, 3>& a) {
 }
 
 }  // namespace
-
-bool KeepLargeAllocationsOnTheHeap() {
-  // 32 MiB is glibc's largest mmap threshold on 64-bit; trimming only above 1 GiB.
-  return mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024) == 1 &&
-         mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) == 1;
-}
 
 struct Renderer::Impl {
   RenderOptions options;

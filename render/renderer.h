@@ -26,8 +26,10 @@ struct RenderOptions {
   int height = 480;
   int samples = 4;  // MSAA samples (clamped to what the context offers)
   bool hud = true;
-  std::string font = "";   // empty: kDefaultFont
-  bool malloc_fix = true;  // KeepLargeAllocationsOnTheHeap (off only to measure its effect)
+  std::string font = "";  // empty: kDefaultFont
+  /// KeepLargeAllocationsOnTheHeap (sim/core/memory.h): llvmpipe's large per-frame buffers would
+  /// otherwise be fresh mmaps whose page faults halve the frame rate. Off only to measure that.
+  bool malloc_fix = true;
 };
 
 class Renderer {
@@ -48,11 +50,5 @@ class Renderer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// glibc serves allocations above its mmap threshold with fresh mmap()s; llvmpipe allocates its
-/// large per-frame buffers that way, and the page faults halve the frame rate. Raising the
-/// threshold to its maximum (and the trim threshold with it) keeps them on the heap. Called by
-/// Renderer; returns false if glibc refused.
-bool KeepLargeAllocationsOnTheHeap();
 
 }  // namespace gearsim::render

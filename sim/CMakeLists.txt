@@ -1,6 +1,6 @@
 gearsim_add_library(gearsim_sim
   SOURCES analysis.cc backlash_prediction.cc batch.cc controller_loader.cc design.cc loop_model.cc limit_cycle.cc loop_response.cc numeric_linearization.cc metrics.cc recorder.cc run.cc scenario.cc scenario_loader.cc
-          simulator.cc study.cc study_report.cc sweep.cc video_export.cc yaml_reader.cc
+          simulator.cc study.cc study_report.cc sweep.cc video_export.cc worker_pool.cc yaml_reader.cc
   DEPS gearsim_core gearsim_models gearsim_controllers gearsim_render yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 
 string(TOUPPER "${CMAKE_BUILD_TYPE}" GEARSIM_BUILD_TYPE_UPPER)

@@ -1,8 +1,6 @@
 #include "sim/batch.h"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <ctime>
@@ -14,6 +12,7 @@
 #include "sim/core/errors.h"
 #include "sim/run.h"
 #include "sim/scenario_loader.h"
+#include "sim/worker_pool.h"
 
 namespace gearsim::sim {
 namespace {
@@ -187,47 +186,25 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
       todo.push_back(p["index"]);
     }
   }
-  // Worker processes, at most `jobs` at a time; each writes its own result file and exits.
-  std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, done = counts.skipped;
-  auto reap = [&] {
-    int status = 0;
-    const pid_t pid = wait(&status);
-    if (pid <= 0) return;
-    const std::size_t index = running.at(pid);
-    running.erase(pid);
-    const fs::path file = runs / (keys[index] + ".json");
-    if (!fs::exists(file)) {  // the worker died without a word: record why
-      nlohmann::json r;
-      r["index"] = index;
-      r["status"] = "error";
-      r["reason"] = WIFSIGNALED(status)
-                        ? fmt::format("the run crashed (signal {})", WTERMSIG(status))
-                        : fmt::format("the run exited with {}", WEXITSTATUS(status));
-      WriteFileAtomically(file, r.dump() + "\n");
-    }
-    ++done;
-    if (options.progress) options.progress(done, counts.total);
-  };
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
-      const std::size_t index = todo[next++];
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("fork failed");
-      if (pid == 0) {
-        int code = 0;
-        try {
-          RunWorker(sweep, sweep.points[index], options, runs / (keys[index] + ".json"));
-        } catch (...) {
-          code = 1;
+  // Worker processes, at most `jobs`; each writes one result file per point it runs.
+  std::size_t done = counts.skipped;
+  RunInWorkers(
+      todo, options.jobs,
+      [&](std::size_t index) {
+        RunWorker(sweep, sweep.points[index], options, runs / (keys[index] + ".json"));
+      },
+      [&](std::size_t index, const std::string& failure) {
+        const fs::path file = runs / (keys[index] + ".json");
+        if (!failure.empty() && !fs::exists(file)) {  // the worker died without a word
+          nlohmann::json r;
+          r["index"] = index;
+          r["status"] = "error";
+          r["reason"] = failure;
+          WriteFileAtomically(file, r.dump() + "\n");
         }
-        std::fflush(nullptr);
-        _exit(code);
-      }
-      running[pid] = index;
-    }
-    reap();
-  }
+        ++done;
+        if (options.progress) options.progress(done, counts.total);
+      });
   nlohmann::json manifest;
   manifest["sweep"] = sweep.file;
   manifest["name"] = sweep.name;

@@ -14,6 +14,7 @@ gearsim_add_test(sim_test
           sim/reference_test.cc sim/maglev_loop_test.cc sim/analysis_test.cc
           sim/state_feedback_loop_test.cc sim/design_test.cc sim/numeric_linearization_test.cc sim/sweep_test.cc
           sim/batch_test.cc sim/limit_cycle_test.cc sim/backlash_prediction_test.cc sim/study_test.cc
+          sim/worker_pool_test.cc
   DEPS gearsim_sim)
 add_dependencies(sim_test gearsim)
 

@@ -1,1 +1,1 @@
-gearsim_add_library(gearsim_core SOURCES errors.cc DEPS fmt::fmt)
+gearsim_add_library(gearsim_core SOURCES errors.cc memory.cc DEPS fmt::fmt)

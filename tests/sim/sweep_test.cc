@@ -105,5 +105,21 @@ TEST(SweepTest, InverseNormalCdfIsExact) {
   }
 }
 
+// The lab's results tables (scenes/lab_tables/): every step size with d of either sign, SPEC.md's
+// +-0.5 V for the PID and +-0.2 V for state feedback.
+TEST(SweepTest, LabTablesCoverSpecsCases) {
+  for (const auto& [table, volts] :
+       {std::pair{"pid", 0.5}, std::pair{"feedforward", 0.2}, std::pair{"integral", 0.2}}) {
+    const Sweep s =
+        LoadSweep(std::string(GEARSIM_SOURCE_DIR) + "/scenes/lab_tables/" + table + ".sweep.yaml");
+    ASSERT_EQ(s.points.size(), 6u) << table;
+    std::vector<std::pair<double, double>> cases;
+    for (const SweepPoint& p : s.points) cases.emplace_back(p.values[0].second, p.values[1].second);
+    const std::vector<std::pair<double, double>> expected = {
+        {10, volts}, {10, -volts}, {50, volts}, {50, -volts}, {120, volts}, {120, -volts}};
+    EXPECT_EQ(cases, expected) << table;
+  }
+}
+
 }  // namespace
 }  // namespace gearsim::sim
