@@ -4,11 +4,14 @@
 //
 //   direct     LoadScenario + RunScenario per point, sequentially
 //   batch/J    RunBatch with J worker processes into a fresh folder
-// Counter runs_per_s. The ratios that matter: batch/2 over batch/1 (scaling on 2 cores, target
-// >= 1.8) and batch/1 over direct (the machinery's overhead per run, target < 5 %);
-// bench/batch_scaling.sh prints both.
+// Counters: runs_per_s (wall), cpu_ms_per_run (user + system CPU of the process, or of its
+// workers for batch: steadier than wall time on a shared VM). The ratios that matter: batch/2
+// over batch/1 (scaling on 2 cores, target >= 1.8) and batch/1 over direct (the machinery's
+// overhead per run, target < 5 %); bench/batch_scaling.sh runs each 3 times and prints both from
+// the best runs and from CPU time.
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <filesystem>
 #include <string>
@@ -31,26 +34,36 @@ const gearsim::sim::Sweep& TheSweep() {
   return sweep;
 }
 
-void Rate(benchmark::State& state) {
-  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(kRuns) * state.iterations(),
-                                                    benchmark::Counter::kIsRate);
+double CpuSeconds(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void Rate(benchmark::State& state, double cpu_s) {
+  const double runs = static_cast<double>(kRuns) * state.iterations();
+  state.counters["runs_per_s"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
+  state.counters["cpu_ms_per_run"] = 1e3 * cpu_s / runs;
 }
 
 void BM_Direct(benchmark::State& state) {
   const gearsim::sim::Sweep& sweep = TheSweep();
+  const double cpu = CpuSeconds(RUSAGE_SELF);
   for (auto _ : state) {
     for (const auto& point : sweep.points) {
       const auto config = gearsim::sim::LoadScenario(sweep.base_scene, point.overrides);
       benchmark::DoNotOptimize(gearsim::sim::RunScenario(config).metrics.iae);
     }
   }
-  Rate(state);
+  Rate(state, CpuSeconds(RUSAGE_SELF) - cpu);
 }
 BENCHMARK(BM_Direct)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 void BM_Batch(benchmark::State& state) {
   const gearsim::sim::Sweep& sweep = TheSweep();
   const auto out = std::filesystem::temp_directory_path() / "gearsim_batch_bench";
+  const double cpu = CpuSeconds(RUSAGE_SELF) + CpuSeconds(RUSAGE_CHILDREN);
   for (auto _ : state) {
     state.PauseTiming();
     std::filesystem::remove_all(out);
@@ -60,7 +73,7 @@ void BM_Batch(benchmark::State& state) {
     options.jobs = static_cast<int>(state.range(0));
     benchmark::DoNotOptimize(gearsim::sim::RunBatch(sweep, options).ok);
   }
-  Rate(state);
+  Rate(state, CpuSeconds(RUSAGE_SELF) + CpuSeconds(RUSAGE_CHILDREN) - cpu);
 }
 BENCHMARK(BM_Batch)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 

@@ -76,9 +76,11 @@ std::string Plot(const std::string& name, const std::string& title, const std::s
       "set datafile missing '?'\n"
       "set title '{title}'\nset xlabel 'play (deg)'\nset ylabel '{ylabel}'\n"
       "set grid\nset key outside right top\n{log}"
-      "set terminal pngcairo size 960,560 font 'DejaVu Sans,10'\nset output '{name}.png'\n"
+      "set terminal pngcairo noenhanced size 960,560 font 'DejaVu Sans,10'\nset output "
+      "'{name}.png'\n"
       "{plot}\n"
-      "set terminal svg size 960,560 dynamic font 'DejaVu Sans,10'\nset output '{name}.svg'\n"
+      "set terminal svg noenhanced size 960,560 dynamic font 'DejaVu Sans,10'\nset output "
+      "'{name}.svg'\n"
       "replot\n",
       fmt::arg("name", name), fmt::arg("title", title), fmt::arg("ylabel", ylabel),
       fmt::arg("plot", plot), fmt::arg("log", log_y ? "set logscale y\n" : ""));
@@ -249,10 +251,11 @@ void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double k
     scripts["step_" + name] = script;
   }
   std::string plot_problem;
+  fs::remove(plots / "gnuplot.log");  // gnuplot's notes (e.g. a series with no points)
   for (const auto& [name, script] : scripts) {
     WriteFileAtomically(plots / (name + ".gp"), script);
     const std::string command =
-        fmt::format("cd {} && gnuplot {}.gp 2>&1", Quoted(plots), Quoted(name));
+        fmt::format("cd {} && gnuplot {}.gp >> gnuplot.log 2>&1", Quoted(plots), Quoted(name));
     const int status = std::system(command.c_str());
     if (status != 0 && plot_problem.empty()) {
       plot_problem = WIFEXITED(status) && WEXITSTATUS(status) == 127
@@ -321,6 +324,22 @@ void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double k
         agree += d.agrees;
       }
     }
+    // The spread of the prediction's errors where both sides have a cycle.
+    double ratio_lo = 1e300, ratio_hi = 0.0, error_lo = 1e300, error_hi = -1e300;
+    for (const StudyRow* row : by_controller[name]) {
+      const DfComparison d = CompareWithPrediction(*row);
+      if (!d.simulated || !d.predicted) continue;
+      ratio_lo = std::min(ratio_lo, d.df_frequency_Hz / d.sim_frequency_Hz);
+      ratio_hi = std::max(ratio_hi, d.df_frequency_Hz / d.sim_frequency_Hz);
+      error_lo = std::min(error_lo, 100 * d.amplitude_error);
+      error_hi = std::max(error_hi, 100 * d.amplitude_error);
+    }
+    if (ratio_hi > 0.0) {
+      md += fmt::format(
+          "\nWhere both have a cycle: predicted / simulated frequency {:.3g} to {:.3g}, amplitude "
+          "error {:+.1f} % to {:+.1f} %.",
+          ratio_lo, ratio_hi, error_lo, error_hi);
+    }
     md += fmt::format(
         "\nDescribing function against the simulation ({} values with play): {}.\n\n", total,
         agree == total
@@ -328,6 +347,22 @@ void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double k
         : agree == 0 ? "**they disagree at every one** (more than 20 % off in frequency or "
                        "amplitude, or only one side has a cycle)"
                      : fmt::format("**they disagree at {} of them**", total - agree));
+  }
+  bool disagreement = false, rigid = false;
+  for (const StudyRow& row : result.rows) {
+    disagreement |= row.play_deg > 0.0 && !CompareWithPrediction(row).agrees;
+    rigid |= row.prediction.value("formulation", "").find("rigid") != std::string::npos;
+  }
+  if (disagreement && rigid) {
+    md +=
+        "Why they disagree: the describing function assumes the gap swings sinusoidally and "
+        "just touches the flanks (A -> b/2 for rigid contact), and its rigid limit is the same "
+        "for any restitution. In the simulation the teeth meet in plastic impacts (e = 0): the "
+        "load crosses the gap at constant speed and stops dead at each flank, a triangle wave "
+        "whose timing the dropped harmonics carry. The amplitude, which scales with the play on "
+        "both sides, comes out close; the frequency does not. With a restitution towards 1, or "
+        "a soft elastic contact, the simulated cycle moves onto the prediction "
+        "(tests/sim/backlash_prediction_test.cc checks the soft contact).\n\n";
   }
   md += fmt::format("Worst case: {}.{}\n", result.worst_case,
                     result.worst_video ? " Video: [worst.mp4](worst.mp4)." : "");

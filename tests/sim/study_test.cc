@@ -67,6 +67,22 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
   EXPECT_EQ(Read(out / "report.md"), report);
 }
 
+// --video-worst: the worst case (here the only one, a hunting integral loop) as an MP4.
+TEST(StudyTest, ExportsTheWorstCaseVideo) {
+  const fs::path out = fs::temp_directory_path() / "gearsim_study_video_test";
+  fs::remove_all(out);
+  const std::string command = fmt::format(
+      "cd {} && {} study backlash --controllers integral --play-deg 1:1:1 -j 1 "
+      "--set simulation.duration_s=2.5 --window-s 1 --video-worst --out {} > /dev/null 2>&1",
+      GEARSIM_SOURCE_DIR, GEARSIM_CLI, out.string());
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string video = Read(out / "worst.mp4");
+  ASSERT_GT(video.size(), 1000u);
+  EXPECT_EQ(video.substr(4, 4), "ftyp");
+  EXPECT_NE(Read(out / "report.md").find("Worst case: servo_integral at 1 deg of play"),
+            std::string::npos);
+}
+
 TEST(StudyTest, BadOptionsFailCleanly) {
   const std::string command = fmt::format(
       "cd {} && {} study backlash --controllers pid --play-deg 0:1 --out /tmp/gearsim_study_bad "
