@@ -308,7 +308,10 @@ void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double k
       const std::string prediction =
           d.predicted
               ? fmt::format("{:.4g} deg @ {:.4g} Hz", d.df_first_harmonic_deg, d.df_frequency_Hz)
-              : (row->prediction.is_null() ? "-" : "no intersection");
+          : row->prediction.is_null() ? "-"
+          : !row->prediction.value("available", false)
+              ? "n/a: " + row->prediction.value("formulation", "")
+              : "no intersection";
       const std::string errors = d.simulated && d.predicted
                                      ? fmt::format("{:+.0f} %, {:+.0f} %", 100 * d.frequency_error,
                                                    100 * d.amplitude_error)

@@ -71,6 +71,28 @@ TEST(BatchTest, SummaryIsTheSameForAnyJobCountAndAfterAResume) {
   EXPECT_EQ(Read(two / "summary.csv"), summary);
 }
 
+// A real kill: the CLI batch's parent is SIGKILLed part-way; the rerun of the same
+// command finishes the rest, and the summary is the uninterrupted one, no row missing or twice.
+TEST(BatchTest, AKilledBatchRerunGivesTheUninterruptedSummary) {
+  const fs::path whole = Fresh("kill_whole"), killed = Fresh("kill_killed");
+  const fs::path sweep_file = Fresh("kill_sweep") / "kill.sweep.yaml";
+  fs::create_directories(sweep_file.parent_path());
+  std::ofstream(sweep_file) << "base: " << GEARSIM_SOURCE_DIR << "/scenes/servo_pid_backlash.yaml\n"
+                            << "axes:\n  - {key: plant.meshes.motor_load.backlash_deg, linspace: "
+                               "{start: 0, stop: 2, count: 12}}\n";
+  ASSERT_EQ(RunBatch(LoadSweep(sweep_file.string()), Options(whole, 2)).total, 12u);
+  const std::string batch = fmt::format("{} batch {} -j 2 --out {} > /dev/null 2>&1", GEARSIM_CLI,
+                                        sweep_file.string(), killed.string());
+  // 12 runs of 5 s take well over a second on 2 cores; the kill lands part-way.
+  std::system(fmt::format("timeout -s KILL 0.6 {}", batch).c_str());
+  EXPECT_FALSE(fs::exists(killed / "summary.csv"));
+  EXPECT_LT(std::distance(fs::directory_iterator(killed / "runs"), fs::directory_iterator()), 12);
+  // Orphaned workers finish the run in flight (writing its result file, atomically) and exit on
+  // the closed pipe; if the rerun takes that point too, both write the same result.
+  ASSERT_EQ(std::system(batch.c_str()), 0);
+  EXPECT_EQ(Read(killed / "summary.csv"), Read(whole / "summary.csv"));
+}
+
 // Poisoned points are recorded with their status and reason; the others are fine.
 TEST(BatchTest, BadPointsAreMarkedAndTheRestGoOn) {
   const Sweep sweep = Load(R"(
