@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "sim/backlash_prediction.h"
@@ -18,7 +18,6 @@ namespace gearsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 // Half peak-to-peak below this (deg of load angle) is rest.
 constexpr double kRestAmplitude_deg = 1e-4;
 
@@ -155,6 +154,9 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
   if (o.scenes.empty()) throw ConfigError("study backlash", "scenes", "expected a scene");
   if (o.play_deg.empty()) throw ConfigError("--play-deg", "play_deg", "expected values");
   if (!(o.kick_deg_s > 0.0)) throw ConfigError("--kick-deg-s", "kick_deg_s", "expected > 0");
+  if (!(o.window_s >= 0.1)) {
+    throw ConfigError("--window-s", "window_s", "expected >= 0.1 s (a few periods of a cycle)");
+  }
   std::vector<ControllerPlan> plans;
   double kick_time_s = 0.0;
   for (std::size_t i = 0; i < o.scenes.size(); ++i) plans.push_back(PlanFor(o, i, &kick_time_s));
