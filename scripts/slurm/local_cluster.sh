@@ -9,11 +9,20 @@ action=${1:?usage: local_cluster.sh start|stop DIR}
 dir=$(realpath -m "${2:?usage: local_cluster.sh start|stop DIR}")
 conf="$dir/slurm.conf"
 
+# Stops the daemons and waits until they are gone (slurmctld writes its state while it exits).
 stop() {
   [[ -f "$conf" ]] && SLURM_CONF="$conf" scontrol shutdown >/dev/null 2>&1 || true
+  local pids=()
   for pid_file in "$dir"/run/*.pid; do
-    [[ -f "$pid_file" ]] && kill "$(cat "$pid_file")" 2>/dev/null || true
+    [[ -f "$pid_file" ]] && pids+=("$(cat "$pid_file")")
   done
+  ((${#pids[@]})) || return 0
+  kill "${pids[@]}" 2>/dev/null || true
+  for _ in $(seq 1 100); do
+    kill -0 "${pids[@]}" 2>/dev/null || return 0
+    sleep 0.1
+  done
+  kill -9 "${pids[@]}" 2>/dev/null || true
 }
 
 if [[ "$action" == stop ]]; then

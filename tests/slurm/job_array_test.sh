@@ -14,7 +14,11 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
 fi
 work=$(mktemp -d /tmp/gearsim_slurm.XXXXXX)
 cluster="$work/cluster"
-trap '"$source_dir/scripts/slurm/local_cluster.sh" stop "$cluster"; rm -rf "$work"' EXIT
+cleanup() {
+  "$source_dir/scripts/slurm/local_cluster.sh" stop "$cluster" || true
+  rm -rf "$work" || true  # a leftover temporary folder must not fail the test
+}
+trap cleanup EXIT
 # A port of our own, so a second checkout's test (or a stale cluster) does not collide.
 export GEARSIM_SLURM_PORT=$((20000 + ($$ % 10000) * 2))
 export SLURM_CONF
