@@ -94,7 +94,18 @@ double ReflectedInertiaAtLoad(const GearTrainParams& p) {
   const auto r = RatiosToLoad(p);
   double sum = 0.0;
   for (int i = 0; i < kBodies; ++i) sum += j[i] * r[i] * r[i];
-  return sum;
+  return sum;  // = InertiasAcrossMotorLoad's two sides
+}
+
+SidesOfMotorLoad InertiasAcrossMotorLoad(const GearTrainParams& p) {
+  const auto j = ResolveInertias(p);
+  const auto r = RatiosToLoad(p);
+  SidesOfMotorLoad s;
+  for (int i = 0; i < kBodies; ++i) {
+    (i <= static_cast<int>(Body::kMotorGear) ? s.driver_kg_m2 : s.driven_kg_m2) +=
+        j[i] * r[i] * r[i];
+  }
+  return s;
 }
 
 double ReflectedFrictionAtLoad(const GearTrainParams& p) {

@@ -86,6 +86,12 @@ std::array<double, 4> PhysicalSense();
 
 /// J_eq and b_eq of the reduced model at the load axis: sum of J_i r_i^2 and b_i r_i^2.
 double ReflectedInertiaAtLoad(const GearTrainParams& params);
+/// The same sum split at the motor-load mesh: rotor and motor gear (driver side), load and sensor
+/// gears (driven side).
+struct SidesOfMotorLoad {
+  double driver_kg_m2 = 0.0, driven_kg_m2 = 0.0;
+};
+SidesOfMotorLoad InertiasAcrossMotorLoad(const GearTrainParams& params);
 double ReflectedFrictionAtLoad(const GearTrainParams& params);
 
 /// Featherstone multibody with one revolute link per body and one gap-aware constraint per mesh.

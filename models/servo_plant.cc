@@ -15,11 +15,8 @@ ServoPlant::ServoPlant(const ServoParams& params)
       motor_(params.motor),
       train_(params.train),
       sensor_(params.sensor),
-      sensor_to_load_(1.0 / RatiosToLoad(params.train)[3]) {
-  const auto inertia = ResolveInertias(params.train);
-  const auto ratio = RatiosToLoad(params.train);
-  load_side_inertia_ = inertia[2] + inertia[3] * ratio[3] * ratio[3];
-}
+      sensor_to_load_(1.0 / RatiosToLoad(params.train)[3]),
+      load_side_inertia_(InertiasAcrossMotorLoad(params.train).driven_kg_m2) {}
 
 void ServoPlant::ApplyCommand(std::span<const double> command) {
   saturated_V_ = std::clamp(command[0], -params_.amplifier_limit_V, params_.amplifier_limit_V);

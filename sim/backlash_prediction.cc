@@ -20,11 +20,9 @@ using controllers::StateSpace;
 // The servo with the motor-load mesh cut open: inputs [u, tau], outputs [y = theta_l, x =
 // theta_m - theta_l], all at the load axis. States [theta_m, w_m, theta_l, w_l] (+ i with L > 0).
 StateSpace CutOpenServo(const models::ServoParams& servo) {
-  const auto inertia = models::ResolveInertias(servo.train);
-  const auto ratio = models::RatiosToLoad(servo.train);
-  const double j1 = inertia[0] * ratio[0] * ratio[0] + inertia[1] * ratio[1] * ratio[1];
-  const double j2 = inertia[2] * ratio[2] * ratio[2] + inertia[3] * ratio[3] * ratio[3];
-  const double n = ratio[0], k = servo.motor.torque_constant_Nm_per_A;
+  const models::SidesOfMotorLoad sides = models::InertiasAcrossMotorLoad(servo.train);
+  const double j1 = sides.driver_kg_m2, j2 = sides.driven_kg_m2;
+  const double n = models::RatiosToLoad(servo.train)[0], k = servo.motor.torque_constant_Nm_per_A;
   const double r = servo.motor.resistance_ohm, l = servo.motor.inductance_H;
   const double b1 = servo.train.rotor_friction_Nm_s_per_rad * n * n;
   const double b2 = servo.train.load_friction_Nm_s_per_rad;

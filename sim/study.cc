@@ -61,7 +61,9 @@ nlohmann::json Measure(const ScenarioConfig& config, const RunResult& result, do
     if (t[i] >= step - 0.05 && t[i] <= step + 0.6) trace.push_back({t[i] - step, y[i]});
   }
   j["step_trace"] = trace;
-  j["prediction"] = ToJson(PredictBacklashCycle(config));
+  // The kick does not change the loop, so only the unkicked run carries the prediction.
+  if (config.servo.load_kick.speed_rad_s == 0.0)
+    j["prediction"] = ToJson(PredictBacklashCycle(config));
   return j;
 }
 

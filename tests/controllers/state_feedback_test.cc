@@ -41,6 +41,18 @@ StateFeedbackParams Feedforward(Estimator estimator) {
   return p;
 }
 
+// The feedforward design, or with `integral` the integral one, with limits out of reach.
+StateFeedbackParams Unsaturated(Estimator estimator, bool integral) {
+  StateFeedbackParams p = Feedforward(estimator);
+  p.limits = {-1e9, 1e9, AntiWindup::kClamp};
+  if (integral) {
+    const StateFeedbackDesign d = DesignIntegral(p.model.a, p.model.b, p.model.c, 0.15, 0.6);
+    p.gain = d.gain;
+    p.integral_gain = d.integral_gain;
+  }
+  return p;
+}
+
 // Runs the controller on the exact sampled plant (ZOH) with a constant r and input disturbance
 // d; returns the output after `steps`.
 double SimulateSampled(const StateFeedbackParams& params, const StateSpace& plant, double r,
@@ -68,13 +80,7 @@ TEST(StateFeedbackTest, SampledClosedLoopIsTheControllerAsItRuns) {
   for (Estimator estimator :
        {Estimator::kObserver, Estimator::kFilteredDerivative, Estimator::kIdealState}) {
     for (bool integral : {false, true}) {
-      StateFeedbackParams p = Feedforward(estimator);
-      p.limits = {-1e9, 1e9, AntiWindup::kClamp};
-      if (integral) {
-        const StateFeedbackDesign d = DesignIntegral(p.model.a, p.model.b, p.model.c, 0.15, 0.6);
-        p.gain = d.gain;
-        p.integral_gain = d.integral_gain;
-      }
+      const StateFeedbackParams p = Unsaturated(estimator, integral);
       const StateSpace plant = ServoModel(1.1);
       const SampledLoop loop = SampledClosedLoop(p, plant, kPeriod);
       StateFeedbackController controller(p, kPeriod);
@@ -104,13 +110,7 @@ TEST(StateFeedbackTest, SampledClosedLoopIsTheControllerAsItRuns) {
 TEST(StateFeedbackTest, MeasurementToCommandIsTheControllerAsItRuns) {
   for (Estimator estimator : {Estimator::kObserver, Estimator::kFilteredDerivative}) {
     for (bool integral : {false, true}) {
-      StateFeedbackParams p = Feedforward(estimator);
-      p.limits = {-1e9, 1e9, AntiWindup::kClamp};
-      if (integral) {
-        const StateFeedbackDesign d = DesignIntegral(p.model.a, p.model.b, p.model.c, 0.15, 0.6);
-        p.gain = d.gain;
-        p.integral_gain = d.integral_gain;
-      }
+      const StateFeedbackParams p = Unsaturated(estimator, integral);
       const StateSpace model = MeasurementToCommand(p, kPeriod);
       StateFeedbackController controller(p, kPeriod);
       Eigen::VectorXd s = Eigen::VectorXd::Zero(model.order());
