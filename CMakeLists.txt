@@ -68,6 +68,19 @@ function(gearsim_add_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The stages from the bottom up. A file may include headers of its own stage and of stages on
+# lower lines, never of a stage on its own line or above: so each stage builds, tests and reads
+# with only what is below it, and a change high up never reaches down. tests/layering_check.cc
+# checks every #include of the product against this list, and each stage's CMake DEPS.
+set(GEARSIM_LAYERS
+    "sim/core"
+    "controllers models render"
+    "sim/scenario"
+    "sim/run"
+    "sim/analysis sim/batch"
+    "sim/study"
+    "sim/cli")
+
 add_subdirectory(sim/core)
 add_subdirectory(controllers)
 add_subdirectory(render)
@@ -93,4 +106,4 @@ foreach(header ${GEARSIM_HEADERS})
 endforeach()
 add_library(gearsim_header_check OBJECT ${GEARSIM_HEADER_UNITS})
 gearsim_target_defaults(gearsim_header_check)
-target_link_libraries(gearsim_header_check PRIVATE gearsim_sim)
+target_link_libraries(gearsim_header_check PRIVATE gearsim_study gearsim_analysis gearsim_batch)

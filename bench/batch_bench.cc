@@ -16,9 +16,9 @@
 #include <filesystem>
 #include <string>
 
-#include "sim/batch.h"
-#include "sim/run.h"
-#include "sim/scenario_loader.h"
+#include "sim/batch/batch.h"
+#include "sim/run/run_outputs.h"
+#include "sim/scenario/scenario_loader.h"
 
 namespace {
 

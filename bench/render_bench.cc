@@ -15,9 +15,9 @@
 
 #include "render/renderer.h"
 #include "render/video_encoder.h"
-#include "sim/scenario_loader.h"
-#include "sim/simulator.h"
-#include "sim/video_export.h"
+#include "sim/run/simulator.h"
+#include "sim/run/video_export.h"
+#include "sim/scenario/scenario_loader.h"
 
 namespace {
 
@@ -34,10 +34,10 @@ sim::ScenarioConfig Scene(double duration_s) {
 struct Fixture {
   sim::ScenarioConfig config = Scene(1.1);
   sim::Simulator simulator{config};
-  render::Snapshot snapshot;
+  Snapshot snapshot;
   render::RenderOptions options;
   std::unique_ptr<render::Renderer> renderer;
-  render::Camera camera;
+  Camera camera;
 
   explicit Fixture(const benchmark::State& state) {
     simulator.Run();

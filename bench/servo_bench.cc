@@ -19,8 +19,8 @@
 #include <string>
 
 #include "models/gear_train.h"
-#include "sim/run.h"
-#include "sim/scenario_loader.h"
+#include "sim/run/run_outputs.h"
+#include "sim/scenario/scenario_loader.h"
 
 namespace {
 

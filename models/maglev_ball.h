@@ -85,7 +85,7 @@ class MaglevBall final : public Plant {
   void Measure(std::span<double> measurement) override;
   void TrueState(std::span<double> state) const override;
   void Record(SignalSink& sink) const override;
-  void AddShapes(render::Snapshot& snapshot) const override;  // *_shapes.cc
+  void AddShapes(Snapshot& snapshot) const override;  // *_shapes.cc
 
   double gap_m() const;
   double speed_m_s() const;  // dh/dt, positive down

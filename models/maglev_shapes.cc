@@ -9,17 +9,17 @@
 namespace gearsim::models {
 namespace {
 
-render::MeshSpec Box(double x, double y, double z) {
-  render::MeshSpec m;
-  m.kind = render::MeshSpec::Kind::kBox;
+ShapeGeometry Box(double x, double y, double z) {
+  ShapeGeometry m;
+  m.kind = ShapeGeometry::Kind::kBox;
   m.size = {x, y, z};
   return m;
 }
 
 // A cylinder with a vertical axis (the mesh's axis z turned onto y by the shape's tilt).
-render::Shape Upright(double radius, double height, double centre_y, render::Rgb colour) {
-  render::MeshSpec m;
-  m.kind = render::MeshSpec::Kind::kCylinder;
+Shape Upright(double radius, double height, double centre_y, Rgb colour) {
+  ShapeGeometry m;
+  m.kind = ShapeGeometry::Kind::kCylinder;
   m.radius_m = radius;
   m.size = {0.0, 0.0, height};
   return {m, {0.0, centre_y, 0.0}, 0.0, -0.5 * std::numbers::pi, colour};
@@ -27,15 +27,15 @@ render::Shape Upright(double radius, double height, double centre_y, render::Rgb
 
 }  // namespace
 
-void MaglevBall::AddShapes(render::Snapshot& snapshot) const {
+void MaglevBall::AddShapes(Snapshot& snapshot) const {
   const double r = params_.ball_radius_m, h = gap_m(), h_eq = operating_point_.gap_m;
   const double floor = params_.floor_gap_m;
-  const render::Rgb copper{0.78f, 0.45f, 0.2f}, iron{0.3f, 0.31f, 0.34f}, frame{0.5f, 0.53f, 0.58f},
+  const Rgb copper{0.78f, 0.45f, 0.2f}, iron{0.3f, 0.31f, 0.34f}, frame{0.5f, 0.53f, 0.58f},
       marker{0.9f, 0.1f, 0.08f};
   snapshot.shapes.push_back(Upright(2.2 * r, 3.0 * r, 1.8 * r, copper));  // coil
   snapshot.shapes.push_back(Upright(0.9 * r, 0.6 * r, 0.3 * r, iron));    // pole face
-  render::MeshSpec sphere;
-  sphere.kind = render::MeshSpec::Kind::kSphere;
+  ShapeGeometry sphere;
+  sphere.kind = ShapeGeometry::Kind::kSphere;
   sphere.radius_m = r;
   snapshot.shapes.push_back({sphere, {0.0, -(h + r), 0.0}, 0.0, 0.0, {0.8f, 0.82f, 0.86f}});
   // The marker: where the ball's centre sits at the operating point.

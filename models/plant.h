@@ -3,8 +3,8 @@
 
 #include <span>
 
-#include "render/snapshot.h"
 #include "sim/core/signal_sink.h"
+#include "sim/core/snapshot.h"
 
 namespace gearsim::models {
 
@@ -26,7 +26,7 @@ class Plant {
   virtual void TrueState(std::span<double> state) const = 0;
   virtual void Record(SignalSink& sink) const = 0;
   /// Adds the plant's shapes in their current poses (metres, y up) and the camera's focus.
-  virtual void AddShapes(render::Snapshot& snapshot) const = 0;
+  virtual void AddShapes(Snapshot& snapshot) const = 0;
 };
 
 }  // namespace gearsim::models

@@ -38,7 +38,7 @@ class ServoPlant final : public Plant {
   void Measure(std::span<double> measurement) override;
   void TrueState(std::span<double> state) const override;
   void Record(SignalSink& sink) const override;
-  void AddShapes(render::Snapshot& snapshot) const override;  // *_shapes.cc
+  void AddShapes(Snapshot& snapshot) const override;  // *_shapes.cc
 
   GearTrain& train() { return train_; }
   const GearTrain& train() const { return train_; }

@@ -16,9 +16,9 @@ constexpr double kPi = std::numbers::pi;
 // x - pitch * round(x / pitch): in [-pitch/2, pitch/2].
 double Wrap(double x, double pitch) { return x - pitch * std::round(x / pitch); }
 
-render::MeshSpec Gear(const GearSpec& g, double thinning_m) {
-  render::MeshSpec m;
-  m.kind = render::MeshSpec::Kind::kSpurGear;
+ShapeGeometry Gear(const GearSpec& g, double thinning_m) {
+  ShapeGeometry m;
+  m.kind = ShapeGeometry::Kind::kSpurGear;
   m.teeth = g.teeth;
   m.module_m = g.module_m;
   m.face_width_m = g.face_width_m;
@@ -26,16 +26,16 @@ render::MeshSpec Gear(const GearSpec& g, double thinning_m) {
   return m;
 }
 
-render::MeshSpec Box(double x, double y, double z) {
-  render::MeshSpec m;
-  m.kind = render::MeshSpec::Kind::kBox;
+ShapeGeometry Box(double x, double y, double z) {
+  ShapeGeometry m;
+  m.kind = ShapeGeometry::Kind::kBox;
   m.size = {x, y, z};
   return m;
 }
 
-render::MeshSpec Cylinder(double radius, double length) {
-  render::MeshSpec m;
-  m.kind = render::MeshSpec::Kind::kCylinder;
+ShapeGeometry Cylinder(double radius, double length) {
+  ShapeGeometry m;
+  m.kind = ShapeGeometry::Kind::kCylinder;
   m.radius_m = radius;
   m.size = {0.0, 0.0, length};
   return m;
@@ -43,7 +43,7 @@ render::MeshSpec Cylinder(double radius, double length) {
 
 }  // namespace
 
-void ServoPlant::AddShapes(render::Snapshot& snapshot) const {
+void ServoPlant::AddShapes(Snapshot& snapshot) const {
   const GearTrainParams& p = params_.train;
   const double r_motor = 0.5 * p.motor_gear.module_m * p.motor_gear.teeth;
   const double r_load = 0.5 * p.load_gear.module_m * p.load_gear.teeth;
@@ -58,8 +58,8 @@ void ServoPlant::AddShapes(render::Snapshot& snapshot) const {
   const double motor_phase = -(0.5 * circular_pitch - load_offset) / r_motor;
   const auto sense = PhysicalSense();
   auto angle = [&](Body b) { return sense[static_cast<int>(b)] * train_.angle_rad(b); };
-  const render::Rgb steel{0.72f, 0.74f, 0.78f}, brass{0.85f, 0.68f, 0.32f},
-      dark{0.22f, 0.23f, 0.26f}, red{0.9f, 0.08f, 0.06f}, plate{0.46f, 0.5f, 0.56f};
+  const Rgb steel{0.72f, 0.74f, 0.78f}, brass{0.85f, 0.68f, 0.32f}, dark{0.22f, 0.23f, 0.26f},
+      red{0.9f, 0.08f, 0.06f}, plate{0.46f, 0.5f, 0.56f};
   // The play is shown on the driving wheels: their teeth are thinner by the mesh's arc of play.
   snapshot.shapes.push_back({Gear(p.motor_gear, p.motor_load.backlash_rad * r_load),
                              {x_motor, 0.0, 0.0},

@@ -100,7 +100,7 @@ Mesh Sphere(double radius) {
 
 }  // namespace
 
-std::vector<std::array<double, 2>> GearOutline(const MeshSpec& spec) {
+std::vector<std::array<double, 2>> GearOutline(const ShapeGeometry& spec) {
   const int z = spec.teeth;
   const double m = spec.module_m;
   if (z < 6 || !(m > 0.0)) throw std::invalid_argument("gear mesh: need teeth >= 6, module > 0");
@@ -137,15 +137,15 @@ std::vector<std::array<double, 2>> GearOutline(const MeshSpec& spec) {
   return outline;
 }
 
-Mesh BuildMesh(const MeshSpec& spec) {
+Mesh BuildMesh(const ShapeGeometry& spec) {
   switch (spec.kind) {
-    case MeshSpec::Kind::kSpurGear:
+    case ShapeGeometry::Kind::kSpurGear:
       return Extrude(GearOutline(spec), spec.face_width_m);
-    case MeshSpec::Kind::kBox:
+    case ShapeGeometry::Kind::kBox:
       return Box(spec.size);
-    case MeshSpec::Kind::kCylinder:
+    case ShapeGeometry::Kind::kCylinder:
       return Cylinder(spec.radius_m, spec.size[2]);
-    case MeshSpec::Kind::kSphere:
+    case ShapeGeometry::Kind::kSphere:
       return Sphere(spec.radius_m);
   }
   return {};

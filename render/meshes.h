@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "render/snapshot.h"
+#include "sim/core/snapshot.h"
 
 namespace gearsim::render {
 
@@ -13,11 +13,11 @@ struct Mesh {
   std::size_t triangle_count() const { return vertices.size() / 18; }
 };
 
-Mesh BuildMesh(const MeshSpec& spec);
+Mesh BuildMesh(const ShapeGeometry& spec);
 
 /// The outline of a spur gear in its plane, counter-clockwise, as (x, y) pairs: per tooth the
 /// root arc, the involute flank up to the addendum circle, the tip land and the other flank.
 /// Pressure angle 20 deg, addendum m, dedendum 1.25 m.
-std::vector<std::array<double, 2>> GearOutline(const MeshSpec& spec);
+std::vector<std::array<double, 2>> GearOutline(const ShapeGeometry& spec);
 
 }  // namespace gearsim::render

@@ -103,7 +103,7 @@ GLuint Program(const char* vertex, const char* fragment) {
 }
 
 struct GpuMesh {
-  MeshSpec spec;
+  ShapeGeometry spec;
   GLuint vao = 0, vbo = 0;
   GLsizei vertices = 0;
 };
@@ -205,7 +205,7 @@ struct Renderer::Impl {
                           reinterpret_cast<void*>(2 * sizeof(float)));
   }
 
-  const GpuMesh& MeshFor(const MeshSpec& spec) {
+  const GpuMesh& MeshFor(const ShapeGeometry& spec) {
     for (const GpuMesh& m : meshes) {
       if (m.spec == spec) return m;
     }

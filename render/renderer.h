@@ -8,18 +8,9 @@
 #include <string>
 
 #include "render/image.h"
-#include "render/snapshot.h"
+#include "sim/core/snapshot.h"
 
 namespace gearsim::render {
-
-enum class CameraPreset { kFront, kTop, kIso };
-
-/// A preset framed on the snapshot's focus and extent, or an explicit eye and target (m).
-struct Camera {
-  CameraPreset preset = CameraPreset::kIso;
-  std::optional<std::array<double, 3>> eye, target;
-  double field_of_view_deg = 35.0;
-};
 
 struct RenderOptions {
   int width = 640;

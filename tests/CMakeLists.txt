@@ -10,12 +10,15 @@ gearsim_add_test(models_test
           models/small_mlcp_solver_test.cc models/maglev_ball_test.cc
   DEPS gearsim_models)
 gearsim_add_test(sim_test
-  SOURCES sim/closed_loop_test.cc sim/metrics_test.cc sim/scenario_loader_test.cc sim/cli_test.cc
-          sim/reference_test.cc sim/maglev_loop_test.cc sim/analysis_test.cc
-          sim/state_feedback_loop_test.cc sim/design_test.cc sim/numeric_linearization_test.cc sim/sweep_test.cc
-          sim/batch_test.cc sim/limit_cycle_test.cc sim/backlash_prediction_test.cc sim/study_test.cc
-          sim/worker_pool_test.cc
-  DEPS gearsim_sim)
+  SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
+          sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
+          sim/run/state_feedback_loop_test.cc
+          sim/analysis/analysis_test.cc sim/analysis/design_test.cc
+          sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
+          sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
+          sim/study/limit_cycle_test.cc sim/study/study_test.cc
+          sim/cli/cli_test.cc sim/cli/exit_codes_test.cc
+  DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli)
 add_dependencies(sim_test gearsim)
 
 # GNU Octave's control package recomputes the linear analysis from SPEC.md's parameters and
@@ -37,7 +40,7 @@ endif()
 
 gearsim_add_test(render_test
   SOURCES render/meshes_test.cc render/render_test.cc
-  DEPS gearsim_sim gearsim_render)
+  DEPS gearsim_run gearsim_render)
 if(GEARSIM_BUILD_TESTS)
   target_compile_definitions(render_test PRIVATE
                              GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
@@ -51,4 +54,17 @@ if(GEARSIM_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(SlurmJobArray PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL ON
                        ENVIRONMENT "GEARSIM_REQUIRE_SLURM=$<BOOL:${GEARSIM_REQUIRE_SLURM}>")
+endif()
+
+# The layering of the product (GEARSIM_LAYERS in the top-level CMakeLists.txt), and the check
+# itself on a small tree with one violation of each kind, so it is known to fail when it must.
+if(GEARSIM_BUILD_TESTS)
+  add_executable(layering_check layering_check.cc)
+  gearsim_target_defaults(layering_check)
+  add_test(NAME Layering COMMAND layering_check ${PROJECT_SOURCE_DIR} ${GEARSIM_LAYERS})
+  add_test(NAME LayeringCheckFindsViolations
+           COMMAND layering_check ${PROJECT_SOURCE_DIR}/tests/data/layering_violations
+                   ${GEARSIM_LAYERS})
+  set_tests_properties(LayeringCheckFindsViolations PROPERTIES PASS_REGULAR_EXPRESSION
+    "sim/core/a\\.h:3: includes \"sim/run/b\\.h\" of stage sim/run \\(level 3\\) from stage sim/core \\(level 0\\).*sim/stray\\.h:1: is in no stage.*sim/run/b\\.h:3: includes stage sim/core but sim/run/CMakeLists\\.txt does not link gearsim_core.*3 layering violation\\(s\\)")
 endif()

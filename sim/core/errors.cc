@@ -2,9 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
-#include <cstdlib>
-
 namespace gearsim {
 
 ConfigError::ConfigError(const std::string& location, const std::string& key,
@@ -17,8 +14,7 @@ SimulationError::SimulationError(double time_s, const std::string& signal,
       time_s_(time_s) {}
 
 void DemandFailed(const char* condition, const char* file, int line) {
-  std::fprintf(stderr, "%s:%d: GEARSIM_DEMAND(%s) failed\n", file, line, condition);
-  std::abort();
+  throw InternalError(fmt::format("{}:{}: GEARSIM_DEMAND({}) failed", file, line, condition));
 }
 
 }  // namespace gearsim

@@ -1,6 +1,6 @@
 #pragma once
-// The three kinds of failure (STYLE.md section 6): bad user input, a numerical failure in a run,
-// and a broken invariant of our own.
+// The three kinds of failure: bad user input, a numerical failure in a run, and a broken
+// invariant of our own (a bug). The command line gives each its own exit code (sim/cli/main.cc).
 
 #include <stdexcept>
 #include <string>
@@ -26,10 +26,20 @@ class SimulationError : public std::runtime_error {
   double time_s_;
 };
 
+/// One of our own invariants broke: a bug in gearsim, never the user's input. Thrown (not an
+/// abort) so that the command line can say it is a bug with its own exit code and a batch can
+/// record the one point as failed and go on.
+class InternalError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+/// Throws InternalError("file:line: GEARSIM_DEMAND(condition) failed").
 [[noreturn]] void DemandFailed(const char* condition, const char* file, int line);
 
 }  // namespace gearsim
 
-/// Aborts with file:line when one of our own invariants is broken. Never for user input.
+/// Throws InternalError with file:line when one of our own invariants is broken. Never for user
+/// input.
 #define GEARSIM_DEMAND(condition) \
   ((condition) ? static_cast<void>(0) : ::gearsim::DemandFailed(#condition, __FILE__, __LINE__))

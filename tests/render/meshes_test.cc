@@ -8,9 +8,9 @@
 namespace gearsim::render {
 namespace {
 
-MeshSpec Gear(int teeth, double thinning = 0.0) {
-  MeshSpec m;
-  m.kind = MeshSpec::Kind::kSpurGear;
+ShapeGeometry Gear(int teeth, double thinning = 0.0) {
+  ShapeGeometry m;
+  m.kind = ShapeGeometry::Kind::kSpurGear;
   m.teeth = teeth;
   m.module_m = 0.5e-3;
   m.face_width_m = 4e-3;
@@ -46,7 +46,7 @@ TEST(MeshesTest, GearOutlineHasTheTeethAndRadii) {
 // Thinning removes that arc from the tooth at the pitch circle: the tooth's angular width there
 // (found on the outline by bisection of the flank) shrinks by thinning / r_p.
 TEST(MeshesTest, ThinningNarrowsTheToothAtThePitchCircle) {
-  auto width_at_pitch = [](const MeshSpec& spec) {
+  auto width_at_pitch = [](const ShapeGeometry& spec) {
     const auto outline = GearOutline(spec);
     const double rp = 0.5 * spec.module_m * spec.teeth;
     // Tooth 0 is centred on angle 0: its flanks cross r_p at -w/2 and +w/2.
@@ -70,11 +70,11 @@ TEST(MeshesTest, ThinningNarrowsTheToothAtThePitchCircle) {
 }
 
 TEST(MeshesTest, PrimitivesAreClosedWithUnitNormals) {
-  MeshSpec box;
-  box.kind = MeshSpec::Kind::kBox;
+  ShapeGeometry box;
+  box.kind = ShapeGeometry::Kind::kBox;
   box.size = {1, 2, 3};
   EXPECT_EQ(BuildMesh(box).triangle_count(), 12u);
-  MeshSpec gear = Gear(40);
+  ShapeGeometry gear = Gear(40);
   const Mesh mesh = BuildMesh(gear);
   // Closed: the area-weighted normals of all triangles sum to zero; the front fans (normal +z)
   // cover exactly the outline's area (shoelace).

@@ -17,9 +17,9 @@ extern "C" {
 
 #include "render/image.h"
 #include "render/renderer.h"
-#include "sim/scenario_loader.h"
-#include "sim/simulator.h"
-#include "sim/video_export.h"
+#include "sim/run/simulator.h"
+#include "sim/run/video_export.h"
+#include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::render {
 namespace {

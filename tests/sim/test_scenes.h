@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/run.h"
-#include "sim/scenario_loader.h"
+#include "sim/run/run_outputs.h"
+#include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::sim::testing {
 

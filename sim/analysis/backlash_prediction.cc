@@ -1,0 +1,156 @@
+#include "sim/analysis/backlash_prediction.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "controllers/describing_function.h"
+#include "controllers/pid.h"
+#include "controllers/state_feedback.h"
+
+namespace gearsim::sim {
+namespace {
+
+using Complex = std::complex<double>;
+using controllers::StateSpace;
+
+// The servo with the motor-load mesh cut open: inputs [u, tau], outputs [y = theta_l, x =
+// theta_m - theta_l], all at the load axis. States [theta_m, w_m, theta_l, w_l] (+ i with L > 0).
+StateSpace CutOpenServo(const models::ServoParams& servo) {
+  const models::SidesOfMotorLoad sides = models::InertiasAcrossMotorLoad(servo.train);
+  const double j1 = sides.driver_kg_m2, j2 = sides.driven_kg_m2;
+  const double n = models::RatiosToLoad(servo.train)[0], k = servo.motor.torque_constant_Nm_per_A;
+  const double r = servo.motor.resistance_ohm, l = servo.motor.inductance_H;
+  const double b1 = servo.train.rotor_friction_Nm_s_per_rad * n * n;
+  const double b2 = servo.train.load_friction_Nm_s_per_rad;
+  const int size = l > 0.0 ? 5 : 4;
+  StateSpace s{Eigen::MatrixXd::Zero(size, size), Eigen::MatrixXd::Zero(size, 2),
+               Eigen::MatrixXd::Zero(2, size), Eigen::MatrixXd::Zero(2, 2)};
+  s.a(0, 1) = 1.0;
+  s.a(2, 3) = 1.0;
+  s.a(3, 3) = -b2 / j2;
+  s.b(3, 1) = 1.0 / j2;   // +tau on the load
+  s.b(1, 1) = -1.0 / j1;  // -tau on the motor side
+  if (l > 0.0) {          // L i' = u - R i - k n w_m;  J1 w_m' = n k i - b1 w_m - tau
+    s.a(4, 4) = -r / l;
+    s.a(4, 1) = -k * n / l;
+    s.b(4, 0) = 1.0 / l;
+    s.a(1, 4) = n * k / j1;
+    s.a(1, 1) = -b1 / j1;
+  } else {  // J1 w_m' = (n k / R) (u - k n w_m) - b1 w_m - tau
+    s.a(1, 1) = -(b1 + n * n * k * k / r) / j1;
+    s.b(1, 0) = n * k / (r * j1);
+  }
+  s.c(0, 2) = 1.0;
+  s.c(1, 0) = 1.0;
+  s.c(1, 2) = -1.0;
+  return s;
+}
+
+Eigen::Matrix2cd ResponseAt(const StateSpace& s, double w) {
+  const long n = s.a.rows();
+  const Eigen::MatrixXcd m =
+      Complex(0.0, w) * Eigen::MatrixXcd::Identity(n, n) - s.a.cast<Complex>();
+  return s.c.cast<Complex>() * m.partialPivLu().solve(s.b.cast<Complex>()) + s.d.cast<Complex>();
+}
+
+Complex DiscreteResponse(const StateSpace& s, double w, double period_s) {
+  const long n = s.a.rows();
+  const Complex z = std::exp(Complex(0.0, w * period_s));
+  const Eigen::MatrixXcd m = z * Eigen::MatrixXcd::Identity(n, n) - s.a.cast<Complex>();
+  return (s.c.cast<Complex>() * m.partialPivLu().solve(s.b.cast<Complex>()))(0, 0) + s.d(0, 0);
+}
+
+}  // namespace
+
+BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
+  BacklashPrediction p;
+  if (config.plant != PlantKind::kServo) {
+    p.note = "the prediction is for the servo's gear play";
+    return p;
+  }
+  const models::GearTrainParams& train = config.servo.train;
+  if (train.gearhead.backlash_rad > 0.0 || train.load_sensor.backlash_rad > 0.0) {
+    p.note = "the prediction covers play in the motor-load mesh only";
+    return p;
+  }
+  const double play = train.motor_load.backlash_rad;
+  if (!(play > 0.0)) {
+    p.available = true;
+    p.note = "no play: no backlash limit cycle";
+    return p;
+  }
+  const double period = config.time.control_period_s;
+  // The controller from the measured load angle to the command, as it runs.
+  StateSpace controller;
+  const ControllerConfig& c = config.controller;
+  if (c.kind == ControllerConfig::Kind::kPid) {
+    controller = controllers::DiscretePidModel(c.pid, period);
+    controller.b = -controller.b;  // e = r - y with r = 0
+    controller.d = -controller.d;
+  } else if (c.kind == ControllerConfig::Kind::kStateFeedback &&
+             c.state_feedback.estimator != controllers::Estimator::kIdealState) {
+    controller = controllers::MeasurementToCommand(c.state_feedback, period);
+  } else {
+    p.note = "the prediction covers PID and measured-output state-feedback controllers";
+    return p;
+  }
+  const StateSpace plant = CutOpenServo(config.servo);
+  auto loop = [&](double w) {
+    const Eigen::Matrix2cd g = ResponseAt(plant, w);
+    const Complex hold = std::abs(w * period) < 1e-9 ? Complex(1.0)
+                                                     : (1.0 - std::exp(Complex(0.0, -w * period))) /
+                                                           Complex(0.0, w * period);
+    const Complex d = DiscreteResponse(controller, w, period) * hold;
+    const Complex closed = 1.0 - g(0, 0) * d;
+    return std::pair{g(1, 1) + g(1, 0) * d * g(0, 1) / closed, g(0, 1) / closed};
+  };
+  const bool rigid = train.motor_load.law == models::ContactLaw::kDeadZone;
+  // The rigid law as a spring far stiffer than anything the loop reaches below Nyquist.
+  const double stiffness = rigid ? 1e10 : train.motor_load.stiffness_Nm_per_rad;
+  const double half = 0.5 * play;
+  const double nyquist = std::numbers::pi / period;
+  // The contact's spring and damper both act only outside the gap: N = (k + j w d) F(A), F the
+  // unit dead zone's DF, so the balance is 1 = F(A) (k + j w d) L_x(j w).
+  const double damping = rigid ? 0.0 : train.motor_load.damping_Nm_s_per_rad;
+  const auto solutions = controllers::SolveHarmonicBalance(
+      [&](double w) { return Complex(stiffness, w * damping) * loop(w).first; },
+      [&](double a) { return controllers::DeadZoneDf(a, half, 1.0); }, 0.5, nyquist, half,
+      1e9 * half);
+  p.available = true;
+  p.note = fmt::format(
+      "dead zone of half-width b/2 between the two inertias ({}), harmonic balance on the "
+      "sampled-data loop (controller at T = {} s, ZOH fundamental), w in [0.5, pi/T]",
+      rigid ? "rigid contact, k -> oo"
+            : fmt::format("k = {} N m/rad, d = {} N m s/rad", stiffness, damping),
+      period);
+  for (const auto& s : solutions) {
+    PredictedCycle cycle;
+    cycle.frequency_Hz = s.frequency_rad_s / (2.0 * std::numbers::pi);
+    cycle.gap_amplitude_rad = s.amplitude;
+    const double w = s.frequency_rad_s;
+    cycle.output_amplitude_rad =
+        std::abs(loop(w).second * Complex(stiffness, w * damping)) * s.n * s.amplitude;
+    cycle.stable = s.stable;
+    p.cycles.push_back(cycle);
+  }
+  return p;
+}
+
+nlohmann::json ToJson(const BacklashPrediction& p) {
+  nlohmann::json j = {{"available", p.available}, {"formulation", p.note}};
+  j["cycles"] = nlohmann::json::array();
+  for (const PredictedCycle& c : p.cycles) {
+    j["cycles"].push_back(
+        {{"frequency_Hz", c.frequency_Hz},
+         {"output_amplitude_deg", c.output_amplitude_rad * 180.0 / std::numbers::pi},
+         {"gap_amplitude_deg", c.gap_amplitude_rad * 180.0 / std::numbers::pi},
+         {"stable", c.stable}});
+  }
+  return j;
+}
+
+}  // namespace gearsim::sim

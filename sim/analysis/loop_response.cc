@@ -1,0 +1,181 @@
+#include "sim/analysis/loop_response.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "controllers/state_feedback.h"
+#include "sim/core/files.h"
+#include "sim/scenario/loop_model.h"
+
+namespace gearsim::sim {
+namespace {
+
+using controllers::StateSpace;
+using controllers::TransferFunction;
+
+StateSpace Continuous(const TransferFunction& tf) { return controllers::Realize(tf); }
+
+// 1 + H: the same model with D + 1.
+StateSpace PlusOne(StateSpace s) {
+  s.d(0, 0) += 1.0;
+  return s;
+}
+
+// The controller as it runs: states driven by r (b_r, d_r) and by -y (b_y, d_y), and the
+// continuous transfer from -y to u for the open loop.
+struct SampledController {
+  StateSpace from_minus_y;  // a, c shared; b, d for the input -y
+  Eigen::MatrixXd b_r, d_r;
+};
+
+void Controllers(const ScenarioConfig& config, StateSpace& continuous, SampledController& sampled) {
+  const ControllerConfig& c = config.controller;
+  const double t = config.time.control_period_s;
+  switch (c.kind) {
+    case ControllerConfig::Kind::kPid:
+      continuous = Continuous(controllers::PidTransferFunction(c.pid));
+      sampled.from_minus_y = controllers::DiscretePidModel(c.pid, t);
+      break;
+    case ControllerConfig::Kind::kTransferFunction:
+      continuous = Continuous(c.transfer_function);
+      sampled.from_minus_y = controllers::Discretize(continuous, t, c.discretization);
+      break;
+    case ControllerConfig::Kind::kCascade: {
+      // v = C1 (C2 (r - y) - y): from -y it is C1 (1 + C2), from r it is C1 C2; each block is
+      // discretized on its own, and the two series connections share A and C.
+      const StateSpace inner = Continuous(c.inner), outer = Continuous(c.outer);
+      continuous = controllers::Series(PlusOne(outer), inner);
+      const StateSpace inner_d = controllers::Discretize(inner, t, c.discretization);
+      const StateSpace outer_d = controllers::Discretize(outer, t, c.discretization);
+      sampled.from_minus_y = controllers::Series(PlusOne(outer_d), inner_d);
+      const StateSpace from_r = controllers::Series(outer_d, inner_d);
+      sampled.b_r = from_r.b;
+      sampled.d_r = from_r.d;
+      return;
+    }
+    case ControllerConfig::Kind::kStateFeedback:
+      return;
+  }
+  sampled.b_r = sampled.from_minus_y.b;  // a single block acts on e = r - y
+  sampled.d_r = sampled.from_minus_y.d;
+}
+
+// The sampled plant (D = 0) and controller in the loop.
+controllers::SampledLoop ClosedLoop(const StateSpace& plant, const SampledController& sampled) {
+  const StateSpace& k = sampled.from_minus_y;
+  const int n = plant.order(), m = k.order();
+  controllers::SampledLoop loop;
+  loop.f = Eigen::MatrixXd(n + m, n + m);
+  loop.f.topLeftCorner(n, n) = plant.a - plant.b * k.d * plant.c;
+  loop.f.topRightCorner(n, m) = plant.b * k.c;
+  loop.f.bottomLeftCorner(m, n) = -k.b * plant.c;
+  loop.f.bottomRightCorner(m, m) = k.a;
+  loop.g = Eigen::MatrixXd::Zero(n + m, 2);
+  loop.g.block(0, 0, n, 1) = plant.b * sampled.d_r;
+  loop.g.block(n, 0, m, 1) = sampled.b_r;
+  loop.g.block(0, 1, n, 1) = plant.b;
+  loop.h = Eigen::RowVectorXd::Zero(n + m);
+  loop.h.head(n) = plant.c;
+  return loop;
+}
+
+}  // namespace
+
+ScenarioLoop LoopOf(const ScenarioConfig& config) {
+  ScenarioLoop loop;
+  loop.period_s = config.time.control_period_s;
+  loop.plant = config.plant == PlantKind::kServo ? ServoLoopModel(config.servo)
+                                                 : MaglevLoopModel(config.maglev);
+  const StateSpace held =
+      controllers::Discretize(loop.plant, loop.period_s, {controllers::Discretization::kZoh, 0.0});
+  if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
+    const controllers::StateFeedbackParams& sf = config.controller.state_feedback;
+    loop.open_loop = controllers::LoopAtPlantInput(sf, loop.plant);
+    loop.sampled_closed_loop = controllers::SampledClosedLoop(sf, loop.plant, loop.period_s);
+    return loop;
+  }
+  StateSpace continuous;
+  SampledController sampled;
+  Controllers(config, continuous, sampled);
+  loop.open_loop = controllers::Series(continuous, loop.plant);
+  loop.sampled_open_loop = controllers::Series(sampled.from_minus_y, held);
+  loop.sampled_closed_loop = ClosedLoop(held, sampled);
+  return loop;
+}
+
+PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s) {
+  const controllers::SampledLoop& s = loop.sampled_closed_loop;
+  const long samples = std::lround(duration_s / loop.period_s);
+  std::vector<double> y;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(s.f.rows());
+  for (long k = 0; k <= samples; ++k) {
+    y.push_back((s.h * z)(0, 0));
+    z = s.f * z + s.g.col(0);
+  }
+  // The final value is the loop's equilibrium, not the last sample (a slow pole may not be over).
+  PredictedStep p;
+  const long size = s.f.rows();
+  p.final_value =
+      (s.h * (Eigen::MatrixXd::Identity(size, size) - s.f).fullPivLu().solve(s.g.col(0)))(0, 0);
+  const double peak = *std::max_element(y.begin(), y.end());
+  p.overshoot_pct = std::max(0.0, 100.0 * (peak / p.final_value - 1.0));
+  const double band = band_fraction * std::abs(p.final_value);
+  for (long k = samples; k >= 0; --k) {
+    if (std::abs(y[k] - p.final_value) > band) {
+      if (k < samples) p.settling_time_s = (k + 1) * loop.period_s;
+      break;
+    }
+    if (k == 0) p.settling_time_s = 0.0;
+  }
+  std::optional<long> low, high;
+  for (long k = 0; k <= samples && !high; ++k) {
+    if (!low && y[k] >= 0.1 * p.final_value) low = k;
+    if (y[k] >= 0.9 * p.final_value) high = k;
+  }
+  if (low && high) p.rise_time_s = (*high - *low) * loop.period_s;
+  return p;
+}
+
+std::complex<double> ContinuousAt(const StateSpace& model, double w_rad_s) {
+  return controllers::DiscreteAt(model, {0.0, w_rad_s});
+}
+
+std::complex<double> SampledAt(const StateSpace& model, double w_rad_s, double period_s) {
+  return controllers::DiscreteAt(model, std::polar(1.0, w_rad_s * period_s));
+}
+
+void WriteBode(const std::filesystem::path& path, const ScenarioLoop& loop, double w_min_rad_s,
+               int points) {
+  const double w_max = std::numbers::pi / loop.period_s;
+  std::string csv =
+      "frequency_rad_s,frequency_Hz,plant_dB,plant_deg,loop_dB,loop_deg,sampled_loop_dB,"
+      "sampled_loop_deg\n";
+  // Phases unwrapped along frequency, starting in (-360, 0].
+  double previous[3] = {0.0, 0.0, 0.0};
+  for (int i = 0; i < points; ++i) {
+    const double w = w_min_rad_s * std::pow(w_max / w_min_rad_s, i / (points - 1.0)) *
+                     (i == points - 1 ? 1.0 - 1e-9 : 1.0);
+    const std::complex<double> values[3] = {
+        ContinuousAt(loop.plant, w), ContinuousAt(loop.open_loop, w),
+        loop.sampled_open_loop ? SampledAt(*loop.sampled_open_loop, w, loop.period_s)
+                               : std::complex<double>(NAN, NAN)};
+    csv += fmt::format("{},{}", w, w / (2.0 * std::numbers::pi));
+    for (int k = 0; k < 3; ++k) {
+      double phase = std::arg(values[k]) * 180.0 / std::numbers::pi;
+      if (i == 0) {
+        if (phase > 0.0) phase -= 360.0;
+      } else if (std::isfinite(phase)) {
+        phase += 360.0 * std::round((previous[k] - phase) / 360.0);
+      }
+      previous[k] = phase;
+      csv += fmt::format(",{},{}", 20.0 * std::log10(std::abs(values[k])), phase);
+    }
+    csv += "\n";
+  }
+  WriteFileAtomically(path, csv);
+}
+
+}  // namespace gearsim::sim

@@ -1,0 +1,52 @@
+#pragma once
+// A scene's loop as the linear analysis sees it: the plant, the open loop with the scene's
+// controller in continuous time, and the loop as it runs, sampled at the control period.
+
+#include <complex>
+#include <filesystem>
+#include <optional>
+
+#include "controllers/state_feedback.h"
+#include "controllers/transfer_function.h"
+#include "sim/scenario/scenario.h"
+
+namespace gearsim::sim {
+
+/// Responses in the loop's units (rad/V for the servo, m/V for the maglev). The open loop L is
+/// where negative unit feedback closes it: C P for a PID or a transfer function, C1 (1 + C2) P for
+/// the cascade, K (sI - A)^-1 B broken at the plant input for state feedback (ideal state; with
+/// the integrator state for the integral form).
+struct ScenarioLoop {
+  controllers::StateSpace plant;      // continuous
+  controllers::StateSpace open_loop;  // continuous L
+  /// The sampled L(z): the controller as discretized times the plant's exact ZOH model; empty for
+  /// state feedback, whose estimator is not a single block (see sampled_closed_loop).
+  std::optional<controllers::StateSpace> sampled_open_loop;
+  /// The loop as it runs, z_next = F z + G [r; d], y = H z (d: a voltage added to the command):
+  /// eig(F) are its z-poles.
+  controllers::SampledLoop sampled_closed_loop;
+  double period_s = 0.0;
+};
+
+ScenarioLoop LoopOf(const ScenarioConfig& config);
+
+/// The sampled loop's response to a step of r (from rest, no saturation), judged like a run.
+struct PredictedStep {
+  double final_value = 0.0;
+  double overshoot_pct = 0.0;             // of the final value
+  std::optional<double> settling_time_s;  // last exit from the band, empty if never settled
+  std::optional<double> rise_time_s;      // 10 % to 90 % of the final value
+};
+PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s);
+
+/// L(j w) and L(e^(j w T)).
+std::complex<double> ContinuousAt(const controllers::StateSpace& model, double w_rad_s);
+std::complex<double> SampledAt(const controllers::StateSpace& model, double w_rad_s,
+                               double period_s);
+
+/// A Bode table, log-spaced from w_min up to the Nyquist frequency pi / T: frequency, then
+/// magnitude (dB) and unwrapped phase (deg) of the plant, of L, and of the sampled L.
+void WriteBode(const std::filesystem::path& path, const ScenarioLoop& loop, double w_min_rad_s,
+               int points = 400);
+
+}  // namespace gearsim::sim

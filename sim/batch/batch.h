@@ -1,0 +1,59 @@
+#pragma once
+// `gearsim batch`: every point of a sweep, in parallel worker processes (one Bullet world each,
+// and a crash in one cannot take the batch down), resumable, with a deterministic summary;
+// `--shard K/N` runs one share of the points and `gearsim merge` joins the shares.
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/batch/sweep.h"
+#include "sim/run/run_scenario.h"
+
+namespace gearsim::sim {
+
+/// Shard K of N (1 <= K <= N) owns the points whose index i has i % N == K - 1.
+struct Shard {
+  int index = 1, count = 1;
+  bool Owns(std::size_t point) const { return static_cast<int>(point % count) == index - 1; }
+};
+/// "K/N"; throws ConfigError naming `--shard` otherwise.
+Shard ParseShard(const std::string& text);
+
+struct BatchOptions {
+  std::filesystem::path out;
+  int jobs = 1;
+  /// Progress after each finished point: (done, total). The CLI draws a bar or plain lines.
+  std::function<void(std::size_t, std::size_t)> progress;
+  Shard shard;
+  /// Also write OUT/runs/<hash>/timeseries.csv and metrics.json for every point.
+  bool save_runs = false;
+  /// Extra per-point results (e.g. the backlash study's limit-cycle measurements), computed in
+  /// the worker from the finished run and stored in the point's result file under "extra".
+  std::function<nlohmann::json(const ScenarioConfig&, const RunResult&)> extra;
+};
+
+struct BatchCounts {
+  std::size_t total = 0, skipped = 0, ok = 0, spec_failed = 0, diverged = 0, error = 0;
+};
+
+/// Runs this shard's points not yet finished in OUT/runs/ (each point's result is
+/// OUT/runs/<hash>.json, keyed by the hash of its resolved scenario and written atomically),
+/// then writes OUT/summary.csv (one row per point of the shard in sweep order: index,
+/// parameters, status, reason, every metric; byte-identical for any job count) and
+/// OUT/manifest.json (the points, their keys, the sweep's identity, version, build, times).
+BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options);
+
+/// Joins batch folders (the shards of one sweep, in any order, overlapping or not) into OUT:
+/// every point's result file, one summary.csv as one unsharded batch would have written it, and
+/// a manifest listing the sources. Throws ConfigError, writing nothing, when the folders come
+/// from different sweeps or some point has no result in any of them (the message lists them).
+BatchCounts MergeBatches(const std::vector<std::filesystem::path>& dirs,
+                         const std::filesystem::path& out);
+
+/// The result file of every point of a finished batch folder, in sweep order (for reports).
+std::vector<nlohmann::json> ReadBatchResults(const std::filesystem::path& dir);
+
+}  // namespace gearsim::sim

@@ -1,0 +1,124 @@
+#include "sim/batch/worker_pool.h"
+
+#include <fmt/format.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <stdexcept>
+
+#include "sim/core/memory.h"
+
+namespace gearsim::sim {
+namespace {
+
+struct Worker {
+  pid_t pid = -1;
+  int requests = -1;  // the parent's end: task indices to the worker
+  std::optional<std::size_t> busy;
+};
+
+bool ReadIndex(int fd, std::uint64_t* index) {
+  return read(fd, index, sizeof *index) == static_cast<ssize_t>(sizeof *index);
+}
+
+bool WriteIndex(int fd, std::uint64_t index) {
+  return write(fd, &index, sizeof index) == static_cast<ssize_t>(sizeof index);
+}
+
+}  // namespace
+
+void RunInWorkers(const std::vector<std::size_t>& tasks, int jobs,
+                  const std::function<void(std::size_t)>& task,
+                  const std::function<void(std::size_t, const std::string&)>& done) {
+  if (tasks.empty()) return;
+  int results[2];  // every worker writes the index it finished; 8-byte writes are atomic
+  if (pipe(results) != 0) throw std::runtime_error("pipe failed");
+  // A worker that died has closed its end: writing to it must fail, not kill the parent.
+  struct sigaction ignore = {}, previous = {};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &previous);
+  std::vector<Worker> workers;
+  auto spawn = [&] {
+    int requests[2];
+    if (pipe(requests) != 0) throw std::runtime_error("pipe failed");
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      close(requests[1]);
+      close(results[0]);
+      for (const Worker& w : workers) close(w.requests);  // or they would never see EOF
+      KeepLargeAllocationsOnTheHeap();
+      std::uint64_t index = 0;
+      int code = 0;
+      try {
+        while (ReadIndex(requests[0], &index)) {
+          task(index);
+          std::fflush(nullptr);
+          if (!WriteIndex(results[1], index)) break;
+        }
+      } catch (...) {
+        code = 1;
+      }
+      std::fflush(nullptr);
+      _exit(code);
+    }
+    close(requests[0]);
+    workers.push_back({pid, requests[1], std::nullopt});
+  };
+  const std::size_t count = std::min<std::size_t>(tasks.size(), std::max(1, jobs));
+  for (std::size_t i = 0; i < count; ++i) spawn();
+
+  std::size_t next = 0, finished = 0;
+  auto finish = [&](std::uint64_t index) {
+    for (Worker& w : workers) {
+      if (w.busy == index) w.busy.reset();
+    }
+    ++finished;
+    done(index, "");
+  };
+  while (finished < tasks.size()) {
+    for (Worker& w : workers) {
+      if (!w.busy && next < tasks.size()) {
+        w.busy = tasks[next++];
+        WriteIndex(w.requests, *w.busy);  // a dead worker is found by waitpid below
+      }
+    }
+    // Every result already sent, then the deaths: a worker's last result is never taken for
+    // a lost task.
+    pollfd ready = {results[0], POLLIN, 0};
+    for (int wait_ms = 100; poll(&ready, 1, wait_ms) > 0; wait_ms = 0) {
+      std::uint64_t index = 0;
+      if (ReadIndex(results[0], &index)) finish(index);
+    }
+    int status = 0;
+    for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG)) > 0;) {
+      for (std::size_t i = 0; i < workers.size(); ++i) {
+        if (workers[i].pid != pid) continue;
+        const std::optional<std::size_t> lost = workers[i].busy;
+        close(workers[i].requests);
+        workers.erase(workers.begin() + static_cast<long>(i));
+        if (lost) {
+          ++finished;
+          done(*lost, WIFSIGNALED(status)
+                          ? fmt::format("the run crashed (signal {})", WTERMSIG(status))
+                          : fmt::format("the run's worker exited with {}", WEXITSTATUS(status)));
+        }
+        if (next < tasks.size() && workers.size() < count) spawn();
+        break;
+      }
+    }
+  }
+  for (const Worker& w : workers) close(w.requests);  // EOF: the workers exit
+  for (const Worker& w : workers) waitpid(w.pid, nullptr, 0);
+  close(results[0]);
+  close(results[1]);
+  sigaction(SIGPIPE, &previous, nullptr);
+}
+
+}  // namespace gearsim::sim

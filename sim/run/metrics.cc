@@ -1,0 +1,123 @@
+#include "sim/run/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/core/errors.h"
+
+namespace gearsim::sim {
+namespace {
+
+void Judge(Metrics& m, const std::string& name, std::optional<double> value,
+           std::optional<double> limit) {
+  if (!limit) return;
+  SpecCheck check{name, value.value_or(INFINITY), *limit, value.has_value() && *value <= *limit};
+  m.passed = m.passed && check.passed;
+  m.checks.push_back(check);
+}
+
+}  // namespace
+
+Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
+  GEARSIM_DEMAND(s.time_s.size() == s.output.size() && s.time_s.size() >= 2);
+  Metrics m;
+  const std::size_t n = s.time_s.size();
+  const double dt = s.time_s[1] - s.time_s[0];
+  const double step = s.final_reference - s.initial;
+  const double sign = step >= 0.0 ? 1.0 : -1.0;
+  const double magnitude = std::abs(step);
+  m.settling_band =
+      config.settling_band.value_or(magnitude * config.settling_band_pct.value_or(1.0) / 100.0);
+
+  std::optional<double> t10, t90;
+  double peak = -INFINITY;
+  double last_outside = s.step_time_s;
+  bool ever_outside = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = s.time_s[k];
+    m.peak_current_A = std::max(m.peak_current_A, std::abs(s.current_A[k]));
+    if (t < s.step_time_s) continue;
+    // Progress along the step: 0 at the initial level, 1 at the reference.
+    const double progress = magnitude > 0.0 ? sign * (s.output[k] - s.initial) / magnitude : 1.0;
+    if (!t10 && progress >= 0.1) t10 = t;
+    if (!t90 && progress >= 0.9) t90 = t;
+    peak = std::max(peak, progress);
+    const double error = s.final_reference - s.output[k];
+    if (std::abs(error) > m.settling_band) {
+      last_outside = t;
+      ever_outside = true;
+    }
+    m.iae += std::abs(error) * dt;
+    m.ise += error * error * dt;
+    m.itae += (t - s.step_time_s) * std::abs(error) * dt;
+    m.control_energy_V2_s += s.command_V[k] * s.command_V[k] * dt;
+    if (s.command_V[k] > s.command_max || s.command_V[k] < s.command_min) m.saturation_time_s += dt;
+  }
+  // A regulation run (no step) has no rise time.
+  if (t10 && t90 && magnitude > 0.0) m.rise_time_s = *t90 - *t10;
+  const double end_time = s.time_s[n - 1];
+  // Still outside at the last sample means it never settled within the run.
+  if (!ever_outside) {
+    m.settling_time_s = 0.0;
+  } else if (last_outside < end_time) {
+    m.settling_time_s = last_outside - s.step_time_s;
+  }
+  m.overshoot_pct = magnitude > 0.0 ? std::max(0.0, (peak - 1.0) * 100.0) : 0.0;
+
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (s.time_s[k] >= end_time - config.steady_state_window_s + 0.5 * dt) {
+      sum += s.output[k];
+      ++count;
+    }
+  }
+  m.steady_state_error = s.final_reference - sum / std::max(count, 1);
+
+  Judge(m, "settling_time_s", m.settling_time_s, config.specs.settling_time_s);
+  Judge(m, "overshoot_pct", m.overshoot_pct, config.specs.overshoot_pct);
+  Judge(m, "rise_time_s", m.rise_time_s, config.specs.rise_time_s);
+  if (config.specs.steady_state_error) {
+    Judge(m, std::string("steady_state_error_") + s.units.edge,
+          s.units.edge_per_si * std::abs(m.steady_state_error),
+          s.units.edge_per_si * *config.specs.steady_state_error);
+  }
+  return m;
+}
+
+std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
+                                    double frequency_Hz, double window_s) {
+  const std::size_t n = time_s.size();
+  if (n < 2 || frequency_Hz <= 0.0) return std::nullopt;
+  const double dt = time_s[1] - time_s[0];
+  const double period = 1.0 / frequency_Hz;
+  if (period < 4.0 * dt) return std::nullopt;
+  const double periods = std::floor(std::min(window_s, time_s[n - 1] - time_s[0]) / period);
+  if (periods < 1.0) return std::nullopt;
+  // Whole periods in samples, as close as the sampling allows.
+  const std::size_t count = static_cast<std::size_t>(std::lround(periods * period / dt));
+  if (count < 4 || count > n) return std::nullopt;
+  const std::size_t first = n - count;
+  double mean = 0.0;
+  for (std::size_t k = first; k < n; ++k) mean += signal[k];
+  mean /= static_cast<double>(count);
+  double in_phase = 0.0, quadrature = 0.0;
+  for (std::size_t k = first; k < n; ++k) {
+    const double phase = 2.0 * 3.141592653589793 * frequency_Hz * time_s[k];
+    in_phase += (signal[k] - mean) * std::cos(phase);
+    quadrature += (signal[k] - mean) * std::sin(phase);
+  }
+  return 2.0 * std::hypot(in_phase, quadrature) / static_cast<double>(count);
+}
+
+void JudgeAttenuation(Metrics& m, const Specs& specs) {
+  // Judged only in runs that inject the tone; others cannot tell.
+  if (specs.disturbance_attenuation && m.disturbance_attenuation) {
+    Judge(m, "disturbance_attenuation", m.disturbance_attenuation, specs.disturbance_attenuation);
+  }
+  if (specs.noise_attenuation && m.noise_attenuation) {
+    Judge(m, "noise_attenuation", m.noise_attenuation, specs.noise_attenuation);
+  }
+}
+
+}  // namespace gearsim::sim

@@ -1,0 +1,140 @@
+#include "sim/run/run_outputs.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <sstream>
+
+#include "sim/core/files.h"
+#include "sim/core/hash.h"
+#include "sim/core/version.h"
+
+namespace gearsim::sim {
+namespace {
+
+nlohmann::json ToJson(const YAML::Node& node) {
+  if (node.IsMap()) {
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& entry : node) object[entry.first.Scalar()] = ToJson(entry.second);
+    return object;
+  }
+  if (node.IsSequence()) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const auto& item : node) array.push_back(ToJson(item));
+    return array;
+  }
+  if (!node.IsScalar()) return nullptr;
+  const std::string& text = node.Scalar();
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  return text;
+}
+
+nlohmann::json Optional(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string InputHash(const ScenarioConfig& config) {
+  return HashText(config.resolved_yaml + "\ngearsim " + Version());
+}
+
+nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
+  const Metrics& m = result.metrics;
+  const LoopUnits u = UnitsOf(config.plant);
+  const std::string edge = u.edge;
+  nlohmann::json j;
+  j["rise_time_s"] = Optional(m.rise_time_s);
+  j["settling_time_s"] = Optional(m.settling_time_s);
+  j["settling_band_" + edge] = u.edge_per_si * m.settling_band;
+  j["overshoot_pct"] = m.overshoot_pct;
+  j["steady_state_error_" + edge] = u.edge_per_si * m.steady_state_error;
+  j["iae"] = m.iae;
+  j["ise"] = m.ise;
+  j["itae"] = m.itae;
+  j["control_energy_V2_s"] = m.control_energy_V2_s;
+  j["saturation_time_s"] = m.saturation_time_s;
+  j["peak_current_A"] = m.peak_current_A;
+  j["disturbance_output_amplitude_" + edge] =
+      m.disturbance_output_amplitude
+          ? nlohmann::json(u.edge_per_si * *m.disturbance_output_amplitude)
+          : nlohmann::json(nullptr);
+  j["disturbance_attenuation"] = Optional(m.disturbance_attenuation);
+  j["noise_output_amplitude_" + edge] =
+      m.noise_output_amplitude ? nlohmann::json(u.edge_per_si * *m.noise_output_amplitude)
+                               : nlohmann::json(nullptr);
+  j["noise_attenuation"] = Optional(m.noise_attenuation);
+  const std::string si = u.si;
+  j["units"] = {{"iae", si + " s"},
+                {"ise", si + "^2 s"},
+                {"itae", si + " s^2"},
+                {"disturbance_attenuation", si + " per V"},
+                {"noise_attenuation", si + " per " + si}};
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : result.events) events.push_back({{"time_s", e.time_s}, {"event", e.what}});
+  j["events"] = events;
+  nlohmann::json checks = nlohmann::json::array();
+  for (const SpecCheck& c : m.checks) {
+    checks.push_back(
+        {{"metric", c.name}, {"value", c.value}, {"limit", c.limit}, {"passed", c.passed}});
+  }
+  j["specs"] = checks;
+  j["passed"] = m.passed;
+  j["physics_steps"] = result.physics_steps;
+  j["scenario_file"] = config.source_file;
+  j["scenario"] = ToJson(YAML::Load(config.resolved_yaml));
+  j["gearsim_version"] = Version();
+  j["input_hash"] = InputHash(config);
+  return j;
+}
+
+void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& config,
+                     const RunResult& result) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream csv;
+  result.recorder.WriteCsv(csv);
+  WriteFileAtomically(dir / "timeseries.csv", csv.str());
+  WriteFileAtomically(dir / "metrics.json", MetricsJson(config, result).dump(2) + "\n");
+}
+
+std::string Summary(const ScenarioConfig& config, const RunResult& result) {
+  const Metrics& m = result.metrics;
+  const LoopUnits u = UnitsOf(config.plant);
+  auto seconds = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.4f} s", *v) : std::string("not reached");
+  };
+  std::string out = fmt::format("scenario   {}{}\n", config.source_file,
+                                config.name.empty() ? "" : " (" + config.name + ")");
+  out += fmt::format("rise time  {}   (10-90 %)\n", seconds(m.rise_time_s));
+  out += fmt::format("settling   {}   (band +-{:.4g} {})\n", seconds(m.settling_time_s),
+                     u.edge_per_si * m.settling_band, u.edge);
+  out += fmt::format("overshoot  {:.3f} %\n", m.overshoot_pct);
+  out += fmt::format("ss error   {:.5f} {}\n", u.edge_per_si * m.steady_state_error, u.edge);
+  out += fmt::format(
+      "IAE {:.5g} {} s   ISE {:.5g} {}^2 s   saturated {:.3f} s   peak current {:.3f} A\n", m.iae,
+      u.si, m.ise, u.si, m.saturation_time_s, m.peak_current_A);
+  for (const auto& e : result.events)
+    out += fmt::format("event      {} at t = {:.5f} s\n", e.what, e.time_s);
+  if (m.disturbance_attenuation) {
+    out += fmt::format("input tone at the output  {:.4g} {} ({:.4g} {} per V)\n",
+                       u.edge_per_si * *m.disturbance_output_amplitude, u.edge,
+                       *m.disturbance_attenuation, u.si);
+  }
+  if (m.noise_attenuation) {
+    out += fmt::format("sensor-noise tone at the output  {:.4g} {} (attenuation {:.3g})\n",
+                       u.edge_per_si * *m.noise_output_amplitude, u.edge, *m.noise_attenuation);
+  }
+  for (const SpecCheck& c : m.checks) {
+    out += fmt::format("spec {:<24} {:>10.4g} <= {:<8g} {}\n", c.name, c.value, c.limit,
+                       c.passed ? "PASS" : "FAIL");
+  }
+  if (!m.checks.empty()) out += fmt::format("overall    {}\n", m.passed ? "PASS" : "FAIL");
+  return out;
+}
+
+}  // namespace gearsim::sim

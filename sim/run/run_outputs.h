@@ -1,0 +1,27 @@
+#pragma once
+// What a run leaves behind: DIR/timeseries.csv, DIR/metrics.json and a summary for a person.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sim/run/run_scenario.h"
+#include "sim/scenario/scenario.h"
+
+namespace gearsim::sim {
+
+/// FNV-1a 64 of the resolved scenario text and the gearsim version, as 16 hex digits.
+std::string InputHash(const ScenarioConfig& config);
+
+/// metrics.json: every metric, pass/fail per spec, the resolved scenario, version and hash.
+nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result);
+
+/// Writes DIR/timeseries.csv and DIR/metrics.json, each to a temporary name first and renamed
+/// into place, so a reader never sees half a file.
+void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& config,
+                     const RunResult& result);
+
+/// A few lines for a person: the metrics and PASS/FAIL per spec.
+std::string Summary(const ScenarioConfig& config, const RunResult& result);
+
+}  // namespace gearsim::sim

@@ -1,0 +1,74 @@
+#include "sim/run/run_scenario.h"
+
+#include <cmath>
+#include <string>
+
+#include "sim/run/simulator.h"
+
+namespace gearsim::sim {
+namespace {
+
+// The attenuation of an injected sinusoid (input voltage or sensor noise) at the true output:
+// the load angle for the servo, the ball's gap for the maglev.
+void MeasureTones(const ScenarioConfig& config, RunResult& result) {
+  const bool servo = config.plant == PlantKind::kServo;
+  const models::Disturbance& d = servo ? config.servo.disturbance : config.maglev.disturbance;
+  const auto output = result.recorder.Column(servo ? "load_gear.angle_rad" : "ball.gap_m");
+  const auto& t = result.recorder.times();
+  const double window = config.metrics.late_window_s;
+  Metrics& m = result.metrics;
+  if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
+    m.disturbance_output_amplitude = ToneAmplitude(t, output, d.frequency_Hz, window);
+    if (m.disturbance_output_amplitude) {
+      m.disturbance_attenuation = *m.disturbance_output_amplitude / std::abs(d.volts);
+    }
+  }
+  if (!servo && config.maglev.sensor_noise.kind == models::PositionNoiseParams::Kind::kSine &&
+      config.maglev.sensor_noise.level_m > 0.0) {
+    const auto& noise = config.maglev.sensor_noise;
+    m.noise_output_amplitude = ToneAmplitude(t, output, noise.frequency_Hz, window);
+    if (m.noise_output_amplitude) m.noise_attenuation = *m.noise_output_amplitude / noise.level_m;
+  }
+  JudgeAttenuation(m, config.metrics.specs);
+}
+
+}  // namespace
+
+RunResult RunScenario(const ScenarioConfig& config) {
+  Simulator simulator(config);
+  simulator.Run();
+  return ResultOf(config, simulator);
+}
+
+RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
+  RunResult result;
+  result.recorder = simulator.recorder();
+  result.physics_steps = simulator.physics_steps();
+  result.events = simulator.events();
+  const Recorder& rec = result.recorder;
+  const LoopUnits units = UnitsOf(config.plant);
+  const auto time = rec.times();
+  const auto output = rec.Column(std::string("y_") + units.si);
+  const auto command = rec.Column("controller.u_V");
+  const auto current =
+      rec.Column(config.plant == PlantKind::kServo ? "motor.current_A" : "coil.current_A");
+  StepResponse response;
+  response.time_s = time;
+  response.output = output;
+  response.command_V = command;
+  response.current_A = current;
+  response.step_time_s = config.reference.step_time_s();
+  response.final_reference = config.reference.At(response.step_time_s);
+  response.initial = response.final_reference - config.reference.step_size();
+  response.command_min = config.controller.kind == ControllerConfig::Kind::kPid
+                             ? config.controller.pid.command_min
+                             : config.controller.limits.min;
+  response.command_max = config.controller.kind == ControllerConfig::Kind::kPid
+                             ? config.controller.pid.command_max
+                             : config.controller.limits.max;
+  response.units = units;
+  result.metrics = ComputeMetrics(response, config.metrics);
+  MeasureTones(config, result);
+  return result;
+}
+}  // namespace gearsim::sim

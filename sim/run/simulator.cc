@@ -1,0 +1,122 @@
+#include "sim/run/simulator.h"
+
+#include <cmath>
+
+#include "controllers/lti_controller.h"
+#include "controllers/pid.h"
+#include "controllers/state_feedback.h"
+#include "models/servo_plant.h"
+#include "sim/core/errors.h"
+
+namespace gearsim::sim {
+
+std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& config) {
+  const ControllerConfig& c = config.controller;
+  const double period_s = config.time.control_period_s;
+  switch (c.kind) {
+    case ControllerConfig::Kind::kPid:
+      return std::make_unique<controllers::Pid>(c.pid);
+    case ControllerConfig::Kind::kTransferFunction:
+      return std::make_unique<controllers::LtiController>(c.transfer_function, period_s,
+                                                          c.discretization, c.limits);
+    case ControllerConfig::Kind::kCascade:
+      return std::make_unique<controllers::CascadeController>(c.inner, c.outer, period_s,
+                                                              c.discretization, c.limits);
+    case ControllerConfig::Kind::kStateFeedback:
+      return std::make_unique<controllers::StateFeedbackController>(c.state_feedback, period_s);
+  }
+  GEARSIM_DEMAND(false);
+  return nullptr;
+}
+
+Simulator::Simulator(const ScenarioConfig& config)
+    : config_(config), units_(UnitsOf(config.plant)) {
+  if (config_.plant == PlantKind::kServo) {
+    plant_ = std::make_unique<models::ServoPlant>(config_.servo);
+    measurement_.resize(1);
+  } else {
+    auto maglev = std::make_unique<models::MaglevBall>(config_.maglev);
+    maglev_ = maglev.get();
+    plant_ = std::move(maglev);
+    measurement_.resize(2);  // gap and current deviations
+  }
+  controller_ = MakeController(config_);
+  // A controller that asks for more than one measurement gets the plant's true state.
+  controller_input_.resize(controller_->dims().measurements);
+  reference_si_ = std::string("r_") + units_.si;
+  output_si_ = std::string("y_") + units_.si;
+  reference_edge_ = std::string("r_") + units_.edge;
+  output_edge_ = std::string("y_") + units_.edge;
+}
+
+const std::vector<models::MaglevEvent>& Simulator::events() const {
+  static const std::vector<models::MaglevEvent> kNone;
+  return maglev_ ? maglev_->events() : kNone;
+}
+
+double Simulator::LoopOutput() const {
+  // The servo's PID compares angles in rad of load angle: the sensor volts over K_T.
+  if (config_.plant == PlantKind::kServo)
+    return measurement_[0] / config_.servo.sensor.gain_V_per_rad;
+  return measurement_[0];
+}
+
+void Simulator::Run() {
+  const TimeConfig& time = config_.time;
+  // Integer step counts: t = k * dt never drifts, and the last step lands on duration_s.
+  const long control_steps = std::lround(time.duration_s / time.control_period_s);
+  for (long k = 0; k <= control_steps; ++k) {
+    const double t = static_cast<double>(k) * time.control_period_s;
+    plant_->Measure(measurement_);
+    const double output = LoopOutput();
+    const double reference = config_.reference.At(t);
+    if (controller_input_.size() > 1) {
+      plant_->TrueState(controller_input_);
+    } else {
+      controller_input_[0] = output;
+    }
+    controller_->Update(t, time.control_period_s, {&reference, 1}, controller_input_,
+                        {&command_, 1});
+    plant_->ApplyCommand({&command_, 1});
+    RecordRow(t, reference, output);
+    if (k == 0) MaybeFrame();  // the frame at t = 0 shows the first row
+    if (k == control_steps) break;
+    for (int s = 0; s < time.substeps; ++s) {
+      const double t_physics = static_cast<double>(physics_steps_) * time.physics_step_s;
+      plant_->PreStep(t_physics, time.physics_step_s);
+      plant_->StepPhysics(time.physics_step_s);
+      ++physics_steps_;
+      plant_->PostStep(static_cast<double>(physics_steps_) * time.physics_step_s);
+      MaybeFrame();
+    }
+  }
+}
+
+void Simulator::SetFrameHook(double interval_s, std::function<void(double)> frame) {
+  frame_interval_s_ = interval_s;
+  frame_ = std::move(frame);
+  frames_ = 0;
+  next_frame_step_ = 0;
+}
+
+void Simulator::MaybeFrame() {
+  if (!frame_ || physics_steps_ != next_frame_step_) return;
+  const double dt = config_.time.physics_step_s;
+  frame_(static_cast<double>(physics_steps_) * dt);
+  ++frames_;
+  next_frame_step_ = std::lround(static_cast<double>(frames_) * frame_interval_s_ / dt);
+  // Frames closer than a physics step would fall on the same step: take the next one.
+  if (next_frame_step_ <= physics_steps_) next_frame_step_ = physics_steps_ + 1;
+}
+
+void Simulator::RecordRow(double time_s, double reference, double output) {
+  recorder_.BeginRow(time_s);
+  recorder_.Add(reference_si_, reference);
+  recorder_.Add(output_si_, output);
+  recorder_.Add(reference_edge_, units_.edge_per_si * reference);
+  recorder_.Add(output_edge_, units_.edge_per_si * output);
+  controller_->Record(recorder_);
+  plant_->Record(recorder_);
+}
+
+}  // namespace gearsim::sim

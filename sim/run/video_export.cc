@@ -1,0 +1,119 @@
+#include "sim/run/video_export.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "render/image.h"
+#include "sim/run/simulator.h"
+
+namespace gearsim::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// The HUD from the recorder's latest row and its recent history.
+void AddHud(const ScenarioConfig& config, const Recorder& recorder, double time_s,
+            double slow_motion, Snapshot& snapshot) {
+  const LoopUnits u = UnitsOf(config.plant);
+  const bool servo = config.plant == PlantKind::kServo;
+  const auto& names = recorder.names();
+  auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const std::size_t r = column(std::string("r_") + u.edge), y = column(std::string("y_") + u.edge);
+  const std::size_t command = column("controller.u_V");
+  const std::size_t current = column(servo ? "motor.current_A" : "coil.current_A");
+  const std::size_t last = recorder.rows() - 1;
+  snapshot.hud_lines.push_back(
+      slow_motion == 1.0 ? fmt::format("t = {:.3f} s", time_s)
+                         : fmt::format("t = {:.4f} s  (x{:g} slow motion)", time_s, slow_motion));
+  snapshot.hud_lines.push_back(fmt::format("r = {:.4g} {}   y = {:.4g} {}", recorder.At(last, r),
+                                           u.edge, recorder.At(last, y), u.edge));
+  snapshot.hud_lines.push_back(fmt::format("u = {:.3f} V   i = {:.4f} A",
+                                           recorder.At(last, command), recorder.At(last, current)));
+  // The last 40 % of the run's duration, at most 200 points.
+  const double window = 0.4 * config.time.duration_s;
+  const long span = std::min<long>(static_cast<long>(last) + 1,
+                                   std::lround(window / config.time.control_period_s) + 1);
+  const long stride = std::max<long>(1, span / 200);
+  for (long i = static_cast<long>(last) + 1 - span; i <= static_cast<long>(last); i += stride) {
+    snapshot.chart.reference.push_back(static_cast<float>(recorder.At(i, r)));
+    snapshot.chart.output.push_back(static_cast<float>(recorder.At(i, y)));
+  }
+  snapshot.chart.label = fmt::format("r, y ({}), last {:g} s", u.edge, window);
+}
+
+}  // namespace
+
+Snapshot SnapshotOf(const ScenarioConfig& config, const Simulator& simulator, double time_s,
+                    double slow_motion) {
+  Snapshot snapshot;
+  simulator.plant().AddShapes(snapshot);
+  AddHud(config, simulator.recorder(), time_s, slow_motion, snapshot);
+  return snapshot;
+}
+
+RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOptions& options,
+                                  ExportStats* stats) {
+  ExportStats local;
+  ExportStats& s = stats ? *stats : local;
+  const render::VideoSettings& v = options.video_settings;
+  render::RenderOptions ro;
+  ro.width = v.width;
+  ro.height = v.height;
+  ro.samples = options.samples;
+  render::Renderer renderer(ro);
+  s.renderer = renderer.Description();
+  std::unique_ptr<render::VideoEncoder> encoder;
+  if (options.video) {
+    const std::filesystem::path folder = options.video->parent_path();
+    if (!folder.empty()) std::filesystem::create_directories(folder);
+    encoder = std::make_unique<render::VideoEncoder>(*options.video, v);
+  }
+  // PNG frames go to a temporary folder renamed into place at the end.
+  std::filesystem::path frames_partial;
+  if (options.frames) {
+    frames_partial = options.frames->string() + ".partial";
+    std::filesystem::remove_all(frames_partial);
+    std::filesystem::create_directories(frames_partial);
+  }
+  Simulator simulator(config);
+  // Frame i is shown over [i, i + 1) / fps of video: the run's last instant starts no frame.
+  const long frames = std::lround(config.time.duration_s * v.fps * options.slow_motion);
+  simulator.SetFrameHook(1.0 / (v.fps * options.slow_motion), [&](double t) {
+    if (s.frames >= frames) return;
+    const auto start = Clock::now();
+    render::Image image =
+        renderer.Draw(SnapshotOf(config, simulator, t, options.slow_motion), options.camera);
+    const auto drawn = Clock::now();
+    s.render_s += Seconds(drawn - start);
+    if (options.frames) {
+      render::WritePng(frames_partial / fmt::format("frame_{:06d}.png", s.frames), image);
+    }
+    if (encoder) {
+      encoder->Push(std::move(image));
+      s.wait_s += Seconds(Clock::now() - drawn);
+    }
+    ++s.frames;
+  });
+  try {
+    simulator.Run();
+  } catch (...) {
+    if (options.frames) std::filesystem::remove_all(frames_partial);
+    throw;
+  }
+  RunResult result = ResultOf(config, simulator);
+  if (encoder) encoder->Finish();
+  if (options.frames) {
+    std::filesystem::remove_all(*options.frames);
+    std::filesystem::rename(frames_partial, *options.frames);
+  }
+  return result;
+}
+
+}  // namespace gearsim::sim

@@ -1,0 +1,42 @@
+#pragma once
+// A run with pictures: frames of the plant at video rate, as PNG files and/or an H.264 MP4.
+
+#include <filesystem>
+#include <optional>
+
+#include "render/renderer.h"
+#include "render/video_encoder.h"
+#include "sim/run/run_scenario.h"
+
+namespace gearsim::sim {
+
+struct ExportOptions {
+  std::optional<std::filesystem::path> video;   // MP4
+  std::optional<std::filesystem::path> frames;  // folder for frame_000000.png, ...
+  render::VideoSettings video_settings;         // size, fps, crf, preset (also for PNG frames)
+  /// Simulated seconds per video second = 1 / slow_motion: 10 spreads 0.1 s over 1 s of video.
+  double slow_motion = 1.0;
+  Camera camera;
+  int samples = 4;
+};
+
+struct ExportStats {
+  long frames = 0;
+  double render_s = 0.0;  // drawing and reading back
+  double wait_s = 0.0;    // waiting for the encoder's queue
+  std::string renderer;   // the GL context's description
+};
+
+class Simulator;
+
+/// What a frame shows at `time_s` of a running simulation: the plant's shapes and the HUD.
+Snapshot SnapshotOf(const ScenarioConfig& config, const Simulator& simulator, double time_s,
+                    double slow_motion = 1.0);
+
+/// Runs the scenario and draws a frame every 1 / (fps slow_motion) simulated seconds: the plant's
+/// shapes, and a HUD with time, reference, output, command and current and a strip chart of r
+/// and y. Everything is written through temporary names; on an error nothing is left half.
+RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOptions& options,
+                                  ExportStats* stats = nullptr);
+
+}  // namespace gearsim::sim

@@ -1,0 +1,3 @@
+gearsim_add_library(gearsim_scenario
+  SOURCES controller_loader.cc loop_model.cc scenario.cc scenario_loader.cc yaml_reader.cc
+  DEPS gearsim_core gearsim_controllers gearsim_models yaml-cpp fmt::fmt)

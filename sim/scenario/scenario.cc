@@ -1,0 +1,38 @@
+#include "sim/scenario/scenario.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace gearsim::sim {
+
+LoopUnits UnitsOf(PlantKind plant) {
+  if (plant == PlantKind::kMaglev) return {"m", "mm", 1e3};
+  return {"rad", "deg", 180.0 / std::numbers::pi};
+}
+
+double Reference::At(double time_s) const {
+  if (kind == Kind::kSine) {
+    if (time_s < start_s) return offset;
+    return offset +
+           amplitude * std::sin(2.0 * std::numbers::pi * frequency_Hz * (time_s - start_s));
+  }
+  double value = 0.0;
+  for (const Step& step : steps) {
+    if (time_s >= step.time_s) value = step.value;
+  }
+  return value;
+}
+
+double Reference::step_time_s() const {
+  if (kind == Kind::kSine || steps.empty()) return start_s;
+  return steps.back().time_s;
+}
+
+double Reference::step_size() const {
+  if (kind == Kind::kSine) return amplitude;
+  if (steps.empty()) return 0.0;
+  const double before = steps.size() > 1 ? steps[steps.size() - 2].value : 0.0;
+  return steps.back().value - before;
+}
+
+}  // namespace gearsim::sim

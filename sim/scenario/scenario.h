@@ -1,0 +1,110 @@
+#pragma once
+// A scenario after loading: plain structs, SI only, immutable once loaded.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controllers/lti_controller.h"
+#include "controllers/pid.h"
+#include "controllers/pole_placement.h"
+#include "controllers/state_feedback.h"
+#include "models/maglev_ball.h"
+#include "models/servo_plant.h"
+#include "sim/core/snapshot.h"
+
+namespace gearsim::sim {
+
+struct TimeConfig {
+  double duration_s = 5.0;
+  double physics_step_s = 1e-4;
+  double control_period_s = 1e-3;  // an integer multiple of physics_step_s
+  int substeps = 10;               // control_period_s / physics_step_s
+};
+
+enum class PlantKind { kServo, kMaglev };
+
+/// The loop's output quantity: SI inside (rad of load angle for the servo, m of gap deviation
+/// from h_eq for the maglev), an edge unit in scenario keys, CSV columns and reports.
+struct LoopUnits {
+  const char* si;      // "rad", "m"
+  const char* edge;    // "deg", "mm"
+  double edge_per_si;  // 180/pi, 1000
+};
+LoopUnits UnitsOf(PlantKind plant);
+
+/// Reference r(t) in the loop's SI unit (see LoopUnits).
+struct Reference {
+  enum class Kind { kStep, kSteps, kSine };
+  struct Step {
+    double time_s = 0.0;
+    double value = 0.0;
+  };
+  Kind kind = Kind::kStep;
+  std::vector<Step> steps;    // kStep: one entry; kSteps: in time order, each holds until the next
+  double amplitude = 0.0;     // kSine
+  double frequency_Hz = 0.0;  // kSine
+  double offset = 0.0;        // kSine
+  double start_s = 0.0;       // kSine starts here (r = offset before)
+
+  double At(double time_s) const;
+  /// The time the metrics measure from and the size of the step they judge.
+  double step_time_s() const;
+  double step_size() const;
+};
+
+/// How a state-feedback controller's gains came about, for reports.
+struct StateFeedbackOrigin {
+  std::optional<controllers::StateFeedbackDesign> design;  // from the scene's specs; else explicit
+  double observer_speedup = 0.0;  // observer poles = this times the slowest closed-loop poles
+};
+
+struct ControllerConfig {
+  enum class Kind { kPid, kTransferFunction, kCascade, kStateFeedback };
+  Kind kind = Kind::kPid;
+  controllers::PidParams pid;
+  controllers::TransferFunction transfer_function;  // kTransferFunction
+  controllers::TransferFunction inner, outer;       // kCascade: v = inner(outer(r - y) - y)
+  controllers::DiscretizationSpec discretization;
+  controllers::CommandLimits limits;                // transfer-function kinds
+  controllers::StateFeedbackParams state_feedback;  // kStateFeedback (limits inside)
+  StateFeedbackOrigin state_feedback_origin;
+};
+
+/// Pass/fail limits; an empty one is not judged.
+struct Specs {
+  std::optional<double> settling_time_s;
+  std::optional<double> overshoot_pct;
+  std::optional<double> steady_state_error;
+  std::optional<double> rise_time_s;
+  std::optional<double> disturbance_attenuation;  // output amplitude (SI) per disturbance volt
+  std::optional<double> noise_attenuation;        // true output amplitude per noise amplitude
+};
+
+struct MetricsConfig {
+  // The settling band: absolute (loop SI unit) or relative to the step size (percent).
+  std::optional<double> settling_band;
+  std::optional<double> settling_band_pct;
+  double steady_state_window_s = 0.5;  // the mean over the last window is the final value
+  double late_window_s = 0.05;         // tones are measured over whole periods in this window
+  Specs specs;
+};
+
+struct ScenarioConfig {
+  std::string name;
+  std::string source_file;
+  std::string resolved_yaml;  // the scenario tree after --set overrides, as YAML text
+  PlantKind plant = PlantKind::kServo;
+  models::ServoParams servo;  // plant == kServo
+  /// Model error: the simulated servo's A[1][1] is this times the nominal one the controller was
+  /// designed on (folded into servo's load friction; 1 = none).
+  double servo_a_scale = 1.0;
+  models::MaglevParams maglev;  // plant == kMaglev
+  TimeConfig time;
+  Reference reference;
+  ControllerConfig controller;
+  MetricsConfig metrics;
+  Camera camera;  // `render:` section: the view of --video and --frames
+};
+
+}  // namespace gearsim::sim

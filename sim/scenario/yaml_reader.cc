@@ -1,0 +1,239 @@
+#include "sim/scenario/yaml_reader.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+
+#include "sim/core/errors.h"
+#include "sim/core/units.h"
+
+namespace gearsim::sim {
+namespace {
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+std::string Shown(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsMap()) return "a mapping";
+  if (node.IsSequence()) return "a list";
+  return "nothing";
+}
+
+}  // namespace
+
+const YamlOrigin& YamlSource::OriginOf(std::string path) const {
+  for (;;) {
+    const auto found = origins.find(path);
+    if (found != origins.end()) return found->second;
+    GEARSIM_DEMAND(!path.empty());  // the root always has an origin
+    const auto cut = path.find_last_of(".[");
+    path.erase(cut == std::string::npos ? 0 : cut);
+  }
+}
+
+void YamlSource::Attribute(const std::string& path, YamlOrigin origin) {
+  for (auto it = origins.begin(); it != origins.end();) {
+    const std::string& key = it->first;
+    const bool below = !path.empty() && key.size() > path.size() && key.rfind(path, 0) == 0 &&
+                       (key[path.size()] == '.' || key[path.size()] == '[');
+    it = below || (path.empty() && !key.empty()) ? origins.erase(it) : std::next(it);
+  }
+  origins[path] = std::move(origin);
+}
+
+std::string LocationOf(const YAML::Node& node, const std::string& path, const YamlSource& source) {
+  const YamlOrigin& origin = source.OriginOf(path);
+  const YAML::Mark mark = node.Mark();
+  if (!origin.has_lines || mark.is_null()) return origin.label;
+  return fmt::format("{}:{}:{}", origin.label, mark.line + 1, mark.column + 1);
+}
+
+YamlMap::YamlMap(const YAML::Node& node, std::string path, const YamlSource& source,
+                 const YAML::Node& parent)
+    : node_(node), anchor_(node.IsMap() ? node : parent), path_(std::move(path)), source_(&source) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) {
+    throw ConfigError(gearsim::sim::LocationOf(node_, path_, source),
+                      path_.empty() ? "(top)" : path_,
+                      "expected a mapping of keys, got " + Shown(node_));
+  }
+}
+
+void YamlMap::Use(const std::string& key) {
+  used_.insert(key);
+  if (!source_->queried_keys) return;
+  std::string path = PathOf(key);
+  for (auto open = path.find('['); open != std::string::npos; open = path.find('[', open + 1)) {
+    path.erase(open + 1, path.find(']', open) - open - 1);
+  }
+  source_->queried_keys->insert(path);
+}
+
+bool YamlMap::Has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
+
+std::string YamlMap::PathOf(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string YamlMap::LocationOf(const std::string& key) const {
+  // A dotted key ("meshes.motor_load.stiffness_Nm_per_rad") points at the deepest node present.
+  YAML::Node deepest = anchor_;
+  std::string deepest_path = path_;
+  YAML::Node node = node_;
+  std::string path = path_;
+  std::size_t begin = 0;
+  while (node.IsMap()) {
+    const std::size_t dot = key.find('.', begin);
+    const std::string part = key.substr(begin, dot == std::string::npos ? dot : dot - begin);
+    if (!node[part]) break;
+    // reset() rebinds the handle; `node = ...` would overwrite the node it refers to (yaml-cpp's
+    // assignment writes through), corrupting the document.
+    node.reset(node[part]);
+    path = path.empty() ? part : path + "." + part;
+    deepest.reset(node);
+    deepest_path = path;
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  return gearsim::sim::LocationOf(deepest, deepest_path, *source_);
+}
+
+void YamlMap::Fail(const std::string& key, const std::string& problem) const {
+  throw ConfigError(LocationOf(key), PathOf(key), problem);
+}
+
+void YamlMap::Require(bool ok, const std::string& key, const std::string& condition,
+                      double value) const {
+  if (!ok) Fail(key, fmt::format("must be {}, got {}", condition, value));
+}
+
+YAML::Node YamlMap::Scalar(const std::string& key) const {
+  const YAML::Node value = node_[key];
+  if (!value.IsScalar()) Fail(key, "expected a single value, got " + Shown(value));
+  return value;
+}
+
+template <typename T>
+T YamlMap::Parse(const std::string& key, std::optional<T> fallback, const char* expected) {
+  Use(key);
+  if (!Has(key)) {
+    if (!fallback) Fail(key, fmt::format("missing; expected {}", expected));
+    return *fallback;
+  }
+  const std::string text = Scalar(key).Scalar();
+  T value{};
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(static_cast<double>(value))) {
+    Fail(key, fmt::format("expected {}, got '{}'", expected, text));
+  }
+  return value;
+}
+
+double YamlMap::Number(const std::string& key, std::optional<double> fallback) {
+  return Parse<double>(key, fallback, "a finite number");
+}
+
+int YamlMap::Integer(const std::string& key, std::optional<int> fallback) {
+  return Parse<int>(key, fallback, "an integer");
+}
+
+std::string YamlMap::Text(const std::string& key, std::optional<std::string> fallback) {
+  Use(key);
+  if (!Has(key)) {
+    if (!fallback) Fail(key, "missing; expected a text value");
+    return *fallback;
+  }
+  return Scalar(key).Scalar();
+}
+
+std::string YamlMap::Choice(const std::string& key, const std::vector<std::string>& choices,
+                            std::optional<std::string> fallback) {
+  if (!fallback && !Has(key)) Fail(key, fmt::format("missing; expected one of {}", Join(choices)));
+  const std::string value = Text(key, fallback);
+  for (const auto& choice : choices) {
+    if (value == choice) return value;
+  }
+  Fail(key, fmt::format("unknown value '{}'; expected one of {}", value, Join(choices)));
+}
+
+std::optional<double> YamlMap::Angle(const std::string& base) {
+  const std::string deg = base + "_deg";
+  const std::string rad = base + "_rad";
+  Use(deg);
+  Use(rad);
+  if (Has(deg) && Has(rad)) Fail(rad, fmt::format("give either {} or {}, not both", deg, rad));
+  if (Has(deg)) return DegToRad(Number(deg, std::nullopt));
+  if (Has(rad)) return Number(rad, std::nullopt);
+  return std::nullopt;
+}
+
+std::optional<double> YamlMap::Length(const std::string& base) {
+  const std::string mm = base + "_mm";
+  const std::string m = base + "_m";
+  Use(mm);
+  Use(m);
+  if (Has(mm) && Has(m)) Fail(m, fmt::format("give either {} or {}, not both", mm, m));
+  if (Has(mm)) return MmToM(Number(mm, std::nullopt));
+  if (Has(m)) return Number(m, std::nullopt);
+  return std::nullopt;
+}
+
+std::vector<double> YamlMap::NumberList(const std::string& key, bool optional) {
+  Use(key);
+  std::vector<double> values;
+  if (!Has(key)) {
+    if (!optional) Fail(key, "missing; expected a list of numbers, e.g. [1, 0.5]");
+    return values;
+  }
+  const YAML::Node list = node_[key];
+  if (!list.IsSequence()) Fail(key, "expected a list of numbers, got " + Shown(list));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string text = list[i].IsScalar() ? list[i].Scalar() : "";
+    double value = 0.0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) {
+      throw ConfigError(gearsim::sim::LocationOf(list[i], PathOf(key), *source_),
+                        fmt::format("{}[{}]", PathOf(key), i),
+                        fmt::format("expected a finite number, got {}", Shown(list[i])));
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+YamlMap YamlMap::Map(const std::string& key) {
+  Use(key);
+  if (!Has(key)) return YamlMap(YAML::Node(), PathOf(key), *source_, anchor_);
+  return YamlMap(node_[key], PathOf(key), *source_);
+}
+
+std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
+  Use(key);
+  std::vector<YamlMap> items;
+  if (!Has(key)) return items;
+  const YAML::Node list = node_[key];
+  if (!list.IsSequence()) Fail(key, "expected a list, got " + Shown(list));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    items.emplace_back(list[i], fmt::format("{}[{}]", PathOf(key), i), *source_);
+  }
+  return items;
+}
+
+void YamlMap::Finish() const {
+  if (!node_ || !node_.IsMap()) return;
+  std::vector<std::string> known(used_.begin(), used_.end());
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    if (used_.count(key)) continue;
+    throw ConfigError(gearsim::sim::LocationOf(entry.first, PathOf(key), *source_), PathOf(key),
+                      fmt::format("unknown key; expected one of {}", Join(known)));
+  }
+}
+
+}  // namespace gearsim::sim

@@ -1,0 +1,236 @@
+#include "sim/study/study.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sim/analysis/backlash_prediction.h"
+#include "sim/batch/batch.h"
+#include "sim/core/errors.h"
+#include "sim/run/video_export.h"
+#include "sim/scenario/scenario_loader.h"
+#include "sim/study/limit_cycle.h"
+#include "sim/study/study_report.h"
+
+namespace gearsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+// Half peak-to-peak below this (deg of load angle) is rest.
+constexpr double kRestAmplitude_deg = 1e-4;
+
+// SplitMix64: a point's kick from the study's seed and the point's place, the same everywhere.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double Unit(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+double KickOf(const StudyOptions& o, std::size_t controller, std::size_t play) {
+  const std::uint64_t base = Mix(o.seed ^ Mix(controller * 1000003ull + play));
+  const double size = o.kick_deg_s * (0.5 + 0.5 * Unit(Mix(base)));
+  return Unit(Mix(base + 1)) < 0.5 ? -size : size;
+}
+
+// What the study keeps of each run besides its metrics.
+nlohmann::json Measure(const ScenarioConfig& config, const RunResult& result, double window_s,
+                       const std::string& mesh) {
+  const std::vector<double>& t = result.recorder.times();
+  const std::vector<double> y = result.recorder.Column("y_deg");
+  const double window_start = config.time.duration_s - window_s;
+  const LimitCycle c = DetectLimitCycle(t, y, window_start, kRestAmplitude_deg);
+  nlohmann::json j;
+  j["limit_cycle"] = {{"found", c.found},
+                      {"verdict", c.verdict},
+                      {"amplitude_deg", c.amplitude},
+                      {"first_harmonic_deg", c.first_harmonic},
+                      {"period_s", c.period_s},
+                      {"cycles", c.cycles}};
+  const std::vector<double> impacts = result.recorder.Column(mesh + ".impacts");
+  const auto first = std::lower_bound(t.begin(), t.end(), window_start) - t.begin();
+  j["late_impacts"] = impacts.back() - impacts[first];
+  // The step response, every 2 ms from 50 ms before the step to 600 ms after.
+  const double step = config.reference.step_time_s();
+  nlohmann::json trace = nlohmann::json::array();
+  for (std::size_t i = 0; i < t.size(); i += 2) {
+    if (t[i] >= step - 0.05 && t[i] <= step + 0.6) trace.push_back({t[i] - step, y[i]});
+  }
+  j["step_trace"] = trace;
+  // The kick does not change the loop, so only the unkicked run carries the prediction.
+  if (config.servo.load_kick.speed_rad_s == 0.0)
+    j["prediction"] = ToJson(PredictBacklashCycle(config));
+  return j;
+}
+
+struct ControllerPlan {
+  std::string name, scene;
+  Sweep sweep;
+  std::vector<double> kicks;
+};
+
+ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_time_s) {
+  ControllerPlan plan;
+  plan.scene = o.scenes[index];
+  const ScenarioConfig base = LoadScenario(plan.scene, o.overrides);
+  if (base.plant != PlantKind::kServo) {
+    throw ConfigError(plan.scene, "plant.type", "the backlash study needs a servo scene");
+  }
+  plan.name = base.name.empty() ? fs::path(plan.scene).stem().string() : base.name;
+  const double step = base.reference.step_time_s();
+  const double window_start = base.time.duration_s - o.window_s;
+  if (!(window_start > step + 0.3)) {
+    throw ConfigError("--window-s", "window_s",
+                      fmt::format("the late window must start at least 0.3 s after the step at "
+                                  "{} s (the run lasts {} s)",
+                                  step, base.time.duration_s));
+  }
+  // The kick lands after the step has settled, before the late window starts.
+  *kick_time_s = window_start - std::min(0.5, 0.5 * (window_start - step));
+  const std::string key = fmt::format("plant.meshes.{}.backlash_deg", o.mesh);
+  plan.sweep.file = "(gearsim study backlash)";
+  plan.sweep.name = plan.name;
+  plan.sweep.base_scene = plan.scene;
+  plan.sweep.keys = {key, "plant.load_kick.speed_deg_s"};
+  for (std::size_t i = 0; i < o.play_deg.size(); ++i) {
+    plan.kicks.push_back(KickOf(o, index, i));
+    for (const bool kicked : {false, true}) {
+      SweepPoint p;
+      p.index = plan.sweep.points.size();
+      const double kick = kicked ? plan.kicks.back() : 0.0;
+      p.values = {{key, o.play_deg[i]}, {"plant.load_kick.speed_deg_s", kick}};
+      p.overrides = o.overrides;
+      p.overrides.push_back(fmt::format("{}={}", key, o.play_deg[i]));
+      if (kicked) {
+        p.overrides.push_back(fmt::format("plant.load_kick.time_s={}", *kick_time_s));
+        p.overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", kick));
+      }
+      plan.sweep.points.push_back(p);
+    }
+  }
+  return plan;
+}
+
+double CycleAmplitude(const nlohmann::json& run) {
+  if (!run.contains("extra")) return 0.0;
+  const nlohmann::json& c = run["extra"]["limit_cycle"];
+  return c["found"] ? c["amplitude_deg"].get<double>() : 0.0;
+}
+
+double SettlingOrWorst(const nlohmann::json& run) {
+  if (!run.contains("metrics") || !run["metrics"].contains("settling_time_s") ||
+      run["metrics"]["settling_time_s"].is_null()) {
+    return 1e300;
+  }
+  return run["metrics"]["settling_time_s"];
+}
+
+}  // namespace
+
+std::vector<double> ParsePlayRange(const std::string& text) {
+  double start = 0.0, stop = 0.0, step = 0.0;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  const bool parsed = static_cast<bool>(in >> start >> c1 >> stop >> c2 >> step) && in.eof() &&
+                      c1 == ':' && c2 == ':';
+  if (!parsed || !(start >= 0.0) || !(stop >= start) || !(step > 0.0) ||
+      (stop - start) / step > 10000) {
+    throw ConfigError("--play-deg " + text, "play_deg",
+                      "expected START:STOP:STEP in deg with 0 <= START <= STOP, STEP > 0 and at "
+                      "most 10000 values, e.g. 0:2:0.1");
+  }
+  std::vector<double> values;
+  const long count = std::lround(std::floor((stop - start) / step + 1e-9)) + 1;
+  for (long i = 0; i < count; ++i) {
+    // Rounded to 12 digits, so 0.1 steps give 0.3, not 0.30000000000000004.
+    values.push_back(std::round((start + i * step) * 1e12) / 1e12);
+  }
+  return values;
+}
+
+StudyResult RunBacklashStudy(const StudyOptions& o) {
+  if (o.scenes.empty()) throw ConfigError("study backlash", "scenes", "expected a scene");
+  if (o.play_deg.empty()) throw ConfigError("--play-deg", "play_deg", "expected values");
+  if (!(o.kick_deg_s > 0.0)) throw ConfigError("--kick-deg-s", "kick_deg_s", "expected > 0");
+  if (!(o.window_s >= 0.1)) {
+    throw ConfigError("--window-s", "window_s", "expected >= 0.1 s (a few periods of a cycle)");
+  }
+  std::vector<ControllerPlan> plans;
+  double kick_time_s = 0.0;
+  for (std::size_t i = 0; i < o.scenes.size(); ++i) plans.push_back(PlanFor(o, i, &kick_time_s));
+  for (std::size_t i = 0; i < plans.size(); ++i) {  // names are folders: make them unique
+    for (std::size_t j = 0; j < i; ++j) {
+      if (plans[j].name == plans[i].name) plans[i].name += fmt::format("_{}", i + 1);
+    }
+  }
+  StudyResult result;
+  for (const ControllerPlan& plan : plans) {
+    BatchOptions batch;
+    batch.out = o.out / "runs" / plan.name;
+    batch.jobs = o.jobs;
+    batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
+      return Measure(config, run, o.window_s, o.mesh);
+    };
+    RunBatch(plan.sweep, batch);
+    const std::vector<nlohmann::json> runs = ReadBatchResults(batch.out);
+    for (std::size_t i = 0; i < o.play_deg.size(); ++i) {
+      StudyRow row;
+      row.controller = plan.name;
+      row.scene = plan.scene;
+      row.play_deg = o.play_deg[i];
+      row.nominal = runs[2 * i];
+      row.perturbed = runs[2 * i + 1];
+      row.kick_deg_s = plan.kicks[i];
+      if (row.nominal.contains("extra")) row.prediction = row.nominal["extra"]["prediction"];
+      result.rows.push_back(row);
+    }
+  }
+  // The worst case: the largest hunting cycle, or without one the slowest to settle.
+  const StudyRow* worst = nullptr;
+  bool perturbed = false;
+  double worst_amplitude = 0.0;
+  for (const StudyRow& row : result.rows) {
+    for (const bool kicked : {false, true}) {
+      const double a = CycleAmplitude(kicked ? row.perturbed : row.nominal);
+      if (a > worst_amplitude) {
+        worst_amplitude = a;
+        worst = &row;
+        perturbed = kicked;
+      }
+    }
+  }
+  if (worst) {
+    result.worst_case =
+        fmt::format("{} at {} deg of play{}: a limit cycle of {:.4g} deg", worst->controller,
+                    worst->play_deg, perturbed ? " after the kick" : "", worst_amplitude);
+  } else {
+    for (const StudyRow& row : result.rows) {
+      if (!worst || SettlingOrWorst(row.nominal) > SettlingOrWorst(worst->nominal)) worst = &row;
+    }
+    result.worst_case =
+        fmt::format("{} at {} deg of play: the slowest to settle (no limit cycle anywhere)",
+                    worst->controller, worst->play_deg);
+  }
+  if (o.video_worst) {
+    std::vector<std::string> overrides = o.overrides;
+    overrides.push_back(fmt::format("plant.meshes.{}.backlash_deg={}", o.mesh, worst->play_deg));
+    if (perturbed) {
+      overrides.push_back(fmt::format("plant.load_kick.time_s={}", kick_time_s));
+      overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", worst->kick_deg_s));
+    }
+    const ScenarioConfig config = LoadScenario(worst->scene, overrides);
+    ExportOptions video;
+    video.video = o.out / "worst.mp4";
+    video.camera = config.camera;
+    RunScenarioWithPictures(config, video);
+    result.worst_video = *video.video;
+  }
+  WriteStudyReport(o, result, kick_time_s);
+  return result;
+}
+
+}  // namespace gearsim::sim

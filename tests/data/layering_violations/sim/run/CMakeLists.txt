@@ -1,0 +1,1 @@
+# Links nothing: the check must notice that sim/run includes sim/core.

@@ -1,0 +1,2 @@
+#pragma once
+// Left in sim/ itself, outside every stage.

@@ -1,0 +1,145 @@
+// The layering check: every #include "..." of the product must name a header of the file's own
+// stage or of a stage on a lower level, and each stage's CMakeLists.txt must link (DEPS) every
+// stage it includes. The levels come from the command line, bottom first, one argument per level
+// with its stages separated by spaces (CMake passes GEARSIM_LAYERS).
+//
+//   layering_check ROOT "sim/core" "controllers models render" "sim/scenario" ...
+//
+// Prints one line per violation, "file:line: ...", and exits 1 if there is any; 0 otherwise.
+// Standalone on purpose: it must not share code with what it checks.
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Stage {
+  std::string folder;  // e.g. "sim/run"
+  int level = 0;
+};
+
+std::vector<Stage> ParseLevels(int argc, char** argv) {
+  std::vector<Stage> stages;
+  for (int i = 2; i < argc; ++i) {
+    std::istringstream words(argv[i]);
+    for (std::string folder; words >> folder;) stages.push_back({folder, i - 2});
+  }
+  return stages;
+}
+
+// The stage whose folder is the longest prefix of `path` ("sim/core/x.h" is sim/core, not sim).
+std::optional<Stage> StageOf(const std::vector<Stage>& stages, const std::string& path) {
+  std::optional<Stage> best;
+  for (const Stage& s : stages) {
+    if (path.rfind(s.folder + "/", 0) == 0 && (!best || s.folder.size() > best->folder.size())) {
+      best = s;
+    }
+  }
+  return best;
+}
+
+// "sim/run" is linked as gearsim_run, "controllers" as gearsim_controllers.
+std::string TargetOf(const Stage& stage) {
+  return "gearsim_" + fs::path(stage.folder).filename().string();
+}
+
+std::set<std::string> LinkedTargets(const fs::path& cmake_file) {
+  std::set<std::string> targets;
+  std::ifstream in(cmake_file);
+  const std::regex target(R"(gearsim_[a-z_]+)");
+  for (std::string line; std::getline(in, line);) {
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), target);
+         it != std::sregex_iterator(); ++it) {
+      targets.insert(it->str());
+    }
+  }
+  return targets;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: layering_check ROOT LEVEL...\n";
+    return 2;
+  }
+  const fs::path root = argv[1];
+  const std::vector<Stage> stages = ParseLevels(argc, argv);
+  const std::regex include(R"(^\s*#\s*include\s*"([^"]+)\")");
+  int violations = 0, files = 0, includes = 0;
+  // Stage folder -> the stages its files include, with one place each for the message.
+  std::map<std::string, std::map<std::string, std::string>> used;
+  auto report = [&](const std::string& where, const std::string& what) {
+    std::cout << where << ": " << what << "\n";
+    ++violations;
+  };
+  std::set<std::string> top_folders;
+  for (const Stage& s : stages) top_folders.insert(fs::path(s.folder).begin()->string());
+  std::vector<fs::path> sources;
+  for (const std::string& top : top_folders) {
+    if (!fs::is_directory(root / top)) continue;
+    for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+      const std::string ext = entry.path().extension().string();
+      if (entry.is_regular_file() && (ext == ".h" || ext == ".cc")) sources.push_back(entry.path());
+    }
+  }
+  std::sort(sources.begin(), sources.end());
+  for (const fs::path& file : sources) {
+    const std::string relative = fs::relative(file, root).generic_string();
+    const std::optional<Stage> own = StageOf(stages, relative);
+    if (!own) {
+      report(relative + ":1", "is in no stage of GEARSIM_LAYERS (move it into one)");
+      continue;
+    }
+    ++files;
+    std::ifstream in(file);
+    int number = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++number;
+      std::smatch m;
+      if (!std::regex_search(line, m, include)) continue;
+      ++includes;
+      const std::string target = m[1];
+      const std::string where = relative + ":" + std::to_string(number);
+      const std::optional<Stage> theirs = StageOf(stages, target);
+      if (!theirs) {
+        report(where, "includes \"" + target + "\", which is in no stage");
+        continue;
+      }
+      if (theirs->folder == own->folder) continue;
+      if (theirs->level >= own->level) {
+        report(where, "includes \"" + target + "\" of stage " + theirs->folder + " (level " +
+                          std::to_string(theirs->level) + ") from stage " + own->folder +
+                          " (level " + std::to_string(own->level) +
+                          "): a stage may include only stages on lower levels");
+        continue;
+      }
+      used[own->folder].try_emplace(theirs->folder, where);
+    }
+  }
+  for (const auto& [folder, includes_of] : used) {
+    const fs::path cmake = root / folder / "CMakeLists.txt";
+    const std::set<std::string> linked = LinkedTargets(cmake);
+    for (const auto& [dependency, where] : includes_of) {
+      const Stage stage = *StageOf(stages, dependency + "/x");
+      if (!linked.count(TargetOf(stage))) {
+        report(where, "includes stage " + dependency + " but " + folder +
+                          "/CMakeLists.txt does not link " + TargetOf(stage));
+      }
+    }
+  }
+  std::cout << files << " files, " << includes << " includes, " << violations
+            << " layering violation(s)\n";
+  return violations == 0 ? 0 : 1;
+}

@@ -1,0 +1,222 @@
+#include "sim/analysis/analysis.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "controllers/linear_analysis.h"
+#include "sim/analysis/loop_response.h"
+#include "sim/run/simulator.h"
+#include "tests/sim/test_scenes.h"
+
+namespace gearsim::sim {
+namespace {
+
+// The linear analysis of the cascade predicts the step response the nonlinear Bullet run then
+// shows (5 um step, no saturation): overshoot and settling agree to a fraction of the run's
+// sampling and of the plant's nonlinearity at that amplitude.
+TEST(AnalysisTest, CascadePredictionsMatchTheNonlinearRun) {
+  const ScenarioConfig config = testing::LoadScene("maglev_cascade.yaml");
+  const nlohmann::json a = AnalyzeScenario(config);
+  ASSERT_TRUE(a["cascade"]["closed_loop_stable"]);
+  const auto& specs = a["cascade"]["specs"];
+  const RunResult run = RunScenario(config);
+  ASSERT_TRUE(run.metrics.settling_time_s);
+  EXPECT_NEAR(double(specs["overshoot_pct"]["value"]), run.metrics.overshoot_pct, 1.0);
+  EXPECT_NEAR(double(specs["settling_time_2pct_s"]["value"]), *run.metrics.settling_time_s, 2e-3);
+  EXPECT_FALSE(specs["overshoot_pct"]["met"]);  // 43 % against < 37 %
+  EXPECT_TRUE(specs["steady_state_error_per_V_of_disturbance"]["met"]);
+  std::printf("linear: overshoot %.2f %%, settling(2 %%) %.4f s; run: %.2f %%, %.4f s\n",
+              double(specs["overshoot_pct"]["value"]),
+              double(specs["settling_time_2pct_s"]["value"]), run.metrics.overshoot_pct,
+              *run.metrics.settling_time_s);
+}
+
+TEST(AnalysisTest, MaglevStructuralAnswers) {
+  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("maglev_cascade.yaml"));
+  EXPECT_EQ(a["reachability_rank"], 3);
+  EXPECT_EQ(a["observability_rank"]["h"], 3);
+  EXPECT_EQ(a["observability_rank"]["i"], 1);
+  EXPECT_FALSE(a["velocity_feedback"]["can_stabilize"]);
+  EXPECT_NEAR(double(a["open_loop_poles"][0]["re"]), 7.6307606, 1e-6);
+  // The inner loop encircles -1 once, as its one unstable open-loop pole requires.
+  EXPECT_EQ(a["inner_loop"]["nyquist_encirclements"], 1);
+  EXPECT_EQ(a["inner_loop"]["open_loop_rhp_poles"], 1);
+  EXPECT_NEAR(double(a["inner_loop"]["stable_gain_bands"][0]["low"]), 0.7906, 1e-4);
+}
+
+// The servo with the lab PID: the plant transfer function of SPEC.md and a stable loop.
+TEST(AnalysisTest, ServoPlantAndLoop) {
+  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("servo_pid.yaml"));
+  EXPECT_NEAR(double(a["plant"]["tf_rad_per_V"]["num"][0]), 0.10738, 1e-12);
+  EXPECT_NEAR(double(a["plant"]["tf_rad_per_V"]["den"][1]), 0.0115304644, 1e-12);
+  EXPECT_EQ(a["observability_rank"]["potentiometer"], 2);
+  EXPECT_TRUE(a["loop"]["closed_loop_stable"]);
+  EXPECT_EQ(a["loop"]["nyquist_encirclements"], 0);
+  ASSERT_EQ(a["loop"]["gain_crossovers"].size(), 1u);
+  EXPECT_GT(double(a["loop"]["gain_crossovers"][0]["phase_margin_deg"]), 0.0);
+}
+
+std::vector<std::complex<double>> ComplexList(const nlohmann::json& list) {
+  std::vector<std::complex<double>> out;
+  for (const auto& p : list) out.emplace_back(double(p["re"]), double(p["im"]));
+  return out;
+}
+
+double Nearest(const std::vector<std::complex<double>>& set, std::complex<double> p) {
+  double best = INFINITY;
+  for (const auto& q : set) best = std::min(best, std::abs(q - p));
+  return best;
+}
+
+// The sampled closed loop (F, G, H) is the scene's controller object as it runs around the
+// plant's exact ZOH model: a reference step and an input offset, sample by sample.
+TEST(AnalysisTest, SampledLoopIsTheControllerAsItRuns) {
+  for (const char* scene : {"servo_pid.yaml", "maglev_cascade.yaml", "maglev_lead.yaml"}) {
+    ScenarioConfig config = testing::LoadScene(scene);
+    config.controller.pid.command_min = config.controller.limits.min = -1e9;
+    config.controller.pid.command_max = config.controller.limits.max = 1e9;
+    const ScenarioLoop loop = LoopOf(config);
+    const controllers::StateSpace held = controllers::Discretize(
+        loop.plant, loop.period_s, {controllers::Discretization::kZoh, 0.0});
+    std::unique_ptr<controllers::Controller> controller = MakeController(config);
+    const controllers::SampledLoop& s = loop.sampled_closed_loop;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(held.order()), z = Eigen::VectorXd::Zero(s.f.rows());
+    const double d = 0.01;
+    double worst = 0.0, largest = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      // The step after the first sample (the PID takes its first error as the previous one).
+      const double r = k < 10 ? 0.0 : 1e-3;
+      const double y = (held.c * x)(0, 0);
+      double u = 0.0;
+      controller->Update(k * loop.period_s, loop.period_s, {&r, 1}, {&y, 1}, {&u, 1});
+      x = held.a * x + held.b * (u + d);
+      z = s.f * z + s.g * Eigen::Vector2d(r, d);
+      worst = std::max(worst, std::abs((held.c * x)(0, 0) - (s.h * z)(0, 0)));
+      largest = std::max(largest, std::abs((held.c * x)(0, 0)));
+    }
+    EXPECT_LT(worst, 1e-9 * largest) << scene;
+  }
+}
+
+// The step the sampled linear loop predicts is the Bullet run's, for steps small enough to stay
+// linear (no saturation; for the maglev a 0.05 um step keeps the coil current within 1 % of
+// i_eq, while the scene's 5 um step swings it by tens of percent and lowers the overshoot by
+// 1.7 points). What remains is Bullet's first-order integration error: 0.1 to 0.2 points of
+// overshoot, a sample or two of settling.
+TEST(AnalysisTest, PredictedStepIsTheSmallStepRun) {
+  struct Case {
+    const char* scene;
+    std::vector<std::string> sets;
+    double overshoot_points, settling_s;
+  };
+  const std::vector<Case> cases = {
+      {"servo_pid.yaml", {"reference.amplitude_deg=1"}, 0.3, 2e-3},
+      {"servo_feedforward.yaml", {"reference.amplitude_deg=1"}, 0.3, 2e-3},
+      {"servo_integral.yaml", {"reference.amplitude_deg=1"}, 0.3, 2e-3},
+      {"maglev_cascade.yaml", {"reference.amplitude_mm=0.00005"}, 0.5, 5e-4},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> sets = c.sets;
+    sets.push_back("disturbance.type=none");
+    sets.push_back("metrics.settling_band_pct=2");
+    const ScenarioConfig config = testing::LoadScene(c.scene, sets);
+    const nlohmann::json step = AnalyzeScenario(config)["sampled_loop"]["predicted_step"];
+    const RunResult run = RunScenario(config);
+    ASSERT_TRUE(run.metrics.settling_time_s) << c.scene;
+    EXPECT_NEAR(double(step["overshoot_pct"]), run.metrics.overshoot_pct, c.overshoot_points)
+        << c.scene;
+    EXPECT_NEAR(double(step["settling_time_s"]), *run.metrics.settling_time_s, c.settling_s)
+        << c.scene;
+    EXPECT_NEAR(double(step["rise_time_s"]), *run.metrics.rise_time_s,
+                1.01 * config.time.control_period_s)
+        << c.scene;
+    EXPECT_NEAR(double(step["final_value_per_unit_step"]), 1.0, 1e-9) << c.scene;
+  }
+}
+
+// The sampled loop's z-poles two ways: eigenvalues of the closed-loop matrix (the report) and
+// the roots of den + num of L(z) = C(z) P_zoh(z) (ss -> tf of the sampled open loop).
+TEST(AnalysisTest, SampledClosedLoopPolesTwoWays) {
+  for (const char* scene : {"servo_pid.yaml", "maglev_cascade.yaml"}) {
+    const ScenarioConfig config = testing::LoadScene(scene);
+    const nlohmann::json a = AnalyzeScenario(config);
+    const ScenarioLoop loop = LoopOf(config);
+    const controllers::TransferFunction l =
+        controllers::ToTransferFunction(*loop.sampled_open_loop);
+    const auto roots = controllers::Roots(controllers::Add(l.den, l.num));
+    const auto reported = ComplexList(a["sampled_loop"]["closed_loop_z_poles"]);
+    ASSERT_EQ(roots.size(), reported.size()) << scene;
+    // The maglev's seven z-poles crowd within 0.4 of z = 1, where polynomial roots lose about
+    // ten digits: 1e-5 there, 1e-9 for the servo.
+    const double tolerance = config.plant == PlantKind::kServo ? 1e-9 : 1e-5;
+    for (const auto& r : roots) EXPECT_LT(Nearest(reported, r), tolerance) << scene << " " << r;
+    EXPECT_TRUE(a["sampled_loop"]["closed_loop_stable"]);
+  }
+}
+
+// Separation principle in the sampled loop: with the nominal plant its poles are the
+// controller's (sampled) and the observer's, which sit exactly where they were placed.
+TEST(AnalysisTest, StateFeedbackObserverPolesAppearInTheSampledLoop) {
+  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("servo_integral.yaml"));
+  const auto poles = ComplexList(a["sampled_loop"]["closed_loop_s_equivalents"]);
+  for (const auto& p : ComplexList(a["state_feedback"]["observer_poles"])) {
+    EXPECT_LT(Nearest(poles, p), 1e-6 * std::abs(p)) << p;
+  }
+  // The ideal-state continuous loop has the designed poles -2 sigma +- j w_d, -3 sigma.
+  const auto continuous = ComplexList(a["state_feedback"]["continuous_closed_loop_poles"]);
+  for (const auto& p : ComplexList(a["state_feedback"]["designed_poles"])) {
+    EXPECT_LT(Nearest(continuous, p), 1e-9 * std::abs(p)) << p;
+  }
+  EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["alpha"]), 1.0, 1e-12);
+  EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["beta_per_V"]), 0.0, 1e-12);
+}
+
+// --bode: the plant columns are SPEC.md's P(s) = N k / (s (R J_eq s + N^2 k^2)) written out
+// again here, the phase is continuous, and at the row where |L| crosses 0 dB the phase is the
+// margin the analysis reports.
+TEST(AnalysisTest, BodeTableIsThePlantAndTheLoop) {
+  const ScenarioConfig config = testing::LoadScene("servo_pid.yaml");
+  const std::string path = ::testing::TempDir() + "gearsim_bode.csv";
+  WriteBode(path, LoopOf(config), 0.1);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("frequency_rad_s,frequency_Hz,plant_dB,plant_deg,loop_dB", 0), 0u);
+  const double n = 14.0, k = 7.67e-3, r = 2.6, j = 3.87e-7 * n * n + 3.42e-5;
+  std::vector<std::array<double, 8>> rows;
+  while (std::getline(in, line)) {
+    std::array<double, 8> row{};
+    std::stringstream fields(line);
+    for (double& v : row) {
+      std::string field;
+      std::getline(fields, field, ',');
+      v = std::stod(field);
+    }
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 400u);
+  double crossover_phase = NAN;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::complex<double> s(0.0, rows[i][0]);
+    const std::complex<double> p = n * k / (s * (r * j * s + n * n * k * k));
+    EXPECT_NEAR(rows[i][2], 20.0 * std::log10(std::abs(p)), 1e-9);
+    // Continuous phase, except that the sampled loop's ZOH sampling zero near z = -1 turns its
+    // phase by ~180 deg within the last octave below pi / T, faster than the grid.
+    if (i > 0 && rows[i][0] < 0.5 * 3141.59) {
+      for (int c : {3, 5, 7}) EXPECT_LT(std::abs(rows[i][c] - rows[i - 1][c]), 10.0) << i;
+    }
+    if (i > 0) {
+      if (rows[i - 1][4] > 0.0 && rows[i][4] <= 0.0) crossover_phase = rows[i][5];
+    }
+  }
+  const nlohmann::json a = AnalyzeScenario(config);
+  const double margin = a["loop"]["gain_crossovers"][0]["phase_margin_deg"];
+  EXPECT_NEAR(crossover_phase, margin - 180.0, 1.0);  // one row of the log grid is ~0.3 deg
+}
+
+}  // namespace
+}  // namespace gearsim::sim

@@ -1,0 +1,58 @@
+#include "sim/batch/worker_pool.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace gearsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Workers that die mid-task (a signal, an exit) lose only that task: the parent hears why, a
+// fresh worker takes the rest, and every other task runs exactly once.
+TEST(WorkerPoolTest, ADeadWorkerLosesOnlyItsTask) {
+  const fs::path dir = fs::temp_directory_path() / "gearsim_worker_pool_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::vector<std::size_t> tasks;
+  for (std::size_t i = 0; i < 12; ++i) tasks.push_back(i);
+  std::map<std::size_t, std::string> reports;
+  RunInWorkers(
+      tasks, 2,
+      [&](std::size_t i) {
+        if (i == 3) std::raise(SIGKILL);
+        if (i == 7) _exit(5);
+        std::ofstream(dir / std::to_string(i), std::ios::app) << getpid() << "\n";
+      },
+      [&](std::size_t i, const std::string& failure) {
+        EXPECT_FALSE(reports.count(i)) << i << " reported twice";
+        reports[i] = failure;
+      });
+  ASSERT_EQ(reports.size(), tasks.size());
+  EXPECT_EQ(reports[3], "the run crashed (signal 9)");
+  EXPECT_EQ(reports[7], "the run's worker exited with 5");
+  std::set<std::string> workers;
+  for (std::size_t i : tasks) {
+    if (i == 3 || i == 7) {
+      EXPECT_FALSE(fs::exists(dir / std::to_string(i)));
+      continue;
+    }
+    EXPECT_EQ(reports[i], "") << i;
+    std::ifstream in(dir / std::to_string(i));
+    std::string pid, more;
+    ASSERT_TRUE(std::getline(in, pid)) << i;
+    EXPECT_FALSE(std::getline(in, more)) << i << " ran twice";
+    workers.insert(pid);
+  }
+  // Long-lived workers: far fewer processes than tasks (2, plus one per death).
+  EXPECT_LE(workers.size(), 4u);
+}
+
+}  // namespace
+}  // namespace gearsim::sim

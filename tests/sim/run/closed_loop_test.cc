@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "models/servo_linear_model.h"
+#include "sim/core/errors.h"
+#include "sim/core/units.h"
+#include "sim/run/simulator.h"
+#include "tests/sim/test_scenes.h"
+
+namespace gearsim::sim {
+namespace {
+
+using testing::LoadScene;
+
+// Closed loop, zero play, no saturation: the Bullet run against the sampled-data linear loop.
+//
+//   r --(+)--> PID (as discretized) --u--> ZOH --> plant x' = A x + B u --> y = theta
+//        ^-------------------------------------------------------------|
+//
+// Plant ZOH at Ts = 1 ms, in closed form for A = [[0, 1], [0, a]]:
+//   Phi = [[1, (e^(aT) - 1)/a], [0, e^(aT)]],  Gamma = b [(e^(aT) - 1 - aT)/a^2, (e^(aT) - 1)/a].
+// PID as documented in controllers/pid.h (written out again here, not called):
+//   d_k = (tau d_{k-1} + kd (e_k - e_{k-1})) / (tau + Ts),  u_k = kp e_k + x_k + d_k,
+//   x_{k+1} = x_k + Ts ki e_k.
+// Bullet integrates each period with symplectic Euler substeps, first order in dt: its angle
+// leads the exact solution by about dt/2 of travel. Returns the worst angle and command errors.
+struct LoopError {
+  double angle_rad = 0.0;
+  double command_V = 0.0;
+};
+
+LoopError CompareWithSampledDataLoop(const std::string& physics_step) {
+  const ScenarioConfig config =
+      LoadScene("servo_pid.yaml", {"reference.amplitude_deg=1", "disturbance.type=none",
+                                   "simulation.physics_step_s=" + physics_step});
+  Simulator simulator(config);
+  simulator.Run();
+  const auto y = simulator.recorder().Column("y_rad");
+  const auto u = simulator.recorder().Column("controller.u_V");
+
+  const models::ServoLinearModel m = models::LinearizeServo(config.servo);
+  const double ts = config.time.control_period_s;
+  const double a = m.a_per_s, b = m.b_rad_per_V_s2;
+  const double ea = std::exp(a * ts);
+  const double phi01 = (ea - 1.0) / a, phi11 = ea;
+  const double gamma0 = b * (ea - 1.0 - a * ts) / (a * a), gamma1 = b * (ea - 1.0) / a;
+  const auto& pid = config.controller.pid;
+  double theta = 0.0, w = 0.0, integral = 0.0, derivative = 0.0, previous_error = 0.0;
+  double largest_command = 0.0;
+  LoopError error;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    const double e = config.reference.At(k * ts) - theta;
+    if (k == 0) previous_error = e;
+    derivative = (pid.derivative_filter_s * derivative + pid.kd * (e - previous_error)) /
+                 (pid.derivative_filter_s + ts);
+    previous_error = e;
+    const double command = pid.kp * e + integral + derivative;
+    integral += ts * pid.ki * e;
+    error.angle_rad = std::max(error.angle_rad, std::abs(y[k] - theta));
+    error.command_V = std::max(error.command_V, std::abs(u[k] - command));
+    largest_command = std::max(largest_command, std::abs(u[k]));
+    const double next_theta = theta + phi01 * w + gamma0 * command;
+    w = phi11 * w + gamma1 * command;
+    theta = next_theta;
+  }
+  EXPECT_LT(largest_command, config.servo.amplifier_limit_V);  // the loop stayed linear
+  return error;
+}
+
+// At dt = 1e-4 the worst angle error is 7.2e-5 rad on a 1 deg (1.75e-2 rad) step, 0.4 %, and it
+// halves with dt (first order): the Bullet loop converges to the sampled-data linear loop.
+TEST(ClosedLoopTest, MatchesTheSampledDataLinearLoop) {
+  const LoopError coarse = CompareWithSampledDataLoop("1.0e-4");
+  const LoopError fine = CompareWithSampledDataLoop("5.0e-5");
+  constexpr double kAngleTol_rad = 1.5e-4;  // 2x the observed 7.2e-5 (a first-order residual)
+  EXPECT_LT(coarse.angle_rad, kAngleTol_rad);
+  EXPECT_NEAR(fine.angle_rad / coarse.angle_rad, 0.5, 0.05);
+  // The command sees the angle through kp + kd / (tau + Ts) = 131 V/rad.
+  EXPECT_LT(coarse.command_V, 131.0 * kAngleTol_rad);
+  EXPECT_NEAR(fine.command_V / coarse.command_V, 0.5, 0.05);
+}
+
+double Overshoot(const ScenarioConfig& config) { return RunScenario(config).metrics.overshoot_pct; }
+
+// 120 deg step: the amplifier saturates for a long time. Without anti-windup the integrator
+// winds up and the overshoot is larger than with back-calculation.
+TEST(ClosedLoopTest, BackCalculationReducesOvershootUnderSaturation) {
+  const auto with = LoadScene("servo_pid.yaml", {"reference.amplitude_deg=120"});
+  const auto without =
+      LoadScene("servo_pid.yaml", {"reference.amplitude_deg=120", "controller.anti_windup=none"});
+  const RunResult saturated = RunScenario(with);
+  EXPECT_GT(saturated.metrics.saturation_time_s, 0.02);
+  const double overshoot_with = saturated.metrics.overshoot_pct;
+  const double overshoot_without = Overshoot(without);
+  EXPECT_LT(overshoot_with, overshoot_without);
+  EXPECT_GT(overshoot_without - overshoot_with, 1.0);  // percentage points, not a rounding tie
+}
+
+// The real armature (L = 0.18 mH, L/R = 69 us, so dt = 1e-4 is 1.44 time constants) against the
+// design model L = 0, closed loop: the exact exponential update is stable, and the current (so
+// the torque) lags by about L/R, which shifts the load by at most w_max L/R = 47 rad/s * 69 us
+// = 0.19 deg. Observed: 0.054 deg.
+TEST(ClosedLoopTest, InductanceAgreesWithTheQuasiStaticModel) {
+  const auto quasi_static = RunScenario(LoadScene("servo_pid.yaml"));
+  const auto inductive =
+      RunScenario(LoadScene("servo_pid.yaml", {"plant.motor.inductance_H=0.18e-3"}));
+  const auto y0 = quasi_static.recorder.Column("y_deg");
+  const auto y1 = inductive.recorder.Column("y_deg");
+  const auto i1 = inductive.recorder.Column("motor.current_A");
+  double worst = 0.0;
+  for (std::size_t k = 0; k < y0.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(i1[k]));
+    worst = std::max(worst, std::abs(y0[k] - y1[k]));
+  }
+  constexpr double kAngleTol_deg = 0.19;
+  EXPECT_LT(worst, kAngleTol_deg);
+  EXPECT_GT(worst, 0.0);  // the inductance is really there
+}
+
+std::string Csv(const RunResult& result) {
+  std::ostringstream out;
+  result.recorder.WriteCsv(out);
+  return out.str();
+}
+
+TEST(ClosedLoopTest, SameSceneGivesByteIdenticalCsv) {
+  const std::vector<std::string> sets = {"plant.sensor.noise_std_V=0.002",
+                                         "plant.sensor.adc_bits=12"};
+  const auto first = Csv(RunScenario(LoadScene("servo_pid_backlash.yaml", sets)));
+  const auto second = Csv(RunScenario(LoadScene("servo_pid_backlash.yaml", sets)));
+  EXPECT_EQ(first, second);
+  const auto other_seed = Csv(RunScenario(LoadScene(
+      "servo_pid_backlash.yaml",
+      {"plant.sensor.noise_std_V=0.002", "plant.sensor.adc_bits=12", "plant.sensor.seed=2"})));
+  EXPECT_NE(first, other_seed);  // the noise is real and seeded
+}
+
+// With 1 deg of play the PID still reaches the reference, and the recorded contact state goes
+// through all three values.
+TEST(ClosedLoopTest, BacklashRunRecordsEveryContactState) {
+  const RunResult result = RunScenario(LoadScene("servo_pid_backlash.yaml"));
+  const auto contact = result.recorder.Column("motor_load.contact");
+  bool seen[3] = {false, false, false};
+  for (double c : contact) seen[static_cast<int>(c) + 1] = true;
+  EXPECT_TRUE(seen[0] && seen[1] && seen[2]);
+  const auto gap = result.recorder.Column("motor_load.gap_rad");
+  for (double g : gap) ASSERT_LE(std::abs(g), DegToRad(0.5) + 1e-12);
+}
+
+// An unstable loop with an amplifier that never saturates runs away: the run stops with a
+// SimulationError naming the time and the first bad signal, instead of writing nonsense.
+TEST(ClosedLoopTest, RunawayLoopIsASimulationError) {
+  const auto config =
+      LoadScene("servo_pid.yaml", {"plant.amplifier.limit_V=1.0e12", "controller.kp=1.0e5",
+                                   "controller.kd=0", "controller.ki=0"});
+  try {
+    RunScenario(config);
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_GT(e.time_s(), 1.0);  // it starts at the step
+    EXPECT_LT(e.time_s(), 1.1);
+    EXPECT_NE(std::string(e.what()).find("rotor.speed_rad_s: "), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gearsim::sim

@@ -1,0 +1,166 @@
+#include "sim/scenario/scenario_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <complex>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sim/core/errors.h"
+#include "sim/core/units.h"
+#include "tests/sim/test_scenes.h"
+
+namespace gearsim::sim {
+namespace {
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Each file in tests/data/bad/ starts with "# expect: <message>", "{file}" standing for its path
+// (and optionally "# set: key=value" lines). Loading must throw ConfigError with exactly that.
+TEST(ScenarioLoaderTest, EveryMalformedFileGivesItsExactMessage) {
+  const std::filesystem::path folder = "tests/data/bad";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const std::string path = (folder / entry.path().filename()).string();
+    std::istringstream text(ReadFile(path));
+    std::string expected;
+    std::vector<std::string> sets;
+    for (std::string line; std::getline(text, line) && line.rfind("# ", 0) == 0;) {
+      if (line.rfind("# expect: ", 0) == 0) expected = line.substr(10);
+      if (line.rfind("# set: ", 0) == 0) sets.push_back(line.substr(7));
+    }
+    ASSERT_FALSE(expected.empty()) << path << " has no '# expect:' line";
+    if (const auto at = expected.find("{file}"); at != std::string::npos) {
+      expected.replace(at, 6, path);
+    }
+    try {
+      LoadScenario(path, sets);
+      ADD_FAILURE() << path << " loaded without error";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), expected) << path;
+    }
+  }
+  EXPECT_GE(files, 10);
+}
+
+// Units at the edge: degrees and millimetres in the file, SI in the config.
+TEST(ScenarioLoaderTest, ConvertsEdgeUnitsToSi) {
+  const ScenarioConfig c = testing::LoadScene("servo_pid_backlash.yaml");
+  EXPECT_DOUBLE_EQ(c.servo.train.motor_load.backlash_rad, DegToRad(1.0));
+  EXPECT_DOUBLE_EQ(c.reference.step_size(), DegToRad(50.0));
+  EXPECT_DOUBLE_EQ(c.servo.train.load_gear.module_m, 0.5e-3);
+  EXPECT_EQ(c.time.substeps, 10);
+  EXPECT_EQ(c.servo.disturbance.volts, 0.5);
+}
+
+// servo_pid_backlash.yaml extends servo_pid.yaml: the same scenario but for its own keys.
+TEST(ScenarioLoaderTest, ExtendsMergesOverTheBaseScene) {
+  const ScenarioConfig base = testing::LoadScene("servo_pid.yaml");
+  const ScenarioConfig derived = testing::LoadScene("servo_pid_backlash.yaml");
+  EXPECT_EQ(derived.name, "servo_pid_backlash");
+  EXPECT_DOUBLE_EQ(derived.servo.train.motor_load.backlash_rad, DegToRad(1.0));
+  EXPECT_EQ(base.servo.train.motor_load.backlash_rad, 0.0);
+  EXPECT_EQ(derived.controller.pid.kp, base.controller.pid.kp);
+  EXPECT_EQ(derived.controller.pid.back_calculation_gain,
+            base.controller.pid.back_calculation_gain);
+  EXPECT_EQ(derived.servo.train.load_sensor.backlash_rad, 0.0);  // merged, not replaced
+  EXPECT_EQ(derived.servo.disturbance.volts, 0.5);
+  EXPECT_EQ(derived.resolved_yaml.find("extends"), std::string::npos);
+}
+
+// A list of blocks is their series connection: C2 written as integrator, double lead, double lag
+// equals C2 in one time-constant block.
+TEST(ScenarioLoaderTest, BlockListIsTheSeriesProduct) {
+  const ScenarioConfig one = testing::LoadScene("maglev_cascade.yaml");
+  const ScenarioConfig series = testing::LoadScene(
+      "maglev_cascade.yaml",
+      {"controller.outer=[{gain: 4200, integrators: 1}, {zeros_rad_s: [60, 60]}, "
+       "{poles_rad_s: [3300, 3300]}]"});
+  for (double w : {1.0, 60.0, 1000.0, 5000.0}) {
+    const std::complex<double> s(0.0, w);
+    const auto a = one.controller.outer.At(s), b = series.controller.outer.At(s);
+    EXPECT_NEAR(std::abs(a - b), 0.0, 1e-12 * std::abs(a)) << w;
+  }
+}
+
+TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
+  const ScenarioConfig c = testing::LoadScene(
+      "servo_pid.yaml", {"plant.meshes.motor_load.backlash_deg=2", "controller.kp=3.5"});
+  EXPECT_DOUBLE_EQ(c.servo.train.motor_load.backlash_rad, DegToRad(2.0));
+  EXPECT_EQ(c.controller.pid.kp, 3.5);
+  try {
+    testing::LoadScene("servo_pid.yaml", {"plant.meshes.motor_load.backlash_deg=-1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--set plant.meshes.motor_load.backlash_deg=-1: "
+                 "plant.meshes.motor_load.backlash_deg: must be >= 0, got -1");
+  }
+  try {
+    testing::LoadScene("servo_pid.yaml", {"plant.meshes.motor_load.backlash_mm=1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--set plant.meshes.motor_load.backlash_mm=1: plant.meshes.motor_load.backlash_mm: "
+              "unknown key; expected one of backlash_deg, backlash_rad, damping_Nm_s_per_rad, law, "
+              "restitution, stiffness_Nm_per_rad");
+  }
+}
+
+// Every key the loader accepts is documented in scenes/README.md (as `dotted.path`).
+TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
+  std::set<std::string> keys;
+  const std::vector<std::vector<std::string>> variants = {
+      {},
+      {"reference={type: steps, steps: [{time_s: 1, value_deg: 10}]}"},
+      {"reference={type: sine, amplitude_deg: 5, offset_deg: 1, frequency_Hz: 1}"},
+      {"plant.meshes.motor_load.law=elastic", "plant.meshes.motor_load.stiffness_Nm_per_rad=10"},
+      {"render={camera: front, eye_m: [0, 0, 0.1], target_m: [0, 0, 0], field_of_view_deg: 30}"},
+  };
+  for (const auto& sets : variants) {
+    const std::string scene = testing::ScenePath("servo_pid_backlash.yaml");
+    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+  }
+  const std::vector<std::vector<std::string>> maglev_variants = {
+      {},
+      {"controller={type: transfer_function, tf: {num: [1, 2], den: [1, 3]}}",
+       "plant.initial={gap_mm: 300, speed_m_s: 0, current_A: 0.1}"},
+      {"controller={type: transfer_function, tf: {zeros: [-2], poles: [-3], gain: 2}}"},
+  };
+  for (const auto& sets : maglev_variants) {
+    const std::string scene = testing::ScenePath("maglev_cascade.yaml");
+    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+  }
+  const std::vector<std::vector<std::string>> state_feedback_variants = {
+      {"controller={type: state_feedback, gain: [3, 0.1], reference_gain: 3, estimator: {type: "
+       "observer, poles_re: [-100, -100], poles_im: [100, -100]}}"},
+      {"controller={type: integral_state_feedback, gain: [3, 0.1], integral_gain: 20, "
+       "anti_windup: none, estimator: {type: filtered_derivative, derivative_filter_s: 0.002}}"},
+  };
+  for (const auto& sets : state_feedback_variants) {
+    const std::string scene = testing::ScenePath("servo_feedforward.yaml");
+    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(testing::ScenePath(""))) {
+    if (entry.path().extension() != ".yaml") continue;
+    LoadScenarioText(ReadFile(entry.path().string()), entry.path().string(), {}, &keys);
+  }
+  const std::string readme = ReadFile(testing::ScenePath("README.md"));
+  for (const std::string& key : keys) {
+    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos)
+        << key << " is not in scenes/README.md";
+  }
+  EXPECT_GT(keys.size(), 50u);
+}
+
+}  // namespace
+}  // namespace gearsim::sim
