@@ -1,4 +1,5 @@
 gearsim_add_library(gearsim_analysis
-  SOURCES analysis.cc backlash_prediction.cc design.cc loop_response.cc numeric_linearization.cc
+  SOURCES analysis.cc backlash_prediction.cc design.cc linear_specs.cc loop_response.cc
+          numeric_linearization.cc
   DEPS gearsim_core gearsim_controllers gearsim_models gearsim_scenario gearsim_run yaml-cpp
        fmt::fmt nlohmann_json::nlohmann_json)

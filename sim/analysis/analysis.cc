@@ -11,6 +11,7 @@
 #include "controllers/state_feedback.h"
 #include "models/servo_linear_model.h"
 #include "sim/analysis/backlash_prediction.h"
+#include "sim/analysis/linear_specs.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/analysis/numeric_linearization.h"
 #include "sim/scenario/loop_model.h"
@@ -88,23 +89,6 @@ nlohmann::json LoopDocument(const TransferFunction& loop, double w_min, double w
   return j;
 }
 
-// Step response of a stable continuous transfer function, sampled (ZOH is exact for a step).
-std::vector<double> StepResponse(const TransferFunction& t, double dt_s, int samples) {
-  const auto d = controllers::Discretize(controllers::Realize(t), dt_s,
-                                         {controllers::Discretization::kZoh, 0.0});
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(d.order());
-  std::vector<double> y;
-  for (int k = 0; k < samples; ++k) {
-    y.push_back((d.order() ? (d.c * x)(0, 0) : 0.0) + d.d(0, 0));
-    if (d.order()) x = d.a * x + d.b;
-  }
-  return y;
-}
-
-nlohmann::json Check(double value, double limit, const char* unit) {
-  return {{"value", value}, {"limit", limit}, {"unit", unit}, {"met", value <= limit}};
-}
-
 nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
   nlohmann::json j;
   const models::MaglevLinearModel m = models::LinearizeMaglev(config.maglev);
@@ -169,43 +153,8 @@ nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
     const TransferFunction total{Multiply(Multiply(c.inner.num, one_plus_c2), plant.num),
                                  Multiply(Multiply(c.inner.den, c.outer.den), plant.den)};
     const Polynomial closed = Add(total.den, total.num);
-    // r -> y: P C1 C2 / (1 + L); the step response of the closed loop, judged like a run.
-    const TransferFunction reference_to_y{Multiply(Multiply(c.inner.num, c.outer.num), plant.num),
-                                          closed};
-    const double dt = 1e-5;
-    const auto y = StepResponse(reference_to_y, dt, 100000);
-    const double peak = *std::max_element(y.begin(), y.end());
-    const double final_value = y.back();
-    auto settling = [&](double band) {
-      for (int k = static_cast<int>(y.size()) - 1; k >= 0; --k) {
-        if (std::abs(y[k] - final_value) > band * std::abs(final_value)) return (k + 1) * dt;
-      }
-      return 0.0;
-    };
-    // d -> y = P / (1 + L) at low frequency, n -> y = -L / (1 + L) at high frequency.
-    double worst_disturbance = 0.0, worst_noise = 0.0;
-    for (int i = 0; i <= 400; ++i) {
-      const double w_d = 2.0 * std::numbers::pi * 50.0 * std::pow(10.0, -3.0 + 3.0 * i / 400.0);
-      const std::complex<double> s_d(0.0, w_d);
-      worst_disturbance =
-          std::max(worst_disturbance, std::abs(plant.At(s_d) / (1.0 + total.At(s_d))));
-      const double w_n = 2.0 * std::numbers::pi * 1500.0 * std::pow(10.0, 2.0 * i / 400.0);
-      const std::complex<double> s_n(0.0, w_n);
-      const std::complex<double> l = total.At(s_n);
-      worst_noise = std::max(worst_noise, std::abs(l / (1.0 + l)));
-    }
-    j["cascade"] = {
-        {"closed_loop_poles", Complexes(controllers::Roots(closed))},
-        {"closed_loop_stable", controllers::IsHurwitz(closed)},
-        {"specs",
-         {{"overshoot_pct", Check(100.0 * (peak / final_value - 1.0), 37.0, "%")},
-          {"settling_time_2pct_s", Check(settling(0.02), 0.030, "s")},
-          {"settling_time_5pct_s", Check(settling(0.05), 0.030, "s")},
-          {"steady_state_error_per_V_of_disturbance",
-           Check(std::abs(plant.At(1e-9) / (1.0 + total.At(1e-9))), 1e-12, "m/V")},
-          {"input_sine_below_50Hz_m_per_V", Check(worst_disturbance, 1e-3, "m/V")},
-          {"noise_above_1500Hz", Check(worst_noise, 1e-5, "-")}}},
-        {"note", "continuous design, no saturation: the specs as the linear model sees them"}};
+    j["cascade"] = {{"closed_loop_poles", Complexes(controllers::Roots(closed))},
+                    {"closed_loop_stable", controllers::IsHurwitz(closed)}};
   }
   return j;
 }
@@ -368,6 +317,24 @@ nlohmann::json NumericDocument(const ScenarioConfig& config) {
           {"B_max_relative_difference", relative(numeric.b, analytic.b)}};
 }
 
+// The scene's specs as the linear model judges them, in the fields of metrics.json's "specs".
+nlohmann::json SpecsDocument(const ScenarioConfig& config, const LinearSpecVerdict& verdict) {
+  const LoopUnits units = UnitsOf(config.plant);
+  nlohmann::json checks = nlohmann::json::array();
+  for (const SpecCheck& c : verdict.checks) {
+    checks.push_back(
+        {{"metric", c.name}, {"value", c.value}, {"limit", c.limit}, {"passed", c.passed}});
+  }
+  return {{"source",
+           "the scene's metrics.specs, judged as a run judges them, on the loop as it runs "
+           "(sampled, linear, no saturation)"},
+          {"steady_state_error_" + std::string(units.edge),
+           units.edge_per_si * verdict.values.steady_state_error},
+          {"checks", checks},
+          {"not_judged", verdict.not_judged},
+          {"passed", verdict.passed}};
+}
+
 }  // namespace
 
 nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
@@ -378,18 +345,19 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
   j["sampled_loop"] = SampledDocument(loop, config.plant == PlantKind::kServo ? 1e-2 : 1e-1);
   // The step the scene makes, as the sampled linear loop answers it (no saturation, no d).
   const double step = config.reference.step_size();
-  const double band = config.metrics.settling_band ? *config.metrics.settling_band / std::abs(step)
-                                                   : *config.metrics.settling_band_pct / 100.0;
-  const double duration = config.time.duration_s - config.reference.step_time_s();
-  const PredictedStep predicted = PredictStep(loop, band, duration);
+  const double band = SettlingBand(config.metrics, step) / std::abs(step);
+  const PredictedStep predicted =
+      PredictStep(loop, band, config.time.duration_s - config.reference.step_time_s());
   auto optional = [](const std::optional<double>& v) {
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
   };
-  j["sampled_loop"]["predicted_step"] = {{"band_fraction", band},
-                                         {"final_value_per_unit_step", predicted.final_value},
-                                         {"overshoot_pct", predicted.overshoot_pct},
-                                         {"settling_time_s", optional(predicted.settling_time_s)},
-                                         {"rise_time_s", optional(predicted.rise_time_s)}};
+  j["sampled_loop"]["predicted_step"] = {
+      {"band_fraction", band},
+      {"final_value_per_unit_step", predicted.final_value},
+      {"overshoot_pct", predicted.step.overshoot_pct},
+      {"settling_time_s", optional(predicted.step.settling_time_s)},
+      {"rise_time_s", optional(predicted.step.rise_time_s)}};
+  j["specs"] = SpecsDocument(config, JudgeSpecsOnLinearModel(config, loop));
   if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
     j["state_feedback"] = StateFeedbackDocument(config, loop);
     const TransferFunction open = controllers::ToTransferFunction(loop.open_loop);
@@ -493,11 +461,18 @@ std::string AnalysisReport(const nlohmann::json& j) {
     out += fmt::format("cascade closed loop: {}, poles {}\n",
                        j["cascade"]["closed_loop_stable"] ? "stable" : "UNSTABLE",
                        Poles(j["cascade"]["closed_loop_poles"]));
-    for (const auto& [name, check] : j["cascade"]["specs"].items()) {
-      out += fmt::format("  spec {:<40} {:>11.4g} {} <= {:g}  {}\n", name, double(check["value"]),
-                         std::string(check["unit"]), double(check["limit"]),
-                         check["met"] ? "met" : "NOT met");
-    }
+  }
+  const nlohmann::json& specs = j["specs"];
+  if (!specs["checks"].empty() || !specs["not_judged"].empty()) {
+    out +=
+        "the scene's specs on the linear model (sampled, no saturation), as a run judges them:\n";
+  }
+  for (const auto& c : specs["checks"]) {
+    out += fmt::format("  spec {:<24} {:>10.4g} <= {:<8g} {}\n", std::string(c["metric"]),
+                       double(c["value"]), double(c["limit"]), c["passed"] ? "met" : "NOT met");
+  }
+  for (const auto& why : specs["not_judged"]) {
+    out += fmt::format("  not judged: {}\n", std::string(why));
   }
   return out;
 }

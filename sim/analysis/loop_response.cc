@@ -82,6 +82,15 @@ controllers::SampledLoop ClosedLoop(const StateSpace& plant, const SampledContro
   return loop;
 }
 
+// Noise n on the measurement enters as y does, through the controller's -y input.
+Eigen::VectorXd NoiseInput(const StateSpace& plant, const SampledController& sampled) {
+  const StateSpace& k = sampled.from_minus_y;
+  Eigen::VectorXd column(plant.order() + k.order());
+  column.head(plant.order()) = -plant.b * k.d;
+  column.tail(k.order()) = -k.b;
+  return column;
+}
+
 }  // namespace
 
 ScenarioLoop LoopOf(const ScenarioConfig& config) {
@@ -103,40 +112,38 @@ ScenarioLoop LoopOf(const ScenarioConfig& config) {
   loop.open_loop = controllers::Series(continuous, loop.plant);
   loop.sampled_open_loop = controllers::Series(sampled.from_minus_y, held);
   loop.sampled_closed_loop = ClosedLoop(held, sampled);
+  loop.noise_input = NoiseInput(held, sampled);
   return loop;
 }
 
 PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s) {
   const controllers::SampledLoop& s = loop.sampled_closed_loop;
   const long samples = std::lround(duration_s / loop.period_s);
-  std::vector<double> y;
+  std::vector<double> t, y;
   Eigen::VectorXd z = Eigen::VectorXd::Zero(s.f.rows());
   for (long k = 0; k <= samples; ++k) {
+    t.push_back(static_cast<double>(k) * loop.period_s);
     y.push_back((s.h * z)(0, 0));
     z = s.f * z + s.g.col(0);
   }
-  // The final value is the loop's equilibrium, not the last sample (a slow pole may not be over).
   PredictedStep p;
   const long size = s.f.rows();
+  // The equilibrium, not the last sample (a slow pole may not be over).
   p.final_value =
       (s.h * (Eigen::MatrixXd::Identity(size, size) - s.f).fullPivLu().solve(s.g.col(0)))(0, 0);
-  const double peak = *std::max_element(y.begin(), y.end());
-  p.overshoot_pct = std::max(0.0, 100.0 * (peak / p.final_value - 1.0));
-  const double band = band_fraction * std::abs(p.final_value);
-  for (long k = samples; k >= 0; --k) {
-    if (std::abs(y[k] - p.final_value) > band) {
-      if (k < samples) p.settling_time_s = (k + 1) * loop.period_s;
-      break;
-    }
-    if (k == 0) p.settling_time_s = 0.0;
-  }
-  std::optional<long> low, high;
-  for (long k = 0; k <= samples && !high; ++k) {
-    if (!low && y[k] >= 0.1 * p.final_value) low = k;
-    if (y[k] >= 0.9 * p.final_value) high = k;
-  }
-  if (low && high) p.rise_time_s = (*high - *low) * loop.period_s;
+  p.step = MeasureStep(t, y, 0.0, 0.0, 1.0, band_fraction);
   return p;
+}
+
+double SampledGain(const ScenarioLoop& loop, const Eigen::VectorXd& input, double w_rad_s) {
+  const controllers::SampledLoop& s = loop.sampled_closed_loop;
+  const long n = s.f.rows();
+  const std::complex<double> z = std::polar(1.0, w_rad_s * loop.period_s);
+  const Eigen::MatrixXcd shifted =
+      z * Eigen::MatrixXcd::Identity(n, n) - s.f.cast<std::complex<double>>();
+  const Eigen::VectorXcd response =
+      shifted.partialPivLu().solve(input.cast<std::complex<double>>());
+  return std::abs((s.h.cast<std::complex<double>>() * response)(0, 0));
 }
 
 std::complex<double> ContinuousAt(const StateSpace& model, double w_rad_s) {

@@ -8,6 +8,7 @@
 
 #include "controllers/state_feedback.h"
 #include "controllers/transfer_function.h"
+#include "sim/run/metrics.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -25,19 +26,26 @@ struct ScenarioLoop {
   /// The loop as it runs, z_next = F z + G [r; d], y = H z (d: a voltage added to the command):
   /// eig(F) are its z-poles.
   controllers::SampledLoop sampled_closed_loop;
+  /// How a sensor-noise sample n (added to y as the controller reads it) enters that loop:
+  /// z_next += noise_input n. Empty for state feedback (its estimator is not modelled so).
+  std::optional<Eigen::VectorXd> noise_input;
   double period_s = 0.0;
 };
 
 ScenarioLoop LoopOf(const ScenarioConfig& config);
 
-/// The sampled loop's response to a step of r (from rest, no saturation), judged like a run.
+/// The sampled loop's response to a unit step of r (from rest, no saturation, no disturbance),
+/// measured as a run's record is (MeasureStep: against the reference, band_fraction of the
+/// step), and the loop's equilibrium.
 struct PredictedStep {
-  double final_value = 0.0;
-  double overshoot_pct = 0.0;             // of the final value
-  std::optional<double> settling_time_s;  // last exit from the band, empty if never settled
-  std::optional<double> rise_time_s;      // 10 % to 90 % of the final value
+  double final_value = 0.0;  // the equilibrium per unit step (1 when the loop tracks exactly)
+  StepMetrics step;
 };
 PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s);
+
+/// The sampled loop's gain from a held input column `input` of z_next = F z + input u to y at
+/// w (rad/s): |H (e^(jwT) I - F)^-1 input|.
+double SampledGain(const ScenarioLoop& loop, const Eigen::VectorXd& input, double w_rad_s);
 
 /// L(j w) and L(e^(j w T)).
 std::complex<double> ContinuousAt(const controllers::StateSpace& model, double w_rad_s);

@@ -8,62 +8,78 @@
 namespace gearsim::sim {
 namespace {
 
-void Judge(Metrics& m, const std::string& name, std::optional<double> value,
+void Judge(std::vector<SpecCheck>& checks, const std::string& name, std::optional<double> value,
            std::optional<double> limit) {
   if (!limit) return;
-  SpecCheck check{name, value.value_or(INFINITY), *limit, value.has_value() && *value <= *limit};
-  m.passed = m.passed && check.passed;
-  m.checks.push_back(check);
+  checks.push_back({name, value.value_or(INFINITY), *limit, value.has_value() && *value <= *limit});
 }
 
 }  // namespace
+
+StepMetrics MeasureStep(std::span<const double> time_s, std::span<const double> output,
+                        double step_time_s, double initial, double final_reference, double band) {
+  GEARSIM_DEMAND(time_s.size() == output.size() && time_s.size() >= 2);
+  StepMetrics m;
+  const double step = final_reference - initial;
+  const double sign = step >= 0.0 ? 1.0 : -1.0;
+  const double magnitude = std::abs(step);
+  std::optional<double> t10, t90;
+  double peak = -INFINITY;
+  double last_outside = step_time_s;
+  bool ever_outside = false;
+  for (std::size_t k = 0; k < time_s.size(); ++k) {
+    const double t = time_s[k];
+    if (t < step_time_s) continue;
+    // Progress along the step: 0 at the initial level, 1 at the reference.
+    const double progress = magnitude > 0.0 ? sign * (output[k] - initial) / magnitude : 1.0;
+    if (!t10 && progress >= 0.1) t10 = t;
+    if (!t90 && progress >= 0.9) t90 = t;
+    peak = std::max(peak, progress);
+    if (std::abs(final_reference - output[k]) > band) {
+      last_outside = t;
+      ever_outside = true;
+    }
+  }
+  // A regulation run (no step) has no rise time.
+  if (t10 && t90 && magnitude > 0.0) m.rise_time_s = *t90 - *t10;
+  // Still outside at the last sample means it never settled within the run.
+  if (!ever_outside) {
+    m.settling_time_s = 0.0;
+  } else if (last_outside < time_s.back()) {
+    m.settling_time_s = last_outside - step_time_s;
+  }
+  m.overshoot_pct = magnitude > 0.0 ? std::max(0.0, (peak - 1.0) * 100.0) : 0.0;
+  return m;
+}
+
+double SettlingBand(const MetricsConfig& config, double step_size) {
+  return config.settling_band.value_or(std::abs(step_size) *
+                                       config.settling_band_pct.value_or(1.0) / 100.0);
+}
 
 Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
   GEARSIM_DEMAND(s.time_s.size() == s.output.size() && s.time_s.size() >= 2);
   Metrics m;
   const std::size_t n = s.time_s.size();
   const double dt = s.time_s[1] - s.time_s[0];
-  const double step = s.final_reference - s.initial;
-  const double sign = step >= 0.0 ? 1.0 : -1.0;
-  const double magnitude = std::abs(step);
-  m.settling_band =
-      config.settling_band.value_or(magnitude * config.settling_band_pct.value_or(1.0) / 100.0);
-
-  std::optional<double> t10, t90;
-  double peak = -INFINITY;
-  double last_outside = s.step_time_s;
-  bool ever_outside = false;
+  m.settling_band = SettlingBand(config, s.final_reference - s.initial);
+  const StepMetrics step =
+      MeasureStep(s.time_s, s.output, s.step_time_s, s.initial, s.final_reference, m.settling_band);
+  m.rise_time_s = step.rise_time_s;
+  m.settling_time_s = step.settling_time_s;
+  m.overshoot_pct = step.overshoot_pct;
   for (std::size_t k = 0; k < n; ++k) {
     const double t = s.time_s[k];
     m.peak_current_A = std::max(m.peak_current_A, std::abs(s.current_A[k]));
     if (t < s.step_time_s) continue;
-    // Progress along the step: 0 at the initial level, 1 at the reference.
-    const double progress = magnitude > 0.0 ? sign * (s.output[k] - s.initial) / magnitude : 1.0;
-    if (!t10 && progress >= 0.1) t10 = t;
-    if (!t90 && progress >= 0.9) t90 = t;
-    peak = std::max(peak, progress);
     const double error = s.final_reference - s.output[k];
-    if (std::abs(error) > m.settling_band) {
-      last_outside = t;
-      ever_outside = true;
-    }
     m.iae += std::abs(error) * dt;
     m.ise += error * error * dt;
     m.itae += (t - s.step_time_s) * std::abs(error) * dt;
     m.control_energy_V2_s += s.command_V[k] * s.command_V[k] * dt;
     if (s.command_V[k] > s.command_max || s.command_V[k] < s.command_min) m.saturation_time_s += dt;
   }
-  // A regulation run (no step) has no rise time.
-  if (t10 && t90 && magnitude > 0.0) m.rise_time_s = *t90 - *t10;
   const double end_time = s.time_s[n - 1];
-  // Still outside at the last sample means it never settled within the run.
-  if (!ever_outside) {
-    m.settling_time_s = 0.0;
-  } else if (last_outside < end_time) {
-    m.settling_time_s = last_outside - s.step_time_s;
-  }
-  m.overshoot_pct = magnitude > 0.0 ? std::max(0.0, (peak - 1.0) * 100.0) : 0.0;
-
   double sum = 0.0;
   int count = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -73,16 +89,41 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
     }
   }
   m.steady_state_error = s.final_reference - sum / std::max(count, 1);
-
-  Judge(m, "settling_time_s", m.settling_time_s, config.specs.settling_time_s);
-  Judge(m, "overshoot_pct", m.overshoot_pct, config.specs.overshoot_pct);
-  Judge(m, "rise_time_s", m.rise_time_s, config.specs.rise_time_s);
-  if (config.specs.steady_state_error) {
-    Judge(m, std::string("steady_state_error_") + s.units.edge,
-          s.units.edge_per_si * std::abs(m.steady_state_error),
-          s.units.edge_per_si * *config.specs.steady_state_error);
-  }
   return m;
+}
+
+std::vector<SpecCheck> JudgeSpecs(const SpecInputs& in, const Specs& specs, LoopUnits units) {
+  std::vector<SpecCheck> checks;
+  Judge(checks, "settling_time_s", in.step.settling_time_s, specs.settling_time_s);
+  Judge(checks, "overshoot_pct", in.step.overshoot_pct, specs.overshoot_pct);
+  Judge(checks, "rise_time_s", in.step.rise_time_s, specs.rise_time_s);
+  if (specs.steady_state_error) {
+    Judge(checks, std::string("steady_state_error_") + units.edge,
+          units.edge_per_si * std::abs(in.steady_state_error),
+          units.edge_per_si * *specs.steady_state_error);
+  }
+  // Judged only where the tone was injected (or modelled); elsewhere nobody can tell.
+  if (in.disturbance_attenuation) {
+    Judge(checks, "disturbance_attenuation", in.disturbance_attenuation,
+          specs.disturbance_attenuation);
+  }
+  if (in.noise_attenuation) {
+    Judge(checks, "noise_attenuation", in.noise_attenuation, specs.noise_attenuation);
+  }
+  return checks;
+}
+
+bool AllPassed(const std::vector<SpecCheck>& checks) {
+  return std::all_of(checks.begin(), checks.end(), [](const SpecCheck& c) { return c.passed; });
+}
+
+void JudgeMetrics(Metrics& m, const Specs& specs, LoopUnits units) {
+  m.checks = JudgeSpecs({{m.rise_time_s, m.settling_time_s, m.overshoot_pct},
+                         m.steady_state_error,
+                         m.disturbance_attenuation,
+                         m.noise_attenuation},
+                        specs, units);
+  m.passed = AllPassed(m.checks);
 }
 
 std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
@@ -108,16 +149,6 @@ std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<co
     quadrature += (signal[k] - mean) * std::sin(phase);
   }
   return 2.0 * std::hypot(in_phase, quadrature) / static_cast<double>(count);
-}
-
-void JudgeAttenuation(Metrics& m, const Specs& specs) {
-  // Judged only in runs that inject the tone; others cannot tell.
-  if (specs.disturbance_attenuation && m.disturbance_attenuation) {
-    Judge(m, "disturbance_attenuation", m.disturbance_attenuation, specs.disturbance_attenuation);
-  }
-  if (specs.noise_attenuation && m.noise_attenuation) {
-    Judge(m, "noise_attenuation", m.noise_attenuation, specs.noise_attenuation);
-  }
 }
 
 }  // namespace gearsim::sim

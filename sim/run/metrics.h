@@ -20,7 +20,6 @@ struct StepResponse {
   double final_reference = 0.0;
   double command_min = 0.0;  // the controller's output limits: beyond them is saturation
   double command_max = 0.0;
-  LoopUnits units{"rad", "deg", 180.0 / 3.141592653589793};  // for naming and scaling specs
 };
 
 struct SpecCheck {
@@ -30,11 +29,47 @@ struct SpecCheck {
   bool passed = false;
 };
 
-/// Step metrics, all measured from the step time. Rise time 10-90 % of the step (first
-/// crossings), settling: the last time the output is outside the band (0 if never), measured
-/// from the step; overshoot: peak past the final reference, in % of the step; steady-state error:
-/// reference minus the mean output over the final window; IAE, ISE, ITAE of e = r - y in rad
-/// (rectangle rule at the control period); saturation time: total time |u| > limit.
+/// The step metrics of one response, as the run's record and the linear analysis's predicted step
+/// both measure them: rise time 10-90 % of the step (first crossings); settling time the last
+/// time the output is outside the band around the final reference (0 if never), measured from
+/// the step; overshoot the peak past the final reference, in % of the step.
+struct StepMetrics {
+  std::optional<double> rise_time_s;      // empty when the 90 % level is never reached
+  std::optional<double> settling_time_s;  // empty when still outside the band at the end
+  double overshoot_pct = 0.0;
+};
+
+/// `output` sampled at `time_s`, a step at step_time_s from `initial` to `final_reference`, judged
+/// with a band of half-width `band` (absolute, the output's unit).
+/// @pre the spans have the same size, at least 2.
+StepMetrics MeasureStep(std::span<const double> time_s, std::span<const double> output,
+                        double step_time_s, double initial, double final_reference, double band);
+
+/// The settling band's half-width for a step of `step_size`: the absolute band if the scene gives
+/// one, else its percentage (default 1 %) of |step_size|.
+double SettlingBand(const MetricsConfig& config, double step_size);
+
+/// What the specs are judged on. An empty step time fails its spec (never reached); an empty
+/// attenuation is not judged (the run injected no such tone, or the model cannot tell).
+struct SpecInputs {
+  StepMetrics step;
+  double steady_state_error = 0.0;  // loop SI unit, signed
+  std::optional<double> disturbance_attenuation;
+  std::optional<double> noise_attenuation;
+};
+
+/// Pass/fail of every spec the scene sets, in one fixed order (settling, overshoot, rise,
+/// steady-state error in the loop's edge unit, disturbance and noise attenuation). The one
+/// judge of specs: `run` applies it to the record and `analyze` to the linear model.
+std::vector<SpecCheck> JudgeSpecs(const SpecInputs& inputs, const Specs& specs, LoopUnits units);
+
+/// True when every check passed (and when there is none).
+bool AllPassed(const std::vector<SpecCheck>& checks);
+
+/// A run's metrics, all measured from the step time: the step metrics (see StepMetrics);
+/// steady-state error: reference minus the mean output over the final window; IAE, ISE, ITAE of
+/// e = r - y in the loop's SI unit (rectangle rule at the control period); saturation time: total
+/// time the command is beyond the limits.
 struct Metrics {
   std::optional<double> rise_time_s;      // empty when the 90 % level is never reached
   std::optional<double> settling_time_s;  // empty when still outside the band at the end
@@ -64,10 +99,11 @@ struct Metrics {
 std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
                                     double frequency_Hz, double window_s);
 
-/// Adds the pass/fail checks of the attenuation specs (call after filling the amplitudes); a spec
-/// whose tone the run did not inject is not judged.
-void JudgeAttenuation(Metrics& metrics, const Specs& specs);
-
+/// Every metric of the record except the tones (see ToneAmplitude); `checks` and `passed` are
+/// left for JudgeSpecs once the tones are measured.
 Metrics ComputeMetrics(const StepResponse& response, const MetricsConfig& config);
+
+/// A run's metrics judged: fills `checks` by JudgeSpecs and `passed`.
+void JudgeMetrics(Metrics& metrics, const Specs& specs, LoopUnits units);
 
 }  // namespace gearsim::sim

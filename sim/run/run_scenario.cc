@@ -29,7 +29,6 @@ void MeasureTones(const ScenarioConfig& config, RunResult& result) {
     m.noise_output_amplitude = ToneAmplitude(t, output, noise.frequency_Hz, window);
     if (m.noise_output_amplitude) m.noise_attenuation = *m.noise_output_amplitude / noise.level_m;
   }
-  JudgeAttenuation(m, config.metrics.specs);
 }
 
 }  // namespace
@@ -66,9 +65,9 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   response.command_max = config.controller.kind == ControllerConfig::Kind::kPid
                              ? config.controller.pid.command_max
                              : config.controller.limits.max;
-  response.units = units;
   result.metrics = ComputeMetrics(response, config.metrics);
   MeasureTones(config, result);
+  JudgeMetrics(result.metrics, config.metrics.specs, units);
   return result;
 }
 }  // namespace gearsim::sim

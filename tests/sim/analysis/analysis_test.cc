@@ -17,22 +17,71 @@ namespace {
 
 // The linear analysis of the cascade predicts the step response the nonlinear Bullet run then
 // shows (5 um step, no saturation): overshoot and settling agree to a fraction of the run's
-// sampling and of the plant's nonlinearity at that amplitude.
+// sampling and of the plant's nonlinearity at that amplitude; and both judge the scene's specs.
 TEST(AnalysisTest, CascadePredictionsMatchTheNonlinearRun) {
   const ScenarioConfig config = testing::LoadScene("maglev_cascade.yaml");
   const nlohmann::json a = AnalyzeScenario(config);
   ASSERT_TRUE(a["cascade"]["closed_loop_stable"]);
-  const auto& specs = a["cascade"]["specs"];
+  const auto& checks = a["specs"]["checks"];
   const RunResult run = RunScenario(config);
   ASSERT_TRUE(run.metrics.settling_time_s);
-  EXPECT_NEAR(double(specs["overshoot_pct"]["value"]), run.metrics.overshoot_pct, 1.0);
-  EXPECT_NEAR(double(specs["settling_time_2pct_s"]["value"]), *run.metrics.settling_time_s, 2e-3);
-  EXPECT_FALSE(specs["overshoot_pct"]["met"]);  // 43 % against < 37 %
-  EXPECT_TRUE(specs["steady_state_error_per_V_of_disturbance"]["met"]);
+  ASSERT_EQ(checks.size(), 2u);  // no tone injected: the attenuation specs are not judged
+  EXPECT_EQ(checks[0]["metric"], "settling_time_s");
+  EXPECT_EQ(checks[1]["metric"], "overshoot_pct");
+  EXPECT_NEAR(double(checks[1]["value"]), run.metrics.overshoot_pct, 2.0);
+  EXPECT_NEAR(double(checks[0]["value"]), *run.metrics.settling_time_s, 2e-3);
+  EXPECT_FALSE(checks[1]["passed"]);  // 43 % against < 37 %
+  EXPECT_EQ(a["specs"]["not_judged"].size(), 2u);
+  // C2's integrator: no steady-state error.
+  EXPECT_NEAR(double(a["specs"]["steady_state_error_mm"]), 0.0, 1e-12);
   std::printf("linear: overshoot %.2f %%, settling(2 %%) %.4f s; run: %.2f %%, %.4f s\n",
-              double(specs["overshoot_pct"]["value"]),
-              double(specs["settling_time_2pct_s"]["value"]), run.metrics.overshoot_pct,
+              double(checks[1]["value"]), double(checks[0]["value"]), run.metrics.overshoot_pct,
               *run.metrics.settling_time_s);
+}
+
+// One scene, one set of limits: `analyze` judges the scene's metrics.specs, as `run` does, so a
+// changed limit changes both verdicts.
+TEST(AnalysisTest, AnalyzeAndRunJudgeTheScenesOwnSpecs) {
+  const ScenarioConfig config =
+      testing::LoadScene("maglev_cascade.yaml", {"metrics.specs.overshoot_pct=50"});
+  const nlohmann::json checks = AnalyzeScenario(config)["specs"]["checks"];
+  const RunResult run = RunScenario(config);
+  ASSERT_EQ(checks.size(), run.metrics.checks.size());
+  for (std::size_t i = 0; i < checks.size(); ++i) {
+    EXPECT_EQ(checks[i]["metric"], run.metrics.checks[i].name);
+    EXPECT_EQ(double(checks[i]["limit"]), run.metrics.checks[i].limit);
+    EXPECT_EQ(bool(checks[i]["passed"]), run.metrics.checks[i].passed) << checks[i]["metric"];
+  }
+  EXPECT_EQ(double(checks[1]["limit"]), 50.0);
+  EXPECT_TRUE(checks[1]["passed"]);  // 44.8 % predicted, 43.0 % run: both under 50
+}
+
+// The attenuation specs judged on the linear model at the scene's own tone agree with what the
+// run measures at the true output, once the run's late window is clear of the step's transient
+// (0.5 s run, 0.2 s window; the residuals seen: 0.2 % for the 50 Hz input sine, 1.8 % for the
+// 1.5 kHz sensor sine, whose output is a few nm).
+TEST(AnalysisTest, ToneAttenuationOnTheLinearModelMatchesTheRun) {
+  struct Case {
+    std::string set, metric;
+    double tolerance;
+  };
+  const std::vector<Case> cases = {
+      {"disturbance={type: sine, volts: 0.6, frequency_Hz: 50, start_s: 0}",
+       "disturbance_attenuation", 0.01},
+      {"plant.sensor={noise: sine, level_mm: 0.01, frequency_Hz: 1500}", "noise_attenuation", 0.05},
+  };
+  for (const Case& c : cases) {
+    const ScenarioConfig config = testing::LoadScene(
+        "maglev_cascade.yaml", {c.set, "simulation.duration_s=0.5", "metrics.late_window_s=0.2"});
+    const nlohmann::json checks = AnalyzeScenario(config)["specs"]["checks"];
+    const RunResult run = RunScenario(config);
+    ASSERT_EQ(checks.size(), 3u) << c.metric;
+    EXPECT_EQ(checks[2]["metric"], c.metric);
+    const double predicted = checks[2]["value"];
+    const double measured = run.metrics.checks[2].value;
+    EXPECT_NEAR(predicted / measured, 1.0, c.tolerance) << c.metric;
+    EXPECT_EQ(bool(checks[2]["passed"]), run.metrics.checks[2].passed) << c.metric;
+  }
 }
 
 TEST(AnalysisTest, MaglevStructuralAnswers) {

@@ -31,7 +31,9 @@ Series Make(Response f, double end_s = 6.0) {
 
 Metrics Compute(const Series& s, const MetricsConfig& config) {
   StepResponse r{s.t, s.y, s.u, s.i, 1.0, 0.0, 1.0, -5.0, 5.0};
-  return ComputeMetrics(r, config);
+  Metrics m = ComputeMetrics(r, config);
+  JudgeMetrics(m, config.specs, UnitsOf(PlantKind::kServo));
+  return m;
 }
 
 // First order y = 1 - e^(-t/tau): rise time tau ln 9, settling to +-2 % at tau ln 50,

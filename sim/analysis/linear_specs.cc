@@ -1,0 +1,65 @@
+#include "sim/analysis/linear_specs.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+
+namespace gearsim::sim {
+namespace {
+
+const models::Disturbance& InputDisturbance(const ScenarioConfig& config) {
+  return config.plant == PlantKind::kServo ? config.servo.disturbance : config.maglev.disturbance;
+}
+
+}  // namespace
+
+LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop) {
+  LinearSpecVerdict v;
+  const Specs& specs = config.metrics.specs;
+  const double step = config.reference.step_size();
+  const double step_time = config.reference.step_time_s();
+  const double final_reference = config.reference.At(step_time);
+
+  // The response to a unit step scales with the step: so do its band and its times stay.
+  const double band = SettlingBand(config.metrics, step) / std::max(std::abs(step), 1e-300);
+  v.values.step = PredictStep(loop, band, config.time.duration_s - step_time).step;
+
+  const controllers::SampledLoop& s = loop.sampled_closed_loop;
+  const long n = s.f.rows();
+  const Eigen::MatrixXd rest = Eigen::MatrixXd::Identity(n, n) - s.f;
+  const models::Disturbance& d = InputDisturbance(config);
+  // The disturbance as the end of the run sees it, where the steady state is measured.
+  const bool constant_on =
+      d.kind == models::Disturbance::Kind::kConstant && d.start_s <= config.time.duration_s;
+  const double constant_volts = constant_on ? d.volts : 0.0;
+  const Eigen::VectorXd drive = s.g.col(0) * final_reference + s.g.col(1) * constant_volts;
+  v.values.steady_state_error = final_reference - (s.h * rest.fullPivLu().solve(drive))(0, 0);
+
+  if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
+    v.values.disturbance_attenuation =
+        SampledGain(loop, s.g.col(1), 2.0 * std::numbers::pi * d.frequency_Hz);
+  } else if (specs.disturbance_attenuation) {
+    v.not_judged.push_back(
+        "disturbance_attenuation: the scene injects no sine input disturbance (set "
+        "disturbance={type: sine, volts: V, frequency_Hz: F} to judge it at F)");
+  }
+  const bool noise_tone =
+      config.plant == PlantKind::kMaglev &&
+      config.maglev.sensor_noise.kind == models::PositionNoiseParams::Kind::kSine &&
+      config.maglev.sensor_noise.level_m > 0.0;
+  if (noise_tone && loop.noise_input) {
+    v.values.noise_attenuation = SampledGain(
+        loop, *loop.noise_input, 2.0 * std::numbers::pi * config.maglev.sensor_noise.frequency_Hz);
+  } else if (specs.noise_attenuation) {
+    v.not_judged.push_back(noise_tone ? "noise_attenuation: the loop model of state feedback "
+                                        "does not carry its estimator's noise path"
+                                      : "noise_attenuation: the scene injects no sine sensor "
+                                        "noise (set plant.sensor={noise: sine, level_mm: L, "
+                                        "frequency_Hz: F} to judge it at F)");
+  }
+  v.checks = JudgeSpecs(v.values, specs, UnitsOf(config.plant));
+  v.passed = AllPassed(v.checks);
+  return v;
+}
+
+}  // namespace gearsim::sim

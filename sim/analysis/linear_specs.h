@@ -1,0 +1,34 @@
+#pragma once
+// The scene's own specs (metrics.specs) judged on its linear model, by the same judge as a run
+// (JudgeSpecs), so `analyze` and `run` of one scene never hold two different sets of limits.
+
+#include <string>
+#include <vector>
+
+#include "sim/analysis/loop_response.h"
+#include "sim/run/metrics.h"
+#include "sim/scenario/scenario.h"
+
+namespace gearsim::sim {
+
+/// What the linear model says of each spec, measured as a run would measure it, on the loop as
+/// it runs (sampled at the control period, no saturation):
+///  - rise, settling and overshoot: the predicted response to the scene's step (MeasureStep, the
+///    scene's settling band), over the time the run has after its step;
+///  - steady-state error: r - y_ss at the sampled loop's equilibrium under the scene's final
+///    reference and its constant input disturbance (0 V for none or a sine);
+///  - disturbance attenuation: |y / d| at the frequency of the scene's sine input disturbance;
+///  - noise attenuation: |y / n| at the frequency of the scene's sine sensor noise.
+/// An attenuation spec is judged only when the scene injects that tone, as in a run (the reason
+/// is in not_judged otherwise), and noise not for state feedback, whose estimator the loop model
+/// does not carry.
+struct LinearSpecVerdict {
+  SpecInputs values;
+  std::vector<SpecCheck> checks;
+  bool passed = true;
+  std::vector<std::string> not_judged;  // "noise_attenuation: the scene injects no sine noise"
+};
+
+LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop);
+
+}  // namespace gearsim::sim
