@@ -1,20 +1,21 @@
 #include "controllers/describing_function.h"
 
 #include <cmath>
-#include <numbers>
+
+#include "sim/core/units.h"
 
 namespace gearsim::controllers {
 
 double DeadZoneDf(double amplitude, double half_width, double slope) {
   if (amplitude <= half_width) return 0.0;
   const double r = half_width / amplitude;
-  return slope * (1.0 - (2.0 / std::numbers::pi) * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
+  return slope * (1.0 - (2.0 / kPi) * (std::asin(r) + r * std::sqrt(1.0 - r * r)));
 }
 
 std::complex<double> HysteresisBacklashDf(double amplitude, double half_width) {
   if (amplitude <= half_width) return 0.0;
   const double r = half_width / amplitude;
-  const double pi = std::numbers::pi;
+  const double pi = kPi;
   const double real =
       (pi / 2.0 + std::asin(1.0 - 2.0 * r) + 2.0 * (1.0 - 2.0 * r) * std::sqrt(r * (1.0 - r))) / pi;
   const double imaginary = -(4.0 / pi) * r * (1.0 - r);
@@ -31,7 +32,7 @@ std::complex<double> FirstHarmonic(const std::vector<double>& one_period) {
   const double n = static_cast<double>(one_period.size());
   double sine = 0.0, cosine = 0.0;
   for (std::size_t i = 0; i < one_period.size(); ++i) {
-    const double angle = 2.0 * std::numbers::pi * static_cast<double>(i) / n;
+    const double angle = 2.0 * kPi * static_cast<double>(i) / n;
     sine += one_period[i] * std::sin(angle);
     cosine += one_period[i] * std::cos(angle);
   }

@@ -2,16 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "sim/core/units.h"
 
 namespace gearsim::controllers {
 namespace {
 
 // Phase wrapped to (-pi, pi] relative to -pi: distance of arg from -180 deg, in (-pi, pi].
 double FromMinus180(std::complex<double> l) {
-  double d = std::arg(l) + std::numbers::pi;
-  while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
-  while (d <= -std::numbers::pi) d += 2.0 * std::numbers::pi;
+  double d = std::arg(l) + kPi;
+  while (d > kPi) d -= 2.0 * kPi;
+  while (d <= -kPi) d += 2.0 * kPi;
   return d;
 }
 
@@ -113,7 +114,7 @@ Margins LoopMargins(const std::function<std::complex<double>(double)>& loop, dou
       m.gain_crossovers.push_back({wc, FromMinus180(loop(wc))});
     }
     // A phase crossing of -180 deg, not the wrap at +180 deg (where the phase jumps by 2 pi).
-    if ((ph > 0.0) != (ph_prev > 0.0) && std::abs(ph - ph_prev) < std::numbers::pi) {
+    if ((ph > 0.0) != (ph_prev > 0.0) && std::abs(ph - ph_prev) < kPi) {
       const double wp = Bisect(phase, w_prev, w);
       m.phase_crossovers.push_back({wp, 1.0 / std::abs(loop(wp))});
     }
@@ -150,7 +151,7 @@ int NyquistEncirclements(const TransferFunction& loop) {
     path.push_back(s);
   }
   for (int i = 1; i < 400; ++i) {
-    const double theta = std::numbers::pi / 2 - std::numbers::pi * i / 400.0;
+    const double theta = kPi / 2 - kPi * i / 400.0;
     path.push_back(big * std::complex<double>(std::cos(theta), std::sin(theta)));
   }
   path.push_back(path.front());
@@ -165,7 +166,7 @@ int NyquistEncirclements(const TransferFunction& loop) {
   // Along the clockwise contour (up the axis, back round the right half plane) the argument
   // principle gives a winding of 2 pi (P - Z) for 1 + L: exactly the counter-clockwise
   // encirclements N of -1 by L, with Z = P - N.
-  return static_cast<int>(std::lround(winding / (2.0 * std::numbers::pi)));
+  return static_cast<int>(std::lround(winding / (2.0 * kPi)));
 }
 
 std::vector<GainInterval> StableGainBands(const TransferFunction& loop, double k_min,

@@ -1,13 +1,14 @@
 #include "controllers/pid_design.h"
 
 #include <cmath>
-#include <numbers>
+
+#include "sim/core/units.h"
 
 namespace gearsim::controllers {
 
 double DampingFromOvershoot(double overshoot_pct) {
   const double l = std::log(overshoot_pct / 100.0);
-  return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+  return -l / std::sqrt(kPi * kPi + l * l);
 }
 
 double PhaseMarginFromDamping(double damping) {
@@ -23,7 +24,7 @@ PidDesign DesignPidFrequencyMethod(const std::function<std::complex<double>(doub
   d.plant_magnitude = std::abs(response);
   d.plant_phase_rad = std::arg(response);
   d.gain_a = 1.0 / d.plant_magnitude;
-  d.theta_rad = spec.phase_margin_rad - std::numbers::pi - d.plant_phase_rad;
+  d.theta_rad = spec.phase_margin_rad - kPi - d.plant_phase_rad;
   const double s = std::sin(d.theta_rad);
   const double c = std::cos(d.theta_rad);
   d.kp = d.gain_a * c;

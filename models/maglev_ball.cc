@@ -16,6 +16,7 @@
 
 #include "models/rl_circuit.h"
 #include "sim/core/errors.h"
+#include "sim/core/units.h"
 
 namespace gearsim::models {
 namespace {
@@ -235,7 +236,7 @@ void MaglevBall::TrueState(std::span<double> state) const {
 
 void MaglevBall::Record(SignalSink& sink) const {
   sink.Add("ball.gap_m", impl_->Gap());
-  sink.Add("ball.gap_mm", 1e3 * impl_->Gap());
+  sink.Add("ball.gap_mm", MToMm(impl_->Gap()));
   sink.Add("ball.speed_m_s", impl_->Speed());
   sink.Add("sensor.gap_m", measured_gap_m_);
   sink.Add("coil.voltage_V", applied_V_);

@@ -2,9 +2,9 @@
 // below it at its gap, the floor, a frame, and a marker at h_eq.
 
 #include <cmath>
-#include <numbers>
 
 #include "models/maglev_ball.h"
+#include "sim/core/units.h"
 
 namespace gearsim::models {
 namespace {
@@ -22,7 +22,7 @@ Shape Upright(double radius, double height, double centre_y, Rgb colour) {
   m.kind = ShapeGeometry::Kind::kCylinder;
   m.radius_m = radius;
   m.size = {0.0, 0.0, height};
-  return {m, {0.0, centre_y, 0.0}, 0.0, -0.5 * std::numbers::pi, colour};
+  return {m, {0.0, centre_y, 0.0}, 0.0, -0.5 * kPi, colour};
 }
 
 }  // namespace

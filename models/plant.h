@@ -29,4 +29,13 @@ class Plant {
   virtual void AddShapes(Snapshot& snapshot) const = 0;
 };
 
+/// Physics step k of a plant, over [k dt, (k + 1) dt): its own ODEs and forces (PreStep), one
+/// engine step, the state read back (PostStep). Time is the integer count k times dt, so it never
+/// drifts. The one place that orders the calls of a physics step.
+void StepPlant(Plant& plant, long step, double dt_s);
+
+/// Holds `command` (ApplyCommand) over physics steps first_step .. first_step + steps - 1.
+void HoldCommand(Plant& plant, std::span<const double> command, long first_step, int steps,
+                 double dt_s);
+
 }  // namespace gearsim::models

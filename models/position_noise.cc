@@ -1,14 +1,15 @@
 #include "models/position_noise.h"
 
 #include <cmath>
-#include <numbers>
+
+#include "sim/core/units.h"
 
 namespace gearsim::models {
 
 PositionNoise::PositionNoise(const PositionNoiseParams& params, double sample_period_s)
     : params_(params), generator_(params.seed) {
   if (params_.kind == PositionNoiseParams::Kind::kBandLimited) {
-    const double rc = 1.0 / (2.0 * std::numbers::pi * params_.cutoff_Hz);
+    const double rc = 1.0 / (2.0 * kPi * params_.cutoff_Hz);
     high_pass_gain_ = rc / (rc + sample_period_s);
   }
 }
@@ -26,7 +27,7 @@ double PositionNoise::Sample(double time_s) {
       return previous_output_;
     }
     case PositionNoiseParams::Kind::kSine:
-      return params_.level_m * std::sin(2.0 * std::numbers::pi * params_.frequency_Hz * time_s);
+      return params_.level_m * std::sin(2.0 * kPi * params_.frequency_Hz * time_s);
   }
   return 0.0;
 }

@@ -3,13 +3,19 @@
 #include <cstdint>
 #include <random>
 
+#include "sim/core/units.h"
+
 namespace gearsim::models {
 
+/// The lab's potentiometer, 5 V per 176 deg of load angle, in V/rad (1.627721...).
+inline constexpr double kLabPotentiometerGain_V_per_rad = RadToDeg(1.0) * 5.0 / 176.0;
+
 struct PotentiometerParams {
-  double gain_V_per_rad = 1.6277;  // K_T, volts per rad of load angle seen through the sensor gear
-  int adc_bits = 0;                // 0 = no quantization
-  double adc_range_V = 5.0;        // the ADC spans [-range, +range]
-  double noise_std_V = 0.0;        // white Gaussian noise per sample
+  /// K_T, volts per rad of load angle seen through the sensor gear.
+  double gain_V_per_rad = kLabPotentiometerGain_V_per_rad;
+  int adc_bits = 0;          // 0 = no quantization
+  double adc_range_V = 5.0;  // the ADC spans [-range, +range]
+  double noise_std_V = 0.0;  // white Gaussian noise per sample
   std::uint64_t seed = 1;
   /// Throws std::invalid_argument naming the field.
   void Validate() const;

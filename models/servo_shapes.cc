@@ -4,14 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "models/servo_plant.h"
+#include "sim/core/units.h"
 
 namespace gearsim::models {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // x - pitch * round(x / pitch): in [-pitch/2, pitch/2].
 double Wrap(double x, double pitch) { return x - pitch * std::round(x / pitch); }

@@ -1,14 +1,14 @@
 #include "render/meshes.h"
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
+
+#include "sim/core/units.h"
 
 namespace gearsim::render {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kPressureAngle = 20.0 * kPi / 180.0;
+constexpr double kPressureAngle = DegToRad(20.0);
 
 double Involute(double alpha) { return std::tan(alpha) - alpha; }
 

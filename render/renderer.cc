@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "render/glyph_atlas.h"
 #include "render/meshes.h"
 #include "sim/core/memory.h"
+#include "sim/core/units.h"
 
 namespace gearsim::render {
 namespace {
@@ -230,7 +230,7 @@ struct Renderer::Impl {
 
   void DrawShapes(const Snapshot& snapshot, const Camera& camera) {
     const Eigen::Vector3f focus = ToVector(snapshot.focus);
-    const float fov = static_cast<float>(camera.field_of_view_deg * std::numbers::pi / 180.0);
+    const float fov = static_cast<float>(DegToRad(camera.field_of_view_deg));
     const float distance = static_cast<float>(snapshot.extent_m) / std::tan(0.5f * fov) * 1.15f;
     Eigen::Vector3f direction(0.55f, 0.45f, 0.7f);  // iso
     Eigen::Vector3f up(0.0f, 1.0f, 0.0f);

@@ -24,7 +24,7 @@ plant:
     motor_load:  {backlash_deg: 0, law: dead_zone}
     load_sensor: {backlash_deg: 0, law: dead_zone}
   sensor:
-    gain_V_per_rad: 1.6277     # 5 V per 176 deg
+    gain_V_per_rad: 1.6277     # 5 V per 176 deg, rounded to 5 digits (the default is 1.627721)
   amplifier:
     limit_V: 5
 simulation:

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <numbers>
 
 #include "controllers/linear_analysis.h"
 #include "controllers/state_feedback.h"
@@ -14,6 +13,7 @@
 #include "sim/analysis/linear_specs.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/analysis/numeric_linearization.h"
+#include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
 
 namespace gearsim::sim {
@@ -50,8 +50,8 @@ void AddMargins(nlohmann::json& j, const std::function<std::complex<double>(doub
   const auto margins = controllers::LoopMargins(loop, w_min, w_max);
   nlohmann::json gain = nlohmann::json::array(), phase = nlohmann::json::array();
   for (const auto& c : margins.gain_crossovers) {
-    gain.push_back({{"frequency_rad_s", c.frequency_rad_s},
-                    {"phase_margin_deg", c.margin * 180.0 / std::numbers::pi}});
+    gain.push_back(
+        {{"frequency_rad_s", c.frequency_rad_s}, {"phase_margin_deg", RadToDeg(c.margin)}});
   }
   for (const auto& c : margins.phase_crossovers) {
     phase.push_back({{"frequency_rad_s", c.frequency_rad_s},
@@ -136,7 +136,7 @@ nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
                              "term of den + K s num stays negative"}};
 
   const ControllerConfig& c = config.controller;
-  const double w_min = 1e-1, w_max = std::numbers::pi / config.time.control_period_s;
+  const double w_min = 1e-1, w_max = kPi / config.time.control_period_s;
   if (c.kind == ControllerConfig::Kind::kTransferFunction) {
     j["loop"] = LoopDocument({Multiply(c.transfer_function.num, plant.num),
                               Multiply(c.transfer_function.den, plant.den)},
@@ -187,7 +187,7 @@ nlohmann::json AnalyzeServo(const ScenarioConfig& config) {
     j["controller_tf"] = {{"num", controller.num}, {"den", controller.den}};
     j["loop"] =
         LoopDocument({Multiply(controller.num, plant.num), Multiply(controller.den, plant.den)},
-                     1e-2, std::numbers::pi / config.time.control_period_s);
+                     1e-2, kPi / config.time.control_period_s);
   }
   return j;
 }
@@ -244,7 +244,7 @@ nlohmann::json SampledDocument(const ScenarioLoop& loop, double w_min) {
   if (loop.sampled_open_loop) {
     AddMargins(
         j, [&](double w) { return SampledAt(*loop.sampled_open_loop, w, t); }, w_min,
-        std::numbers::pi / t * (1.0 - 1e-9));
+        kPi / t * (1.0 - 1e-9));
   }
   const Eigen::VectorXcd z = loop.sampled_closed_loop.f.eigenvalues();
   std::vector<std::complex<double>> zs(z.data(), z.data() + z.size()), ss;
@@ -361,7 +361,7 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
   if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
     j["state_feedback"] = StateFeedbackDocument(config, loop);
     const TransferFunction open = controllers::ToTransferFunction(loop.open_loop);
-    j["loop"] = LoopDocument(open, 1e-2, std::numbers::pi / config.time.control_period_s);
+    j["loop"] = LoopDocument(open, 1e-2, kPi / config.time.control_period_s);
     j["loop"]["broken_at"] =
         "the plant input, ideal state: L = K (sI - A)^-1 B (augmented with x_I)";
   }

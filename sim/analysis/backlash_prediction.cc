@@ -5,11 +5,11 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
-#include <numbers>
 
 #include "controllers/describing_function.h"
 #include "controllers/pid.h"
 #include "controllers/state_feedback.h"
+#include "sim/core/units.h"
 
 namespace gearsim::sim {
 namespace {
@@ -112,7 +112,7 @@ BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
   // The rigid law as a spring far stiffer than anything the loop reaches below Nyquist.
   const double stiffness = rigid ? 1e10 : train.motor_load.stiffness_Nm_per_rad;
   const double half = 0.5 * play;
-  const double nyquist = std::numbers::pi / period;
+  const double nyquist = kPi / period;
   // The contact's spring and damper both act only outside the gap: N = (k + j w d) F(A), F the
   // unit dead zone's DF, so the balance is 1 = F(A) (k + j w d) L_x(j w).
   const double damping = rigid ? 0.0 : train.motor_load.damping_Nm_s_per_rad;
@@ -129,7 +129,7 @@ BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
       period);
   for (const auto& s : solutions) {
     PredictedCycle cycle;
-    cycle.frequency_Hz = s.frequency_rad_s / (2.0 * std::numbers::pi);
+    cycle.frequency_Hz = s.frequency_rad_s / (2.0 * kPi);
     cycle.gap_amplitude_rad = s.amplitude;
     const double w = s.frequency_rad_s;
     cycle.output_amplitude_rad =
@@ -144,11 +144,10 @@ nlohmann::json ToJson(const BacklashPrediction& p) {
   nlohmann::json j = {{"available", p.available}, {"formulation", p.note}};
   j["cycles"] = nlohmann::json::array();
   for (const PredictedCycle& c : p.cycles) {
-    j["cycles"].push_back(
-        {{"frequency_Hz", c.frequency_Hz},
-         {"output_amplitude_deg", c.output_amplitude_rad * 180.0 / std::numbers::pi},
-         {"gap_amplitude_deg", c.gap_amplitude_rad * 180.0 / std::numbers::pi},
-         {"stable", c.stable}});
+    j["cycles"].push_back({{"frequency_Hz", c.frequency_Hz},
+                           {"output_amplitude_deg", RadToDeg(c.output_amplitude_rad)},
+                           {"gap_amplitude_deg", RadToDeg(c.gap_amplitude_rad)},
+                           {"stable", c.stable}});
   }
   return j;
 }

@@ -4,7 +4,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "controllers/linear_analysis.h"
 #include "controllers/pid_design.h"
@@ -12,13 +11,12 @@
 #include "controllers/state_feedback.h"
 #include "models/servo_linear_model.h"
 #include "sim/core/errors.h"
+#include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::sim {
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 // Shortest text that reads back as the same double.
 std::string Exact(double value) { return fmt::format("{}", value); }
@@ -89,9 +87,9 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
   const double xi = r.damping.value_or(controllers::DampingFromOvershoot(r.overshoot_pct));
   Demand(xi > 0.0 && xi < 1.0, "--damping", fmt::format("in (0, 1), got {}", xi));
   const double phase_margin =
-      r.phase_margin_deg ? *r.phase_margin_deg / kDeg : controllers::PhaseMarginFromDamping(xi);
-  Demand(phase_margin > 0.0 && phase_margin < std::numbers::pi, "--phase-margin",
-         fmt::format("in (0, 180) deg, got {}", phase_margin * kDeg));
+      r.phase_margin_deg ? DegToRad(*r.phase_margin_deg) : controllers::PhaseMarginFromDamping(xi);
+  Demand(phase_margin > 0.0 && phase_margin < kPi, "--phase-margin",
+         fmt::format("in (0, 180) deg, got {}", RadToDeg(phase_margin)));
   auto plant = [&](double w) {
     const std::complex<double> s(0.0, w);
     return m.numerator / (s * (m.denominator[0] * s + m.denominator[1]));
@@ -101,7 +99,7 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
   Demand(d.kp > 0.0 && d.ki > 0.0, "--phase-margin",
          fmt::format("theta = {:.4g} deg gives kp = {:.4g}, ki = {:.4g}: no PID of this form "
                      "reaches the margin at w_a; lower the phase margin or the settling time",
-                     d.theta_rad * kDeg, d.kp, d.ki));
+                     RadToDeg(d.theta_rad), d.kp, d.ki));
   const double kp = r.retune_kp * d.kp, ki = r.retune_ki * d.ki, kd = r.retune_kd * d.kd;
   const double tau = r.derivative_filter_s.value_or(r.alpha / d.crossover_rad_s);
   const double rise_time = 1.8 / d.crossover_rad_s;
@@ -116,13 +114,13 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
   t += fmt::format("xi         {:.6g}{}\n", xi,
                    r.damping ? " (given)" : "  = -ln S / sqrt(pi^2 + ln^2 S)");
   t += fmt::format(
-      "m_phi      {:.6g} deg{}\n", phase_margin * kDeg,
+      "m_phi      {:.6g} deg{}\n", RadToDeg(phase_margin),
       r.phase_margin_deg ? " (given)" : "  = atan(2 xi / sqrt(sqrt(1 + 4 xi^4) - 2 xi^2))");
   t += fmt::format("w_a_min    {:.6g} rad/s  = 3 / (xi t_s)\n", d.crossover_rad_s);
   t += fmt::format("|P(j w_a)| {:.6g} rad/V\n", d.plant_magnitude);
-  t += fmt::format("arg P      {:.6g} deg\n", d.plant_phase_rad * kDeg);
+  t += fmt::format("arg P      {:.6g} deg\n", RadToDeg(d.plant_phase_rad));
   t += fmt::format("a          {:.6g} V/rad  = 1 / |P(j w_a)|\n", d.gain_a);
-  t += fmt::format("theta      {:.6g} deg  = m_phi - 180 - arg P\n", d.theta_rad * kDeg);
+  t += fmt::format("theta      {:.6g} deg  = m_phi - 180 - arg P\n", RadToDeg(d.theta_rad));
   t += fmt::format("design     kp = {:.6g}, ki = {:.6g}, kd = {:.6g}\n", d.kp, d.ki, d.kd);
   t += fmt::format("retune     x {}, x {}, x {}  ->  kp = {:.6g}, ki = {:.6g}, kd = {:.6g}\n",
                    r.retune_kp, r.retune_ki, r.retune_kd, kp, ki, kd);

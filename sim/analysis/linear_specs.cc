@@ -2,7 +2,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <numbers>
+
+#include "sim/core/units.h"
 
 namespace gearsim::sim {
 namespace {
@@ -36,8 +37,7 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
   v.values.steady_state_error = final_reference - (s.h * rest.fullPivLu().solve(drive))(0, 0);
 
   if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
-    v.values.disturbance_attenuation =
-        SampledGain(loop, s.g.col(1), 2.0 * std::numbers::pi * d.frequency_Hz);
+    v.values.disturbance_attenuation = SampledGain(loop, s.g.col(1), 2.0 * kPi * d.frequency_Hz);
   } else if (specs.disturbance_attenuation) {
     v.not_judged.push_back(
         "disturbance_attenuation: the scene injects no sine input disturbance (set "
@@ -48,8 +48,8 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
       config.maglev.sensor_noise.kind == models::PositionNoiseParams::Kind::kSine &&
       config.maglev.sensor_noise.level_m > 0.0;
   if (noise_tone && loop.noise_input) {
-    v.values.noise_attenuation = SampledGain(
-        loop, *loop.noise_input, 2.0 * std::numbers::pi * config.maglev.sensor_noise.frequency_Hz);
+    v.values.noise_attenuation =
+        SampledGain(loop, *loop.noise_input, 2.0 * kPi * config.maglev.sensor_noise.frequency_Hz);
   } else if (specs.noise_attenuation) {
     v.not_judged.push_back(noise_tone ? "noise_attenuation: the loop model of state feedback "
                                         "does not carry its estimator's noise path"

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "controllers/state_feedback.h"
 #include "sim/core/files.h"
+#include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
 
 namespace gearsim::sim {
@@ -156,7 +156,7 @@ std::complex<double> SampledAt(const StateSpace& model, double w_rad_s, double p
 
 void WriteBode(const std::filesystem::path& path, const ScenarioLoop& loop, double w_min_rad_s,
                int points) {
-  const double w_max = std::numbers::pi / loop.period_s;
+  const double w_max = kPi / loop.period_s;
   std::string csv =
       "frequency_rad_s,frequency_Hz,plant_dB,plant_deg,loop_dB,loop_deg,sampled_loop_dB,"
       "sampled_loop_deg\n";
@@ -169,9 +169,9 @@ void WriteBode(const std::filesystem::path& path, const ScenarioLoop& loop, doub
         ContinuousAt(loop.plant, w), ContinuousAt(loop.open_loop, w),
         loop.sampled_open_loop ? SampledAt(*loop.sampled_open_loop, w, loop.period_s)
                                : std::complex<double>(NAN, NAN)};
-    csv += fmt::format("{},{}", w, w / (2.0 * std::numbers::pi));
+    csv += fmt::format("{},{}", w, w / (2.0 * kPi));
     for (int k = 0; k < 3; ++k) {
-      double phase = std::arg(values[k]) * 180.0 / std::numbers::pi;
+      double phase = RadToDeg(std::arg(values[k]));
       if (i == 0) {
         if (phase > 0.0) phase -= 360.0;
       } else if (std::isfinite(phase)) {

@@ -20,22 +20,17 @@ using models::Mesh;
 // One plant placed at the operating point plus dx, ready to be driven with u for a period.
 using PerturbedPlant = std::function<std::unique_ptr<models::Plant>(const Eigen::VectorXd& dx)>;
 
-// x(T) of a plant started at x0 + dx and driven by u for `substeps` physics steps.
-Eigen::VectorXd Propagate(models::Plant& plant, double u, double time_s, double physics_step_s,
+// x(T) of a plant driven by u for `substeps` physics steps from step `first_step`.
+Eigen::VectorXd Propagate(models::Plant& plant, double u, long first_step, double physics_step_s,
                           int substeps, long n) {
-  plant.ApplyCommand({&u, 1});
-  for (int s = 0; s < substeps; ++s) {
-    plant.PreStep(time_s + s * physics_step_s, physics_step_s);
-    plant.StepPhysics(physics_step_s);
-    plant.PostStep(time_s + (s + 1) * physics_step_s);
-  }
+  models::HoldCommand(plant, {&u, 1}, first_step, substeps, physics_step_s);
   Eigen::VectorXd x(n);
   plant.TrueState({x.data(), static_cast<std::size_t>(n)});
   return x;
 }
 
 NumericLinearization Differentiate(const PerturbedPlant& make, const Eigen::VectorXd& dx_size,
-                                   double u0, double du, double start_s, const TimeConfig& time,
+                                   double u0, double du, long start_step, const TimeConfig& time,
                                    const std::function<void(const models::Plant&)>& check) {
   const long n = dx_size.size();
   NumericLinearization m;
@@ -44,7 +39,8 @@ NumericLinearization Differentiate(const PerturbedPlant& make, const Eigen::Vect
   m.bd = Eigen::MatrixXd(n, 1);
   auto run = [&](const Eigen::VectorXd& dx, double u) {
     const std::unique_ptr<models::Plant> plant = make(dx);
-    const Eigen::VectorXd x = Propagate(*plant, u, start_s, time.physics_step_s, time.substeps, n);
+    const Eigen::VectorXd x =
+        Propagate(*plant, u, start_step, time.physics_step_s, time.substeps, n);
     check(*plant);
     return x;
   };
@@ -70,13 +66,14 @@ NumericLinearization Servo(const ScenarioConfig& config) {
   models::ServoParams params = config.servo;
   params.disturbance = {};
   params.sensor.noise_std_V = 0.0;
+  params.load_kick = {};
   constexpr double kBias_V = 1.0, kWarmUp_s = 0.03;
   const auto ratios = models::RatiosToLoad(params.train);
   const TimeConfig& time = config.time;
   const int warm_steps = static_cast<int>(std::lround(kWarmUp_s / time.physics_step_s));
   auto make = [&](const Eigen::VectorXd& dx) {
     auto plant = std::make_unique<models::ServoPlant>(params);
-    Propagate(*plant, kBias_V, 0.0, time.physics_step_s, warm_steps, 2);
+    Propagate(*plant, kBias_V, 0, time.physics_step_s, warm_steps, 2);
     // Along the rigid chain: every wheel moves by its ratio, so no gap changes.
     for (std::size_t i = 0; i < ratios.size(); ++i) {
       const Body body = static_cast<Body>(i);
@@ -96,7 +93,7 @@ NumericLinearization Servo(const ScenarioConfig& config) {
     }
   };
   NumericLinearization m =
-      Differentiate(make, Eigen::Vector2d(1e-3, 1e-2), kBias_V, 0.05, kWarmUp_s, time, engaged);
+      Differentiate(make, Eigen::Vector2d(1e-3, 1e-2), kBias_V, 0.05, warm_steps, time, engaged);
   m.operating_point = fmt::format(
       "after {} s at +{} V from rest (every play closed on its driving flank), perturbed by "
       "1e-3 rad, 1e-2 rad/s along the rigid chain and +-0.05 V",
@@ -114,7 +111,7 @@ NumericLinearization Maglev(const ScenarioConfig& config) {
     plant->SetState(op.gap_m + dx[0], dx[1], op.current_A + dx[2]);
     return plant;
   };
-  NumericLinearization m = Differentiate(make, Eigen::Vector3d(1e-6, 1e-5, 1e-5), 0.0, 1e-3, 0.0,
+  NumericLinearization m = Differentiate(make, Eigen::Vector3d(1e-6, 1e-5, 1e-5), 0.0, 1e-3, 0,
                                          config.time, [](const models::Plant&) {});
   m.operating_point = fmt::format(
       "at h_eq = {:.6g} m, h' = 0, i_eq = {:.6g} A, V = {:.4g} V, perturbed by 1e-6 m, 1e-5 m/s, "

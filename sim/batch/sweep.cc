@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "sim/core/errors.h"
+#include "sim/core/units.h"
 #include "sim/scenario/scenario_loader.h"
 #include "sim/scenario/yaml_reader.h"
 
@@ -178,7 +179,7 @@ double InverseNormalCdf(double p) {
         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
   }
   const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
-  const double u = e * std::sqrt(2.0 * 3.14159265358979323846) * std::exp(0.5 * x * x);
+  const double u = e * std::sqrt(2.0 * kPi) * std::exp(0.5 * x * x);
   return x - u / (1.0 + 0.5 * x * u);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/core/errors.h"
+#include "sim/core/units.h"
 
 namespace gearsim::sim {
 namespace {
@@ -144,7 +145,7 @@ std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<co
   mean /= static_cast<double>(count);
   double in_phase = 0.0, quadrature = 0.0;
   for (std::size_t k = first; k < n; ++k) {
-    const double phase = 2.0 * 3.141592653589793 * frequency_Hz * time_s[k];
+    const double phase = 2.0 * kPi * frequency_Hz * time_s[k];
     in_phase += (signal[k] - mean) * std::cos(phase);
     quadrature += (signal[k] - mean) * std::sin(phase);
   }

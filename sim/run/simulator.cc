@@ -82,11 +82,8 @@ void Simulator::Run() {
     if (k == 0) MaybeFrame();  // the frame at t = 0 shows the first row
     if (k == control_steps) break;
     for (int s = 0; s < time.substeps; ++s) {
-      const double t_physics = static_cast<double>(physics_steps_) * time.physics_step_s;
-      plant_->PreStep(t_physics, time.physics_step_s);
-      plant_->StepPhysics(time.physics_step_s);
+      models::StepPlant(*plant_, physics_steps_, time.physics_step_s);
       ++physics_steps_;
-      plant_->PostStep(static_cast<double>(physics_steps_) * time.physics_step_s);
       MaybeFrame();
     }
   }

@@ -1,20 +1,20 @@
 #include "sim/scenario/scenario.h"
 
 #include <cmath>
-#include <numbers>
+
+#include "sim/core/units.h"
 
 namespace gearsim::sim {
 
 LoopUnits UnitsOf(PlantKind plant) {
-  if (plant == PlantKind::kMaglev) return {"m", "mm", 1e3};
-  return {"rad", "deg", 180.0 / std::numbers::pi};
+  if (plant == PlantKind::kMaglev) return {"m", "mm", MToMm(1.0)};
+  return {"rad", "deg", RadToDeg(1.0)};
 }
 
 double Reference::At(double time_s) const {
   if (kind == Kind::kSine) {
     if (time_s < start_s) return offset;
-    return offset +
-           amplitude * std::sin(2.0 * std::numbers::pi * frequency_Hz * (time_s - start_s));
+    return offset + amplitude * std::sin(2.0 * kPi * frequency_Hz * (time_s - start_s));
   }
   double value = 0.0;
   for (const Step& step : steps) {

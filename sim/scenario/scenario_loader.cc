@@ -191,7 +191,8 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   meshes.Finish();
 
   YamlMap sensor = plant.Map("sensor");
-  servo.sensor.gain_V_per_rad = sensor.Number("gain_V_per_rad", (180.0 / kPi) * 5.0 / 176.0);
+  servo.sensor.gain_V_per_rad =
+      sensor.Number("gain_V_per_rad", models::kLabPotentiometerGain_V_per_rad);
   servo.sensor.adc_bits = sensor.Integer("adc_bits", 0);
   servo.sensor.adc_range_V = sensor.Number("adc_range_V", 5.0);
   servo.sensor.noise_std_V = sensor.Number("noise_std_V", 0.0);
@@ -208,7 +209,7 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   YamlMap kick = plant.Map("load_kick");
   servo.load_kick.time_s = kick.Number("time_s", 0.0);
   kick.Require(servo.load_kick.time_s >= 0.0, "time_s", ">= 0", servo.load_kick.time_s);
-  servo.load_kick.speed_rad_s = kick.Number("speed_deg_s", 0.0) * kPi / 180.0;
+  servo.load_kick.speed_rad_s = DegToRad(kick.Number("speed_deg_s", 0.0));
   kick.Finish();
   YamlMap error = plant.Map("model_error");
   reading.a_scale = error.Number("a_scale", 1.0);
@@ -298,7 +299,7 @@ models::MaglevParams ReadMaglev(YamlMap plant) {
                        : (initial.Has("offset_mm") ? "offset_mm" : "offset_m"),
                    fmt::format("the ball must start between the magnet face and the floor, 0 < h "
                                "< {:.4g} mm; got h = {:.4g} mm (h_eq = {:.4g} mm)",
-                               1e3 * room, 1e3 * p.initial_gap_m, 1e3 * h_eq));
+                               MToMm(room), MToMm(p.initial_gap_m), MToMm(h_eq)));
     }
   }
   initial.Finish();

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <numeric>
+
+#include "sim/core/units.h"
 
 namespace gearsim::sim {
 namespace {
@@ -75,7 +76,7 @@ LimitCycle DetectLimitCycle(const std::vector<double>& t, const std::vector<doub
   c.cycles = static_cast<int>(periods.size());
   // The component at 1 / period over the whole periods between the first and last crossing.
   double sine = 0.0, cosine = 0.0, span = 0.0;
-  const double omega = 2.0 * std::numbers::pi / mean_period;
+  const double omega = 2.0 * kPi / mean_period;
   for (std::size_t i = 1; i < w.size(); ++i) {
     if (tw[i - 1] < crossings.front() || tw[i] > crossings.back()) continue;
     const double dt = tw[i] - tw[i - 1], value = 0.5 * (w[i] + w[i - 1]) - c.mean;

@@ -152,10 +152,7 @@ BulletRun RunBullet(ServoParams params, double dt_s, Mesh mesh = Mesh::kMotorLoa
   for (long k = 0; k < steps; ++k) {
     const double t = k * dt_s;
     while (segment + 1 < kSwitch_s.size() && kSwitch_s[segment + 1] <= t + 1e-12) ++segment;
-    plant.ApplyCommand({&kVolts[segment], 1});
-    plant.PreStep(t, dt_s);
-    plant.StepPhysics(dt_s);
-    plant.PostStep(t + dt_s);
+    HoldCommand(plant, {&kVolts[segment], 1}, k, 1, dt_s);
     const bool now = plant.train().contact_state(mesh) != ContactState::kFree;
     if (now && !touching) run.impact_times_s.push_back(t + dt_s);
     if (!now && touching) run.separation_times_s.push_back(t);
@@ -283,10 +280,7 @@ TEST(BacklashTest, LoadKickIsAnImpulseOnTheLoadSide) {
     ServoPlant plant(params);
     const double zero = 0.0;
     for (int k = 0; k < 5; ++k) {
-      plant.ApplyCommand({&zero, 1});
-      plant.PreStep(k * dt, dt);
-      plant.StepPhysics(dt);
-      plant.PostStep((k + 1) * dt);
+      HoldCommand(plant, {&zero, 1}, k, 1, dt);
       const double load = plant.train().speed_rad_s(Body::kLoadGear);
       const double motor = plant.train().speed_rad_s(Body::kMotorGear);
       if (k < 3) {

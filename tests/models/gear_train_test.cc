@@ -12,13 +12,8 @@ namespace {
 
 constexpr double kDt_s = 1e-4;
 
-// Advances the plant by one physics step with the amplifier held at `volts`.
-void Step(ServoPlant& plant, double volts, double time_s) {
-  plant.ApplyCommand({&volts, 1});
-  plant.PreStep(time_s, kDt_s);
-  plant.StepPhysics(kDt_s);
-  plant.PostStep(time_s + kDt_s);
-}
+// Advances the plant by physics step k with the amplifier held at `volts`.
+void Step(ServoPlant& plant, double volts, long k) { HoldCommand(plant, {&volts, 1}, k, 1, kDt_s); }
 
 // Open loop, zero play, L = 0, amplifier at V from rest. The reduced model
 //     J_eq w' = -(N k)^2/R w + (N k / R) V      (a = -40.30 1/s, b = 375.3 rad/(V s^2))
@@ -42,7 +37,7 @@ TEST(GearTrainTest, OpenLoopStepMatchesTheLinearModel) {
   constexpr double kAngleTol_rad = 1e-2;
   double worst_speed = 0.0, worst_angle = 0.0;
   for (int k = 0; k < 50000; ++k) {
-    Step(plant, volts, k * kDt_s);
+    Step(plant, volts, k);
     const double t = (k + 1) * kDt_s;
     const double w = w_ss * -std::expm1(a * t);
     const double theta = w_ss * (t + std::expm1(a * t) / (-a));
@@ -67,7 +62,7 @@ TEST(GearTrainTest, ZeroPlayKeepsEveryRatioExact) {
   double worst = 0.0;
   for (int k = 0; k < 100000; ++k) {
     const double volts = (k / 7000) % 2 == 0 ? 5.0 : -5.0;
-    Step(plant, volts, k * kDt_s);
+    Step(plant, volts, k);
     const double load = plant.train().angle_rad(Body::kLoadGear);
     for (Body body : {Body::kRotor, Body::kMotorGear, Body::kSensorGear}) {
       const double expected = ratio[static_cast<int>(body)] * load;

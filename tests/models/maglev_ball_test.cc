@@ -11,14 +11,10 @@ namespace {
 
 constexpr double kDt_s = 1e-5;
 
-void Advance(MaglevBall& ball, double seconds, double& time_s) {
+// Advances the ball by `seconds` from physics step `step` (updated) with the voltage it holds.
+void Advance(MaglevBall& ball, double seconds, long& step) {
   const long steps = std::lround(seconds / kDt_s);
-  for (long k = 0; k < steps; ++k) {
-    ball.PreStep(time_s, kDt_s);
-    ball.StepPhysics(kDt_s);
-    time_s += kDt_s;
-    ball.PostStep(time_s);
-  }
+  for (long k = 0; k < steps; ++k) StepPlant(ball, step++, kDt_s);
 }
 
 // SPEC.md numbers: i_eq = V/R = 0.1 A, h_eq = i_eq sqrt(K_m/(m g)) = 0.1 sqrt(10) = 0.316228 m.
@@ -35,8 +31,8 @@ TEST(MaglevBallTest, OperatingPointFollowsFromTheParameters) {
 // but nothing perturbs it beyond rounding). Observed drift: below 1e-12 m in 0.05 s.
 TEST(MaglevBallTest, StaysAtTheOperatingPoint) {
   MaglevBall ball({});
-  double t = 0.0;
-  Advance(ball, 0.05, t);
+  long step = 0;
+  Advance(ball, 0.05, step);
   EXPECT_NEAR(ball.gap_m(), ball.operating_point().gap_m, 1e-10);
   EXPECT_NEAR(ball.current_A(), 0.1, 1e-15);
   EXPECT_TRUE(ball.events().empty());
@@ -59,10 +55,10 @@ TEST(MaglevBallTest, LeavesTheOperatingPointAtTheUnstablePole) {
   MaglevBall ball(params);
   const double h_eq = ball.operating_point().gap_m;
   ball.SetState(h_eq + 1e-6, unstable * 1e-6, 0.1);
-  double t = 0.0;
-  Advance(ball, 0.1, t);
+  long step = 0;
+  Advance(ball, 0.1, step);
   const double d1 = ball.gap_m() - h_eq;
-  Advance(ball, 0.4, t);
+  Advance(ball, 0.4, step);
   const double d2 = ball.gap_m() - h_eq;
   const double rate = std::log(d2 / d1) / 0.4;
   EXPECT_NEAR(rate, unstable, 1e-4 * unstable);
@@ -82,9 +78,7 @@ TEST(MaglevBallTest, FiniteDifferenceLinearizationIsTheSpecModel) {
     MaglevBall ball(params);
     ball.SetState(x[0], x[1], x[2]);
     ball.SetVoltage(volts);
-    double t = 0.0;
-    ball.PreStep(t, kDt_s);
-    ball.StepPhysics(kDt_s);
+    StepPlant(ball, 0, kDt_s);
     Eigen::Vector3d out(ball.gap_m(), ball.speed_m_s(), ball.current_A());
     return out;
   };
@@ -118,8 +112,8 @@ TEST(MaglevBallTest, FallsToTheFloorAndReportsIt) {
   MaglevBall ball(params);
   ball.SetState(ball.operating_point().gap_m, 0.0, 0.0);
   ball.SetVoltage(0.0);
-  double t = 0.0;
-  Advance(ball, 0.5, t);
+  long step = 0;
+  Advance(ball, 0.5, step);
   ASSERT_EQ(ball.events().size(), 1u);
   EXPECT_EQ(ball.events()[0].what, "ball hit the floor");
   const double drop =
@@ -133,8 +127,8 @@ TEST(MaglevBallTest, FallsToTheFloorAndReportsIt) {
 TEST(MaglevBallTest, TouchesTheMagnetAndStaysFinite) {
   MaglevBall ball({});
   ball.SetVoltage(12.0);
-  double t = 0.0;
-  Advance(ball, 0.5, t);
+  long step = 0;
+  Advance(ball, 0.5, step);
   ASSERT_FALSE(ball.events().empty());
   EXPECT_EQ(ball.events()[0].what, "ball touched the magnet");
   EXPECT_NEAR(ball.gap_m(), 0.0, 1e-4);
