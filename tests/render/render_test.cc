@@ -20,6 +20,7 @@ extern "C" {
 #include "sim/run/simulator.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
+#include "tests/support/files.h"
 
 namespace gearsim::render {
 namespace {
@@ -183,9 +184,10 @@ TEST(RenderTest, VideoOpensWithLibavformat) {
 }
 
 TEST(RenderTest, RefusesAnOddVideoSize) {
-  EXPECT_THROW(VideoEncoder("/tmp/never.mp4", {161, 120, 30, 23, "veryfast"}), std::runtime_error);
-  EXPECT_FALSE(fs::exists("/tmp/never.mp4"));
-  EXPECT_FALSE(fs::exists("/tmp/never.mp4.partial"));
+  const testing::ScratchDir scratch;
+  EXPECT_THROW(VideoEncoder(scratch / "never.mp4", {161, 120, 30, 23, "veryfast"}),
+               std::runtime_error);
+  EXPECT_TRUE(fs::is_empty(scratch.path()));  // neither the video nor a partial one
 }
 
 }  // namespace

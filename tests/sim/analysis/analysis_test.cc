@@ -10,7 +10,8 @@
 #include "controllers/linear_analysis.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/run/simulator.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/files.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {
@@ -229,7 +230,8 @@ TEST(AnalysisTest, StateFeedbackObserverPolesAppearInTheSampledLoop) {
 // margin the analysis reports.
 TEST(AnalysisTest, BodeTableIsThePlantAndTheLoop) {
   const ScenarioConfig config = testing::LoadScene("servo_pid.yaml");
-  const std::string path = ::testing::TempDir() + "gearsim_bode.csv";
+  const testing::ScratchDir scratch;
+  const std::string path = (scratch / "bode.csv").string();
   WriteBode(path, LoopOf(config), 0.1);
   std::ifstream in(path);
   std::string line;

@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "sim/core/errors.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {

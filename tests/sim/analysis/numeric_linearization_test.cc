@@ -7,7 +7,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "sim/scenario/loop_model.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {

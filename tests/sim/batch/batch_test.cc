@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sim/core/errors.h"
+#include "tests/support/files.h"
 
 namespace gearsim::sim {
 namespace {
@@ -17,19 +18,6 @@ namespace fs = std::filesystem;
 
 Sweep Load(const std::string& text) {
   return LoadSweepText(text, std::string(GEARSIM_SOURCE_DIR) + "/scenes/test.sweep.yaml");
-}
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("gearsim_batch_test_" + name);
-  fs::remove_all(dir);
-  return dir;
 }
 
 BatchOptions Options(const fs::path& out, int jobs) {
@@ -48,15 +36,16 @@ axes:
 )";
 
 TEST(BatchTest, SummaryIsTheSameForAnyJobCountAndAfterAResume) {
+  const testing::ScratchDir scratch;
   const Sweep sweep = Load(kSweep);
-  const fs::path one = Fresh("j1"), two = Fresh("j2");
+  const fs::path one = scratch / "j1", two = scratch / "j2";
   const BatchCounts a = RunBatch(sweep, Options(one, 1));
   const BatchCounts b = RunBatch(sweep, Options(two, 2));
   EXPECT_EQ(a.total, 6u);
   EXPECT_EQ(a.ok + a.spec_failed, 6u);
   EXPECT_EQ(b.ok, a.ok);
-  const std::string summary = Read(one / "summary.csv");
-  EXPECT_EQ(summary, Read(two / "summary.csv"));
+  const std::string summary = testing::ReadFile(one / "summary.csv");
+  EXPECT_EQ(summary, testing::ReadFile(two / "summary.csv"));
   // A batch killed before two points finished: their result files are missing. The rerun runs
   // only those and writes the same summary, no row missing and none twice.
   int removed = 0;
@@ -68,14 +57,15 @@ TEST(BatchTest, SummaryIsTheSameForAnyJobCountAndAfterAResume) {
   }
   const BatchCounts c = RunBatch(sweep, Options(two, 2));
   EXPECT_EQ(c.skipped, 4u);
-  EXPECT_EQ(Read(two / "summary.csv"), summary);
+  EXPECT_EQ(testing::ReadFile(two / "summary.csv"), summary);
 }
 
 // A real kill: the CLI batch's parent is SIGKILLed part-way; the rerun of the same
 // command finishes the rest, and the summary is the uninterrupted one, no row missing or twice.
 TEST(BatchTest, AKilledBatchRerunGivesTheUninterruptedSummary) {
-  const fs::path whole = Fresh("kill_whole"), killed = Fresh("kill_killed");
-  const fs::path sweep_file = Fresh("kill_sweep") / "kill.sweep.yaml";
+  const testing::ScratchDir scratch;
+  const fs::path whole = scratch / "kill_whole", killed = scratch / "kill_killed";
+  const fs::path sweep_file = scratch / "kill_sweep" / "kill.sweep.yaml";
   fs::create_directories(sweep_file.parent_path());
   std::ofstream(sweep_file) << "base: " << GEARSIM_SOURCE_DIR << "/scenes/servo_pid_backlash.yaml\n"
                             << "axes:\n  - {key: plant.meshes.motor_load.backlash_deg, linspace: "
@@ -90,11 +80,12 @@ TEST(BatchTest, AKilledBatchRerunGivesTheUninterruptedSummary) {
   // Orphaned workers finish the run in flight (writing its result file, atomically) and exit on
   // the closed pipe; if the rerun takes that point too, both write the same result.
   ASSERT_EQ(std::system(batch.c_str()), 0);
-  EXPECT_EQ(Read(killed / "summary.csv"), Read(whole / "summary.csv"));
+  EXPECT_EQ(testing::ReadFile(killed / "summary.csv"), testing::ReadFile(whole / "summary.csv"));
 }
 
 // Poisoned points are recorded with their status and reason; the others are fine.
 TEST(BatchTest, BadPointsAreMarkedAndTheRestGoOn) {
+  const testing::ScratchDir scratch;
   const Sweep sweep = Load(R"(
 base: servo_pid.yaml
 axes:
@@ -104,12 +95,12 @@ axes:
       - {key: controller.kp, values: [14.58, 1.0e5, 14.58, 14.58]}
       - {key: plant.motor.resistance_ohm, values: [2.6, 2.6, -1, 2.6]}
 )");
-  const fs::path out = Fresh("poison");
+  const fs::path out = scratch / "poison";
   const BatchCounts counts = RunBatch(sweep, Options(out, 2));
   EXPECT_EQ(counts.diverged, 1u);
   EXPECT_EQ(counts.error, 1u);
   EXPECT_EQ(counts.ok + counts.spec_failed, 2u);
-  std::istringstream rows(Read(out / "summary.csv"));
+  std::istringstream rows(testing::ReadFile(out / "summary.csv"));
   std::string header, row;
   std::getline(rows, header);
   std::vector<std::string> status;
@@ -122,7 +113,8 @@ axes:
   ASSERT_EQ(status.size(), 4u);
   EXPECT_EQ(status[1], "diverged");
   EXPECT_EQ(status[2], "error");
-  EXPECT_NE(Read(out / "summary.csv").find("resistance_ohm: must be > 0"), std::string::npos);
+  EXPECT_NE(testing::ReadFile(out / "summary.csv").find("resistance_ohm: must be > 0"),
+            std::string::npos);
 }
 
 TEST(BatchTest, ShardsSplitThePointsAndBadShardTextIsRefused) {
@@ -138,7 +130,8 @@ TEST(BatchTest, ShardsSplitThePointsAndBadShardTextIsRefused) {
 
 // --save-runs: each point's outputs next to its result; a rerun without them redoes nothing.
 TEST(BatchTest, SavedRunsHoldEachPointsOutputs) {
-  const fs::path out = Fresh("saved");
+  const testing::ScratchDir scratch;
+  const fs::path out = scratch / "saved";
   BatchOptions o = Options(out, 1);
   o.save_runs = true;
   const Sweep sweep = Load(R"(
@@ -147,11 +140,11 @@ axes:
   - {key: simulation.duration_s, values: [1.2, 1.4]}
 )");
   RunBatch(sweep, o);
-  const auto manifest = nlohmann::json::parse(Read(out / "manifest.json"));
+  const auto manifest = nlohmann::json::parse(testing::ReadFile(out / "manifest.json"));
   for (const auto& p : manifest["points"]) {
     const fs::path run = out / "runs" / p["key"].get<std::string>();
     EXPECT_TRUE(fs::exists(run / "timeseries.csv"));
-    const auto metrics = nlohmann::json::parse(Read(run / "metrics.json"));
+    const auto metrics = nlohmann::json::parse(testing::ReadFile(run / "metrics.json"));
     EXPECT_EQ(metrics["input_hash"], p["key"]);
   }
   EXPECT_EQ(RunBatch(sweep, o).skipped, 2u);
@@ -160,15 +153,16 @@ axes:
 // Shards run as separate processes of the CLI (as a cluster's array tasks would), in separate
 // folders; merged, they give the unsharded batch's summary byte for byte.
 TEST(BatchTest, MergedShardsGiveTheUnshardedSummary) {
-  const fs::path whole = Fresh("whole"), merged = Fresh("merged");
-  const fs::path sweep_file = Fresh("sweep_file") / "test.sweep.yaml";
+  const testing::ScratchDir scratch;
+  const fs::path whole = scratch / "whole", merged = scratch / "merged";
+  const fs::path sweep_file = scratch / "sweep_file" / "test.sweep.yaml";
   fs::create_directories(sweep_file.parent_path());
   const std::string axes = std::string(kSweep).substr(std::string(kSweep).find("\naxes"));
   std::ofstream(sweep_file) << "base: " << GEARSIM_SOURCE_DIR << "/scenes/servo_pid.yaml" << axes;
   ASSERT_EQ(RunBatch(LoadSweep(sweep_file.string()), Options(whole, 2)).total, 6u);
   std::vector<fs::path> shards;
   for (int k = 1; k <= 3; ++k) {
-    shards.push_back(Fresh("shard" + std::to_string(k)));
+    shards.push_back(scratch / ("shard" + std::to_string(k)));
     const std::string command =
         fmt::format("{} batch {} -j 1 --shard {}/4 --out {} > /dev/null 2>&1", GEARSIM_CLI,
                     sweep_file.string(), k, shards.back().string());
@@ -184,26 +178,26 @@ TEST(BatchTest, MergedShardsGiveTheUnshardedSummary) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(merged));
-  shards.push_back(Fresh("shard4"));
+  shards.push_back(scratch / "shard4");
   ASSERT_EQ(std::system(fmt::format("{} batch {} -j 1 --shard 4/4 --out {} > /dev/null 2>&1",
                                     GEARSIM_CLI, sweep_file.string(), shards.back().string())
                             .c_str()),
             0);
   const BatchCounts counts = MergeBatches({shards[2], shards[0], shards[3], shards[1]}, merged);
   EXPECT_EQ(counts.total, 6u);
-  EXPECT_EQ(Read(merged / "summary.csv"), Read(whole / "summary.csv"));
-  const auto manifest = nlohmann::json::parse(Read(merged / "manifest.json"));
+  EXPECT_EQ(testing::ReadFile(merged / "summary.csv"), testing::ReadFile(whole / "summary.csv"));
+  const auto manifest = nlohmann::json::parse(testing::ReadFile(merged / "manifest.json"));
   EXPECT_EQ(manifest["merged_from"].size(), 4u);
   EXPECT_EQ(manifest["build"]["build_type"].get<std::string>().empty(), false);
   // A folder of another sweep is refused.
-  const fs::path other = Fresh("other");
+  const fs::path other = scratch / "other";
   RunBatch(Load(R"(
 base: servo_pid.yaml
 axes:
   - {key: simulation.duration_s, values: [1.5]}
 )"),
            Options(other, 1));
-  EXPECT_THROW(MergeBatches({whole, other}, Fresh("merged2")), ConfigError);
+  EXPECT_THROW(MergeBatches({whole, other}, scratch / "merged2"), ConfigError);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 
+#include "tests/support/files.h"
+
 namespace gearsim::sim {
 namespace {
 
@@ -17,9 +19,8 @@ namespace fs = std::filesystem;
 // Workers that die mid-task (a signal, an exit) lose only that task: the parent hears why, a
 // fresh worker takes the rest, and every other task runs exactly once.
 TEST(WorkerPoolTest, ADeadWorkerLosesOnlyItsTask) {
-  const fs::path dir = fs::temp_directory_path() / "gearsim_worker_pool_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   std::vector<std::size_t> tasks;
   for (std::size_t i = 0; i < 12; ++i) tasks.push_back(i);
   std::map<std::size_t, std::string> reports;

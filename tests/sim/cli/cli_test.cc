@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -40,14 +42,9 @@ std::string ReadFile(const fs::path& path) {
   return text.str();
 }
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("gearsim_cli_test_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
 TEST(CliTest, RunWritesTimeSeriesAndMetrics) {
-  const fs::path out = FreshDir("run");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path out = scratch / "run";
   const Result r = RunCli("run scenes/servo_pid.yaml --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("settling"), std::string::npos);
@@ -66,7 +63,8 @@ TEST(CliTest, RunWritesTimeSeriesAndMetrics) {
 }
 
 TEST(CliTest, TwoProcessesWriteByteIdenticalCsv) {
-  const fs::path a = FreshDir("det_a"), b = FreshDir("det_b");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path a = scratch / "det_a", b = scratch / "det_b";
   ASSERT_EQ(RunCli("run scenes/servo_pid_backlash.yaml -q --out " + a.string()).exit_code, 0);
   ASSERT_EQ(RunCli("run scenes/servo_pid_backlash.yaml -q --out " + b.string()).exit_code, 0);
   EXPECT_EQ(ReadFile(a / "timeseries.csv"), ReadFile(b / "timeseries.csv"));
@@ -74,7 +72,8 @@ TEST(CliTest, TwoProcessesWriteByteIdenticalCsv) {
 }
 
 TEST(CliTest, BadScenarioExitsTwoAndWritesNothing) {
-  const fs::path out = FreshDir("bad");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path out = scratch / "bad";
   const Result r = RunCli("run tests/data/bad/unknown_key.yaml --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.output.rfind("error: tests/data/bad/unknown_key.yaml:", 0), 0u) << r.output;
@@ -82,7 +81,8 @@ TEST(CliTest, BadScenarioExitsTwoAndWritesNothing) {
 }
 
 TEST(CliTest, BadOverrideExitsTwoAndWritesNothing) {
-  const fs::path out = FreshDir("bad_set");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path out = scratch / "bad_set";
   const Result r =
       RunCli("run scenes/servo_pid.yaml --set controller.kp=fast --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
@@ -94,7 +94,8 @@ TEST(CliTest, BadOverrideExitsTwoAndWritesNothing) {
 }
 
 TEST(CliTest, DivergedRunExitsThreeAndWritesNothing) {
-  const fs::path out = FreshDir("diverged");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path out = scratch / "diverged";
   const Result r = RunCli(
       "run --set plant.amplifier.limit_V=1e12 --set controller.kp=1e5 scenes/servo_pid.yaml "
       "--out " +
@@ -122,7 +123,8 @@ double NumberAfter(const std::string& text, const std::string& label) {
 
 // design --write-scene --verify: the written scene runs on its own, and the run judges the specs.
 TEST(CliTest, DesignWritesASceneAndVerifiesIt) {
-  const fs::path dir = FreshDir("design");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path dir = scratch / "design";
   fs::create_directories(dir);
   const fs::path scene = dir / "integral.yaml";
   const Result r = RunCli("design integral --write-scene " + scene.string() + " --verify");
@@ -144,7 +146,8 @@ TEST(CliTest, DesignPlacePredictsTheRunsSteadyStateError) {
 }
 
 TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
-  const fs::path dir = FreshDir("design_bad");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path dir = scratch / "design_bad";
   fs::create_directories(dir);
   const fs::path scene = dir / "pid.yaml";
   const Result r = RunCli("design pid --alpha 0.5 --write-scene " + scene.string());
@@ -155,7 +158,8 @@ TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
 
 // --video end to end: the MP4 and the run's outputs appear; a bad size writes nothing at all.
 TEST(CliTest, RunWritesAVideoOrNothing) {
-  const fs::path out = FreshDir("video");
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path out = scratch / "video";
   const Result r = RunCli(
       "run scenes/servo_pid.yaml --set simulation.duration_s=0.2 --size 160x120 "
       "--video " +
@@ -164,7 +168,7 @@ TEST(CliTest, RunWritesAVideoOrNothing) {
   EXPECT_GT(fs::file_size(out / "v.mp4"), 1000u);
   EXPECT_TRUE(fs::exists(out / "metrics.json"));
   EXPECT_NE(r.output.find("frames     6 ("), std::string::npos) << r.output;  // 0.2 s x 30 fps
-  const fs::path bad = FreshDir("video_bad");
+  const fs::path bad = scratch / "video_bad";
   const Result b = RunCli("run scenes/servo_pid.yaml --size 161x120 --video " +
                           (bad / "v.mp4").string() + " --out " + bad.string());
   EXPECT_EQ(b.exit_code, 2) << b.output;

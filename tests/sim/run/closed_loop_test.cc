@@ -7,7 +7,7 @@
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/run/simulator.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {

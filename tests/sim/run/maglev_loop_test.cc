@@ -11,7 +11,7 @@
 #include "controllers/linear_analysis.h"
 #include "models/maglev_ball.h"
 #include "sim/core/errors.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {

@@ -9,7 +9,7 @@
 #include "controllers/state_feedback.h"
 #include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {

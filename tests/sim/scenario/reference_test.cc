@@ -5,7 +5,7 @@
 
 #include "sim/core/units.h"
 #include "sim/scenario/scenario.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {

@@ -10,17 +10,11 @@
 
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
-#include "tests/sim/test_scenes.h"
+#include "tests/support/files.h"
+#include "tests/support/scenes.h"
 
 namespace gearsim::sim {
 namespace {
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Each file in tests/data/bad/ starts with "# expect: <message>", "{file}" standing for its path
 // (and optionally "# set: key=value" lines). Loading must throw ConfigError with exactly that.
@@ -31,7 +25,7 @@ TEST(ScenarioLoaderTest, EveryMalformedFileGivesItsExactMessage) {
     if (entry.path().extension() != ".yaml") continue;
     ++files;
     const std::string path = (folder / entry.path().filename()).string();
-    std::istringstream text(ReadFile(path));
+    std::istringstream text(testing::ReadFile(path));
     std::string expected;
     std::vector<std::string> sets;
     for (std::string line; std::getline(text, line) && line.rfind("# ", 0) == 0;) {
@@ -128,7 +122,7 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
   };
   for (const auto& sets : variants) {
     const std::string scene = testing::ScenePath("servo_pid_backlash.yaml");
-    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+    LoadScenarioText(testing::ReadFile(scene), scene, sets, &keys);
   }
   const std::vector<std::vector<std::string>> maglev_variants = {
       {},
@@ -138,7 +132,7 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
   };
   for (const auto& sets : maglev_variants) {
     const std::string scene = testing::ScenePath("maglev_cascade.yaml");
-    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+    LoadScenarioText(testing::ReadFile(scene), scene, sets, &keys);
   }
   const std::vector<std::vector<std::string>> state_feedback_variants = {
       {"controller={type: state_feedback, gain: [3, 0.1], reference_gain: 3, estimator: {type: "
@@ -148,13 +142,13 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
   };
   for (const auto& sets : state_feedback_variants) {
     const std::string scene = testing::ScenePath("servo_feedforward.yaml");
-    LoadScenarioText(ReadFile(scene), scene, sets, &keys);
+    LoadScenarioText(testing::ReadFile(scene), scene, sets, &keys);
   }
   for (const auto& entry : std::filesystem::directory_iterator(testing::ScenePath(""))) {
     if (entry.path().extension() != ".yaml") continue;
-    LoadScenarioText(ReadFile(entry.path().string()), entry.path().string(), {}, &keys);
+    LoadScenarioText(testing::ReadFile(entry.path().string()), entry.path().string(), {}, &keys);
   }
-  const std::string readme = ReadFile(testing::ScenePath("README.md"));
+  const std::string readme = testing::ReadFile(testing::ScenePath("README.md"));
   for (const std::string& key : keys) {
     EXPECT_NE(readme.find("`" + key + "`"), std::string::npos)
         << key << " is not in scenes/README.md";

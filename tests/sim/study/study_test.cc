@@ -8,18 +8,12 @@
 #include <sstream>
 
 #include "sim/core/errors.h"
+#include "tests/support/files.h"
 
 namespace gearsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(StudyTest, PlayRangesAreInclusiveAndExact) {
   const std::vector<double> v = ParsePlayRange("0:2:0.1");
@@ -35,16 +29,16 @@ TEST(StudyTest, PlayRangesAreInclusiveAndExact) {
 // The whole command on a small study: its report, table, data, scripts and plots; rerun, it
 // finds every run done and writes the same files.
 TEST(StudyTest, WritesTheReportAndIsResumable) {
-  const fs::path out = fs::temp_directory_path() / "gearsim_study_test";
-  fs::remove_all(out);
+  const testing::ScratchDir scratch;
+  const fs::path out = scratch / "study";
   const std::string command = fmt::format(
       "cd {} && {} study backlash --controllers pid,integral --play-deg 0:1:1 -j 2 "
       "--set simulation.duration_s=3 --window-s 1 --out {} > {}/stdout.txt 2>&1",
-      GEARSIM_SOURCE_DIR, GEARSIM_CLI, out.string(), fs::temp_directory_path().string());
+      GEARSIM_SOURCE_DIR, GEARSIM_CLI, out.string(), scratch.path().string());
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  const std::string summary = Read(out / "summary.csv");
+  const std::string summary = testing::ReadFile(out / "summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);  // header + 2 x 2
-  const std::string report = Read(out / "report.md");
+  const std::string report = testing::ReadFile(out / "report.md");
   for (const char* part : {"## servo_pid", "## servo_integral", "| 0 | ", "| 1 | ",
                            "Describing function", "![settling time](plots/settling_time.png)"}) {
     EXPECT_NE(report.find(part), std::string::npos) << part;
@@ -52,8 +46,10 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
   for (const char* plot : {"settling_time", "overshoot", "steady_state_error",
                            "limit_cycle_amplitude", "limit_cycle_frequency", "step_servo_pid"}) {
     EXPECT_TRUE(fs::exists(out / "plots" / (std::string(plot) + ".gp"))) << plot;
-    EXPECT_EQ(Read(out / "plots" / (std::string(plot) + ".png")).substr(1, 3), "PNG") << plot;
-    EXPECT_NE(Read(out / "plots" / (std::string(plot) + ".svg")).find("<svg"), std::string::npos)
+    EXPECT_EQ(testing::ReadFile(out / "plots" / (std::string(plot) + ".png")).substr(1, 3), "PNG")
+        << plot;
+    EXPECT_NE(testing::ReadFile(out / "plots" / (std::string(plot) + ".svg")).find("<svg"),
+              std::string::npos)
         << plot;
   }
   // The integral controller hunts at 1 deg of play; the table shows the cycle and the DF.
@@ -63,34 +59,36 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
   const auto written = fs::last_write_time(one);
   ASSERT_EQ(std::system(command.c_str()), 0);
   EXPECT_EQ(fs::last_write_time(one), written);  // not rerun
-  EXPECT_EQ(Read(out / "summary.csv"), summary);
-  EXPECT_EQ(Read(out / "report.md"), report);
+  EXPECT_EQ(testing::ReadFile(out / "summary.csv"), summary);
+  EXPECT_EQ(testing::ReadFile(out / "report.md"), report);
 }
 
 // --video-worst: the worst case (here the only one, a hunting integral loop) as an MP4.
 TEST(StudyTest, ExportsTheWorstCaseVideo) {
-  const fs::path out = fs::temp_directory_path() / "gearsim_study_video_test";
-  fs::remove_all(out);
+  const testing::ScratchDir scratch;
+  const fs::path out = scratch / "study";
   const std::string command = fmt::format(
       "cd {} && {} study backlash --controllers integral --play-deg 1:1:1 -j 1 "
       "--set simulation.duration_s=2.5 --window-s 1 --video-worst --out {} > /dev/null 2>&1",
       GEARSIM_SOURCE_DIR, GEARSIM_CLI, out.string());
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  const std::string video = Read(out / "worst.mp4");
+  const std::string video = testing::ReadFile(out / "worst.mp4");
   ASSERT_GT(video.size(), 1000u);
   EXPECT_EQ(video.substr(4, 4), "ftyp");
-  EXPECT_NE(Read(out / "report.md").find("Worst case: servo_integral at 1 deg of play"),
-            std::string::npos);
+  EXPECT_NE(
+      testing::ReadFile(out / "report.md").find("Worst case: servo_integral at 1 deg of play"),
+      std::string::npos);
 }
 
 TEST(StudyTest, BadOptionsFailCleanly) {
-  const std::string command = fmt::format(
-      "cd {} && {} study backlash --controllers pid --play-deg 0:1 --out /tmp/gearsim_study_bad "
-      "> /tmp/gearsim_study_bad.txt 2>&1",
-      GEARSIM_SOURCE_DIR, GEARSIM_CLI);
+  const testing::ScratchDir scratch;
+  const std::string command =
+      fmt::format("cd {} && {} study backlash --controllers pid --play-deg 0:1 --out {} > {} 2>&1",
+                  GEARSIM_SOURCE_DIR, GEARSIM_CLI, (scratch / "study").string(),
+                  (scratch / "output.txt").string());
   EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 2);
-  EXPECT_NE(Read("/tmp/gearsim_study_bad.txt").find("--play-deg 0:1"), std::string::npos);
-  EXPECT_FALSE(fs::exists("/tmp/gearsim_study_bad/report.md"));
+  EXPECT_NE(testing::ReadFile(scratch / "output.txt").find("--play-deg 0:1"), std::string::npos);
+  EXPECT_FALSE(fs::exists(scratch / "study"));
 }
 
 }  // namespace
