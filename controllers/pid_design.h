@@ -1,5 +1,5 @@
 #pragma once
-// The SPEC's frequency-response PID design ("frequency method") for a plant given by its
+// The frequency-response PID design ("frequency method") for a plant given by its
 // frequency response. Pure math: no Bullet, no files.
 
 #include <complex>

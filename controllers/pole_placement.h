@@ -31,7 +31,7 @@ SylvesterPlacement PlaceBySylvester(const Eigen::MatrixXd& a, const Eigen::Vecto
 double ReferenceGain(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                      const Eigen::RowVectorXd& c, const Eigen::RowVectorXd& k);
 
-/// Dominant poles from a settling time and damping (SPEC.md): sigma = 3 / t_s,
+/// Dominant poles from a settling time and damping (docs/model.md): sigma = 3 / t_s,
 /// p = -sigma +- j sigma sqrt(1 - xi^2) / xi.
 std::vector<std::complex<double>> DominantPoles(double settling_time_s, double damping);
 
@@ -52,7 +52,7 @@ StateFeedbackDesign DesignFeedforward(const Eigen::MatrixXd& a, const Eigen::Vec
                                       double damping);
 
 /// u = -K_I x_I - K x with x_I' = y - r: the augmented state z = [x_I; x] gets the poles
-/// -2 sigma +- j w_d and -3 sigma (SPEC.md), further ones at -4 sigma, -5 sigma, ...
+/// -2 sigma +- j w_d and -3 sigma (docs/model.md), further ones at -4 sigma, -5 sigma, ...
 StateFeedbackDesign DesignIntegral(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                    const Eigen::RowVectorXd& c, double settling_time_s,
                                    double damping);

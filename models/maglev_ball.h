@@ -1,5 +1,5 @@
 #pragma once
-// The magnetic levitation plant: a steel ball under an electromagnet (SPEC.md, Plant 2).
+// The magnetic levitation plant: a steel ball under an electromagnet (docs/model.md, section 2).
 
 #include <Eigen/Dense>
 #include <memory>
@@ -13,7 +13,7 @@
 
 namespace gearsim::models {
 
-/// SPEC.md's parameters, with the per-student offsets alpha, beta, gamma already added.
+/// The parameters of docs/model.md, with the per-student offsets alpha, beta, gamma already added.
 struct MaglevParams {
   double mass_kg = 0.20;
   double inductance_H = 0.5;                  // 0.5 + alpha
@@ -50,7 +50,7 @@ struct MaglevOperatingPoint {
 };
 MaglevOperatingPoint OperatingPoint(const MaglevParams& params);
 
-/// The SPEC's linearization at the operating point, state [h, h', i], input v:
+/// The linearization (docs/model.md, section 2) at the operating point, state [h, h', i], input v:
 ///   A = [[0, 1, 0], [2g/h_eq, -b/m, -2g/i_eq], [0, 0, -R/L]],  B = [0, 0, 1/L].
 struct MaglevLinearModel {
   Eigen::Matrix3d a = Eigen::Matrix3d::Zero();

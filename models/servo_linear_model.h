@@ -1,5 +1,5 @@
 #pragma once
-// The reduced linear model of the servo (SPEC.md, Plant 1): no backlash, L = 0, load axis.
+// The reduced linear model of the servo (docs/model.md, section 1): no backlash, L = 0, load axis.
 
 #include <array>
 

@@ -1,4 +1,4 @@
-# Magnetic levitation in cascade (SPEC.md): inner lead C1 on the gap, outer C2 with an integrator,
+# Magnetic levitation in cascade (docs/model.md): inner lead C1 on the gap, outer C2 with an integrator,
 #   v = C1 (C2 (r - y) - y),   C1 = -20 (1 + 0.05 s) / (1 + 0.002 s),
 #   C2 = 4200 (1 + s/60)^2 / (s (1 + s/3300)^2).
 # A 5 um step of the gap reference at 0.1 s; 0.2 s in all; controller at 0.1 ms (Tustin).
@@ -28,7 +28,7 @@ controller:
 metrics:
   settling_band_pct: 2
   steady_state_window_s: 0.02
-  specs:                       # SPEC.md's design specs for the cascade
+  specs:                       # the design specs of docs/model.md, section 6, for the cascade
     overshoot_pct: 37
     settling_time_s: 0.030
     disturbance_attenuation: 1.0e-3  # m of gap per V of a < 50 Hz input sine

@@ -1,4 +1,4 @@
-# Magnetic levitation (SPEC.md, Plant 2) held by the inner lead network alone:
+# Magnetic levitation (docs/model.md, section 2) held by the inner lead network alone:
 #   C1(s) = -20 (1 + 0.05 s) / (1 + 0.002 s)   on the gap error r - y, y = h - h_eq in m, u in V.
 # The ball starts 2 mm below the operating point h_eq = 316.2 mm and C1 brings it back (C1 has no
 # integrator, so a small offset remains).

@@ -1,4 +1,4 @@
-# State feedback with feedforward on the DC servo (SPEC.md, Controllers 2): u = -K x^ + Nbar r.
+# State feedback with feedforward on the DC servo (docs/model.md, section 3): u = -K x^ + Nbar r.
 #
 # K places the dominant poles from t_s = 0.15 s and xi = 0.6 (sigma = 3 / t_s = 20 1/s,
 # p = -20 +- j 26.67) on the nominal linear model; Nbar = 1 / (-C (A - B K)^-1 B) gives unit DC

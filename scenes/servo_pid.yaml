@@ -1,4 +1,4 @@
-# The lab's tuned PID on the DC servo (SPEC.md, "How the original lab ran its loops").
+# The lab's tuned PID on the DC servo (docs/model.md, section 6).
 #
 # Gains: the frequency method on P(s) = N k_phi / (s (R J_eq s + N^2 k_phi^2)) in rad/V with
 # t_s = 0.3 s, xi = 0.7, phase margin 65 deg, b = 4 gives w_a = 14.286 rad/s, kp = 1.62010,

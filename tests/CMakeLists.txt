@@ -21,7 +21,7 @@ gearsim_add_test(sim_test
   DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli)
 add_dependencies(sim_test gearsim)
 
-# GNU Octave's control package recomputes the linear analysis from SPEC.md's parameters and
+# GNU Octave's control package recomputes the linear analysis from the parameters of docs/model.md and
 # compares it with `gearsim analyze --json` (tests/octave/cross_check.m).
 option(GEARSIM_REQUIRE_OCTAVE "Fail to configure without Octave (CI)" OFF)
 find_program(GEARSIM_OCTAVE octave)

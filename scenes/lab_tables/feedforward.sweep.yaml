@@ -1,5 +1,5 @@
 # The lab's results table for servo_feedforward.yaml: each step size with the disturbance of either
-# sign (SPEC.md: +-0.2 V after the amplifier, from the step on). scripts/lab_tables.sh runs the
+# sign (docs/model.md: +-0.2 V after the amplifier, from the step on). scripts/lab_tables.sh runs the
 # three tables and writes docs/lab_tables.md.
 name: lab_table_feedforward
 base: ../servo_feedforward.yaml

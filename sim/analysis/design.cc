@@ -80,9 +80,9 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
          "the frequency method needs the servo (the maglev's open loop is unstable)");
   Demand(r.overshoot_pct > 0.0 && r.overshoot_pct < 100.0, "--overshoot", "in (0, 100) %");
   Demand(r.alpha >= 0.1 - 1e-12 && r.alpha <= 1.0 / 3.0 + 1e-12, "--alpha",
-         fmt::format("in [1/10, 1/3] (SPEC.md), got {}", r.alpha));
+         fmt::format("in [1/10, 1/3] (docs/model.md), got {}", r.alpha));
   Demand(r.derivative_ratio >= 4.0, "--b",
-         fmt::format(">= 4 (SPEC.md), got {}", r.derivative_ratio));
+         fmt::format(">= 4 (docs/model.md), got {}", r.derivative_ratio));
   const models::ServoLinearModel m = models::LinearizeServo(base.servo);
   const double xi = r.damping.value_or(controllers::DampingFromOvershoot(r.overshoot_pct));
   Demand(xi > 0.0 && xi < 1.0, "--damping", fmt::format("in (0, 1), got {}", xi));

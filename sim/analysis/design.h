@@ -10,7 +10,7 @@
 namespace gearsim::sim {
 
 enum class DesignKind {
-  kPid,       // SPEC.md's frequency method
+  kPid,       // the frequency method of docs/model.md
   kPlace,     // state feedback with feedforward, dominant poles from t_s and xi
   kIntegral,  // integral state feedback, poles -2 sigma +- j w_d and -3 sigma
 };
@@ -20,7 +20,7 @@ struct DesignRequest {
   double settling_time_s = 0.0;
   double overshoot_pct = 0.0;
   /// PID: xi and the phase margin follow from the overshoot unless given. Place and integral:
-  /// xi defaults to 0.6 (SPEC.md).
+  /// xi defaults to 0.6 (docs/model.md).
   std::optional<double> damping;
   std::optional<double> phase_margin_deg;
   double alpha = 0.1;             // PID: tau_L = alpha / w_a_min, alpha in [1/10, 1/3]

@@ -247,7 +247,7 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
       std::cerr);
 }
 
-// One `gearsim design <kind>` subcommand and its options; defaults follow SPEC.md.
+// One `gearsim design <kind>` subcommand and its options; defaults follow docs/model.md.
 struct DesignOptions {
   std::string scene;
   std::vector<std::string> overrides;
@@ -402,10 +402,11 @@ int main(int argc, char** argv) {
       "scene (--write-scene) and run it (--verify).");
   design->require_subcommand(1);
   DesignOptions pid_design, place_design, integral_design;
-  AddDesignCommand(design, "pid",
-                   "SPEC.md's frequency method: xi and m_phi from the overshoot, w_a_min = 3 / (xi "
-                   "t_s), a and theta from P(j w_a), then kp, ki, kd, tau_L and Ka",
-                   gearsim::sim::DesignKind::kPid, "scenes/servo_pid.yaml", pid_design);
+  AddDesignCommand(
+      design, "pid",
+      "the frequency method of docs/model.md: xi and m_phi from the overshoot, w_a_min = 3 / (xi "
+      "t_s), a and theta from P(j w_a), then kp, ki, kd, tau_L and Ka",
+      gearsim::sim::DesignKind::kPid, "scenes/servo_pid.yaml", pid_design);
   AddDesignCommand(design, "place",
                    "State feedback with feedforward: dominant poles from t_s and xi, K by "
                    "Ackermann and by the eigenvector method, Nbar",

@@ -230,7 +230,7 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
 
 models::MaglevParams ReadMaglev(YamlMap plant) {
   models::MaglevParams p;
-  // SPEC.md's values plus the per-student offsets alpha, beta, gamma.
+  // the values of docs/model.md plus the per-student offsets alpha, beta, gamma.
   p.mass_kg = plant.Number("mass_kg", p.mass_kg);
   p.inductance_H = plant.Number("inductance_H", p.inductance_H) + plant.Number("alpha_H", 0.0);
   p.resistance_ohm =

@@ -53,7 +53,7 @@ TEST(LinearAnalysisTest, RootsAndHurwitzOfKnownPolynomials) {
   EXPECT_NEAR(pair[0].real(), -1.0, 1e-12);
 }
 
-// The maglev at its operating point (SPEC.md): open-loop poles, reachability from v, and
+// The maglev at its operating point (docs/model.md): open-loop poles, reachability from v, and
 // observability with h (full) and with i alone (rank 1: the current's own first-order lag does
 // not depend on the ball, so no current record reveals the position).
 TEST(LinearAnalysisTest, MaglevStructure) {

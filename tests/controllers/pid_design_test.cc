@@ -14,11 +14,11 @@
 namespace gearsim::controllers {
 namespace {
 
-// The SPEC's frequency method on P(s) = K / (s (T s + 1)) (K = 9.3127 rad/(V s), T = 24.8 ms):
-// w_a = 3 / (0.7 * 0.3) = 14.2857 rad/s, arg P(j w_a) = -90 - atan(w_a T) = -109.52 deg,
-// theta = 65 - 180 + 109.52 = -5.48 deg. The design must put the loop's crossover at w_a with a
-// 65 deg phase margin: |C P| = 1 and arg(C P) = -115 deg there (an independent check of the
-// formulas, not a copy of them).
+// The frequency method (docs/model.md) on P(s) = K / (s (T s + 1)) (K = 9.3127 rad/(V s), T = 24.8
+// ms): w_a = 3 / (0.7 * 0.3) = 14.2857 rad/s, arg P(j w_a) = -90 - atan(w_a T) = -109.52 deg, theta
+// = 65 - 180 + 109.52 = -5.48 deg. The design must put the loop's crossover at w_a with a 65 deg
+// phase margin: |C P| = 1 and arg(C P) = -115 deg there (an independent check of the formulas, not
+// a copy of them).
 TEST(PidDesignTest, PlacesCrossoverAndPhaseMargin) {
   const models::ServoLinearModel m = models::LinearizeServo(models::ServoParams{});
   auto plant = [&](double w) {

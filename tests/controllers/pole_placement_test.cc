@@ -35,7 +35,7 @@ Eigen::RowVectorXd PlaceBothWays(const Eigen::MatrixXd& a, const Eigen::VectorXd
   return k1;
 }
 
-// SPEC.md's feedforward design on the servo: xi = 0.6, sigma = 3 / 0.15 s = 20 1/s, so
+// The feedforward design of docs/model.md on the servo: xi = 0.6, sigma = 3 / 0.15 s = 20 1/s, so
 // p = -20 +- j 26.67. Ackermann and the Sylvester method give the same K; Nbar makes the DC gain
 // from r (sensor volts) to y one.
 TEST(PolePlacementTest, ServoFeedforwardDesign) {

@@ -10,7 +10,7 @@ namespace gearsim::controllers {
 namespace {
 
 // The servo's nominal model in loop units, x = [theta_l, w_l], y = theta_l, written out from
-// SPEC.md's parameters: a = -(N k_phi)^2 / (R J_eq), b = N k_phi / (R J_eq).
+// The parameters of docs/model.md: a = -(N k_phi)^2 / (R J_eq), b = N k_phi / (R J_eq).
 StateSpace ServoModel(double a_scale = 1.0) {
   const double n = 14.0, k = 7.67e-3, r = 2.6, j_eq = 3.87e-7 * n * n + 3.42e-5;
   StateSpace s{Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(2, 1),

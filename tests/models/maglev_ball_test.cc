@@ -17,7 +17,8 @@ void Advance(MaglevBall& ball, double seconds, long& step) {
   for (long k = 0; k < steps; ++k) StepPlant(ball, step++, kDt_s);
 }
 
-// SPEC.md numbers: i_eq = V/R = 0.1 A, h_eq = i_eq sqrt(K_m/(m g)) = 0.1 sqrt(10) = 0.316228 m.
+// docs/model.md numbers: i_eq = V/R = 0.1 A, h_eq = i_eq sqrt(K_m/(m g)) = 0.1 sqrt(10) = 0.316228
+// m.
 TEST(MaglevBallTest, OperatingPointFollowsFromTheParameters) {
   MaglevParams p;
   const MaglevOperatingPoint op = OperatingPoint(p);
@@ -39,9 +40,9 @@ TEST(MaglevBallTest, StaysAtTheOperatingPoint) {
 }
 
 // Nudged along the unstable mode (1 um and lambda um/s) with v = V, so i stays i_eq, the gap
-// leaves h_eq as e^(lambda t), lambda the unstable eigenvalue of the SPEC's A: with i fixed the
-// mechanical part is lambda^2 + (b/m) lambda - 2g/h_eq = 0. (Nudging the position alone also
-// excites the -8.1 1/s mode, which biases a short fit by 1 %.) The growth rate over 0.1..0.5 s
+// leaves h_eq as e^(lambda t), lambda the unstable eigenvalue of the A of docs/model.md: with i
+// fixed the mechanical part is lambda^2 + (b/m) lambda - 2g/h_eq = 0. (Nudging the position alone
+// also excites the -8.1 1/s mode, which biases a short fit by 1 %.) The growth rate over 0.1..0.5 s
 // matches to 1e-4 relative; symplectic Euler at 1e-5 s errs by about lambda dt / 2 = 4e-5.
 TEST(MaglevBallTest, LeavesTheOperatingPointAtTheUnstablePole) {
   const MaglevParams params;
@@ -65,9 +66,9 @@ TEST(MaglevBallTest, LeavesTheOperatingPointAtTheUnstablePole) {
 }
 
 // Finite differences of one Bullet step around the operating point: the step map Phi, and
-// A = log(Phi) / dt, against the SPEC's A and B. Symplectic Euler with the force held over the
-// step biases log(Phi) by about (dt/2) A^2: observed at most 9.6e-4 absolute (A[0][2], where
-// -196.2 dt/2 = -9.8e-4) and 6e-4 relative on the non-zero entries; tolerance 2e-3.
+// A = log(Phi) / dt, against the A of docs/model.md and B. Symplectic Euler with the force held
+// over the step biases log(Phi) by about (dt/2) A^2: observed at most 9.6e-4 absolute (A[0][2],
+// where -196.2 dt/2 = -9.8e-4) and 6e-4 relative on the non-zero entries; tolerance 2e-3.
 TEST(MaglevBallTest, FiniteDifferenceLinearizationIsTheSpecModel) {
   const MaglevParams params;
   const MaglevLinearModel m = LinearizeMaglev(params);

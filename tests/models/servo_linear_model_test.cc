@@ -7,7 +7,8 @@
 namespace gearsim::models {
 namespace {
 
-// SPEC.md numbers worked out by hand (N = 14, k = 7.67e-3, R = 2.6, J_m = 3.87e-7, J_l = 3.42e-5):
+// docs/model.md numbers worked out by hand (N = 14, k = 7.67e-3, R = 2.6, J_m = 3.87e-7, J_l
+// = 3.42e-5):
 //   J_eq = 3.87e-7 * 196 + 3.42e-5           = 1.10052e-4 kg m^2
 //   N k  = 0.10738;  (N k)^2 = 0.0115304644
 //   a    = -(N k)^2 / (R J_eq) = -0.0115304644 / 2.861352e-4 = -40.297259...  1/s
@@ -15,7 +16,7 @@ namespace {
 //   theta/V = 0.10738 / (2.861352e-4 s^2 + 0.0115304644 s) = 9.312721 / (s (0.02481558 s + 1))
 //   K_T = (180/pi) 5/176 = 1.62772 V/rad
 TEST(ServoLinearModelTest, MatchesTheSpecNumbers) {
-  ServoParams params;  // the defaults are SPEC.md's parameters
+  ServoParams params;  // the defaults are the parameters of docs/model.md
   params.sensor.gain_V_per_rad = 1.6277;
   const ServoLinearModel m = LinearizeServo(params);
   constexpr double kRel = 1e-12;

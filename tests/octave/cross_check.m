@@ -1,6 +1,6 @@
 % Independent cross-check of `gearsim analyze --json` with GNU Octave's control package.
 %
-% Octave builds every model from SPEC.md's parameters on its own (nothing is taken from gearsim
+% Octave builds every model from the parameters of docs/model.md on its own (nothing is taken from gearsim
 % but the numbers to check) and computes tf, poles, ranks, place and margin; each must agree with
 % gearsim to 1e-6 relative. Usage (from the source folder):
 %   octave --no-gui --quiet tests/octave/cross_check.m path/to/gearsim
@@ -70,7 +70,7 @@ args = argv();
 gearsim = args{1};
 failures = 0;
 
-%% Servo (SPEC.md, Plant 1): theta_l / V and x = [theta_l, w_l].
+%% Servo (docs/model.md, section 1): theta_l / V and x = [theta_l, w_l].
 N = 14; k = 7.67e-3; R = 2.6; Jm = 3.87e-7; Jl = 3.42e-5; KT = 1.6277;
 Jeq = Jm * N^2 + Jl;
 A = [0 1; 0 -(N * k)^2 / (R * Jeq)];
@@ -102,7 +102,7 @@ failures = check(failures, 'servo PID gain crossover (rad/s)', ...
 failures = check_roots(failures, 'servo PID closed-loop poles', ...
                        complexes(s.loop.closed_loop_poles), pole(feedback(L, 1)));
 
-% State feedback with feedforward and integral (SPEC.md, Controllers 2 and 3): place.
+% State feedback with feedforward and integral (docs/model.md, section 3): place.
 sigma = 3 / 0.15; xi = 0.6; wd = sigma * sqrt(1 - xi^2) / xi;
 f = gearsim_json(gearsim, 'scenes/servo_feedforward.yaml');
 K = place(A, B, [-sigma + 1i * wd, -sigma - 1i * wd]);
@@ -119,7 +119,7 @@ warning('on', 'all');
 failures = check(failures, 'integral [K_I, K] (place)', [g.state_feedback.K_I; ...
                  g.state_feedback.K(:)], Ka);
 
-%% Maglev (SPEC.md, Plant 2): x = [h - h_eq, h', i - i_eq].
+%% Maglev (docs/model.md, section 2): x = [h - h_eq, h', i - i_eq].
 m = 0.2; Lc = 0.5; Rc = 50; Km = 19.62; b = 0.1; grav = 9.81; V = 5;
 h_eq = (V / Rc) * sqrt(Km / (m * grav)); i_eq = V / Rc;
 Am = [0 1 0; 2 * grav / h_eq, -b / m, -2 * grav / i_eq; 0 0 -Rc / Lc];
@@ -138,7 +138,7 @@ failures = check(failures, 'maglev observability rank (h)', q.observability_rank
                  rank(obsv(Am, [1 0 0])));
 failures = check(failures, 'maglev observability rank (i)', q.observability_rank.i, ...
                  rank(obsv(Am, [0 0 1])));
-% Inner lead network C1 and outer C2 (SPEC.md) in cascade.
+% Inner lead network C1 and outer C2 (docs/model.md) in cascade.
 C1 = -20 * tf([0.05 1], [0.002 1]);
 C2 = 4200 * tf(conv([1/60 1], [1/60 1]), conv([1 0], conv([1/3300 1], [1/3300 1])));
 L1 = C1 * Ph;

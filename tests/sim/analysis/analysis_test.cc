@@ -98,7 +98,7 @@ TEST(AnalysisTest, MaglevStructuralAnswers) {
   EXPECT_NEAR(double(a["inner_loop"]["stable_gain_bands"][0]["low"]), 0.7906, 1e-4);
 }
 
-// The servo with the lab PID: the plant transfer function of SPEC.md and a stable loop.
+// The servo with the lab PID: the plant transfer function of docs/model.md and a stable loop.
 TEST(AnalysisTest, ServoPlantAndLoop) {
   const nlohmann::json a = AnalyzeScenario(testing::LoadScene("servo_pid.yaml"));
   EXPECT_NEAR(double(a["plant"]["tf_rad_per_V"]["num"][0]), 0.10738, 1e-12);
@@ -225,8 +225,8 @@ TEST(AnalysisTest, StateFeedbackObserverPolesAppearInTheSampledLoop) {
   EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["beta_per_V"]), 0.0, 1e-12);
 }
 
-// --bode: the plant columns are SPEC.md's P(s) = N k / (s (R J_eq s + N^2 k^2)) written out
-// again here, the phase is continuous, and at the row where |L| crosses 0 dB the phase is the
+// --bode: the plant columns are the P(s) of docs/model.md = N k / (s (R J_eq s + N^2 k^2)) written
+// out again here, the phase is continuous, and at the row where |L| crosses 0 dB the phase is the
 // margin the analysis reports.
 TEST(AnalysisTest, BodeTableIsThePlantAndTheLoop) {
   const ScenarioConfig config = testing::LoadScene("servo_pid.yaml");

@@ -105,7 +105,8 @@ TEST(SweepTest, InverseNormalCdfIsExact) {
   }
 }
 
-// The lab's results tables (scenes/lab_tables/): every step size with d of either sign, SPEC.md's
+// The lab's results tables (scenes/lab_tables/): every step size with d of either sign,
+// docs/model.md's
 // +-0.5 V for the PID and +-0.2 V for state feedback.
 TEST(SweepTest, LabTablesCoverSpecsCases) {
   for (const auto& [table, volts] :

@@ -152,7 +152,7 @@ TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
   const fs::path scene = dir / "pid.yaml";
   const Result r = RunCli("design pid --alpha 0.5 --write-scene " + scene.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(r.output, "error: gearsim design: --alpha: in [1/10, 1/3] (SPEC.md), got 0.5\n");
+  EXPECT_EQ(r.output, "error: gearsim design: --alpha: in [1/10, 1/3] (docs/model.md), got 0.5\n");
   EXPECT_FALSE(fs::exists(scene));
 }
 

@@ -22,7 +22,7 @@ using controllers::Multiply;
 using Poly = controllers::Polynomial;  // highest power first
 
 // Inner loop u = k C1 (r - y) with C1 = -20 (1 + 0.05 s)/(1 + 0.002 s) (k = 1 nominal) around the
-// SPEC's plant y/v = -(2g/i_eq)(1/L) / ((s + R/L)(s^2 + (b/m) s - 2g/h_eq)):
+// the plant of docs/model.md, y/v = -(2g/i_eq)(1/L) / ((s + R/L)(s^2 + (b/m) s - 2g/h_eq)):
 //   char(s) = (1 + 0.002 s)(s + R/L)(s^2 + (b/m) s - 2g/h_eq) + k 20 (2g/i_eq)(1/L)(1 + 0.05 s).
 Poly InnerCharacteristic(double k) {
   const models::MaglevParams p;

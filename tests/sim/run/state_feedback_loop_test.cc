@@ -58,7 +58,7 @@ TEST(StateFeedbackLoopTest, IdealStateFeedforwardOffsetIsDOverK1) {
   EXPECT_NEAR(FinalOutput(RunScenario(config)), DegToRad(50.0) + 0.2 / k1, 1e-9);
 }
 
-// The integral design (SPEC.md, Controllers 3) in the Bullet run: zero steady-state error under
+// The integral design (docs/model.md, section 3) in the Bullet run: zero steady-state error under
 // d = +-0.2 V and under a = 1.1 and 1.2 a_nom, and the lab's specs (t_s <= 0.15 s to +-5 %,
 // overshoot <= 10 %) for r in {10, 50, 120} deg.
 TEST(StateFeedbackLoopTest, IntegralMeetsTheSpecsWithDisturbanceAndModelError) {
