@@ -15,6 +15,7 @@
 #include "sim/analysis/numeric_linearization.h"
 #include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
@@ -136,7 +137,8 @@ nlohmann::json AnalyzeMaglev(const ScenarioConfig& config) {
                              "term of den + K s num stays negative"}};
 
   const ControllerConfig& c = config.controller;
-  const double w_min = 1e-1, w_max = kPi / config.time.control_period_s;
+  const double w_min = DescriptorOf(config).lowest_frequency_rad_s();
+  const double w_max = kPi / config.time.control_period_s;
   if (c.kind == ControllerConfig::Kind::kTransferFunction) {
     j["loop"] = LoopDocument({Multiply(c.transfer_function.num, plant.num),
                               Multiply(c.transfer_function.den, plant.den)},
@@ -185,9 +187,9 @@ nlohmann::json AnalyzeServo(const ScenarioConfig& config) {
   if (ctl.kind == ControllerConfig::Kind::kTransferFunction) controller = ctl.transfer_function;
   if (!controller.den.empty()) {
     j["controller_tf"] = {{"num", controller.num}, {"den", controller.den}};
-    j["loop"] =
-        LoopDocument({Multiply(controller.num, plant.num), Multiply(controller.den, plant.den)},
-                     1e-2, kPi / config.time.control_period_s);
+    j["loop"] = LoopDocument(
+        {Multiply(controller.num, plant.num), Multiply(controller.den, plant.den)},
+        DescriptorOf(config).lowest_frequency_rad_s(), kPi / config.time.control_period_s);
   }
   return j;
 }
@@ -298,9 +300,7 @@ nlohmann::json StateFeedbackDocument(const ScenarioConfig& config, const Scenari
 // The model measured on the simulation next to the analytic one, and how far apart they are.
 nlohmann::json NumericDocument(const ScenarioConfig& config) {
   const NumericLinearization numeric = LinearizeNumerically(config);
-  const controllers::StateSpace analytic = config.plant == PlantKind::kServo
-                                               ? ServoLoopModel(config.servo)
-                                               : MaglevLoopModel(config.maglev);
+  const controllers::StateSpace analytic = DescriptorOf(config).LoopModel(config);
   auto relative = [](const Eigen::MatrixXd& measured, const Eigen::MatrixXd& model) {
     return (measured - model).cwiseAbs().maxCoeff() / model.cwiseAbs().maxCoeff();
   };
@@ -342,7 +342,7 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
       config.plant == PlantKind::kServo ? AnalyzeServo(config) : AnalyzeMaglev(config);
   j["numeric_linearization"] = NumericDocument(config);
   const ScenarioLoop loop = LoopOf(config);
-  j["sampled_loop"] = SampledDocument(loop, config.plant == PlantKind::kServo ? 1e-2 : 1e-1);
+  j["sampled_loop"] = SampledDocument(loop, DescriptorOf(config).lowest_frequency_rad_s());
   // The step the scene makes, as the sampled linear loop answers it (no saturation, no d).
   const double step = config.reference.step_size();
   const double band = SettlingBand(config.metrics, step) / std::abs(step);
@@ -361,7 +361,8 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
   if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
     j["state_feedback"] = StateFeedbackDocument(config, loop);
     const TransferFunction open = controllers::ToTransferFunction(loop.open_loop);
-    j["loop"] = LoopDocument(open, 1e-2, kPi / config.time.control_period_s);
+    j["loop"] = LoopDocument(open, DescriptorOf(config).lowest_frequency_rad_s(),
+                             kPi / config.time.control_period_s);
     j["loop"]["broken_at"] =
         "the plant input, ideal state: L = K (sI - A)^-1 B (augmented with x_I)";
   }
@@ -369,7 +370,7 @@ nlohmann::json AnalyzeScenario(const ScenarioConfig& config) {
     j["backlash_limit_cycle"] = ToJson(PredictBacklashCycle(config));
   }
   j["scenario_file"] = config.source_file;
-  j["plant_type"] = config.plant == PlantKind::kServo ? "servo" : "maglev";
+  j["plant_type"] = DescriptorOf(config).type();
   return j;
 }
 

@@ -13,6 +13,7 @@
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::sim {
@@ -143,8 +144,7 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
 
 DesignOutcome DesignStateFeedback(const ScenarioConfig& base, const DesignRequest& r) {
   const bool integral = r.kind == DesignKind::kIntegral;
-  const controllers::StateSpace model =
-      base.plant == PlantKind::kServo ? ServoLoopModel(base.servo) : MaglevLoopModel(base.maglev);
+  const controllers::StateSpace model = DescriptorOf(base).LoopModel(base);
   const double xi = r.damping.value_or(0.6);
   Demand(xi > 0.0 && xi < 1.0, "--damping", fmt::format("in (0, 1), got {}", xi));
   Demand(r.observer_speedup > 0.0, "--observer-speedup", "> 0");
@@ -157,11 +157,10 @@ DesignOutcome DesignStateFeedback(const ScenarioConfig& base, const DesignReques
   }
   const double sigma = 3.0 / r.settling_time_s;
   const double wd = sigma * std::sqrt(1.0 - xi * xi) / xi;
-  std::string t =
-      fmt::format("{} on {} ({})\n",
-                  integral ? "integral state feedback u = -K_I x_I - K x"
-                           : "state feedback with feedforward u = -K x + Nbar r",
-                  base.source_file, base.plant == PlantKind::kServo ? "servo" : "maglev");
+  std::string t = fmt::format("{} on {} ({})\n",
+                              integral ? "integral state feedback u = -K_I x_I - K x"
+                                       : "state feedback with feedforward u = -K x + Nbar r",
+                              base.source_file, DescriptorOf(base).type());
   t += fmt::format("model      A = {} (row-major)\n           B = {}   C = {}\n",
                    Row(model.a.transpose()), Row(model.b), Row(model.c));
   t += fmt::format("reachable  rank {} of {}\n",
@@ -214,8 +213,7 @@ DesignOutcome DesignStateFeedback(const ScenarioConfig& base, const DesignReques
       "steady     y_ss = alpha r + beta d: alpha = {:.10g}, beta = {:.6g} {}/V "
       "(sampled loop at Ts = {} s, with the observer)\n",
       g.alpha, g.beta, UnitsOf(base.plant).si, designed.time.control_period_s);
-  const models::Disturbance& dist =
-      base.plant == PlantKind::kServo ? base.servo.disturbance : base.maglev.disturbance;
+  const models::Disturbance& dist = DescriptorOf(base).InputDisturbance(base);
   const double volts = dist.kind == models::Disturbance::Kind::kConstant ? dist.volts : 0.0;
   const double r_final = base.reference.At(base.reference.step_time_s());
   const LoopUnits u = UnitsOf(base.plant);

@@ -4,15 +4,9 @@
 #include <cmath>
 
 #include "sim/core/units.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
-namespace {
-
-const models::Disturbance& InputDisturbance(const ScenarioConfig& config) {
-  return config.plant == PlantKind::kServo ? config.servo.disturbance : config.maglev.disturbance;
-}
-
-}  // namespace
 
 LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop) {
   LinearSpecVerdict v;
@@ -28,7 +22,8 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
   const controllers::SampledLoop& s = loop.sampled_closed_loop;
   const long n = s.f.rows();
   const Eigen::MatrixXd rest = Eigen::MatrixXd::Identity(n, n) - s.f;
-  const models::Disturbance& d = InputDisturbance(config);
+  const PlantDescriptor& plant = DescriptorOf(config);
+  const models::Disturbance& d = plant.InputDisturbance(config);
   // The disturbance as the end of the run sees it, where the steady state is measured.
   const bool constant_on =
       d.kind == models::Disturbance::Kind::kConstant && d.start_s <= config.time.duration_s;
@@ -43,13 +38,11 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
         "disturbance_attenuation: the scene injects no sine input disturbance (set "
         "disturbance={type: sine, volts: V, frequency_Hz: F} to judge it at F)");
   }
-  const bool noise_tone =
-      config.plant == PlantKind::kMaglev &&
-      config.maglev.sensor_noise.kind == models::PositionNoiseParams::Kind::kSine &&
-      config.maglev.sensor_noise.level_m > 0.0;
+  const std::optional<SensorTone> noise = plant.SensorToneOf(config);
+  const bool noise_tone = noise.has_value();
   if (noise_tone && loop.noise_input) {
     v.values.noise_attenuation =
-        SampledGain(loop, *loop.noise_input, 2.0 * kPi * config.maglev.sensor_noise.frequency_Hz);
+        SampledGain(loop, *loop.noise_input, 2.0 * kPi * noise->frequency_Hz);
   } else if (specs.noise_attenuation) {
     v.not_judged.push_back(noise_tone ? "noise_attenuation: the loop model of state feedback "
                                         "does not carry its estimator's noise path"

@@ -8,7 +8,7 @@
 #include "controllers/state_feedback.h"
 #include "sim/core/files.h"
 #include "sim/core/units.h"
-#include "sim/scenario/loop_model.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
@@ -96,8 +96,7 @@ Eigen::VectorXd NoiseInput(const StateSpace& plant, const SampledController& sam
 ScenarioLoop LoopOf(const ScenarioConfig& config) {
   ScenarioLoop loop;
   loop.period_s = config.time.control_period_s;
-  loop.plant = config.plant == PlantKind::kServo ? ServoLoopModel(config.servo)
-                                                 : MaglevLoopModel(config.maglev);
+  loop.plant = DescriptorOf(config).LoopModel(config);
   const StateSpace held =
       controllers::Discretize(loop.plant, loop.period_s, {controllers::Discretization::kZoh, 0.0});
   if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {

@@ -21,6 +21,7 @@
 #include "sim/core/version.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/video_export.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
 #include "sim/study/study.h"
 
@@ -101,7 +102,7 @@ int AnalyzeCommand(const std::string& scene, const std::vector<std::string>& ove
         const nlohmann::json analysis = sim::AnalyzeScenario(config);
         if (!bode.empty()) {
           sim::WriteBode(bode, sim::LoopOf(config),
-                         config.plant == sim::PlantKind::kServo ? 1e-1 : 1.0);
+                         10.0 * sim::DescriptorOf(config).lowest_frequency_rad_s());
         }
         std::cout << (json ? analysis.dump(2) + "\n" : sim::AnalysisReport(analysis));
         if (!bode.empty() && !json) std::cout << fmt::format("wrote      {}\n", bode);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sim/run/simulator.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
@@ -11,9 +12,9 @@ namespace {
 // The attenuation of an injected sinusoid (input voltage or sensor noise) at the true output:
 // the load angle for the servo, the ball's gap for the maglev.
 void MeasureTones(const ScenarioConfig& config, RunResult& result) {
-  const bool servo = config.plant == PlantKind::kServo;
-  const models::Disturbance& d = servo ? config.servo.disturbance : config.maglev.disturbance;
-  const auto output = result.recorder.Column(servo ? "load_gear.angle_rad" : "ball.gap_m");
+  const PlantDescriptor& plant = DescriptorOf(config);
+  const models::Disturbance& d = plant.InputDisturbance(config);
+  const auto output = result.recorder.Column(plant.true_output_signal());
   const auto& t = result.recorder.times();
   const double window = config.metrics.late_window_s;
   Metrics& m = result.metrics;
@@ -23,11 +24,10 @@ void MeasureTones(const ScenarioConfig& config, RunResult& result) {
       m.disturbance_attenuation = *m.disturbance_output_amplitude / std::abs(d.volts);
     }
   }
-  if (!servo && config.maglev.sensor_noise.kind == models::PositionNoiseParams::Kind::kSine &&
-      config.maglev.sensor_noise.level_m > 0.0) {
-    const auto& noise = config.maglev.sensor_noise;
-    m.noise_output_amplitude = ToneAmplitude(t, output, noise.frequency_Hz, window);
-    if (m.noise_output_amplitude) m.noise_attenuation = *m.noise_output_amplitude / noise.level_m;
+  if (const std::optional<SensorTone> noise = plant.SensorToneOf(config)) {
+    m.noise_output_amplitude = ToneAmplitude(t, output, noise->frequency_Hz, window);
+    if (m.noise_output_amplitude)
+      m.noise_attenuation = *m.noise_output_amplitude / noise->amplitude;
   }
 }
 
@@ -49,8 +49,7 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   const auto time = rec.times();
   const auto output = rec.Column(std::string("y_") + units.si);
   const auto command = rec.Column("controller.u_V");
-  const auto current =
-      rec.Column(config.plant == PlantKind::kServo ? "motor.current_A" : "coil.current_A");
+  const auto current = rec.Column(DescriptorOf(config).current_signal());
   StepResponse response;
   response.time_s = time;
   response.output = output;

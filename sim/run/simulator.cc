@@ -5,8 +5,8 @@
 #include "controllers/lti_controller.h"
 #include "controllers/pid.h"
 #include "controllers/state_feedback.h"
-#include "models/servo_plant.h"
 #include "sim/core/errors.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 
@@ -31,15 +31,10 @@ std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& co
 
 Simulator::Simulator(const ScenarioConfig& config)
     : config_(config), units_(UnitsOf(config.plant)) {
-  if (config_.plant == PlantKind::kServo) {
-    plant_ = std::make_unique<models::ServoPlant>(config_.servo);
-    measurement_.resize(1);
-  } else {
-    auto maglev = std::make_unique<models::MaglevBall>(config_.maglev);
-    maglev_ = maglev.get();
-    plant_ = std::move(maglev);
-    measurement_.resize(2);  // gap and current deviations
-  }
+  const PlantDescriptor& descriptor = DescriptorOf(config_);
+  plant_ = descriptor.MakePlant(config_);
+  maglev_ = dynamic_cast<const models::MaglevBall*>(plant_.get());
+  measurement_.resize(descriptor.measurements());
   controller_ = MakeController(config_);
   // A controller that asks for more than one measurement gets the plant's true state.
   controller_input_.resize(controller_->dims().measurements);
@@ -55,10 +50,7 @@ const std::vector<models::MaglevEvent>& Simulator::events() const {
 }
 
 double Simulator::LoopOutput() const {
-  // The servo's PID compares angles in rad of load angle: the sensor volts over K_T.
-  if (config_.plant == PlantKind::kServo)
-    return measurement_[0] / config_.servo.sensor.gain_V_per_rad;
-  return measurement_[0];
+  return DescriptorOf(config_).LoopOutput(config_, measurement_);
 }
 
 void Simulator::Run() {

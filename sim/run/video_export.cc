@@ -8,6 +8,7 @@
 
 #include "render/image.h"
 #include "sim/run/simulator.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
@@ -20,14 +21,13 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 void AddHud(const ScenarioConfig& config, const Recorder& recorder, double time_s,
             double slow_motion, Snapshot& snapshot) {
   const LoopUnits u = UnitsOf(config.plant);
-  const bool servo = config.plant == PlantKind::kServo;
   const auto& names = recorder.names();
   auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
   };
   const std::size_t r = column(std::string("r_") + u.edge), y = column(std::string("y_") + u.edge);
   const std::size_t command = column("controller.u_V");
-  const std::size_t current = column(servo ? "motor.current_A" : "coil.current_A");
+  const std::size_t current = column(DescriptorOf(config).current_signal());
   const std::size_t last = recorder.rows() - 1;
   snapshot.hud_lines.push_back(
       slow_motion == 1.0 ? fmt::format("t = {:.3f} s", time_s)

@@ -3,13 +3,11 @@
 #include <cmath>
 
 #include "sim/core/units.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 
-LoopUnits UnitsOf(PlantKind plant) {
-  if (plant == PlantKind::kMaglev) return {"m", "mm", MToMm(1.0)};
-  return {"rad", "deg", RadToDeg(1.0)};
-}
+LoopUnits UnitsOf(PlantKind plant) { return DescriptorOf(plant).units(); }
 
 double Reference::At(double time_s) const {
   if (kind == Kind::kSine) {

@@ -1,0 +1,46 @@
+// The magnetically levitated ball (docs/model.md, section 2).
+
+#include "models/maglev_ball.h"
+#include "sim/scenario/loop_model.h"
+#include "sim/scenario/plant_descriptor.h"
+
+namespace gearsim::sim {
+namespace {
+
+class Maglev final : public PlantDescriptor {
+ public:
+  const char* type() const override { return "maglev"; }
+  LoopUnits units() const override { return {"m", "mm", MToMm(1.0)}; }
+  std::unique_ptr<models::Plant> MakePlant(const ScenarioConfig& config) const override {
+    return std::make_unique<models::MaglevBall>(config.maglev);
+  }
+  int measurements() const override { return 2; }  // gap and current deviations
+  double LoopOutput(const ScenarioConfig&, std::span<const double> measurement) const override {
+    return measurement[0];  // h - h_eq, as the gap sensor reads it
+  }
+  const char* true_output_signal() const override { return "ball.gap_m"; }
+  const char* current_signal() const override { return "coil.current_A"; }
+  const models::Disturbance& InputDisturbance(const ScenarioConfig& config) const override {
+    return config.maglev.disturbance;
+  }
+  std::optional<SensorTone> SensorToneOf(const ScenarioConfig& config) const override {
+    const models::PositionNoiseParams& noise = config.maglev.sensor_noise;
+    if (noise.kind != models::PositionNoiseParams::Kind::kSine || !(noise.level_m > 0.0)) {
+      return std::nullopt;
+    }
+    return SensorTone{noise.frequency_Hz, noise.level_m};
+  }
+  controllers::StateSpace LoopModel(const ScenarioConfig& config) const override {
+    return MaglevLoopModel(config.maglev);
+  }
+  double lowest_frequency_rad_s() const override { return 1e-1; }
+};
+
+}  // namespace
+
+const PlantDescriptor& MaglevDescriptor() {
+  static const Maglev maglev;
+  return maglev;
+}
+
+}  // namespace gearsim::sim

@@ -1,0 +1,18 @@
+#include "sim/scenario/plant_descriptor.h"
+
+#include "sim/core/errors.h"
+
+namespace gearsim::sim {
+
+const PlantDescriptor& DescriptorOf(PlantKind plant) {
+  switch (plant) {
+    case PlantKind::kServo:
+      return ServoDescriptor();
+    case PlantKind::kMaglev:
+      return MaglevDescriptor();
+  }
+  GEARSIM_DEMAND(false);
+  return ServoDescriptor();
+}
+
+}  // namespace gearsim::sim
