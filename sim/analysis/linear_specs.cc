@@ -8,16 +8,19 @@
 
 namespace gearsim::sim {
 
-LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop) {
+PredictedStep PredictScenesStep(const ScenarioConfig& config, const ScenarioLoop& loop) {
+  const double step = config.reference.step_size();
+  return PredictStep(loop, step, SettlingBand(config.metrics, step),
+                     config.time.duration_s - config.reference.step_time_s());
+}
+
+LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop,
+                                          const PredictedStep& step) {
   LinearSpecVerdict v;
   const Specs& specs = config.metrics.specs;
-  const double step = config.reference.step_size();
-  const double step_time = config.reference.step_time_s();
-  const double final_reference = config.reference.At(step_time);
+  const double final_reference = config.reference.At(config.reference.step_time_s());
 
-  // The response to a unit step scales with the step: so do its band and its times stay.
-  const double band = SettlingBand(config.metrics, step) / std::max(std::abs(step), 1e-300);
-  v.values.step = PredictStep(loop, band, config.time.duration_s - step_time).step;
+  v.values.step = step.step;
 
   const controllers::SampledLoop& s = loop.sampled_closed_loop;
   const long n = s.f.rows();

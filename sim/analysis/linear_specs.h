@@ -29,6 +29,11 @@ struct LinearSpecVerdict {
   std::vector<std::string> not_judged;  // "noise_attenuation: the scene injects no sine noise"
 };
 
-LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop);
+/// `step`: PredictStep of the scene's step with its band, over the time the run has after it.
+LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const ScenarioLoop& loop,
+                                          const PredictedStep& step);
+
+/// The scene's step as `loop` answers it: PredictStep with the scene's step, band and duration.
+PredictedStep PredictScenesStep(const ScenarioConfig& config, const ScenarioLoop& loop);
 
 }  // namespace gearsim::sim

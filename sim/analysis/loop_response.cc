@@ -115,7 +115,8 @@ ScenarioLoop LoopOf(const ScenarioConfig& config) {
   return loop;
 }
 
-PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s) {
+PredictedStep PredictStep(const ScenarioLoop& loop, double step_size, double band,
+                          double duration_s) {
   const controllers::SampledLoop& s = loop.sampled_closed_loop;
   const long samples = std::lround(duration_s / loop.period_s);
   std::vector<double> t, y;
@@ -123,14 +124,14 @@ PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double
   for (long k = 0; k <= samples; ++k) {
     t.push_back(static_cast<double>(k) * loop.period_s);
     y.push_back((s.h * z)(0, 0));
-    z = s.f * z + s.g.col(0);
+    z = s.f * z + s.g.col(0) * step_size;
   }
   PredictedStep p;
   const long size = s.f.rows();
   // The equilibrium, not the last sample (a slow pole may not be over).
   p.final_value =
       (s.h * (Eigen::MatrixXd::Identity(size, size) - s.f).fullPivLu().solve(s.g.col(0)))(0, 0);
-  p.step = MeasureStep(t, y, 0.0, 0.0, 1.0, band_fraction);
+  p.step = MeasureStep(t, y, 0.0, 0.0, step_size, band);
   return p;
 }
 

@@ -34,14 +34,15 @@ struct ScenarioLoop {
 
 ScenarioLoop LoopOf(const ScenarioConfig& config);
 
-/// The sampled loop's response to a unit step of r (from rest, no saturation, no disturbance),
-/// measured as a run's record is (MeasureStep: against the reference, band_fraction of the
-/// step), and the loop's equilibrium.
+/// The sampled loop's response to a step of r of `step_size` (from rest, no saturation, no
+/// disturbance), measured as a run's record is (MeasureStep: against the reference, with the
+/// absolute band), and the loop's equilibrium per unit step. A step of 0 stays at rest.
 struct PredictedStep {
   double final_value = 0.0;  // the equilibrium per unit step (1 when the loop tracks exactly)
   StepMetrics step;
 };
-PredictedStep PredictStep(const ScenarioLoop& loop, double band_fraction, double duration_s);
+PredictedStep PredictStep(const ScenarioLoop& loop, double step_size, double band,
+                          double duration_s);
 
 /// The sampled loop's gain from a held input column `input` of z_next = F z + input u to y at
 /// w (rad/s): |H (e^(jwT) I - F)^-1 input|.

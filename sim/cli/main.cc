@@ -99,12 +99,12 @@ int AnalyzeCommand(const std::string& scene, const std::vector<std::string>& ove
   return gearsim::cli::RunGuarded(
       [&] {
         const sim::ScenarioConfig config = sim::LoadScenario(scene, overrides);
-        const nlohmann::json analysis = sim::AnalyzeScenario(config);
+        const sim::Analysis analysis = sim::AnalyzeScenario(config);
         if (!bode.empty()) {
           sim::WriteBode(bode, sim::LoopOf(config),
                          10.0 * sim::DescriptorOf(config).lowest_frequency_rad_s());
         }
-        std::cout << (json ? analysis.dump(2) + "\n" : sim::AnalysisReport(analysis));
+        std::cout << (json ? sim::ToJson(analysis).dump(2) + "\n" : sim::AnalysisReport(analysis));
         if (!bode.empty() && !json) std::cout << fmt::format("wrote      {}\n", bode);
         return 0;
       },

@@ -9,6 +9,7 @@
 
 #include "controllers/linear_analysis.h"
 #include "sim/analysis/loop_response.h"
+#include "sim/core/units.h"
 #include "sim/run/simulator.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
@@ -21,22 +22,22 @@ namespace {
 // sampling and of the plant's nonlinearity at that amplitude; and both judge the scene's specs.
 TEST(AnalysisTest, CascadePredictionsMatchTheNonlinearRun) {
   const ScenarioConfig config = testing::LoadScene("maglev_cascade.yaml");
-  const nlohmann::json a = AnalyzeScenario(config);
-  ASSERT_TRUE(a["cascade"]["closed_loop_stable"]);
-  const auto& checks = a["specs"]["checks"];
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_TRUE(a.cascade && a.cascade->closed_loop_stable);
+  const std::vector<SpecCheck>& checks = a.specs.checks;
   const RunResult run = RunScenario(config);
   ASSERT_TRUE(run.metrics.settling_time_s);
   ASSERT_EQ(checks.size(), 2u);  // no tone injected: the attenuation specs are not judged
-  EXPECT_EQ(checks[0]["metric"], "settling_time_s");
-  EXPECT_EQ(checks[1]["metric"], "overshoot_pct");
-  EXPECT_NEAR(double(checks[1]["value"]), run.metrics.overshoot_pct, 2.0);
-  EXPECT_NEAR(double(checks[0]["value"]), *run.metrics.settling_time_s, 2e-3);
-  EXPECT_FALSE(checks[1]["passed"]);  // 43 % against < 37 %
-  EXPECT_EQ(a["specs"]["not_judged"].size(), 2u);
+  EXPECT_EQ(checks[0].name, "settling_time_s");
+  EXPECT_EQ(checks[1].name, "overshoot_pct");
+  EXPECT_NEAR(checks[1].value, run.metrics.overshoot_pct, 2.0);
+  EXPECT_NEAR(checks[0].value, *run.metrics.settling_time_s, 2e-3);
+  EXPECT_FALSE(checks[1].passed);  // 43 % against < 37 %
+  EXPECT_EQ(a.specs.not_judged.size(), 2u);
   // C2's integrator: no steady-state error.
-  EXPECT_NEAR(double(a["specs"]["steady_state_error_mm"]), 0.0, 1e-12);
+  EXPECT_NEAR(a.specs.values.steady_state_error, 0.0, 1e-15);
   std::printf("linear: overshoot %.2f %%, settling(2 %%) %.4f s; run: %.2f %%, %.4f s\n",
-              double(checks[1]["value"]), double(checks[0]["value"]), run.metrics.overshoot_pct,
+              checks[1].value, checks[0].value, run.metrics.overshoot_pct,
               *run.metrics.settling_time_s);
 }
 
@@ -45,16 +46,16 @@ TEST(AnalysisTest, CascadePredictionsMatchTheNonlinearRun) {
 TEST(AnalysisTest, AnalyzeAndRunJudgeTheScenesOwnSpecs) {
   const ScenarioConfig config =
       testing::LoadScene("maglev_cascade.yaml", {"metrics.specs.overshoot_pct=50"});
-  const nlohmann::json checks = AnalyzeScenario(config)["specs"]["checks"];
+  const std::vector<SpecCheck> checks = AnalyzeScenario(config).specs.checks;
   const RunResult run = RunScenario(config);
   ASSERT_EQ(checks.size(), run.metrics.checks.size());
   for (std::size_t i = 0; i < checks.size(); ++i) {
-    EXPECT_EQ(checks[i]["metric"], run.metrics.checks[i].name);
-    EXPECT_EQ(double(checks[i]["limit"]), run.metrics.checks[i].limit);
-    EXPECT_EQ(bool(checks[i]["passed"]), run.metrics.checks[i].passed) << checks[i]["metric"];
+    EXPECT_EQ(checks[i].name, run.metrics.checks[i].name);
+    EXPECT_EQ(checks[i].limit, run.metrics.checks[i].limit);
+    EXPECT_EQ(checks[i].passed, run.metrics.checks[i].passed) << checks[i].name;
   }
-  EXPECT_EQ(double(checks[1]["limit"]), 50.0);
-  EXPECT_TRUE(checks[1]["passed"]);  // 44.8 % predicted, 43.0 % run: both under 50
+  EXPECT_EQ(checks[1].limit, 50.0);
+  EXPECT_TRUE(checks[1].passed);  // 44.8 % predicted, 43.0 % run: both under 50
 }
 
 // The attenuation specs judged on the linear model at the scene's own tone agree with what the
@@ -74,46 +75,51 @@ TEST(AnalysisTest, ToneAttenuationOnTheLinearModelMatchesTheRun) {
   for (const Case& c : cases) {
     const ScenarioConfig config = testing::LoadScene(
         "maglev_cascade.yaml", {c.set, "simulation.duration_s=0.5", "metrics.late_window_s=0.2"});
-    const nlohmann::json checks = AnalyzeScenario(config)["specs"]["checks"];
+    const std::vector<SpecCheck> checks = AnalyzeScenario(config).specs.checks;
     const RunResult run = RunScenario(config);
     ASSERT_EQ(checks.size(), 3u) << c.metric;
-    EXPECT_EQ(checks[2]["metric"], c.metric);
-    const double predicted = checks[2]["value"];
-    const double measured = run.metrics.checks[2].value;
-    EXPECT_NEAR(predicted / measured, 1.0, c.tolerance) << c.metric;
-    EXPECT_EQ(bool(checks[2]["passed"]), run.metrics.checks[2].passed) << c.metric;
+    EXPECT_EQ(checks[2].name, c.metric);
+    EXPECT_NEAR(checks[2].value / run.metrics.checks[2].value, 1.0, c.tolerance) << c.metric;
+    EXPECT_EQ(checks[2].passed, run.metrics.checks[2].passed) << c.metric;
   }
 }
 
 TEST(AnalysisTest, MaglevStructuralAnswers) {
-  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("maglev_cascade.yaml"));
-  EXPECT_EQ(a["reachability_rank"], 3);
-  EXPECT_EQ(a["observability_rank"]["h"], 3);
-  EXPECT_EQ(a["observability_rank"]["i"], 1);
-  EXPECT_FALSE(a["velocity_feedback"]["can_stabilize"]);
-  EXPECT_NEAR(double(a["open_loop_poles"][0]["re"]), 7.6307606, 1e-6);
+  const Analysis a = AnalyzeScenario(testing::LoadScene("maglev_cascade.yaml"));
+  EXPECT_EQ(a.reachability_rank, 3);
+  ASSERT_EQ(a.observability_ranks.size(), 2u);
+  EXPECT_EQ(a.observability_ranks[0].sensor, "h");
+  EXPECT_EQ(a.observability_ranks[0].rank, 3);
+  EXPECT_EQ(a.observability_ranks[1].sensor, "i");
+  EXPECT_EQ(a.observability_ranks[1].rank, 1);
+  ASSERT_TRUE(a.velocity_feedback);
+  EXPECT_FALSE(a.velocity_feedback->can_stabilize);
+  EXPECT_NEAR(a.open_loop_poles[0].real(), 7.6307606, 1e-6);
   // The inner loop encircles -1 once, as its one unstable open-loop pole requires.
-  EXPECT_EQ(a["inner_loop"]["nyquist_encirclements"], 1);
-  EXPECT_EQ(a["inner_loop"]["open_loop_rhp_poles"], 1);
-  EXPECT_NEAR(double(a["inner_loop"]["stable_gain_bands"][0]["low"]), 0.7906, 1e-4);
+  ASSERT_TRUE(a.inner_loop);
+  EXPECT_EQ(a.inner_loop->nyquist_encirclements, 1);
+  EXPECT_EQ(a.inner_loop->open_loop_rhp_poles, 1);
+  EXPECT_NEAR(a.inner_loop->stable_gain_bands.at(0).low, 0.7906, 1e-4);
 }
 
 // The servo with the lab PID: the plant transfer function of docs/model.md and a stable loop.
 TEST(AnalysisTest, ServoPlantAndLoop) {
-  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("servo_pid.yaml"));
-  EXPECT_NEAR(double(a["plant"]["tf_rad_per_V"]["num"][0]), 0.10738, 1e-12);
-  EXPECT_NEAR(double(a["plant"]["tf_rad_per_V"]["den"][1]), 0.0115304644, 1e-12);
-  EXPECT_EQ(a["observability_rank"]["potentiometer"], 2);
-  EXPECT_TRUE(a["loop"]["closed_loop_stable"]);
-  EXPECT_EQ(a["loop"]["nyquist_encirclements"], 0);
-  ASSERT_EQ(a["loop"]["gain_crossovers"].size(), 1u);
-  EXPECT_GT(double(a["loop"]["gain_crossovers"][0]["phase_margin_deg"]), 0.0);
-}
-
-std::vector<std::complex<double>> ComplexList(const nlohmann::json& list) {
-  std::vector<std::complex<double>> out;
-  for (const auto& p : list) out.emplace_back(double(p["re"]), double(p["im"]));
-  return out;
+  const Analysis a = AnalyzeScenario(testing::LoadScene("servo_pid.yaml"));
+  EXPECT_NEAR(a.plant.model.num.at(0), 0.10738, 1e-12);
+  EXPECT_NEAR(a.plant.model.den.at(1), 0.0115304644, 1e-12);
+  ASSERT_EQ(a.observability_ranks.size(), 1u);
+  EXPECT_EQ(a.observability_ranks[0].rank, 2);
+  ASSERT_TRUE(a.loop);
+  EXPECT_TRUE(a.loop->closed_loop_stable);
+  EXPECT_EQ(a.loop->nyquist_encirclements, 0);
+  ASSERT_EQ(a.loop->margins.gain_crossovers.size(), 1u);
+  EXPECT_GT(a.loop->margins.gain_crossovers[0].margin, 0.0);
+  // The JSON edge carries the same numbers under unit-named keys.
+  const nlohmann::json j = ToJson(a);
+  EXPECT_EQ(double(j["plant"]["tf_rad_per_V"]["num"][0]), a.plant.model.num[0]);
+  EXPECT_EQ(double(j["loop"]["gain_crossovers"][0]["phase_margin_deg"]),
+            RadToDeg(a.loop->margins.gain_crossovers[0].margin));
+  EXPECT_EQ(j["observability_rank"]["potentiometer"], 2);
 }
 
 double Nearest(const std::vector<std::complex<double>>& set, std::complex<double> p) {
@@ -174,17 +180,18 @@ TEST(AnalysisTest, PredictedStepIsTheSmallStepRun) {
     sets.push_back("disturbance.type=none");
     sets.push_back("metrics.settling_band_pct=2");
     const ScenarioConfig config = testing::LoadScene(c.scene, sets);
-    const nlohmann::json step = AnalyzeScenario(config)["sampled_loop"]["predicted_step"];
+    const PredictedStep predicted = AnalyzeScenario(config).sampled.predicted_step;
     const RunResult run = RunScenario(config);
     ASSERT_TRUE(run.metrics.settling_time_s) << c.scene;
-    EXPECT_NEAR(double(step["overshoot_pct"]), run.metrics.overshoot_pct, c.overshoot_points)
+    ASSERT_TRUE(predicted.step.settling_time_s && predicted.step.rise_time_s) << c.scene;
+    EXPECT_NEAR(predicted.step.overshoot_pct, run.metrics.overshoot_pct, c.overshoot_points)
         << c.scene;
-    EXPECT_NEAR(double(step["settling_time_s"]), *run.metrics.settling_time_s, c.settling_s)
+    EXPECT_NEAR(*predicted.step.settling_time_s, *run.metrics.settling_time_s, c.settling_s)
         << c.scene;
-    EXPECT_NEAR(double(step["rise_time_s"]), *run.metrics.rise_time_s,
+    EXPECT_NEAR(*predicted.step.rise_time_s, *run.metrics.rise_time_s,
                 1.01 * config.time.control_period_s)
         << c.scene;
-    EXPECT_NEAR(double(step["final_value_per_unit_step"]), 1.0, 1e-9) << c.scene;
+    EXPECT_NEAR(predicted.final_value, 1.0, 1e-9) << c.scene;
   }
 }
 
@@ -193,36 +200,37 @@ TEST(AnalysisTest, PredictedStepIsTheSmallStepRun) {
 TEST(AnalysisTest, SampledClosedLoopPolesTwoWays) {
   for (const char* scene : {"servo_pid.yaml", "maglev_cascade.yaml"}) {
     const ScenarioConfig config = testing::LoadScene(scene);
-    const nlohmann::json a = AnalyzeScenario(config);
+    const Analysis a = AnalyzeScenario(config);
     const ScenarioLoop loop = LoopOf(config);
     const controllers::TransferFunction l =
         controllers::ToTransferFunction(*loop.sampled_open_loop);
     const auto roots = controllers::Roots(controllers::Add(l.den, l.num));
-    const auto reported = ComplexList(a["sampled_loop"]["closed_loop_z_poles"]);
+    const Poles& reported = a.sampled.z_poles;
     ASSERT_EQ(roots.size(), reported.size()) << scene;
     // The maglev's seven z-poles crowd within 0.4 of z = 1, where polynomial roots lose about
     // ten digits: 1e-5 there, 1e-9 for the servo.
     const double tolerance = config.plant == PlantKind::kServo ? 1e-9 : 1e-5;
     for (const auto& r : roots) EXPECT_LT(Nearest(reported, r), tolerance) << scene << " " << r;
-    EXPECT_TRUE(a["sampled_loop"]["closed_loop_stable"]);
+    EXPECT_TRUE(a.sampled.stable);
   }
 }
 
 // Separation principle in the sampled loop: with the nominal plant its poles are the
 // controller's (sampled) and the observer's, which sit exactly where they were placed.
 TEST(AnalysisTest, StateFeedbackObserverPolesAppearInTheSampledLoop) {
-  const nlohmann::json a = AnalyzeScenario(testing::LoadScene("servo_integral.yaml"));
-  const auto poles = ComplexList(a["sampled_loop"]["closed_loop_s_equivalents"]);
-  for (const auto& p : ComplexList(a["state_feedback"]["observer_poles"])) {
-    EXPECT_LT(Nearest(poles, p), 1e-6 * std::abs(p)) << p;
+  const Analysis a = AnalyzeScenario(testing::LoadScene("servo_integral.yaml"));
+  ASSERT_TRUE(a.state_feedback && a.state_feedback->design);
+  const StateFeedbackAnalysis& sf = *a.state_feedback;
+  ASSERT_FALSE(sf.observer_poles.empty());
+  for (const auto& p : sf.observer_poles) {
+    EXPECT_LT(Nearest(a.sampled.s_equivalents, p), 1e-6 * std::abs(p)) << p;
   }
   // The ideal-state continuous loop has the designed poles -2 sigma +- j w_d, -3 sigma.
-  const auto continuous = ComplexList(a["state_feedback"]["continuous_closed_loop_poles"]);
-  for (const auto& p : ComplexList(a["state_feedback"]["designed_poles"])) {
-    EXPECT_LT(Nearest(continuous, p), 1e-9 * std::abs(p)) << p;
+  for (const auto& p : sf.design->poles) {
+    EXPECT_LT(Nearest(sf.continuous_closed_loop_poles, p), 1e-9 * std::abs(p)) << p;
   }
-  EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["alpha"]), 1.0, 1e-12);
-  EXPECT_NEAR(double(a["state_feedback"]["steady_state"]["beta_per_V"]), 0.0, 1e-12);
+  EXPECT_NEAR(sf.steady_state.alpha, 1.0, 1e-12);
+  EXPECT_NEAR(sf.steady_state.beta, 0.0, 1e-12);
 }
 
 // --bode: the plant columns are the P(s) of docs/model.md = N k / (s (R J_eq s + N^2 k^2)) written
@@ -264,8 +272,9 @@ TEST(AnalysisTest, BodeTableIsThePlantAndTheLoop) {
       if (rows[i - 1][4] > 0.0 && rows[i][4] <= 0.0) crossover_phase = rows[i][5];
     }
   }
-  const nlohmann::json a = AnalyzeScenario(config);
-  const double margin = a["loop"]["gain_crossovers"][0]["phase_margin_deg"];
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_TRUE(a.loop && !a.loop->margins.gain_crossovers.empty());
+  const double margin = RadToDeg(a.loop->margins.gain_crossovers[0].margin);
   EXPECT_NEAR(crossover_phase, margin - 180.0, 1.0);  // one row of the log grid is ~0.3 deg
 }
 

@@ -1,0 +1,141 @@
+// `gearsim analyze`: the typed analysis as a report for a person.
+
+#include <fmt/format.h>
+
+#include "sim/analysis/analysis.h"
+#include "sim/core/units.h"
+
+namespace gearsim::sim {
+namespace {
+
+std::string PoleText(const Poles& poles) {
+  std::string out;
+  for (const auto& p : poles) {
+    out += p.imag() == 0.0 ? fmt::format("{:.5g}  ", p.real())
+                           : fmt::format("{:.5g}{:+.5g}j  ", p.real(), p.imag());
+  }
+  return out;
+}
+
+std::string MatrixText(const Eigen::MatrixXd& m) {
+  std::string out = "[";
+  for (int i = 0; i < m.rows(); ++i) {
+    out += i ? "; " : "";
+    for (int k = 0; k < m.cols(); ++k) out += fmt::format("{}{:.6g}", k ? ", " : "", m(i, k));
+  }
+  return out + "]";
+}
+
+std::string MarginText(const controllers::Margins& margins) {
+  std::string out;
+  for (const auto& c : margins.gain_crossovers) {
+    out += fmt::format("  gain crossover  {:.5g} rad/s, phase margin {:.4g} deg\n",
+                       c.frequency_rad_s, RadToDeg(c.margin));
+  }
+  for (const auto& c : margins.phase_crossovers) {
+    out += fmt::format("  phase crossover {:.5g} rad/s, gain margin {:.4g} ({:.3g} dB)\n",
+                       c.frequency_rad_s, c.margin, 20.0 * std::log10(c.margin));
+  }
+  return out;
+}
+
+std::string LoopText(const std::string& name, const LoopAnalysis& loop) {
+  std::string out = fmt::format("{}:\n", name) + MarginText(loop.margins);
+  out += fmt::format("  closed-loop poles {}\n  closed loop {}\n", PoleText(loop.closed_loop_poles),
+                     loop.closed_loop_stable ? "stable" : "UNSTABLE");
+  out += fmt::format(
+      "  Nyquist: {} counter-clockwise encirclement(s) of -1, {} open-loop RHP pole(s)\n",
+      loop.nyquist_encirclements, loop.open_loop_rhp_poles);
+  for (const auto& band : loop.stable_gain_bands) {
+    out +=
+        fmt::format("  stable for loop gain factors k in [{:.5g}, {:.5g}]\n", band.low, band.high);
+  }
+  return out;
+}
+
+std::string Seconds(const std::optional<double>& v) {
+  return v ? fmt::format("{:.4f} s", *v) : std::string("never");
+}
+
+}  // namespace
+
+std::string AnalysisReport(const Analysis& a) {
+  std::string out = fmt::format("analysis of {} ({})\n", a.scenario_file, a.plant_type);
+  if (a.plant.operating_point) {
+    out += fmt::format("operating point  h_eq = {:.6g} m, i_eq = {:.6g} A, V = {:.4g} V\n",
+                       a.plant.operating_point->gap_m, a.plant.operating_point->current_A,
+                       a.plant.operating_point->voltage_V);
+  }
+  out += fmt::format("analytic model   A = {}  B = {}\n", MatrixText(a.plant.a),
+                     MatrixText(a.plant.b));
+  out += fmt::format(
+      "numeric model    A = {}  B = {}\n  (the simulation, {}; largest difference from the "
+      "analytic model: A {:.3g}, B {:.3g} relative)\n",
+      MatrixText(a.numeric.measured.a), MatrixText(a.numeric.measured.b),
+      a.numeric.measured.operating_point, a.numeric.a_max_relative_difference,
+      a.numeric.b_max_relative_difference);
+  out += fmt::format("open-loop poles  {}\n", PoleText(a.open_loop_poles));
+  out += fmt::format("reachability rank {}\n", a.reachability_rank);
+  for (const ObservabilityRank& r : a.observability_ranks) {
+    out += fmt::format("observability rank with {}: {}\n", r.sensor, r.rank);
+  }
+  if (!a.observability_note.empty()) out += fmt::format("  ({})\n", a.observability_note);
+  if (a.velocity_feedback) {
+    out += fmt::format("velocity feedback v = K h' can stabilize it: {}\n  ({})\n",
+                       a.velocity_feedback->can_stabilize ? "yes" : "no", a.velocity_feedback->why);
+  }
+  if (a.loop) out += LoopText("loop", *a.loop);
+  if (a.inner_loop) out += LoopText("inner_loop", *a.inner_loop);
+  if (a.outer_loop) out += LoopText("outer_loop", *a.outer_loop);
+  const SampledLoopAnalysis& s = a.sampled;
+  out += fmt::format("sampled loop (as it runs, Ts = {:g} s):\n", s.period_s);
+  if (s.margins) out += MarginText(*s.margins);
+  out += fmt::format(
+      "  closed-loop z-poles: largest |z| = {:.6g}, {}\n  s-equivalents ln(z)/Ts: {}\n",
+      s.largest_z_pole_magnitude, s.stable ? "stable" : "UNSTABLE", PoleText(s.s_equivalents));
+  out += fmt::format(
+      "  predicted step (no saturation, no d): overshoot {:.3f} %, settling {} (band +-{:g} %), "
+      "rise {}\n",
+      s.predicted_step.step.overshoot_pct, Seconds(s.predicted_step.step.settling_time_s),
+      100.0 * s.band_fraction, Seconds(s.predicted_step.step.rise_time_s));
+  if (a.state_feedback) {
+    const StateFeedbackAnalysis& sf = *a.state_feedback;
+    out += fmt::format("state feedback: K = {}{}, estimator {}\n", MatrixText(sf.gain),
+                       sf.integral_gain ? fmt::format(", K_I = {:.6g}", *sf.integral_gain)
+                                        : fmt::format(", Nbar = {:.6g}", sf.reference_gain),
+                       sf.estimator);
+    if (!sf.observer_poles.empty())
+      out += fmt::format("  observer poles {}\n", PoleText(sf.observer_poles));
+    out += fmt::format("  continuous closed-loop poles (ideal state) {}\n",
+                       PoleText(sf.continuous_closed_loop_poles));
+    out += fmt::format("  steady state y_ss = {:.10g} r + {:.6g} d (d in V)\n",
+                       sf.steady_state.alpha, sf.steady_state.beta);
+  }
+  if (a.backlash) {
+    out += fmt::format("backlash limit cycle (describing function): {}\n", a.backlash->note);
+    if (a.backlash->available && a.backlash->cycles.empty())
+      out += "  no intersection: no cycle predicted\n";
+    for (const PredictedCycle& c : a.backlash->cycles) {
+      out += fmt::format("  {:.4g} Hz, load-angle first harmonic {:.4g} deg, gap {:.4g} deg ({})\n",
+                         c.frequency_Hz, RadToDeg(c.output_amplitude_rad),
+                         RadToDeg(c.gap_amplitude_rad), c.stable ? "attracting" : "repelling");
+    }
+  }
+  if (a.cascade) {
+    out += fmt::format("cascade closed loop: {}, poles {}\n",
+                       a.cascade->closed_loop_stable ? "stable" : "UNSTABLE",
+                       PoleText(a.cascade->closed_loop_poles));
+  }
+  if (!a.specs.checks.empty() || !a.specs.not_judged.empty()) {
+    out +=
+        "the scene's specs on the linear model (sampled, no saturation), as a run judges them:\n";
+  }
+  for (const SpecCheck& c : a.specs.checks) {
+    out += fmt::format("  spec {:<24} {:>10.4g} <= {:<8g} {}\n", c.name, c.value, c.limit,
+                       c.passed ? "met" : "NOT met");
+  }
+  for (const std::string& why : a.specs.not_judged) out += fmt::format("  not judged: {}\n", why);
+  return out;
+}
+
+}  // namespace gearsim::sim
