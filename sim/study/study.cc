@@ -18,8 +18,6 @@ namespace gearsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
-// Half peak-to-peak below this (deg of load angle) is rest.
-constexpr double kRestAmplitude_deg = 1e-4;
 
 // SplitMix64: a point's kick from the study's seed and the point's place, the same everywhere.
 std::uint64_t Mix(std::uint64_t x) {
@@ -38,33 +36,30 @@ double KickOf(const StudyOptions& o, std::size_t controller, std::size_t play) {
 }
 
 // What the study keeps of each run besides its metrics.
-nlohmann::json Measure(const ScenarioConfig& config, const RunResult& result, double window_s,
-                       const std::string& mesh) {
+StudyMeasurement Measure(const ScenarioConfig& config, const RunResult& result, double window_s,
+                         const std::string& mesh) {
   const std::vector<double>& t = result.recorder.times();
   const std::vector<double> y = result.recorder.Column("y_deg");
   const double window_start = config.time.duration_s - window_s;
-  const LimitCycle c = DetectLimitCycle(t, y, window_start, kRestAmplitude_deg);
-  nlohmann::json j;
-  j["limit_cycle"] = {{"found", c.found},
-                      {"verdict", c.verdict},
-                      {"amplitude_deg", c.amplitude},
-                      {"first_harmonic_deg", c.first_harmonic},
-                      {"period_s", c.period_s},
-                      {"cycles", c.cycles}};
+  StudyMeasurement m;
+  m.cycle = DetectLimitCycle(t, y, window_start, kRestAmplitude_deg);
   const std::vector<double> impacts = result.recorder.Column(mesh + ".impacts");
   const auto first = std::lower_bound(t.begin(), t.end(), window_start) - t.begin();
-  j["late_impacts"] = impacts.back() - impacts[first];
-  // The step response, every 2 ms from 50 ms before the step to 600 ms after.
+  m.late_impacts = impacts.back() - impacts[first];
   const double step = config.reference.step_time_s();
-  nlohmann::json trace = nlohmann::json::array();
   for (std::size_t i = 0; i < t.size(); i += 2) {
-    if (t[i] >= step - 0.05 && t[i] <= step + 0.6) trace.push_back({t[i] - step, y[i]});
+    if (t[i] >= step - 0.05 && t[i] <= step + 0.6) m.step_trace.push_back({t[i] - step, y[i]});
   }
-  j["step_trace"] = trace;
-  // The kick does not change the loop, so only the unkicked run carries the prediction.
-  if (config.servo.load_kick.speed_rad_s == 0.0)
-    j["prediction"] = ToJson(PredictBacklashCycle(config));
-  return j;
+  return m;
+}
+
+const models::MeshSpec& SweptMesh(const ScenarioConfig& config, const std::string& mesh) {
+  return mesh == "load_sensor" ? config.servo.train.load_sensor : config.servo.train.motor_load;
+}
+
+std::optional<double> OptionalNumber(const nlohmann::json& object, const char* key) {
+  if (!object.contains(key) || !object[key].is_number()) return std::nullopt;
+  return object[key].get<double>();
 }
 
 struct ControllerPlan {
@@ -115,21 +110,54 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
   return plan;
 }
 
-double CycleAmplitude(const nlohmann::json& run) {
-  if (!run.contains("extra")) return 0.0;
-  const nlohmann::json& c = run["extra"]["limit_cycle"];
-  return c["found"] ? c["amplitude_deg"].get<double>() : 0.0;
+double CycleAmplitude(const StudyRun& run) {
+  return run.hunts() ? run.measured->cycle.amplitude : 0.0;
 }
 
-double SettlingOrWorst(const nlohmann::json& run) {
-  if (!run.contains("metrics") || !run["metrics"].contains("settling_time_s") ||
-      run["metrics"]["settling_time_s"].is_null()) {
-    return 1e300;
-  }
-  return run["metrics"]["settling_time_s"];
-}
+double SettlingOrWorst(const StudyRun& run) { return run.settling_time_s.value_or(1e300); }
 
 }  // namespace
+
+nlohmann::json ToJson(const StudyMeasurement& m) {
+  const LimitCycle& c = m.cycle;
+  return {{"limit_cycle",
+           {{"found", c.found},
+            {"verdict", c.verdict},
+            {"amplitude_deg", c.amplitude},
+            {"first_harmonic_deg", c.first_harmonic},
+            {"period_s", c.period_s},
+            {"cycles", c.cycles}}},
+          {"late_impacts", m.late_impacts},
+          {"step_trace", m.step_trace}};
+}
+
+StudyRun StudyRunFromResult(const nlohmann::json& r) {
+  StudyRun run;
+  run.status = r.value("status", "");
+  run.reason = r.value("reason", "");
+  if (r.contains("metrics")) {
+    const nlohmann::json& m = r["metrics"];
+    run.settling_time_s = OptionalNumber(m, "settling_time_s");
+    run.overshoot_pct = OptionalNumber(m, "overshoot_pct");
+    run.steady_state_error_deg = OptionalNumber(m, "steady_state_error_deg");
+    run.iae = OptionalNumber(m, "iae");
+  }
+  if (r.contains("extra")) {
+    const nlohmann::json& e = r["extra"];
+    const nlohmann::json& c = e.at("limit_cycle");
+    StudyMeasurement m;
+    m.cycle.found = c.at("found");
+    m.cycle.verdict = c.at("verdict");
+    m.cycle.amplitude = c.at("amplitude_deg");
+    m.cycle.first_harmonic = c.at("first_harmonic_deg");
+    m.cycle.period_s = c.at("period_s");
+    m.cycle.cycles = c.at("cycles");
+    m.late_impacts = e.at("late_impacts");
+    m.step_trace = e.at("step_trace").get<std::vector<std::array<double, 2>>>();
+    run.measured = m;
+  }
+  return run;
+}
 
 std::vector<double> ParsePlayRange(const std::string& text) {
   double start = 0.0, stop = 0.0, step = 0.0;
@@ -173,7 +201,7 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     batch.out = o.out / "runs" / plan.name;
     batch.jobs = o.jobs;
     batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
-      return Measure(config, run, o.window_s, o.mesh);
+      return ToJson(Measure(config, run, o.window_s, o.mesh));
     };
     RunBatch(plan.sweep, batch);
     const std::vector<nlohmann::json> runs = ReadBatchResults(batch.out);
@@ -182,10 +210,13 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
       row.controller = plan.name;
       row.scene = plan.scene;
       row.play_deg = o.play_deg[i];
-      row.nominal = runs[2 * i];
-      row.perturbed = runs[2 * i + 1];
+      row.nominal = StudyRunFromResult(runs[2 * i]);
+      row.perturbed = StudyRunFromResult(runs[2 * i + 1]);
       row.kick_deg_s = plan.kicks[i];
-      if (row.nominal.contains("extra")) row.prediction = row.nominal["extra"]["prediction"];
+      // The kick does not change the loop: one prediction per play, from the point as it ran.
+      const ScenarioConfig config = LoadScenario(plan.scene, plan.sweep.points[2 * i].overrides);
+      row.mesh = SweptMesh(config, o.mesh);
+      row.prediction = PredictBacklashCycle(config);
       result.rows.push_back(row);
     }
   }

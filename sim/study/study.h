@@ -4,13 +4,21 @@
 // cycle can coexist with a rest state), limit cycles measured in the late window and set next to
 // the describing function's prediction. The report folder is written by WriteStudyReport.
 
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "models/gear_train.h"
+#include "sim/analysis/backlash_prediction.h"
+#include "sim/study/limit_cycle.h"
+
 namespace gearsim::sim {
+
+/// Half peak-to-peak below this (deg of load angle) is rest, not a limit cycle.
+inline constexpr double kRestAmplitude_deg = 1e-4;
 
 struct StudyOptions {
   std::vector<std::string> scenes;  // one per controller
@@ -29,15 +37,40 @@ struct StudyOptions {
 /// "start:stop:step" (inclusive, e.g. 0:2:0.1) as values start + i step; throws ConfigError.
 std::vector<double> ParsePlayRange(const std::string& text);
 
+/// What the study measures in each finished run, besides its metrics (computed in the batch
+/// worker, stored under "extra" in the point's result file). Load angles in deg.
+struct StudyMeasurement {
+  LimitCycle cycle;         // in the late window; amplitude and first harmonic in deg
+  double late_impacts = 0;  // motor-load (or swept mesh) impacts in the late window
+  /// The step response every 2 ms from 50 ms before the step to 600 ms after: (t - t_step in s,
+  /// load angle in deg).
+  std::vector<std::array<double, 2>> step_trace;
+};
+
+/// One run of the study as its batch result file records it.
+struct StudyRun {
+  std::string status;  // ok, spec_failed, diverged, error
+  std::string reason;
+  std::optional<double> settling_time_s, overshoot_pct, steady_state_error_deg, iae;
+  std::optional<StudyMeasurement> measured;  // empty when the run did not finish
+
+  bool hunts() const { return measured && measured->cycle.found; }
+};
+
 /// One play value of one controller: the two runs and the prediction.
 struct StudyRow {
   std::string controller;  // the scene's name
   std::string scene;
   double play_deg = 0.0;
-  nlohmann::json nominal, perturbed;  // batch result files (status, metrics, extra)
+  models::MeshSpec mesh;  // the swept mesh as it ran (law, restitution, stiffness)
+  StudyRun nominal, perturbed;
   double kick_deg_s = 0.0;
-  nlohmann::json prediction;  // BacklashDocument
+  BacklashPrediction prediction;
 };
+
+/// The batch result file's JSON and back, the edge of the typed study rows.
+nlohmann::json ToJson(const StudyMeasurement& measurement);
+StudyRun StudyRunFromResult(const nlohmann::json& result_file);
 
 struct StudyResult {
   std::vector<StudyRow> rows;  // controller by controller, play ascending

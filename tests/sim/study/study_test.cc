@@ -80,6 +80,27 @@ TEST(StudyTest, ExportsTheWorstCaseVideo) {
       std::string::npos);
 }
 
+// Every conclusion of a report comes from its own sweep: with elastic impacts (e = 0.5) the report
+// names that restitution and does not explain a disagreement by plastic impacts.
+TEST(StudyTest, ConclusionsComeFromTheSweepThatRan) {
+  const testing::ScratchDir scratch;
+  const fs::path out = scratch / "study";
+  const std::string command = fmt::format(
+      "cd {} && {} study backlash --controllers integral --play-deg 1:1:1 -j 2 "
+      "--set simulation.duration_s=2.5 --set plant.meshes.motor_load.restitution=0.5 "
+      "--window-s 1 --out {} > /dev/null 2>&1",
+      GEARSIM_SOURCE_DIR, GEARSIM_CLI, out.string());
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string report = testing::ReadFile(out / "report.md");
+  ASSERT_NE(report.find("## servo_integral"), std::string::npos) << report;
+  // The DF misses this cycle too (its rigid limit ignores restitution): the report says so, with
+  // the restitution that ran.
+  EXPECT_NE(report.find("Where they disagree"), std::string::npos) << report;
+  EXPECT_NE(report.find("restitution e = 0.5"), std::string::npos) << report;
+  EXPECT_EQ(report.find("plastic"), std::string::npos) << report;
+  EXPECT_EQ(report.find("e = 0)"), std::string::npos) << report;
+}
+
 TEST(StudyTest, BadOptionsFailCleanly) {
   const testing::ScratchDir scratch;
   const std::string command =
