@@ -31,6 +31,11 @@ SylvesterPlacement PlaceBySylvester(const Eigen::MatrixXd& a, const Eigen::Vecto
 double ReferenceGain(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                      const Eigen::RowVectorXd& c, const Eigen::RowVectorXd& k);
 
+/// The damping of the dominant poles when a design does not say (the lab's xi).
+inline constexpr double kDefaultDominantDamping = 0.6;
+/// Observer poles are this many times the slowest closed-loop poles when not given.
+inline constexpr double kDefaultObserverSpeedup = 5.0;
+
 /// Dominant poles from a settling time and damping (docs/model.md): sigma = 3 / t_s,
 /// p = -sigma +- j sigma sqrt(1 - xi^2) / xi.
 std::vector<std::complex<double>> DominantPoles(double settling_time_s, double damping);

@@ -145,7 +145,7 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
 DesignOutcome DesignStateFeedback(const ScenarioConfig& base, const DesignRequest& r) {
   const bool integral = r.kind == DesignKind::kIntegral;
   const controllers::StateSpace model = DescriptorOf(base).LoopModel(base);
-  const double xi = r.damping.value_or(0.6);
+  const double xi = r.damping.value_or(controllers::kDefaultDominantDamping);
   Demand(xi > 0.0 && xi < 1.0, "--damping", fmt::format("in (0, 1), got {}", xi));
   Demand(r.observer_speedup > 0.0, "--observer-speedup", "> 0");
   controllers::StateFeedbackDesign d;

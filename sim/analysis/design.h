@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "controllers/pole_placement.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -28,8 +29,8 @@ struct DesignRequest {
   /// PID: factors on kp, ki, kd after the design (the lab's manual retuning was 9, 10, 4.5).
   double retune_kp = 1.0, retune_ki = 1.0, retune_kd = 1.0;
   std::optional<double> derivative_filter_s;  // PID: tau_L instead of alpha / w_a_min
-  double observer_speedup = 5.0;              // place, integral
-  double settling_band_pct = 0.0;             // 0: 1 % for the PID, 5 % for state feedback
+  double observer_speedup = controllers::kDefaultObserverSpeedup;  // place, integral
+  double settling_band_pct = 0.0;  // 0: 1 % for the PID, 5 % for state feedback
 };
 
 struct DesignOutcome {

@@ -81,7 +81,7 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
     YamlMap spec = map.Map("design");
     const double settling_s = spec.Number("settling_time_s", std::nullopt);
     spec.Require(settling_s > 0.0, "settling_time_s", "> 0", settling_s);
-    const double damping = spec.Number("damping", 0.6);
+    const double damping = spec.Number("damping", controllers::kDefaultDominantDamping);
     spec.Require(damping > 0.0 && damping < 1.0, "damping", "in (0, 1)", damping);
     spec.Finish();
     controllers::StateFeedbackDesign design;
@@ -130,7 +130,7 @@ void ReadEstimator(YamlMap map, ControllerConfig& c) {
                  : type == "filtered_derivative" ? controllers::Estimator::kFilteredDerivative
                                                  : controllers::Estimator::kObserver;
   sf.derivative_filter_s = map.Number("derivative_filter_s", 2e-3);
-  const double speedup = map.Number("speedup", 5.0);
+  const double speedup = map.Number("speedup", controllers::kDefaultObserverSpeedup);
   map.Require(speedup > 0.0, "speedup", "> 0", speedup);
   const std::vector<double> re = map.NumberList("poles_re", true);
   const std::vector<double> im = map.NumberList("poles_im", true);

@@ -145,25 +145,27 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   models::ServoParams& servo = reading.nominal;
 
   YamlMap motor = plant.Map("motor");
-  servo.motor.resistance_ohm = motor.Number("resistance_ohm", 2.6);
+  servo.motor.resistance_ohm = motor.Number("resistance_ohm", servo.motor.resistance_ohm);
   motor.Require(servo.motor.resistance_ohm > 0.0, "resistance_ohm", "> 0",
                 servo.motor.resistance_ohm);
-  servo.motor.inductance_H = motor.Number("inductance_H", 0.0);
+  servo.motor.inductance_H = motor.Number("inductance_H", servo.motor.inductance_H);
   motor.Require(servo.motor.inductance_H >= 0.0, "inductance_H", ">= 0", servo.motor.inductance_H);
-  servo.motor.torque_constant_Nm_per_A = motor.Number("torque_constant_Nm_per_A", 7.67e-3);
+  servo.motor.torque_constant_Nm_per_A =
+      motor.Number("torque_constant_Nm_per_A", servo.motor.torque_constant_Nm_per_A);
   motor.Require(servo.motor.torque_constant_Nm_per_A > 0.0, "torque_constant_Nm_per_A", "> 0",
                 servo.motor.torque_constant_Nm_per_A);
   models::GearTrainParams& train = servo.train;
-  train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", 3.87e-7);
+  train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", train.rotor_inertia_kg_m2);
   motor.Require(train.rotor_inertia_kg_m2 > 0.0, "rotor_inertia_kg_m2", "> 0",
                 train.rotor_inertia_kg_m2);
-  train.rotor_friction_Nm_s_per_rad = motor.Number("friction_Nm_s_per_rad", 0.0);
+  train.rotor_friction_Nm_s_per_rad =
+      motor.Number("friction_Nm_s_per_rad", train.rotor_friction_Nm_s_per_rad);
   motor.Require(train.rotor_friction_Nm_s_per_rad >= 0.0, "friction_Nm_s_per_rad", ">= 0",
                 train.rotor_friction_Nm_s_per_rad);
   motor.Finish();
 
   YamlMap gearhead = plant.Map("gearhead");
-  train.gearhead_ratio = gearhead.Number("ratio", 14.0);
+  train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio);
   gearhead.Require(train.gearhead_ratio > 0.0, "ratio", "> 0", train.gearhead_ratio);
   train.gearhead = ReadMesh(gearhead);  // the same keys as a mesh, plus ratio
 
@@ -177,10 +179,11 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
       plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
   train.inertia_mode =
       mode == "per_wheel" ? models::InertiaMode::kPerWheel : models::InertiaMode::kReflectedTotal;
-  train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", 3.42e-5);
+  train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", train.load_axis_inertia_kg_m2);
   plant.Require(train.load_axis_inertia_kg_m2 > 0.0, "load_inertia_kg_m2", "> 0",
                 train.load_axis_inertia_kg_m2);
-  train.load_friction_Nm_s_per_rad = plant.Number("load_friction_Nm_s_per_rad", 0.0);
+  train.load_friction_Nm_s_per_rad =
+      plant.Number("load_friction_Nm_s_per_rad", train.load_friction_Nm_s_per_rad);
   plant.Require(train.load_friction_Nm_s_per_rad >= 0.0, "load_friction_Nm_s_per_rad", ">= 0",
                 train.load_friction_Nm_s_per_rad);
   train.solver_iterations = plant.Integer("solver_iterations", train.solver_iterations);
@@ -191,17 +194,17 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   meshes.Finish();
 
   YamlMap sensor = plant.Map("sensor");
-  servo.sensor.gain_V_per_rad =
-      sensor.Number("gain_V_per_rad", models::kLabPotentiometerGain_V_per_rad);
-  servo.sensor.adc_bits = sensor.Integer("adc_bits", 0);
-  servo.sensor.adc_range_V = sensor.Number("adc_range_V", 5.0);
-  servo.sensor.noise_std_V = sensor.Number("noise_std_V", 0.0);
-  servo.sensor.seed = static_cast<std::uint64_t>(sensor.Integer("seed", 1));
+  servo.sensor.gain_V_per_rad = sensor.Number("gain_V_per_rad", servo.sensor.gain_V_per_rad);
+  servo.sensor.adc_bits = sensor.Integer("adc_bits", servo.sensor.adc_bits);
+  servo.sensor.adc_range_V = sensor.Number("adc_range_V", servo.sensor.adc_range_V);
+  servo.sensor.noise_std_V = sensor.Number("noise_std_V", servo.sensor.noise_std_V);
+  servo.sensor.seed =
+      static_cast<std::uint64_t>(sensor.Integer("seed", static_cast<int>(servo.sensor.seed)));
   ValidateAt(sensor, [&] { servo.sensor.Validate(); });
   sensor.Finish();
 
   YamlMap amplifier = plant.Map("amplifier");
-  servo.amplifier_limit_V = amplifier.Number("limit_V", 5.0);
+  servo.amplifier_limit_V = amplifier.Number("limit_V", servo.amplifier_limit_V);
   amplifier.Require(servo.amplifier_limit_V > 0.0, "limit_V", "> 0", servo.amplifier_limit_V);
   amplifier.Finish();
 
@@ -270,7 +273,8 @@ models::MaglevParams ReadMaglev(YamlMap plant) {
     sensor.Require(p.sensor_noise.cutoff_Hz > 0.0, "cutoff_Hz", "> 0 for band-limited noise",
                    p.sensor_noise.cutoff_Hz);
   }
-  p.sensor_noise.seed = static_cast<std::uint64_t>(sensor.Integer("seed", 1));
+  p.sensor_noise.seed =
+      static_cast<std::uint64_t>(sensor.Integer("seed", static_cast<int>(p.sensor_noise.seed)));
   sensor.Finish();
   YamlMap initial = plant.Map("initial");
   const auto offset = initial.Length("offset");
