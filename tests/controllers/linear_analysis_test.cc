@@ -96,7 +96,7 @@ TEST(LinearAnalysisTest, VelocityFeedbackCannotStabilizeTheMaglev) {
 }
 
 // The inner loop C1 P (C1 = -20 (1 + 0.05 s)/(1 + 0.002 s)): stable for a scalar gain k in one
-// band, the same one tests/sim/maglev_loop_test.cc finds with its own Routh code.
+// band, the same one tests/sim/run/maglev_loop_test.cc finds with its own Routh code.
 TEST(LinearAnalysisTest, StableGainBandOfTheMaglevInnerLoop) {
   const models::MaglevLinearModel m = models::LinearizeMaglev(models::MaglevParams{});
   const Polynomial plant_den = Multiply({1.0, 100.0}, {1.0, 0.5, -m.a(1, 0)});
