@@ -9,12 +9,12 @@
 // Standalone on purpose: it must not share code with what it checks.
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -54,17 +54,38 @@ std::string TargetOf(const Stage& stage) {
   return "gearsim_" + fs::path(stage.folder).filename().string();
 }
 
+// Every gearsim_<name> token of a CMakeLists.txt. (Parsed by hand: std::regex trips GCC 12's
+// -Wmaybe-uninitialized under the sanitizers.)
 std::set<std::string> LinkedTargets(const fs::path& cmake_file) {
   std::set<std::string> targets;
   std::ifstream in(cmake_file);
-  const std::regex target(R"(gearsim_[a-z_]+)");
+  const std::string prefix = "gearsim_";
   for (std::string line; std::getline(in, line);) {
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), target);
-         it != std::sregex_iterator(); ++it) {
-      targets.insert(it->str());
+    for (std::size_t at = line.find(prefix); at != std::string::npos;
+         at = line.find(prefix, at + 1)) {
+      std::size_t end = at + prefix.size();
+      while (end < line.size() &&
+             (std::islower(static_cast<unsigned char>(line[end])) || line[end] == '_')) {
+        ++end;
+      }
+      targets.insert(line.substr(at, end - at));
     }
   }
   return targets;
+}
+
+// The path of a line's #include "...", if it has one (system includes <...> are not ours).
+std::optional<std::string> QuotedInclude(const std::string& line) {
+  std::size_t i = line.find_first_not_of(" \t");
+  if (i == std::string::npos || line[i] != '#') return std::nullopt;
+  i = line.find_first_not_of(" \t", i + 1);
+  const std::string keyword = "include";
+  if (i == std::string::npos || line.compare(i, keyword.size(), keyword) != 0) return std::nullopt;
+  i = line.find_first_not_of(" \t", i + keyword.size());
+  if (i == std::string::npos || line[i] != '"') return std::nullopt;
+  const std::size_t end = line.find('"', i + 1);
+  if (end == std::string::npos) return std::nullopt;
+  return line.substr(i + 1, end - i - 1);
 }
 
 }  // namespace
@@ -76,7 +97,6 @@ int main(int argc, char** argv) {
   }
   const fs::path root = argv[1];
   const std::vector<Stage> stages = ParseLevels(argc, argv);
-  const std::regex include(R"(^\s*#\s*include\s*"([^"]+)\")");
   int violations = 0, files = 0, includes = 0;
   // Stage folder -> the stages its files include, with one place each for the message.
   std::map<std::string, std::map<std::string, std::string>> used;
@@ -107,10 +127,10 @@ int main(int argc, char** argv) {
     int number = 0;
     for (std::string line; std::getline(in, line);) {
       ++number;
-      std::smatch m;
-      if (!std::regex_search(line, m, include)) continue;
+      const std::optional<std::string> included = QuotedInclude(line);
+      if (!included) continue;
       ++includes;
-      const std::string target = m[1];
+      const std::string target = *included;
       const std::string where = relative + ":" + std::to_string(number);
       const std::optional<Stage> theirs = StageOf(stages, target);
       if (!theirs) {
