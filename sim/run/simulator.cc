@@ -30,11 +30,10 @@ std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& co
 }
 
 Simulator::Simulator(const ScenarioConfig& config)
-    : config_(config), units_(UnitsOf(config.plant)) {
-  const PlantDescriptor& descriptor = DescriptorOf(config_);
-  plant_ = descriptor.MakePlant(config_);
+    : config_(config), descriptor_(DescriptorOf(config)), units_(descriptor_.units()) {
+  plant_ = descriptor_.MakePlant(config_);
   maglev_ = dynamic_cast<const models::MaglevBall*>(plant_.get());
-  measurement_.resize(descriptor.measurements());
+  measurement_.resize(descriptor_.measurements());
   controller_ = MakeController(config_);
   // A controller that asks for more than one measurement gets the plant's true state.
   controller_input_.resize(controller_->dims().measurements);
@@ -49,9 +48,7 @@ const std::vector<models::MaglevEvent>& Simulator::events() const {
   return maglev_ ? maglev_->events() : kNone;
 }
 
-double Simulator::LoopOutput() const {
-  return DescriptorOf(config_).LoopOutput(config_, measurement_);
-}
+double Simulator::LoopOutput() const { return descriptor_.LoopOutput(config_, measurement_); }
 
 void Simulator::Run() {
   const TimeConfig& time = config_.time;

@@ -9,6 +9,7 @@
 #include "models/maglev_ball.h"
 #include "models/plant.h"
 #include "sim/run/recorder.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -43,6 +44,7 @@ class Simulator {
 
   const ScenarioConfig config_;  // a copy: the simulator may outlive the caller's config
   std::unique_ptr<models::Plant> plant_;
+  const PlantDescriptor& descriptor_;           // what differs between the plants
   const models::MaglevBall* maglev_ = nullptr;  // plant_ when it is the maglev
   std::unique_ptr<controllers::Controller> controller_;
   Recorder recorder_;
