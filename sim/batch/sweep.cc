@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numeric>
 #include <random>
-#include <sstream>
 
 #include "sim/core/errors.h"
+#include "sim/core/files.h"
 #include "sim/core/units.h"
 #include "sim/scenario/scenario_loader.h"
 #include "sim/scenario/yaml_reader.h"
@@ -144,11 +143,11 @@ std::vector<Axis> ReadMonteCarlo(YamlMap map) {
 }
 
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "(file)", "cannot open the sweep file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  try {
+    return ReadInputFile(path);
+  } catch (const InputFileError& e) {
+    throw ConfigError(path, "(file)", std::string("the sweep file ") + e.what());
+  }
 }
 
 }  // namespace

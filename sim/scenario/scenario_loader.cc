@@ -5,12 +5,12 @@
 #include <cmath>
 #include <complex>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "models/servo_linear_model.h"
 #include "sim/core/errors.h"
+#include "sim/core/files.h"
 #include "sim/core/units.h"
 #include "sim/scenario/controller_loader.h"
 #include "sim/scenario/loop_model.h"
@@ -484,14 +484,6 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file) {
   }
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 constexpr int kMaxExtendsDepth = 8;
 
 // A scene may start from another: `extends: other.yaml` (relative to the scene's own folder).
@@ -513,9 +505,9 @@ YAML::Node ResolveExtends(const YAML::Node& root, const std::string& file, YamlS
       (std::filesystem::path(file).parent_path() / extends.Scalar()).lexically_normal().string();
   std::string text;
   try {
-    text = ReadText(base_file);
-  } catch (const std::runtime_error&) {
-    throw ConfigError(location, "extends", fmt::format("cannot open '{}'", base_file));
+    text = ReadInputFile(base_file);
+  } catch (const InputFileError& e) {
+    throw ConfigError(location, "extends", fmt::format("'{}' {}", base_file, e.what()));
   }
   YAML::Node base = ResolveExtends(ParseYaml(text, base_file), base_file, source, depth + 1);
   if (!base.IsMap()) throw ConfigError(base_file, "(top level)", "expected a mapping");
@@ -584,9 +576,9 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
 ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::string text;
   try {
-    text = ReadText(path);
-  } catch (const std::runtime_error&) {
-    throw ConfigError(path, "(file)", "cannot open the scenario file");
+    text = ReadInputFile(path);
+  } catch (const InputFileError& e) {
+    throw ConfigError(path, "(file)", std::string("the scenario file ") + e.what());
   }
   return LoadScenarioText(text, path, overrides);
 }

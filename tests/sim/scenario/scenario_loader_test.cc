@@ -1,6 +1,7 @@
 #include "sim/scenario/scenario_loader.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <complex>
 #include <filesystem>
@@ -8,7 +9,9 @@
 #include <set>
 #include <sstream>
 
+#include "sim/batch/sweep.h"
 #include "sim/core/errors.h"
+#include "sim/core/files.h"
 #include "sim/core/units.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
@@ -154,6 +157,59 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
         << key << " is not in scenes/README.md";
   }
   EXPECT_GT(keys.size(), 50u);
+}
+
+}  // namespace
+}  // namespace gearsim::sim
+
+namespace gearsim::sim {
+namespace {
+
+std::string LoadError(const std::string& path) {
+  try {
+    LoadScenario(path, {});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+// Only regular files of at most 4 MiB are read, as scenes, sweeps and extends targets: a FIFO
+// or a device would be read forever (and a FIFO with no writer would block on open), a folder
+// is not a file.
+TEST(ScenarioLoaderTest, ReadsOnlyRegularFilesOfBoundedSize) {
+  const testing::ScratchDir scratch;
+  const std::string fifo = (scratch / "fifo.yaml").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string large = (scratch / "large.yaml").string();
+  {
+    std::ofstream out(large, std::ios::binary);
+    out << "name: x\n" << std::string(kMaxInputFileBytes, '#');
+  }
+  const std::string not_regular = "is not a regular file (a FIFO, a device or a folder)";
+  EXPECT_EQ(LoadError(fifo), fifo + ": (file): the scenario file " + not_regular);
+  EXPECT_EQ(LoadError("/dev/zero"), "/dev/zero: (file): the scenario file " + not_regular);
+  EXPECT_EQ(LoadError(scratch.path().string()),
+            scratch.path().string() + ": (file): the scenario file " + not_regular);
+  EXPECT_EQ(LoadError(large), large +
+                                  ": (file): the scenario file is larger than the 4 MiB that input "
+                                  "files may have");
+  EXPECT_EQ(LoadError((scratch / "missing.yaml").string()),
+            (scratch / "missing.yaml").string() + ": (file): the scenario file cannot be opened");
+  // The same for a base scene named by extends, with the place of the extends key.
+  const std::string scene = (scratch / "scene.yaml").string();
+  {
+    std::ofstream out(scene);
+    out << "name: x\nextends: /dev/zero\n";
+  }
+  EXPECT_EQ(LoadError(scene), scene + ":2:10: extends: '/dev/zero' " + not_regular);
+  // And for a sweep file.
+  try {
+    LoadSweep(fifo);
+    ADD_FAILURE() << "a FIFO loaded as a sweep";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), fifo + ": (file): the sweep file " + not_regular);
+  }
 }
 
 }  // namespace
