@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libbullet-dev libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libutfcpp-dev  # UTF-8 validation of every text that reaches a result file
   googletest libgtest-dev libbenchmark-dev
   octave octave-control  # the independent cross-check of the linear analysis (tests/octave)
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev

@@ -5,13 +5,16 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <random>
 
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/scenario/scenario_loader.h"
+#include "sim/scenario/yaml_document.h"
 #include "sim/scenario/yaml_reader.h"
 
 namespace gearsim::sim {
@@ -183,13 +186,7 @@ double InverseNormalCdf(double p) {
 }
 
 Sweep LoadSweepText(const std::string& text, const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}:{}", file, e.mark.line + 1, e.mark.column + 1),
-                      "YAML syntax", e.msg);
-  }
+  const YAML::Node root = ParseYamlDocument(text, {file, true});
   YamlSource source;
   source.Attribute("", {file, true});
   YamlMap top(root, "", source);
@@ -199,6 +196,7 @@ Sweep LoadSweepText(const std::string& text, const std::string& file) {
   const std::string base = top.Text("base", std::nullopt);
   const std::string base_location = top.LocationOf("base");
   sweep.base_scene = (std::filesystem::path(file).parent_path() / base).lexically_normal().string();
+  RequireText(sweep.base_scene, "base");
   // The grid: axes in order, each a key or a zip group.
   std::vector<std::vector<Axis>> grid;
   for (YamlMap& axis : top.MapList("axes")) grid.push_back(ReadGridAxis(axis));
@@ -206,8 +204,18 @@ Sweep LoadSweepText(const std::string& text, const std::string& file) {
   if (grid.empty()) top.Fail("axes", "missing; expected axes and/or monte_carlo");
   top.Finish();
   std::size_t total = 1;
+  std::map<std::string, std::string> axis_at;  // key -> the location of its axis
   for (const auto& group : grid) {
-    for (const Axis& a : group) sweep.keys.push_back(a.key);
+    for (const Axis& a : group) {
+      const auto [first, fresh] = axis_at.emplace(a.key, a.location);
+      if (!fresh) {
+        throw ConfigError(a.location, a.key,
+                          fmt::format("varied by two axes (the first at {}); a key may have one "
+                                      "axis (zip keys that move together)",
+                                      first->second));
+      }
+      sweep.keys.push_back(a.key);
+    }
     total *= group[0].values.size();
     if (total > 10000000) top.Fail("axes", "more than 10 million points");
   }
@@ -246,6 +254,9 @@ Sweep LoadSweepText(const std::string& text, const std::string& file) {
   return sweep;
 }
 
-Sweep LoadSweep(const std::string& path) { return LoadSweepText(ReadText(path), path); }
+Sweep LoadSweep(const std::string& path) {
+  RequireText(path, "(sweep file name)");
+  return LoadSweepText(ReadText(path), path);
+}
 
 }  // namespace gearsim::sim

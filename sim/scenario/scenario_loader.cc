@@ -11,9 +11,11 @@
 #include "models/servo_linear_model.h"
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/scenario/controller_loader.h"
 #include "sim/scenario/loop_model.h"
+#include "sim/scenario/yaml_document.h"
 #include "sim/scenario/yaml_reader.h"
 
 namespace gearsim::sim {
@@ -24,22 +26,27 @@ using models::GearSpec;
 using models::MeshSpec;
 
 void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source) {
+  RequireText(text, "--set");
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0) {
     throw ConfigError("--set " + text, text,
                       "expected key=value, e.g. plant.meshes.motor_load.backlash_deg=1");
   }
   const std::string path = text.substr(0, equals);
-  YAML::Node value;
-  try {
-    value = YAML::Load(text.substr(equals + 1));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("--set " + text, path, std::string("value is not valid YAML: ") + e.msg);
-  }
+  const YamlOrigin origin{"--set " + text, false};
+  const YAML::Node value = ParseYamlDocument(text.substr(equals + 1), origin, path);
   // Walk with fresh handles: assigning to a yaml-cpp node handle would rebind, not set.
   std::vector<std::string> keys;
   std::stringstream stream(path);
-  for (std::string key; std::getline(stream, key, '.');) keys.push_back(key);
+  for (std::string key; std::getline(stream, key, '.');) {
+    if (key.empty()) {
+      throw ConfigError(origin.label, path, "a key path must not have an empty part ('a..b')");
+    }
+    keys.push_back(key);
+  }
+  if (path.back() == '.') {
+    throw ConfigError(origin.label, path, "a key path must not end with '.'");
+  }
   std::vector<YAML::Node> chain = {root};
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node next = chain.back()[keys[i]];
@@ -49,7 +56,7 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
     chain.push_back(next);
   }
   chain.back()[keys.back()] = value;
-  source.Attribute(path, {"--set " + text, false});
+  source.Attribute(path, origin);
 }
 
 MeshSpec ReadMesh(YamlMap map) {
@@ -476,12 +483,7 @@ void MergeOver(YAML::Node base, const YAML::Node& derived, const std::string& pr
 }
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}:{}", file, e.mark.line + 1, e.mark.column + 1),
-                      "YAML syntax", e.msg);
-  }
+  return ParseYamlDocument(text, {file, true});
 }
 
 constexpr int kMaxExtendsDepth = 8;
@@ -503,6 +505,7 @@ YAML::Node ResolveExtends(const YAML::Node& root, const std::string& file, YamlS
   }
   const std::string base_file =
       (std::filesystem::path(file).parent_path() / extends.Scalar()).lexically_normal().string();
+  RequireText(base_file, "extends");
   std::string text;
   try {
     text = ReadInputFile(base_file);
@@ -574,6 +577,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
 }
 
 ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  RequireText(path, "(scenario file name)");
   std::string text;
   try {
     text = ReadInputFile(path);

@@ -74,6 +74,28 @@ axes:
             std::string::npos);
 }
 
+// A sweep must run the values its summary shows: a key given twice, or varied by two axes, would
+// show one value and run another.
+TEST(SweepTest, DuplicateKeysAndTwoAxesOnOneKeyNameBothLines) {
+  const std::string file = std::string(GEARSIM_SOURCE_DIR) + "/scenes/test.sweep.yaml";
+  EXPECT_EQ(ErrorOf("base: servo_pid.yaml\n"
+                    "axes: [{key: controller.kp, values: [1, 2]}]\n"
+                    "axes: [{key: controller.kp, values: [3, 4]}]\n"),
+            file + ":3:1: axes: given twice in one mapping (first at " + file +
+                ":2:1); give each key once");
+  EXPECT_EQ(ErrorOf("base: servo_pid.yaml\n"
+                    "axes:\n"
+                    "  - {key: controller.kp, values: [1, 2]}\n"
+                    "  - {key: controller.ki, values: [0, 1]}\n"
+                    "  - {key: controller.kp, values: [3, 4]}\n"),
+            file + ":5:11: controller.kp: varied by two axes (the first at " + file +
+                ":3:11); a key may have one axis (zip keys that move together)");
+  EXPECT_EQ(ErrorOf("base: servo_pid.yaml\n"
+                    "axes: [{key: controller.kp, values: [1, 2], values: [3]}]\n"),
+            file + ":2:45: axes[0].values: given twice in one mapping (first at " + file +
+                ":2:29); give each key once");
+}
+
 // Monte Carlo: the seed fixes the samples; Latin hypercube puts one sample in each stratum.
 TEST(SweepTest, MonteCarloSeedsAndStrata) {
   auto text = [](int seed, const char* method) {

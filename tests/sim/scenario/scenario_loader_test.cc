@@ -36,7 +36,7 @@ TEST(ScenarioLoaderTest, EveryMalformedFileGivesItsExactMessage) {
       if (line.rfind("# set: ", 0) == 0) sets.push_back(line.substr(7));
     }
     ASSERT_FALSE(expected.empty()) << path << " has no '# expect:' line";
-    if (const auto at = expected.find("{file}"); at != std::string::npos) {
+    for (auto at = expected.find("{file}"); at != std::string::npos; at = expected.find("{file}")) {
       expected.replace(at, 6, path);
     }
     try {

@@ -1,0 +1,58 @@
+#include "sim/core/text.h"
+
+#include <fmt/format.h>
+#include <utf8.h>
+
+#include <iterator>
+
+#include "sim/core/errors.h"
+
+namespace gearsim {
+
+std::optional<std::size_t> FirstBadTextByte(const std::string& text) {
+  const auto invalid = utf8::find_invalid(text.begin(), text.end());
+  const std::size_t end = static_cast<std::size_t>(invalid - text.begin());
+  for (std::size_t i = 0; i < end; ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if ((byte < 0x20 && byte != '\t' && byte != '\n' && byte != '\r') || byte == 0x7f) return i;
+  }
+  if (invalid != text.end()) return end;
+  return std::nullopt;
+}
+
+TextPosition PositionOf(const std::string& text, std::size_t offset) {
+  TextPosition at;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++at.line;
+      at.column = 1;
+    } else {
+      ++at.column;
+    }
+  }
+  return at;
+}
+
+std::string BadByteProblem(const std::string& text, std::size_t offset) {
+  return fmt::format("byte 0x{:02X} is not UTF-8 text (invalid UTF-8 or a control character)",
+                     static_cast<unsigned char>(text[offset]));
+}
+
+std::string Printable(const std::string& text) {
+  std::string valid;
+  utf8::replace_invalid(text.begin(), text.end(), std::back_inserter(valid));
+  for (char& c : valid) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) c = '?';
+  }
+  return valid;
+}
+
+void RequireText(const std::string& text, const std::string& key) {
+  const auto bad = FirstBadTextByte(text);
+  if (!bad) return;
+  throw ConfigError(Printable(text), key,
+                    fmt::format("byte {}: {}", *bad + 1, BadByteProblem(text, *bad)));
+}
+
+}  // namespace gearsim

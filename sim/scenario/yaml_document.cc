@@ -1,0 +1,108 @@
+#include "sim/scenario/yaml_document.h"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <vector>
+
+#include "sim/core/errors.h"
+#include "sim/core/text.h"
+
+namespace gearsim::sim {
+namespace {
+
+std::string At(const YamlOrigin& origin, const YAML::Mark& mark) {
+  if (!origin.has_lines || mark.is_null()) return origin.label;
+  return fmt::format("{}:{}:{}", origin.label, mark.line + 1, mark.column + 1);
+}
+
+std::string Child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// Walks the tree once, depth first, with the chain of enclosing nodes for the cycle check.
+class TreeCheck {
+ public:
+  explicit TreeCheck(const YamlOrigin& origin) : origin_(origin) {}
+
+  void Visit(const YAML::Node& node, const std::string& path) {
+    if (++visited_ > kMaxYamlNodes) {
+      throw ConfigError(At(origin_, node.Mark()), path.empty() ? "(top level)" : path,
+                        fmt::format("the document has more than {} nodes (counting each use of "
+                                    "an alias); no scenario needs that many",
+                                    kMaxYamlNodes));
+    }
+    if (!node.IsMap() && !node.IsSequence()) return;
+    for (const YAML::Node& enclosing : chain_) {
+      if (node.is(enclosing)) {
+        throw ConfigError(At(origin_, node.Mark()), path,
+                          "an alias that refers to a node containing it (a cycle)");
+      }
+    }
+    if (static_cast<int>(chain_.size()) >= kMaxYamlDepth) {
+      throw ConfigError(At(origin_, node.Mark()), path,
+                        fmt::format("nested deeper than {} levels", kMaxYamlDepth));
+    }
+    chain_.push_back(node);
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        Visit(node[i], fmt::format("{}[{}]", path, i));
+      }
+    } else {
+      VisitMap(node, path);
+    }
+    chain_.pop_back();
+  }
+
+ private:
+  void VisitMap(const YAML::Node& node, const std::string& path) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) {
+        throw ConfigError(At(origin_, entry.first.Mark()), path.empty() ? "(top level)" : path,
+                          "a key must be plain text, not a list, a mapping or nothing");
+      }
+      const std::string key = entry.first.Scalar();
+      const auto [first, fresh] = seen.emplace(key, entry.first.Mark());
+      if (!fresh) {
+        throw ConfigError(At(origin_, entry.first.Mark()), Child(path, key),
+                          fmt::format("given twice in one mapping (first at {}); give each key "
+                                      "once",
+                                      At(origin_, first->second)));
+      }
+      Visit(entry.second, Child(path, key));
+    }
+  }
+
+  const YamlOrigin& origin_;
+  std::vector<YAML::Node> chain_;
+  std::size_t visited_ = 0;
+};
+
+}  // namespace
+
+YAML::Node ParseYamlDocument(const std::string& text, const YamlOrigin& origin,
+                             const std::string& path) {
+  if (const auto bad = FirstBadTextByte(text)) {
+    const TextPosition at = PositionOf(text, *bad);
+    const std::string location = origin.has_lines
+                                     ? fmt::format("{}:{}:{}", origin.label, at.line, at.column)
+                                     : origin.label;
+    throw ConfigError(location, "(text)", BadByteProblem(text, *bad));
+  }
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(At(origin, e.mark), "YAML syntax", e.msg);
+  }
+  if (documents.size() > 1) {
+    throw ConfigError(At(origin, documents[1].Mark()), "(document)",
+                      "a second YAML document (after '---'); give one document");
+  }
+  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  TreeCheck(origin).Visit(root, path);
+  return root;
+}
+
+}  // namespace gearsim::sim
