@@ -81,7 +81,8 @@ TransferFunction PidTransferFunction(const PidParams& p) {
   const double tau = p.derivative_filter_s;
   const Polynomial num =
       Add(Add(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
-  return {num, Multiply({1.0, 0.0}, {tau, 1.0})};
+  // Trimmed: with tau = 0 the denominator s (tau s + 1) loses its leading term.
+  return {Trimmed(num), Trimmed(Multiply({1.0, 0.0}, {tau, 1.0}))};
 }
 
 StateSpace DiscretePidModel(const PidParams& params, double period_s) {

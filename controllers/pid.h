@@ -60,7 +60,8 @@ class Pid final : public Controller {
   double saturated_ = 0.0;
 };
 
-/// The continuous controller kp + ki/s + kd s / (1 + tau_L s), for the linear analysis.
+/// The continuous controller kp + ki/s + kd s / (1 + tau_L s), for the linear analysis. With
+/// tau_L = 0 and kd != 0 it is improper (an ideal derivative): it has no realization of its own.
 TransferFunction PidTransferFunction(const PidParams& params);
 
 /// Pid's update as a discrete LTI model from e to u, valid while the output is not saturated:

@@ -73,6 +73,11 @@ void TransferFunction::Validate() const {
     throw std::invalid_argument(
         "den: must not be zero; expected coefficients, highest power first");
   }
+  if (d.size() - 1 > kMaxOrder) {
+    throw std::invalid_argument(
+        fmt::format("den: order {} is above the limit of {}; split or reduce the controller",
+                    d.size() - 1, kMaxOrder));
+  }
   const Polynomial n = Trimmed(num);
   if (n.empty()) throw std::invalid_argument("num: must have at least one coefficient");
   if (n.size() > d.size()) {
@@ -130,6 +135,9 @@ TransferFunction operator*(const TransferFunction& a, const TransferFunction& b)
 
 StateSpace Realize(const TransferFunction& tf) {
   const Polynomial den_raw = Trimmed(tf.den);
+  if (den_raw[0] == 0.0 || Trimmed(tf.num).size() > den_raw.size()) {
+    throw std::invalid_argument("an improper or zero-denominator function has no realization");
+  }
   const int n = static_cast<int>(den_raw.size()) - 1;
   // Monic denominator, numerator padded to the same length.
   Polynomial den(den_raw.size()), num(den_raw.size(), 0.0);
@@ -240,6 +248,20 @@ StateSpace Series(const StateSpace& first, const StateSpace& second) {
   s.c = Eigen::MatrixXd(1, n1 + n2);
   s.c << second.d * first.c, second.c;
   s.d = second.d * first.d;
+  return s;
+}
+
+StateSpace Parallel(const StateSpace& first, const StateSpace& second) {
+  const int n1 = first.order(), n2 = second.order();
+  StateSpace s;
+  s.a = Eigen::MatrixXd::Zero(n1 + n2, n1 + n2);
+  s.a.topLeftCorner(n1, n1) = first.a;
+  s.a.bottomRightCorner(n2, n2) = second.a;
+  s.b = Eigen::MatrixXd(n1 + n2, 1);
+  s.b << first.b, second.b;
+  s.c = Eigen::MatrixXd(1, n1 + n2);
+  s.c << first.c, second.c;
+  s.d = first.d + second.d;
   return s;
 }
 

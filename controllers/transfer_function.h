@@ -12,11 +12,15 @@ using Polynomial = std::vector<double>;
 
 /// H(s) = num(s) / den(s). Proper (deg num <= deg den) once validated.
 struct TransferFunction {
+  /// The highest denominator order a controller may have: beyond it a realization's coefficients
+  /// span more decades than a double resolves, and no bench controller needs more.
+  static constexpr std::size_t kMaxOrder = 12;
+
   Polynomial num;
   Polynomial den;
 
   /// Throws std::invalid_argument naming the problem: an empty or all-zero denominator, an
-  /// improper function, a non-finite coefficient.
+  /// improper function, a non-finite coefficient, an order above kMaxOrder.
   void Validate() const;
   std::complex<double> At(std::complex<double> s) const;
   /// H(0); infinite for a pole at the origin.
@@ -56,7 +60,7 @@ struct StateSpace {
 /// natural scale of the denominator (|a_k|^(1/(n-k)) for its lowest non-zero coefficient), the
 /// companion matrix in sigma has entries of order 1, and A = w0 A_sigma. This keeps a double
 /// pole at 3300 rad/s next to an integrator (C2 of the maglev) as accurate as a single lag.
-/// @pre tf.Validate() passes.
+/// Throws std::invalid_argument for an improper function or a zero denominator.
 StateSpace Realize(const TransferFunction& tf);
 
 enum class Discretization {
@@ -86,6 +90,8 @@ TransferFunction Feedback(const TransferFunction& forward, const TransferFunctio
 
 /// `first` then `second` (the output of one drives the other), for continuous or discrete models.
 StateSpace Series(const StateSpace& first, const StateSpace& second);
+/// The sum of two models driven by the same input: (first + second)(s).
+StateSpace Parallel(const StateSpace& first, const StateSpace& second);
 
 /// H(z) of a discrete model at a point z (for checks): C (zI - A)^-1 B + D. For a continuous
 /// model the same formula gives H(s) at z = s.

@@ -19,7 +19,9 @@ gearsim_add_test(sim_test
           sim/study/limit_cycle_test.cc sim/study/study_test.cc
           sim/cli/cli_test.cc sim/cli/exit_codes_test.cc
   DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli)
-add_dependencies(sim_test gearsim)
+if(GEARSIM_BUILD_TESTS)
+  add_dependencies(sim_test gearsim)
+endif()
 
 # GNU Octave's control package recomputes the linear analysis from the parameters of docs/model.md and
 # compares it with `gearsim analyze --json` (tests/octave/cross_check.m).
@@ -44,6 +46,15 @@ gearsim_add_test(render_test
 if(GEARSIM_BUILD_TESTS)
   target_compile_definitions(render_test PRIVATE
                              GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+endif()
+
+# Batch folders under faults (full disk, killed worker, stuck point, two batches): reruns end with
+# the uninterrupted summary (tests/batch_faults/).
+if(GEARSIM_BUILD_TESTS)
+  add_test(NAME BatchFaults
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/batch_faults/batch_faults_test.sh
+                   $<TARGET_FILE:gearsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(BatchFaults PROPERTIES RUN_SERIAL ON)
 endif()
 
 # A one-node Slurm cluster runs a sweep as a job array and merges it (tests/slurm/).

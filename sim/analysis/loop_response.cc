@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "controllers/state_feedback.h"
 #include "sim/core/files.h"
@@ -24,30 +25,50 @@ StateSpace PlusOne(StateSpace s) {
   return s;
 }
 
+// L = C P for a PID. With derivative_filter_s = 0 the derivative is ideal and C has no
+// realization, but L does, P being strictly proper: L = (kp + ki/s) P + kd s P, and
+// s P = (A, B, C A, C B) since y' = C x' when D = 0.
+StateSpace PidOpenLoop(const controllers::PidParams& pid, const StateSpace& plant) {
+  if (pid.derivative_filter_s > 0.0 || pid.kd == 0.0) {
+    return controllers::Series(Continuous(controllers::PidTransferFunction(pid)), plant);
+  }
+  if (plant.d.norm() != 0.0) {
+    throw std::invalid_argument("an ideal derivative on a plant with direct feedthrough");
+  }
+  controllers::PidParams pi = pid;
+  pi.kd = 0.0;
+  const StateSpace rate{plant.a, plant.b, pid.kd * plant.c * plant.a, pid.kd * plant.c * plant.b};
+  return controllers::Parallel(
+      controllers::Series(Continuous(controllers::PidTransferFunction(pi)), plant), rate);
+}
+
 // The controller as it runs: states driven by r (b_r, d_r) and by -y (b_y, d_y), and the
-// continuous transfer from -y to u for the open loop.
+// continuous open loop L from -y through the plant.
 struct SampledController {
   StateSpace from_minus_y;  // a, c shared; b, d for the input -y
   Eigen::MatrixXd b_r, d_r;
 };
 
-void Controllers(const ScenarioConfig& config, StateSpace& continuous, SampledController& sampled) {
+void Controllers(const ScenarioConfig& config, const StateSpace& plant, StateSpace& open_loop,
+                 SampledController& sampled) {
   const ControllerConfig& c = config.controller;
   const double t = config.time.control_period_s;
   switch (c.kind) {
     case ControllerConfig::Kind::kPid:
-      continuous = Continuous(controllers::PidTransferFunction(c.pid));
+      open_loop = PidOpenLoop(c.pid, plant);
       sampled.from_minus_y = controllers::DiscretePidModel(c.pid, t);
       break;
-    case ControllerConfig::Kind::kTransferFunction:
-      continuous = Continuous(c.transfer_function);
+    case ControllerConfig::Kind::kTransferFunction: {
+      const StateSpace continuous = Continuous(c.transfer_function);
+      open_loop = controllers::Series(continuous, plant);
       sampled.from_minus_y = controllers::Discretize(continuous, t, c.discretization);
       break;
+    }
     case ControllerConfig::Kind::kCascade: {
       // v = C1 (C2 (r - y) - y): from -y it is C1 (1 + C2), from r it is C1 C2; each block is
       // discretized on its own, and the two series connections share A and C.
       const StateSpace inner = Continuous(c.inner), outer = Continuous(c.outer);
-      continuous = controllers::Series(PlusOne(outer), inner);
+      open_loop = controllers::Series(controllers::Series(PlusOne(outer), inner), plant);
       const StateSpace inner_d = controllers::Discretize(inner, t, c.discretization);
       const StateSpace outer_d = controllers::Discretize(outer, t, c.discretization);
       sampled.from_minus_y = controllers::Series(PlusOne(outer_d), inner_d);
@@ -105,10 +126,8 @@ ScenarioLoop LoopOf(const ScenarioConfig& config) {
     loop.sampled_closed_loop = controllers::SampledClosedLoop(sf, loop.plant, loop.period_s);
     return loop;
   }
-  StateSpace continuous;
   SampledController sampled;
-  Controllers(config, continuous, sampled);
-  loop.open_loop = controllers::Series(continuous, loop.plant);
+  Controllers(config, loop.plant, loop.open_loop, sampled);
   loop.sampled_open_loop = controllers::Series(sampled.from_minus_y, held);
   loop.sampled_closed_loop = ClosedLoop(held, sampled);
   loop.noise_input = NoiseInput(held, sampled);

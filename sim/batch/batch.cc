@@ -5,10 +5,12 @@
 #include <chrono>
 #include <ctime>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/batch/folder_lock.h"
 #include "sim/batch/worker_pool.h"
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
@@ -41,16 +43,34 @@ std::string Text(const nlohmann::json& v) {
   return v.get<std::string>();
 }
 
-// The file a point's result lives in: keyed by its resolved scenario, so a changed base scene
-// or axis value is a new point, and a rerun finds what is done.
-std::string KeyOf(const Sweep& sweep, const SweepPoint& point) {
+// What the parent knows of a point before it runs. The key names the file its result lives in:
+// the hash of its resolved scenario, so a changed base scene or axis value is a new point, and a
+// rerun finds what is done. The physics steps set its default time limit.
+struct PointPlan {
+  std::string key;
+  double physics_steps = 0.0;
+};
+
+PointPlan PlanOf(const Sweep& sweep, const SweepPoint& point) {
   try {
-    return InputHash(LoadScenario(sweep.base_scene, point.overrides));
+    const ScenarioConfig config = LoadScenario(sweep.base_scene, point.overrides);
+    return {InputHash(config), config.time.duration_s / config.time.physics_step_s};
   } catch (const std::exception&) {
     std::string text = sweep.base_scene;  // an unloadable point: hash its overrides
     for (const auto& o : point.overrides) text += fmt::format("\n{}", o);
-    return HashText(text);
+    return {HashText(text), 0.0};
   }
+}
+
+// The sweep as written (its base scene and every point's overrides), not as resolved: a folder
+// keeps its sweep when the base scene is edited, and is another sweep's when the axes differ.
+std::string DefinitionOf(const Sweep& sweep) {
+  std::string text = fs::weakly_canonical(sweep.base_scene).string();
+  for (const SweepPoint& p : sweep.points) {
+    text += "\n";
+    for (const auto& o : p.overrides) text += o + "\t";
+  }
+  return HashText(text);
 }
 
 std::string Now() {
@@ -61,9 +81,29 @@ std::string Now() {
 }
 
 nlohmann::json ReadJson(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
-  return nlohmann::json::parse(in);
+  std::string text;
+  try {
+    text = ReadInputFile(file);
+  } catch (const InputFileError& e) {
+    throw std::runtime_error(fmt::format("{} {}", file.string(), e.what()));
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(
+        fmt::format("{} is not a readable result ({})", file.string(), e.what()));
+  }
+}
+
+// The result in `file`, or null when there is none a batch can use: absent, or cut short by a
+// crash or a full disk, or not a result.
+nlohmann::json ReadResult(const fs::path& file) {
+  try {
+    nlohmann::json r = ReadJson(file);
+    if (r.is_object() && r.contains("status") && r["status"].is_string()) return r;
+  } catch (const std::runtime_error&) {
+  }
+  return nullptr;
 }
 
 fs::path ResultFile(const fs::path& out, const nlohmann::json& point) {
@@ -86,6 +126,7 @@ BatchCounts WriteSummary(const fs::path& out, const nlohmann::json& manifest) {
     counts.ok += status == "ok";
     counts.spec_failed += status == "spec_failed";
     counts.diverged += status == "diverged";
+    counts.invalid += status == "invalid";
     counts.error += status == "error";
     std::string row = std::to_string(p["index"].get<std::size_t>());
     for (const auto& kv : p["values"]) row += fmt::format(",{}", kv[1].get<double>());
@@ -133,20 +174,53 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
   } catch (const SimulationError& e) {
     r["status"] = "diverged";
     r["reason"] = e.what();
-  } catch (const std::exception& e) {
+  } catch (const ConfigError& e) {
+    r["status"] = "invalid";
+    r["reason"] = e.what();
+  } catch (const std::exception& e) {  // e.g. an output that could not be written
+    r.erase("metrics");  // an error row has no numbers, whatever was measured before it
+    r.erase("extra");
     r["status"] = "error";
     r["reason"] = e.what();
   }
   r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteFileAtomically(result_file, r.dump() + "\n");
+  try {
+    WriteFileAtomically(result_file, r.dump() + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << fmt::format("gearsim batch: point {}: {}\n", point.index, e.what());
+    throw;  // the worker ends; the parent records the point as an error if it can
+  }
 }
 
+// A point is done when its result file holds a result a rerun would not change: any status but
+// `error` (a crash, a timeout, a failed write: worth another try). A file cut short or absent is
+// redone, and so is a run whose saved outputs are missing.
 bool Finished(const fs::path& result_file, bool save_runs) {
-  if (!fs::exists(result_file)) return false;
+  const nlohmann::json r = ReadResult(result_file);
+  if (r.is_null()) return false;
+  const std::string status = r["status"];
+  if (status == "error") return false;
   if (!save_runs) return true;
-  const std::string status = ReadJson(result_file).value("status", "");
   const bool ran = status == "ok" || status == "spec_failed";
   return !ran || fs::exists(result_file.parent_path() / result_file.stem() / "metrics.json");
+}
+
+// A folder holds one sweep: refuse it when its manifest is another sweep's. (A manifest cut
+// short by a crash is rewritten by this batch.)
+void RequireSameSweep(const fs::path& out, const std::string& definition) {
+  const fs::path file = out / "manifest.json";
+  if (!fs::exists(file)) return;
+  nlohmann::json m;
+  try {
+    m = ReadJson(file);
+  } catch (const std::runtime_error&) {
+    return;
+  }
+  if (!m.is_object() || !m.contains("definition_id") || m["definition_id"] == definition) return;
+  throw ConfigError(out.string(), "--out",
+                    fmt::format("holds the batch of another sweep ({}, {} points); give another "
+                                "--out, or remove the folder to start over",
+                                m.value("sweep", std::string("?")), m.value("total_points", 0)));
 }
 
 }  // namespace
@@ -162,57 +236,39 @@ Shard ParseShard(const std::string& text) {
   return s;
 }
 
+double PointTimeout(const BatchOptions& options, const PointPlan& plan) {
+  if (options.point_timeout_s > 0.0) return options.point_timeout_s;
+  return kPointTimeoutBase_s + kPointTimeoutPerStep_s * plan.physics_steps;
+}
+
 BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
+  const FolderLock lock(options.out);
+  const std::string definition = DefinitionOf(sweep);
+  RequireSameSweep(options.out, definition);
   const fs::path runs = options.out / "runs";
   fs::create_directories(runs);
   const std::string started = Now();
   // Every point's key (so every shard computes the same sweep identity), this shard's points.
-  std::vector<std::string> keys;
+  std::vector<PointPlan> plans;
   std::string all_keys;
   nlohmann::json points = nlohmann::json::array();
   for (const SweepPoint& p : sweep.points) {
-    keys.push_back(KeyOf(sweep, p));
-    all_keys += keys.back() + "\n";
+    plans.push_back(PlanOf(sweep, p));
+    all_keys += plans.back().key + "\n";
     if (!options.shard.Owns(p.index)) continue;
     nlohmann::json values = nlohmann::json::array();
     for (const auto& [key, value] : p.values) values.push_back({key, value});
-    points.push_back(
-        {{"index", p.index}, {"values", values}, {"overrides", p.overrides}, {"key", keys.back()}});
+    points.push_back({{"index", p.index},
+                      {"values", values},
+                      {"overrides", p.overrides},
+                      {"key", plans.back().key}});
   }
-  BatchCounts counts;
-  std::vector<std::size_t> todo;
-  for (const nlohmann::json& p : points) {
-    ++counts.total;
-    if (Finished(ResultFile(options.out, p), options.save_runs)) {
-      ++counts.skipped;
-    } else {
-      todo.push_back(p["index"]);
-    }
-  }
-  // Worker processes, at most `jobs`; each writes one result file per point it runs.
-  std::size_t done = counts.skipped;
-  RunInWorkers(
-      todo, options.jobs,
-      [&](std::size_t index) {
-        RunWorker(sweep, sweep.points[index], options, runs / (keys[index] + ".json"));
-      },
-      [&](std::size_t index, const std::string& failure) {
-        const fs::path file = runs / (keys[index] + ".json");
-        if (!failure.empty() && !fs::exists(file)) {  // the worker died without a word
-          nlohmann::json r;
-          r["index"] = index;
-          r["status"] = "error";
-          r["reason"] = failure;
-          WriteFileAtomically(file, r.dump() + "\n");
-        }
-        ++done;
-        if (options.progress) options.progress(done, counts.total);
-      });
   nlohmann::json manifest;
   manifest["sweep"] = sweep.file;
   manifest["name"] = sweep.name;
   manifest["base_scene"] = sweep.base_scene;
   manifest["sweep_id"] = HashText(all_keys);
+  manifest["definition_id"] = definition;
   manifest["total_points"] = sweep.points.size();
   manifest["shard"] = {{"index", options.shard.index}, {"count", options.shard.count}};
   manifest["gearsim_version"] = Version();
@@ -224,8 +280,62 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   manifest["axes"] = sweep.keys;
   manifest["points"] = points;
   manifest["started"] = started;
-  manifest["finished"] = Now();
+  manifest["finished"] = nullptr;
   manifest["jobs"] = options.jobs;
+  // Claimed before any point runs: an interrupted folder is still this sweep's.
+  WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
+
+  BatchCounts counts;
+  std::vector<std::size_t> todo;
+  for (const nlohmann::json& p : points) {
+    ++counts.total;
+    if (Finished(ResultFile(options.out, p), options.save_runs)) {
+      ++counts.skipped;
+    } else {
+      todo.push_back(p["index"]);
+    }
+  }
+  // Worker processes, at most `jobs`; each writes one result file per point it runs. A result
+  // the parent cannot write (a full disk) ends the batch once the pool is down, naming the file.
+  std::size_t done = counts.skipped;
+  std::string write_failure;
+  RunInWorkers(
+      todo, options.jobs,
+      [&](std::size_t index) {
+        RunWorker(sweep, sweep.points[index], options, runs / (plans[index].key + ".json"));
+      },
+      [&](std::size_t index, const std::string& failure) {
+        const fs::path file = runs / (plans[index].key + ".json");
+        // The worker died without a word (or without managing to write it).
+        if (!failure.empty() && ReadResult(file).is_null()) {
+          nlohmann::json r;
+          r["index"] = index;
+          r["status"] = "error";
+          r["reason"] = failure;
+          try {
+            WriteFileAtomically(file, r.dump() + "\n");
+          } catch (const std::runtime_error& e) {
+            if (write_failure.empty()) write_failure = e.what();
+          }
+        }
+        ++done;
+        if (options.progress) options.progress(done, counts.total);
+      },
+      [&](std::size_t index) { return PointTimeout(options, plans[index]); });
+  std::string unfinished;
+  std::size_t missing = 0;
+  for (const nlohmann::json& p : points) {
+    if (!ReadResult(ResultFile(options.out, p)).is_null()) continue;
+    if (++missing <= 5) unfinished += fmt::format(" {}", ResultFile(options.out, p).string());
+  }
+  if (missing > 0) {
+    throw std::runtime_error(fmt::format(
+        "{}{} of {} points have no result ({}{}); free the space and rerun the same command: "
+        "it runs only those",
+        write_failure.empty() ? "" : write_failure + "; ", missing, points.size(),
+        unfinished.substr(1), missing > 5 ? " ..." : ""));
+  }
+  manifest["finished"] = Now();
   nlohmann::json timings = nlohmann::json::array();
   for (const nlohmann::json& p : points) {
     timings.push_back({{"index", p["index"]},
@@ -237,6 +347,7 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   counts.ok = written.ok;
   counts.spec_failed = written.spec_failed;
   counts.diverged = written.diverged;
+  counts.invalid = written.invalid;
   counts.error = written.error;
   return counts;
 }
@@ -262,7 +373,7 @@ BatchCounts MergeBatches(const std::vector<fs::path>& dirs, const fs::path& out)
                       merged["sweep_id"].get<std::string>()));
     }
     for (const nlohmann::json& p : m["points"]) {
-      if (fs::exists(ResultFile(dir, p))) points.try_emplace(p["index"], p, dir);
+      if (!ReadResult(ResultFile(dir, p)).is_null()) points.try_emplace(p["index"], p, dir);
     }
     sources.push_back({{"dir", dir.string()},
                        {"shard", m["shard"]},
@@ -281,6 +392,7 @@ BatchCounts MergeBatches(const std::vector<fs::path>& dirs, const fs::path& out)
         fmt::format("{} of {} points have no result in any folder given: {}",
                     std::count(missing.begin(), missing.end(), ',') + 1, total, missing));
   }
+  const FolderLock lock(out);
   fs::create_directories(out / "runs");
   merged["points"] = nlohmann::json::array();
   for (const auto& [index, entry] : points) {

@@ -33,17 +33,31 @@ struct BatchOptions {
   /// Extra per-point results (e.g. the backlash study's limit-cycle measurements), computed in
   /// the worker from the finished run and stored in the point's result file under "extra".
   std::function<nlohmann::json(const ScenarioConfig&, const RunResult&)> extra;
+  /// A point still running after this many seconds is killed and recorded as `error` with the
+  /// reason "timeout: ..."; 0: each point's own limit, kPointTimeoutBase_s +
+  /// kPointTimeoutPerStep_s x its physics steps.
+  double point_timeout_s = 0.0;
 };
 
+/// The default time limit of a point: a minute, plus 1 ms per physics step, some 170 times what
+/// a step costs on the 2-core development machine (6 us: servo_pid.yaml's 50000 steps in 0.3 s),
+/// so a slow or sanitized build stays far inside it and only a stuck run reaches it.
+inline constexpr double kPointTimeoutBase_s = 60.0;
+inline constexpr double kPointTimeoutPerStep_s = 1e-3;
+
 struct BatchCounts {
-  std::size_t total = 0, skipped = 0, ok = 0, spec_failed = 0, diverged = 0, error = 0;
+  std::size_t total = 0, skipped = 0, ok = 0, spec_failed = 0, diverged = 0, invalid = 0, error = 0;
 };
 
 /// Runs this shard's points not yet finished in OUT/runs/ (each point's result is
-/// OUT/runs/<hash>.json, keyed by the hash of its resolved scenario and written atomically),
-/// then writes OUT/summary.csv (one row per point of the shard in sweep order: index,
-/// parameters, status, reason, every metric; byte-identical for any job count) and
-/// OUT/manifest.json (the points, their keys, the sweep's identity, version, build, times).
+/// OUT/runs/<hash>.json, keyed by the hash of its resolved scenario and written atomically;
+/// a missing, cut-short or `error` result is run again), then writes OUT/summary.csv (one row
+/// per point of the shard in sweep order: index, parameters, status, reason, every metric;
+/// byte-identical for any job count) and OUT/manifest.json (the points, their keys, the sweep's
+/// identity, version, build, times). Statuses: ok, spec_failed, diverged (SimulationError),
+/// invalid (the point's scenario is refused), error (a crash, a timeout, a failed write).
+/// Holds OUT's FolderLock throughout; throws ConfigError when OUT holds another sweep's batch,
+/// and std::runtime_error naming the files when results could not be written.
 BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options);
 
 /// Joins batch folders (the shards of one sweep, in any order, overlapping or not) into OUT:

@@ -30,7 +30,8 @@ struct Axis {
 std::vector<double> Spaced(YamlMap map, bool logarithmic) {
   const double start = map.Number("start", std::nullopt), stop = map.Number("stop", std::nullopt);
   const int count = map.Integer("count", std::nullopt);
-  map.Require(count >= 1 && count <= 100000, "count", "in [1, 100000]", count);
+  map.Require(count >= 1 && count <= static_cast<int>(kMaxAxisValues), "count",
+              fmt::format("in [1, {}]", kMaxAxisValues), count);
   if (logarithmic) {
     map.Require(start > 0.0, "start", "> 0 for a logspace", start);
     map.Require(stop > 0.0, "stop", "> 0 for a logspace", stop);
@@ -53,7 +54,7 @@ Axis ReadAxis(YamlMap& map) {
   axis.location = map.LocationOf("key");
   const int forms = map.Has("values") + map.Has("linspace") + map.Has("logspace");
   if (forms != 1) map.Fail("values", "give one of values, linspace or logspace");
-  if (map.Has("values")) axis.values = map.NumberList("values", false);
+  if (map.Has("values")) axis.values = map.NumberList("values", false, kMaxAxisValues);
   if (map.Has("linspace")) axis.values = Spaced(map.Map("linspace"), false);
   if (map.Has("logspace")) axis.values = Spaced(map.Map("logspace"), true);
   if (axis.values.empty()) map.Fail("values", "expected at least one value");
@@ -202,7 +203,23 @@ Sweep LoadSweepText(const std::string& text, const std::string& file) {
   for (YamlMap& axis : top.MapList("axes")) grid.push_back(ReadGridAxis(axis));
   if (top.Has("monte_carlo")) grid.push_back(ReadMonteCarlo(top.Map("monte_carlo")));
   if (grid.empty()) top.Fail("axes", "missing; expected axes and/or monte_carlo");
+  const int max_points = top.Integer("max_points", kDefaultMaxPoints,
+                                     Closed(1.0, static_cast<double>(kMaxPointsCeiling)));
   top.Finish();
+  // The size first, from the axes' lengths: a product too large is refused before any point is
+  // built.
+  double total_points = 1.0;
+  std::string product;
+  for (const auto& group : grid) {
+    total_points *= static_cast<double>(group[0].values.size());
+    product += fmt::format("{}{}", product.empty() ? "" : " x ", group[0].values.size());
+  }
+  if (total_points > max_points) {
+    top.Fail(top.Has("max_points") ? "max_points" : "axes",
+             fmt::format("the sweep would have {:.6g} points ({}); the limit is max_points = {} "
+                         "(raise it up to {})",
+                         total_points, product, max_points, kMaxPointsCeiling));
+  }
   std::size_t total = 1;
   std::map<std::string, std::string> axis_at;  // key -> the location of its axis
   for (const auto& group : grid) {
@@ -217,7 +234,6 @@ Sweep LoadSweepText(const std::string& text, const std::string& file) {
       sweep.keys.push_back(a.key);
     }
     total *= group[0].values.size();
-    if (total > 10000000) top.Fail("axes", "more than 10 million points");
   }
   // The Cartesian product, the first group varying slowest.
   for (std::size_t index = 0; index < total; ++index) {

@@ -23,6 +23,12 @@ struct Sweep {
   std::vector<SweepPoint> points;
 };
 
+/// Longest axis (`values`, `linspace`/`logspace` count), and the points a sweep may have
+/// (`max_points`: its default, and the ceiling a sweep may raise it to).
+inline constexpr std::size_t kMaxAxisValues = 100000;
+inline constexpr int kDefaultMaxPoints = 100000;
+inline constexpr int kMaxPointsCeiling = 10000000;
+
 /// Grid axes (`values`, `linspace`, `logspace`; `zip` groups vary together; the axes form the
 /// Cartesian product, the first the slowest) and/or Monte Carlo samples (uniform, normal,
 /// log-normal; plain random or Latin hypercube, seeded). Every key must be a scenario key the

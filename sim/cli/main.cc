@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "sim/cli/exit_codes.h"
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
+#include "sim/core/text.h"
 #include "sim/core/version.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/video_export.h"
@@ -33,6 +35,7 @@ struct PictureOptions {
   int fps = 30, crf = 23, samples = 4;
   std::string preset = "veryfast";
   double slow_motion = 1.0;
+  long max_frames = 100000;
 };
 
 gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
@@ -51,8 +54,13 @@ gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
   e.video_settings = {width, height, p.fps, p.crf, p.preset};
   if (p.fps < 1 || p.fps > 240) throw ConfigError("--fps", "fps", "expected 1..240");
   if (p.crf < 0 || p.crf > 51) throw ConfigError("--crf", "crf", "expected 0..51");
-  if (!(p.slow_motion > 0.0)) throw ConfigError("--slow-motion", "slow_motion", "expected > 0");
+  if (!(p.slow_motion >= 1e-3 && p.slow_motion <= 1e4)) {
+    throw ConfigError("--slow-motion", "slow_motion",
+                      fmt::format("expected a number in [0.001, 10000], got {}", p.slow_motion));
+  }
   e.slow_motion = p.slow_motion;
+  if (p.max_frames < 1) throw ConfigError("--max-frames", "max_frames", "expected >= 1");
+  e.max_frames = p.max_frames;
   if (p.samples < 0 || p.samples > 16) throw ConfigError("--samples", "samples", "expected 0..16");
   e.samples = p.samples;
   e.camera = config.camera;
@@ -158,15 +166,16 @@ void ShowProgress(std::size_t done, std::size_t total,
 
 void PrintCounts(const gearsim::sim::BatchCounts& c, const std::string& out) {
   std::cout << fmt::format(
-      "{} points: {} ok, {} spec_failed, {} diverged, {} error ({} already done)\n"
+      "{} points: {} ok, {} spec_failed, {} diverged, {} invalid, {} error ({} already done)\n"
       "wrote      {}/summary.csv, {}/manifest.json\n",
-      c.total, c.ok, c.spec_failed, c.diverged, c.error, c.skipped, out, out);
+      c.total, c.ok, c.spec_failed, c.diverged, c.invalid, c.error, c.skipped, out, out);
 }
 
 struct BatchArguments {
   std::string sweep_file, out = "out/batch", shard = "1/1";
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool save_runs = false;
+  double point_timeout_s = 0.0;
 };
 
 int BatchCommand(const BatchArguments& a) {
@@ -180,6 +189,7 @@ int BatchCommand(const BatchArguments& a) {
         options.out = a.out;
         options.jobs = a.jobs;
         options.save_runs = a.save_runs;
+        options.point_timeout_s = a.point_timeout_s;
         options.progress = [&](std::size_t done, std::size_t total) {
           ShowProgress(done, total, start);
         };
@@ -249,6 +259,19 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
 }
 
 // One `gearsim design <kind>` subcommand and its options; defaults follow docs/model.md.
+// A file or folder to write: an empty name would write into the current folder.
+const CLI::Validator kOutputPath(
+    [](std::string& path) -> std::string {
+      if (path.empty()) return "must not be empty: give a file or folder name";
+      if (const auto bad = gearsim::FirstBadTextByte(path)) {
+        return gearsim::BadByteProblem(path, *bad);
+      }
+      return "";
+    },
+    "PATH");
+// Worker processes: a machine has at least one core, and no machine here a thousand.
+const CLI::Range kJobs(1, 1024);
+
 struct DesignOptions {
   std::string scene;
   std::vector<std::string> overrides;
@@ -304,7 +327,8 @@ void AddDesignCommand(CLI::App* design, const std::string& name, const std::stri
                   "Observer poles = this x the slowest closed-loop poles")
         ->capture_default_str();
   }
-  c->add_option("--write-scene", o.write_scene, "Write the designed scene to FILE");
+  c->add_option("--write-scene", o.write_scene, "Write the designed scene to FILE")
+      ->check(kOutputPath);
   c->add_flag("--verify", o.verify,
               "Run the designed scene in the simulation and judge each spec (exit 1 if one fails)");
 }
@@ -343,6 +367,9 @@ void AddSceneOptions(CLI::App* command, std::string& scene, std::vector<std::str
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) must fail the write that crosses it, with a message naming the
+  // file, as a full disk does; by default SIGXFSZ would kill the process without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "gearsim: a DC servo with a backlashed three-wheel gear train and a magnetically levitated\n"
       "ball, simulated in Bullet and closed by real controllers at every control step.\n\n"
@@ -365,11 +392,16 @@ int main(int argc, char** argv) {
       "Simulate one scenario: writes DIR/timeseries.csv and DIR/metrics.json and prints the "
       "metrics.");
   AddSceneOptions(run, scene, overrides);
-  run->add_option("--out", out_dir, "Output folder")->capture_default_str();
+  run->add_option("--out", out_dir, "Output folder")->capture_default_str()->check(kOutputPath);
   run->add_flag("-q,--quiet", quiet, "Print nothing on success");
   PictureOptions pictures;
-  run->add_option("--video", pictures.video, "Write an H.264 MP4 of the run (yuv420p)");
-  run->add_option("--frames", pictures.frames, "Write PNG frames to this folder");
+  run->add_option("--video", pictures.video, "Write an H.264 MP4 of the run (yuv420p)")
+      ->check(kOutputPath);
+  run->add_option("--frames", pictures.frames, "Write PNG frames to this folder")
+      ->check(kOutputPath);
+  run->add_option("--max-frames", pictures.max_frames,
+                  "Refuse a video or frame folder of more frames (duration x fps x slow motion)")
+      ->capture_default_str();
   run->add_option("--fps", pictures.fps, "Video frames per second")->capture_default_str();
   run->add_option("--size", pictures.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   run->add_option("--slow-motion", pictures.slow_motion,
@@ -393,9 +425,11 @@ int main(int argc, char** argv) {
   AddSceneOptions(analyze, scene, overrides);
   analyze->add_flag("--json", json, "Print the analysis as JSON");
   std::string bode;
-  analyze->add_option("--bode", bode,
-                      "Write the frequency response (plant, open loop, sampled open loop; dB and "
-                      "unwrapped deg) to FILE.csv");
+  analyze
+      ->add_option("--bode", bode,
+                   "Write the frequency response (plant, open loop, sampled open loop; dB and "
+                   "unwrapped deg) to FILE.csv")
+      ->check(kOutputPath);
 
   CLI::App* design = app.add_subcommand(
       "design",
@@ -423,14 +457,20 @@ int main(int argc, char** argv) {
       "Run every point of a sweep file in parallel processes; resumable (finished points are "
       "kept in DIR/runs/), writes DIR/summary.csv and DIR/manifest.json.");
   batch->add_option("sweep", b.sweep_file, "Sweep YAML file")->required()->check(CLI::ExistingFile);
-  batch->add_option("-j,--jobs", b.jobs, "Worker processes")->capture_default_str();
-  batch->add_option("--out", b.out, "Output folder")->capture_default_str();
+  batch->add_option("-j,--jobs", b.jobs, "Worker processes")->capture_default_str()->check(kJobs);
+  batch->add_option("--out", b.out, "Output folder")->capture_default_str()->check(kOutputPath);
   batch
       ->add_option("--shard", b.shard,
                    "Run only share K of N (points i with i % N == K-1); join with merge")
       ->capture_default_str();
   batch->add_flag("--save-runs", b.save_runs,
                   "Also write DIR/runs/<hash>/timeseries.csv and metrics.json per point");
+  batch
+      ->add_option("--point-timeout", b.point_timeout_s,
+                   "Kill a point still running after this many seconds and record it as "
+                   "'error: timeout' (0: 60 s + 1 ms per physics step of the point)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e7));
 
   std::vector<std::string> merge_dirs;
   std::string merge_out = "out/merged";
@@ -440,7 +480,7 @@ int main(int argc, char** argv) {
       "summary.csv as an unsharded batch writes it, manifest.json. Fails, writing nothing, if a "
       "point is missing or a folder is from another sweep.");
   merge->add_option("dirs", merge_dirs, "Batch folders")->required()->check(CLI::ExistingDirectory);
-  merge->add_option("--out", merge_out, "Output folder")->capture_default_str();
+  merge->add_option("--out", merge_out, "Output folder")->capture_default_str()->check(kOutputPath);
 
   StudyArguments st;
   CLI::App* study = app.add_subcommand("study", "Sensitivity studies over many runs");
@@ -470,8 +510,10 @@ int main(int argc, char** argv) {
   backlash->add_option("--seed", st.seed, "Seed of the kicks")->capture_default_str();
   backlash->add_option("--window-s", st.window_s, "Late window: the last this many seconds")
       ->capture_default_str();
-  backlash->add_option("-j,--jobs", st.jobs, "Worker processes")->capture_default_str();
-  backlash->add_option("--out", st.out, "Report folder")->capture_default_str();
+  backlash->add_option("-j,--jobs", st.jobs, "Worker processes")
+      ->capture_default_str()
+      ->check(kJobs);
+  backlash->add_option("--out", st.out, "Report folder")->capture_default_str()->check(kOutputPath);
   backlash->add_flag("--video-worst", st.video_worst, "Export DIR/worst.mp4 of the worst case");
   backlash->add_option("--set", st.overrides, "Override a key of every scene (repeatable)")
       ->expected(1)

@@ -1,8 +1,12 @@
 #include "sim/core/files.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -28,14 +32,42 @@ std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t max_
   return text;
 }
 
+namespace {
+
+// "cannot write PATH: No space left on device", with errno as the failing call left it.
+[[noreturn]] void FailWrite(const std::filesystem::path& path, int error) {
+  throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), std::strerror(error)));
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content) {
   const std::filesystem::path temporary = path.string() + fmt::format(".partial.{}", getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << content;
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  // POSIX calls, each checked: a stream's buffered write can fail only at close, unseen, and a
+  // file renamed into place before its blocks are on disk is a finished-looking empty file after
+  // a crash. So: write all, fsync, close, and only then rename.
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) FailWrite(path, errno);
+  const char* data = content.data();
+  std::size_t left = content.size();
+  int error = 0;
+  while (left > 0 && error == 0) {
+    const ssize_t written = ::write(fd, data, left);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) {
+      error = written < 0 ? errno : EIO;
+    } else {
+      data += written;
+      left -= static_cast<std::size_t>(written);
+    }
   }
-  std::filesystem::rename(temporary, path);
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && std::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(temporary.c_str());
+    FailWrite(path, error);
+  }
 }
 
 }  // namespace gearsim

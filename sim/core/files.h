@@ -25,8 +25,9 @@ std::string ReadInputFile(const std::filesystem::path& path,
                           std::uintmax_t max_bytes = kMaxInputFileBytes);
 
 /// Writes `content` to `path` through a temporary name in the same folder (the writer's pid in
-/// it, so shards of a batch sharing a folder never collide), then renames it into place. Throws
-/// std::runtime_error when the file cannot be written.
+/// it, so shards of a batch sharing a folder never collide), flushes it to disk (fsync), then
+/// renames it into place: after a crash or a full disk the file is whole or absent. Throws
+/// std::runtime_error "cannot write PATH: <reason>" and leaves no temporary behind otherwise.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace gearsim

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <ostream>
 #include <stdexcept>
 
@@ -20,6 +21,11 @@ void Recorder::Add(std::string_view name, double value) {
     names_.emplace_back(name);
   } else {
     GEARSIM_DEMAND(column_ < names_.size() && names_[column_] == name);
+  }
+  // A non-finite sample is a run that blew up, whatever signal shows it first: nothing
+  // downstream (metrics, CSV, JSON) could tell it from a number.
+  if (!std::isfinite(value)) {
+    throw SimulationError(times_.back(), std::string(name), "not finite");
   }
   values_.push_back(value);
   ++column_;

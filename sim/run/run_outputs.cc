@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "sim/core/files.h"
@@ -34,8 +35,14 @@ nlohmann::json ToJson(const YAML::Node& node) {
   return text;
 }
 
+// Every recorded signal is finite, but a sum over a long run can still exceed a double: such a
+// metric says "overflow", where JSON would turn it into null, the "not reached" of Optional.
+nlohmann::json Value(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json("overflow");
+}
+
 nlohmann::json Optional(const std::optional<double>& value) {
-  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+  return value ? Value(*value) : nlohmann::json(nullptr);
 }
 
 }  // namespace
@@ -51,23 +58,22 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   nlohmann::json j;
   j["rise_time_s"] = Optional(m.rise_time_s);
   j["settling_time_s"] = Optional(m.settling_time_s);
-  j["settling_band_" + edge] = u.edge_per_si * m.settling_band;
-  j["overshoot_pct"] = m.overshoot_pct;
-  j["steady_state_error_" + edge] = u.edge_per_si * m.steady_state_error;
-  j["iae"] = m.iae;
-  j["ise"] = m.ise;
-  j["itae"] = m.itae;
-  j["control_energy_V2_s"] = m.control_energy_V2_s;
-  j["saturation_time_s"] = m.saturation_time_s;
-  j["peak_current_A"] = m.peak_current_A;
+  j["settling_band_" + edge] = Value(u.edge_per_si * m.settling_band);
+  j["overshoot_pct"] = Value(m.overshoot_pct);
+  j["steady_state_error_" + edge] = Value(u.edge_per_si * m.steady_state_error);
+  j["iae"] = Value(m.iae);
+  j["ise"] = Value(m.ise);
+  j["itae"] = Value(m.itae);
+  j["control_energy_V2_s"] = Value(m.control_energy_V2_s);
+  j["saturation_time_s"] = Value(m.saturation_time_s);
+  j["peak_current_A"] = Value(m.peak_current_A);
   j["disturbance_output_amplitude_" + edge] =
-      m.disturbance_output_amplitude
-          ? nlohmann::json(u.edge_per_si * *m.disturbance_output_amplitude)
-          : nlohmann::json(nullptr);
+      m.disturbance_output_amplitude ? Value(u.edge_per_si * *m.disturbance_output_amplitude)
+                                     : nlohmann::json(nullptr);
   j["disturbance_attenuation"] = Optional(m.disturbance_attenuation);
-  j["noise_output_amplitude_" + edge] =
-      m.noise_output_amplitude ? nlohmann::json(u.edge_per_si * *m.noise_output_amplitude)
-                               : nlohmann::json(nullptr);
+  j["noise_output_amplitude_" + edge] = m.noise_output_amplitude
+                                            ? Value(u.edge_per_si * *m.noise_output_amplitude)
+                                            : nlohmann::json(nullptr);
   j["noise_attenuation"] = Optional(m.noise_attenuation);
   const std::string si = u.si;
   j["units"] = {{"iae", si + " s"},
@@ -81,7 +87,7 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   nlohmann::json checks = nlohmann::json::array();
   for (const SpecCheck& c : m.checks) {
     checks.push_back(
-        {{"metric", c.name}, {"value", c.value}, {"limit", c.limit}, {"passed", c.passed}});
+        {{"metric", c.name}, {"value", Value(c.value)}, {"limit", c.limit}, {"passed", c.passed}});
   }
   j["specs"] = checks;
   j["passed"] = m.passed;

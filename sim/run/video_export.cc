@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "render/image.h"
+#include "sim/core/errors.h"
 #include "sim/run/simulator.h"
 #include "sim/scenario/plant_descriptor.h"
 
@@ -63,6 +64,23 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
   ExportStats local;
   ExportStats& s = stats ? *stats : local;
   const render::VideoSettings& v = options.video_settings;
+  // Frame i is shown over [i, i + 1) / fps of video: the run's last instant starts no frame.
+  // Counted before anything is drawn or written, so an absurd request costs nothing.
+  const double wanted = config.time.duration_s * v.fps * options.slow_motion;
+  if (!(wanted >= 0.5)) {
+    throw ConfigError("--slow-motion", "slow_motion",
+                      fmt::format("a {:g} s run at {} fps and x{:g} makes no frame; raise "
+                                  "--slow-motion or --fps",
+                                  config.time.duration_s, v.fps, options.slow_motion));
+  }
+  if (wanted > static_cast<double>(options.max_frames)) {
+    throw ConfigError("--max-frames", "max_frames",
+                      fmt::format("the video would have {:.4g} frames ({:g} s x {} fps x "
+                                  "{:g}); the limit is {} (raise it with --max-frames)",
+                                  wanted, config.time.duration_s, v.fps, options.slow_motion,
+                                  options.max_frames));
+  }
+  const long frames = std::lround(wanted);
   render::RenderOptions ro;
   ro.width = v.width;
   ro.height = v.height;
@@ -83,8 +101,6 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
     std::filesystem::create_directories(frames_partial);
   }
   Simulator simulator(config);
-  // Frame i is shown over [i, i + 1) / fps of video: the run's last instant starts no frame.
-  const long frames = std::lround(config.time.duration_s * v.fps * options.slow_motion);
   simulator.SetFrameHook(1.0 / (v.fps * options.slow_motion), [&](double t) {
     if (s.frames >= frames) return;
     const auto start = Clock::now();

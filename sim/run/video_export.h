@@ -18,6 +18,8 @@ struct ExportOptions {
   double slow_motion = 1.0;
   Camera camera;
   int samples = 4;
+  /// A video or frame folder of more frames than this is refused before the run starts.
+  long max_frames = 100000;
 };
 
 struct ExportStats {

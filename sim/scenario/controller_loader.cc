@@ -19,7 +19,9 @@ controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = 
   controllers::TransferFunction tf;
   const bool polynomial = map.Has("num") || map.Has("den");
   const bool roots = map.Has("zeros") || map.Has("poles");
-  const bool corners = map.Has("zeros_rad_s") || map.Has("poles_rad_s") || map.Has("integrators");
+  // `gain` alone is the time-constant form without corners: a pure gain.
+  const bool corners = map.Has("zeros_rad_s") || map.Has("poles_rad_s") || map.Has("integrators") ||
+                       (map.Has("gain") && !polynomial && !roots);
   if (polynomial + roots + corners > 1) {
     map.Fail(
         "num",
@@ -31,7 +33,7 @@ controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = 
     for (double p : map.NumberList("poles", true)) poles.emplace_back(p, 0.0);
     tf = controllers::TransferFunction::FromZerosPolesGain(zeros, poles, map.Number("gain", 1.0));
   } else if (corners) {
-    const double gain = map.Number("gain", 1.0);
+    const double gain = map.Number("gain", 1.0, Closed(-kMaxControllerGain, kMaxControllerGain));
     const int integrators = map.Integer("integrators", 0);
     map.Require(integrators >= 0 && integrators <= 3, "integrators", "in [0, 3]", integrators);
     const auto zeros = map.NumberList("zeros_rad_s", true);
@@ -57,7 +59,9 @@ controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = 
 controllers::TransferFunction ReadBlock(YamlMap& map, const std::string& key) {
   if (!map.IsList(key)) return ReadTransferFunction(map.Map(key));
   controllers::TransferFunction product{{1.0}, {1.0}};
-  for (YamlMap& block : map.MapList(key)) product = product * ReadTransferFunction(block, false);
+  std::vector<YamlMap> blocks = map.MapList(key);
+  if (blocks.empty()) map.Fail(key, "an empty series list; give at least one block");
+  for (YamlMap& block : blocks) product = product * ReadTransferFunction(block, false);
   try {
     product.Validate();
   } catch (const std::invalid_argument& error) {
@@ -79,8 +83,7 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
   }
   if (map.Has("design")) {
     YamlMap spec = map.Map("design");
-    const double settling_s = spec.Number("settling_time_s", std::nullopt);
-    spec.Require(settling_s > 0.0, "settling_time_s", "> 0", settling_s);
+    const double settling_s = spec.Number("settling_time_s", std::nullopt, AboveUpTo(0.0, 1e4));
     const double damping = spec.Number("damping", controllers::kDefaultDominantDamping);
     spec.Require(damping > 0.0 && damping < 1.0, "damping", "in (0, 1)", damping);
     spec.Finish();
@@ -105,12 +108,17 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
              fmt::format("expected {} entries, one per state (see scenes/README.md), got {}", n,
                          gain.size()));
   }
+  for (double g : gain) {
+    map.Require(std::abs(g) <= kMaxControllerGain, "gain",
+                fmt::format("entries in [-{0:g}, {0:g}]", kMaxControllerGain), g);
+  }
   sf.gain = Eigen::Map<const Eigen::RowVectorXd>(gain.data(), n);
+  const Bounds gains = Closed(-kMaxControllerGain, kMaxControllerGain);
   if (integral) {
-    sf.integral_gain = map.Number("integral_gain", std::nullopt);
+    sf.integral_gain = map.Number("integral_gain", std::nullopt, gains);
   } else {
     sf.reference_gain =
-        map.Number("reference_gain", controllers::ReferenceGain(m.a, m.b, m.c, sf.gain));
+        map.Number("reference_gain", controllers::ReferenceGain(m.a, m.b, m.c, sf.gain), gains);
   }
 }
 
@@ -129,9 +137,9 @@ void ReadEstimator(YamlMap map, ControllerConfig& c) {
   sf.estimator = type == "ideal_state"           ? controllers::Estimator::kIdealState
                  : type == "filtered_derivative" ? controllers::Estimator::kFilteredDerivative
                                                  : controllers::Estimator::kObserver;
-  sf.derivative_filter_s = map.Number("derivative_filter_s", 2e-3);
-  const double speedup = map.Number("speedup", controllers::kDefaultObserverSpeedup);
-  map.Require(speedup > 0.0, "speedup", "> 0", speedup);
+  sf.derivative_filter_s = map.Number("derivative_filter_s", 2e-3, Closed(0.0, 10.0));
+  const double speedup =
+      map.Number("speedup", controllers::kDefaultObserverSpeedup, AboveUpTo(0.0, 1e3));
   const std::vector<double> re = map.NumberList("poles_re", true);
   const std::vector<double> im = map.NumberList("poles_im", true);
   if (re.size() != im.size()) {
@@ -170,23 +178,26 @@ void ReadStateFeedback(YamlMap& map, bool integral, const controllers::StateSpac
 }  // namespace
 
 ControllerConfig ReadController(YamlMap map, double command_min, double command_max,
-                                const controllers::StateSpace& design_model) {
+                                const controllers::StateSpace& design_model,
+                                double control_period_s) {
   ControllerConfig c;
   const std::string kind = map.Choice(
       "type", {"pid", "transfer_function", "cascade", "state_feedback", "integral_state_feedback"},
       std::nullopt);
   if (kind == "pid") {
     controllers::PidParams& pid = c.pid;
-    pid.kp = map.Number("kp", std::nullopt);
-    pid.ki = map.Number("ki", 0.0);
-    pid.kd = map.Number("kd", 0.0);
-    pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0);
+    // Gains in V per loop unit (rad or m): a bench's amplifier saturates long before 1e8 V/unit.
+    pid.kp = map.Number("kp", std::nullopt, Closed(0.0, kMaxControllerGain));
+    pid.ki = map.Number("ki", 0.0, Closed(0.0, kMaxControllerGain));
+    pid.kd = map.Number("kd", 0.0, Closed(0.0, kMaxControllerGain));
+    pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0, Closed(0.0, 10.0));
     const std::string aw =
         map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
     pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
                       : aw == "clamp" ? controllers::AntiWindup::kClamp
                                       : controllers::AntiWindup::kBackCalculation;
-    pid.back_calculation_gain = map.Number("back_calculation_gain", 0.0);
+    pid.back_calculation_gain =
+        map.Number("back_calculation_gain", 0.0, Closed(0.0, kMaxControllerGain));
     pid.command_min = command_min;
     pid.command_max = command_max;
     ValidateAt(map, [&] { pid.Validate(); });
@@ -213,8 +224,8 @@ ControllerConfig ReadController(YamlMap map, double command_min, double command_
   const std::string method = map.Choice("discretization", {"tustin", "zoh"}, "tustin");
   c.discretization.method =
       method == "zoh" ? controllers::Discretization::kZoh : controllers::Discretization::kTustin;
-  const double prewarp_Hz = map.Number("prewarp_Hz", 0.0);
-  map.Require(prewarp_Hz >= 0.0, "prewarp_Hz", ">= 0", prewarp_Hz);
+  // tan(w T / 2) / w reaches infinity at the Nyquist frequency.
+  const double prewarp_Hz = map.Number("prewarp_Hz", 0.0, FromBelow(0.0, 0.5 / control_period_s));
   c.discretization.prewarp_rad_s = 2.0 * kPi * prewarp_Hz;
   const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
   c.limits = {command_min, command_max,

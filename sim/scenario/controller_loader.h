@@ -10,6 +10,10 @@ namespace gearsim::sim {
 /// The command range is the amplifier's (in the loop's command units); `design_model` is the
 /// nominal linear model in loop units that state-feedback gains are designed on.
 ControllerConfig ReadController(YamlMap map, double command_min, double command_max,
-                                const controllers::StateSpace& design_model);
+                                const controllers::StateSpace& design_model,
+                                double control_period_s);
+
+/// The largest controller gain accepted (PID gains, state-feedback gains), in V per loop unit.
+inline constexpr double kMaxControllerGain = 1e8;
 
 }  // namespace gearsim::sim

@@ -1,6 +1,7 @@
 #pragma once
 // A scenario after loading: plain structs, SI only, immutable once loaded.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,11 +16,23 @@
 
 namespace gearsim::sim {
 
+/// The longest run, in simulated seconds (about 116 days).
+inline constexpr double kMaxDuration_s = 1e7;
+/// A run lasts at least this many control periods (the metrics need a response to measure).
+inline constexpr long kMinControlPeriods = 10;
+/// The time series keeps one row per control period, all in memory until written.
+inline constexpr long kMaxControlSteps = 10'000'000;
+/// simulation.max_physics_steps may be raised up to this.
+inline constexpr double kPhysicsStepsCeiling = 1e11;
+
 struct TimeConfig {
-  double duration_s = 5.0;
+  double duration_s = 5.0;  // an integer multiple of control_period_s
   double physics_step_s = 1e-4;
   double control_period_s = 1e-3;  // an integer multiple of physics_step_s
   int substeps = 10;               // control_period_s / physics_step_s
+  /// A run refuses to start beyond this many physics steps (a typo in a duration or a step would
+  /// otherwise run for days); a scene raises it on purpose.
+  double max_physics_steps = 1e8;
 };
 
 enum class PlantKind { kServo, kMaglev };
@@ -32,6 +45,9 @@ struct LoopUnits {
   double edge_per_si;  // 180/pi, 1000
 };
 LoopUnits UnitsOf(PlantKind plant);
+
+/// A `steps` reference has at most this many steps.
+inline constexpr std::size_t kMaxReferenceSteps = 10000;
 
 /// Reference r(t) in the loop's SI unit (see LoopUnits).
 struct Reference {

@@ -22,6 +22,10 @@ namespace gearsim::sim {
 namespace {
 
 using models::ContactLaw;
+
+// The largest play a mesh may have: gear meshes have well under a degree; beyond this the
+// gears would be loose, not in mesh.
+constexpr double kMaxBacklash_deg = 30.0;
 using models::GearSpec;
 using models::MeshSpec;
 
@@ -61,43 +65,27 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
 
 MeshSpec ReadMesh(YamlMap map) {
   MeshSpec mesh;
-  mesh.backlash_rad = map.Angle("backlash").value_or(0.0);
-  map.Require(mesh.backlash_rad >= 0.0, map.Has("backlash_deg") ? "backlash_deg" : "backlash_rad",
-              ">= 0", map.Has("backlash_deg") ? RadToDeg(mesh.backlash_rad) : mesh.backlash_rad);
+  mesh.backlash_rad = map.Angle("backlash", Closed(0.0, kMaxBacklash_deg)).value_or(0.0);
   const std::string law = map.Choice("law", {"dead_zone", "elastic"}, "dead_zone");
   mesh.law = law == "elastic" ? ContactLaw::kElastic : ContactLaw::kDeadZone;
-  mesh.restitution = map.Number("restitution", 0.0);
-  map.Require(mesh.restitution >= 0.0 && mesh.restitution <= 1.0, "restitution", "in [0, 1]",
-              mesh.restitution);
+  mesh.restitution = map.Number("restitution", 0.0, Closed(0.0, 1.0));
   const bool elastic = mesh.law == ContactLaw::kElastic;
   mesh.stiffness_Nm_per_rad =
-      map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0));
-  mesh.damping_Nm_s_per_rad = map.Number("damping_Nm_s_per_rad", 0.0);
-  if (elastic) {
-    map.Require(mesh.stiffness_Nm_per_rad > 0.0, "stiffness_Nm_per_rad", "> 0",
-                mesh.stiffness_Nm_per_rad);
-  }
-  map.Require(mesh.damping_Nm_s_per_rad >= 0.0, "damping_Nm_s_per_rad", ">= 0",
-              mesh.damping_Nm_s_per_rad);
+      map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0),
+                 elastic ? AboveUpTo(0.0, 1e9) : Closed(0.0, 1e9));
+  mesh.damping_Nm_s_per_rad = map.Number("damping_Nm_s_per_rad", 0.0, Closed(0.0, 1e6));
   map.Finish();
   return mesh;
 }
 
 GearSpec ReadGear(YamlMap map) {
   GearSpec gear;
-  gear.teeth = map.Integer("teeth", gear.teeth);
-  map.Require(gear.teeth >= 6, "teeth", "an integer >= 6", gear.teeth);
-  gear.module_m = map.Length("module").value_or(gear.module_m);
-  map.Require(gear.module_m > 0.0, map.Has("module_mm") ? "module_mm" : "module_m", "> 0",
-              gear.module_m);
-  gear.face_width_m = map.Length("face_width").value_or(gear.face_width_m);
-  map.Require(gear.face_width_m > 0.0, map.Has("face_width_mm") ? "face_width_mm" : "face_width_m",
-              "> 0", gear.face_width_m);
-  gear.mass_kg = map.Number("mass_kg", gear.mass_kg);
-  map.Require(gear.mass_kg > 0.0, "mass_kg", "> 0", gear.mass_kg);
+  gear.teeth = map.Integer("teeth", gear.teeth, Closed(6, 1000));
+  gear.module_m = map.Length("module", Closed(0.05, 50.0)).value_or(gear.module_m);
+  gear.face_width_m = map.Length("face_width", Closed(0.5, 500.0)).value_or(gear.face_width_m);
+  gear.mass_kg = map.Number("mass_kg", gear.mass_kg, Closed(1e-4, 100.0));
   if (map.Has("inertia_kg_m2")) {
-    gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt);
-    map.Require(*gear.inertia_kg_m2 > 0.0, "inertia_kg_m2", "> 0", *gear.inertia_kg_m2);
+    gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt, Closed(1e-12, 10.0));
   } else {
     map.Number("inertia_kg_m2", 0.0);  // known key
   }
@@ -147,33 +135,26 @@ models::ServoParams WithModelError(const models::ServoParams& nominal, double a_
   return actual;
 }
 
-ServoReading ReadServo(YamlMap plant, double physics_step_s) {
+ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
+  const double physics_step_s = time.physics_step_s, duration_s = time.duration_s;
   ServoReading reading;
   models::ServoParams& servo = reading.nominal;
 
   YamlMap motor = plant.Map("motor");
-  servo.motor.resistance_ohm = motor.Number("resistance_ohm", servo.motor.resistance_ohm);
-  motor.Require(servo.motor.resistance_ohm > 0.0, "resistance_ohm", "> 0",
-                servo.motor.resistance_ohm);
-  servo.motor.inductance_H = motor.Number("inductance_H", servo.motor.inductance_H);
-  motor.Require(servo.motor.inductance_H >= 0.0, "inductance_H", ">= 0", servo.motor.inductance_H);
-  servo.motor.torque_constant_Nm_per_A =
-      motor.Number("torque_constant_Nm_per_A", servo.motor.torque_constant_Nm_per_A);
-  motor.Require(servo.motor.torque_constant_Nm_per_A > 0.0, "torque_constant_Nm_per_A", "> 0",
-                servo.motor.torque_constant_Nm_per_A);
+  servo.motor.resistance_ohm =
+      motor.Number("resistance_ohm", servo.motor.resistance_ohm, Closed(1e-3, 1e3));
+  servo.motor.inductance_H = motor.Number("inductance_H", servo.motor.inductance_H, Closed(0, 1));
+  servo.motor.torque_constant_Nm_per_A = motor.Number(
+      "torque_constant_Nm_per_A", servo.motor.torque_constant_Nm_per_A, Closed(1e-5, 10.0));
   models::GearTrainParams& train = servo.train;
-  train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", train.rotor_inertia_kg_m2);
-  motor.Require(train.rotor_inertia_kg_m2 > 0.0, "rotor_inertia_kg_m2", "> 0",
-                train.rotor_inertia_kg_m2);
+  train.rotor_inertia_kg_m2 =
+      motor.Number("rotor_inertia_kg_m2", train.rotor_inertia_kg_m2, Closed(1e-10, 1.0));
   train.rotor_friction_Nm_s_per_rad =
-      motor.Number("friction_Nm_s_per_rad", train.rotor_friction_Nm_s_per_rad);
-  motor.Require(train.rotor_friction_Nm_s_per_rad >= 0.0, "friction_Nm_s_per_rad", ">= 0",
-                train.rotor_friction_Nm_s_per_rad);
+      motor.Number("friction_Nm_s_per_rad", train.rotor_friction_Nm_s_per_rad, Closed(0.0, 10.0));
   motor.Finish();
 
   YamlMap gearhead = plant.Map("gearhead");
-  train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio);
-  gearhead.Require(train.gearhead_ratio > 0.0, "ratio", "> 0", train.gearhead_ratio);
+  train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio, Closed(0.1, 1000.0));
   train.gearhead = ReadMesh(gearhead);  // the same keys as a mesh, plus ratio
 
   YamlMap gears = plant.Map("gears");
@@ -186,14 +167,12 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
       plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
   train.inertia_mode =
       mode == "per_wheel" ? models::InertiaMode::kPerWheel : models::InertiaMode::kReflectedTotal;
-  train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", train.load_axis_inertia_kg_m2);
-  plant.Require(train.load_axis_inertia_kg_m2 > 0.0, "load_inertia_kg_m2", "> 0",
-                train.load_axis_inertia_kg_m2);
-  train.load_friction_Nm_s_per_rad =
-      plant.Number("load_friction_Nm_s_per_rad", train.load_friction_Nm_s_per_rad);
-  plant.Require(train.load_friction_Nm_s_per_rad >= 0.0, "load_friction_Nm_s_per_rad", ">= 0",
-                train.load_friction_Nm_s_per_rad);
-  train.solver_iterations = plant.Integer("solver_iterations", train.solver_iterations);
+  train.load_axis_inertia_kg_m2 =
+      plant.Number("load_inertia_kg_m2", train.load_axis_inertia_kg_m2, Closed(1e-10, 10.0));
+  train.load_friction_Nm_s_per_rad = plant.Number(
+      "load_friction_Nm_s_per_rad", train.load_friction_Nm_s_per_rad, Closed(0.0, 100.0));
+  train.solver_iterations =
+      plant.Integer("solver_iterations", train.solver_iterations, Closed(1, 1000));
 
   YamlMap meshes = plant.Map("meshes");
   train.motor_load = ReadMesh(meshes.Map("motor_load"));
@@ -201,25 +180,26 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   meshes.Finish();
 
   YamlMap sensor = plant.Map("sensor");
-  servo.sensor.gain_V_per_rad = sensor.Number("gain_V_per_rad", servo.sensor.gain_V_per_rad);
-  servo.sensor.adc_bits = sensor.Integer("adc_bits", servo.sensor.adc_bits);
-  servo.sensor.adc_range_V = sensor.Number("adc_range_V", servo.sensor.adc_range_V);
-  servo.sensor.noise_std_V = sensor.Number("noise_std_V", servo.sensor.noise_std_V);
+  servo.sensor.gain_V_per_rad =
+      sensor.Number("gain_V_per_rad", servo.sensor.gain_V_per_rad, Closed(-1e3, 1e3));
+  servo.sensor.adc_bits = sensor.Integer("adc_bits", servo.sensor.adc_bits, Closed(0, 32));
+  servo.sensor.adc_range_V =
+      sensor.Number("adc_range_V", servo.sensor.adc_range_V, AboveUpTo(0.0, 1e3));
+  servo.sensor.noise_std_V = sensor.Number("noise_std_V", servo.sensor.noise_std_V, Closed(0, 10));
   servo.sensor.seed =
       static_cast<std::uint64_t>(sensor.Integer("seed", static_cast<int>(servo.sensor.seed)));
   ValidateAt(sensor, [&] { servo.sensor.Validate(); });
   sensor.Finish();
 
   YamlMap amplifier = plant.Map("amplifier");
-  servo.amplifier_limit_V = amplifier.Number("limit_V", servo.amplifier_limit_V);
-  amplifier.Require(servo.amplifier_limit_V > 0.0, "limit_V", "> 0", servo.amplifier_limit_V);
+  servo.amplifier_limit_V =
+      amplifier.Number("limit_V", servo.amplifier_limit_V, AboveUpTo(0.0, 1e3));
   amplifier.Finish();
 
   ValidateAt(plant, [&] { train.Validate(physics_step_s); });
   YamlMap kick = plant.Map("load_kick");
-  servo.load_kick.time_s = kick.Number("time_s", 0.0);
-  kick.Require(servo.load_kick.time_s >= 0.0, "time_s", ">= 0", servo.load_kick.time_s);
-  servo.load_kick.speed_rad_s = DegToRad(kick.Number("speed_deg_s", 0.0));
+  servo.load_kick.time_s = kick.Number("time_s", 0.0, FromBelow(0.0, duration_s));
+  servo.load_kick.speed_rad_s = DegToRad(kick.Number("speed_deg_s", 0.0, Closed(-1e5, 1e5)));
   kick.Finish();
   YamlMap error = plant.Map("model_error");
   reading.a_scale = error.Number("a_scale", 1.0);
@@ -238,27 +218,42 @@ ServoReading ReadServo(YamlMap plant, double physics_step_s) {
   return reading;
 }
 
-models::MaglevParams ReadMaglev(YamlMap plant) {
+models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
   models::MaglevParams p;
   // the values of docs/model.md plus the per-student offsets alpha, beta, gamma.
-  p.mass_kg = plant.Number("mass_kg", p.mass_kg);
-  p.inductance_H = plant.Number("inductance_H", p.inductance_H) + plant.Number("alpha_H", 0.0);
-  p.resistance_ohm =
-      plant.Number("resistance_ohm", p.resistance_ohm) + plant.Number("beta_ohm", 0.0);
+  p.mass_kg = plant.Number("mass_kg", p.mass_kg, Closed(1e-3, 10.0));
+  // A per-student offset moves its parameter; the sum must stay in the parameter's range.
+  auto with_offset = [&](const char* key, double value, const char* offset_key, Bounds bounds) {
+    const double sum = plant.Number(key, value) + plant.Number(offset_key, 0.0);
+    if (!bounds.Contains(sum)) {
+      plant.Fail(plant.Has(offset_key) ? offset_key : key,
+                 fmt::format("{} + {} must be in {}, got {}", key, offset_key, bounds.Text(), sum));
+    }
+    return sum;
+  };
+  p.inductance_H = with_offset("inductance_H", p.inductance_H, "alpha_H", Closed(1e-4, 100.0));
+  p.resistance_ohm = with_offset("resistance_ohm", p.resistance_ohm, "beta_ohm", Closed(1e-3, 1e3));
   p.force_constant_N_m2_per_A2 =
-      plant.Number("force_constant_N_m2_per_A2", p.force_constant_N_m2_per_A2) +
-      plant.Number("gamma_N_m2_per_A2", 0.0);
-  p.damping_N_s_per_m = plant.Number("damping_N_s_per_m", p.damping_N_s_per_m);
-  p.gravity_m_s2 = plant.Number("gravity_m_s2", p.gravity_m_s2);
-  p.nominal_voltage_V = plant.Number("nominal_voltage_V", p.nominal_voltage_V);
-  p.ball_radius_m = plant.Length("ball_radius").value_or(p.ball_radius_m);
-  p.floor_gap_m = plant.Length("floor_gap").value_or(p.floor_gap_m);
-  p.min_gap_m = plant.Length("min_gap").value_or(p.min_gap_m);
-  p.restitution = plant.Number("restitution", p.restitution);
+      with_offset("force_constant_N_m2_per_A2", p.force_constant_N_m2_per_A2, "gamma_N_m2_per_A2",
+                  Closed(1e-6, 1e3));
+  p.damping_N_s_per_m = plant.Number("damping_N_s_per_m", p.damping_N_s_per_m, Closed(0, 1e3));
+  p.gravity_m_s2 = plant.Number("gravity_m_s2", p.gravity_m_s2, Closed(0.1, 30.0));
+  p.ball_radius_m = plant.Length("ball_radius", Closed(1.0, 100.0)).value_or(p.ball_radius_m);
+  p.floor_gap_m = plant.Length("floor_gap", AboveUpTo(0.0, 5000.0)).value_or(p.floor_gap_m);
+  p.min_gap_m = plant.Length("min_gap", Closed(1e-3, 10.0)).value_or(p.min_gap_m);
+  p.restitution = plant.Number("restitution", p.restitution, Closed(0.0, 1.0));
   YamlMap amplifier = plant.Map("amplifier");
-  p.amplifier_min_V = amplifier.Number("min_V", p.amplifier_min_V);
-  p.amplifier_max_V = amplifier.Number("max_V", p.amplifier_max_V);
+  p.amplifier_min_V = amplifier.Number("min_V", p.amplifier_min_V, Closed(-1e3, 1e3));
+  p.amplifier_max_V = amplifier.Number("max_V", p.amplifier_max_V, Closed(-1e3, 1e3));
+  if (!(p.amplifier_min_V < p.amplifier_max_V)) {
+    amplifier.Fail("max_V", fmt::format("must be above min_V = {}, got {}", p.amplifier_min_V,
+                                        p.amplifier_max_V));
+  }
   amplifier.Finish();
+  // The operating point must be one the driver can hold, with room to correct both ways.
+  p.nominal_voltage_V =
+      plant.Number("nominal_voltage_V", p.nominal_voltage_V,
+                   {std::max(p.amplifier_min_V, 0.0), p.amplifier_max_V, true, true});
   YamlMap sensor = plant.Map("sensor");
   const std::string noise =
       sensor.Choice("noise", {"none", "white", "band_limited", "sine"}, "none");
@@ -267,11 +262,12 @@ models::MaglevParams ReadMaglev(YamlMap plant) {
                         : noise == "band_limited" ? NoiseKind::kBandLimited
                         : noise == "sine"         ? NoiseKind::kSine
                                                   : NoiseKind::kNone;
-  p.sensor_noise.level_m = sensor.Length("level").value_or(0.0);
-  sensor.Require(p.sensor_noise.level_m >= 0.0, sensor.Has("level_mm") ? "level_mm" : "level_m",
-                 ">= 0", p.sensor_noise.level_m);
-  p.sensor_noise.frequency_Hz = sensor.Number("frequency_Hz", 0.0);
-  p.sensor_noise.cutoff_Hz = sensor.Number("cutoff_Hz", 0.0);
+  p.sensor_noise.level_m = sensor.Length("level", Closed(0.0, 100.0)).value_or(0.0);
+  // The sensor is sampled once a control period: a tone or band above its Nyquist frequency
+  // would only alias.
+  const Bounds below_nyquist = FromBelow(0.0, 0.5 / time.control_period_s);
+  p.sensor_noise.frequency_Hz = sensor.Number("frequency_Hz", 0.0, below_nyquist);
+  p.sensor_noise.cutoff_Hz = sensor.Number("cutoff_Hz", 0.0, below_nyquist);
   if (p.sensor_noise.kind == NoiseKind::kSine) {
     sensor.Require(p.sensor_noise.frequency_Hz > 0.0, "frequency_Hz", "> 0 for sine noise",
                    p.sensor_noise.frequency_Hz);
@@ -288,10 +284,9 @@ models::MaglevParams ReadMaglev(YamlMap plant) {
   const auto gap = initial.Length("gap");
   if (offset && gap)
     initial.Fail("gap_mm", "give either offset_mm (from h_eq) or gap_mm, not both");
-  p.initial_speed_m_s = initial.Number("speed_m_s", 0.0);
+  p.initial_speed_m_s = initial.Number("speed_m_s", 0.0, Closed(-10.0, 10.0));
   if (initial.Has("current_A")) {
-    p.initial_current_A = initial.Number("current_A", std::nullopt);
-    initial.Require(p.initial_current_A >= 0.0, "current_A", ">= 0", p.initial_current_A);
+    p.initial_current_A = initial.Number("current_A", std::nullopt, Closed(0.0, 1e3));
   } else {
     initial.Number("current_A", 0.0);  // known key
   }
@@ -320,39 +315,83 @@ models::MaglevParams ReadMaglev(YamlMap plant) {
 
 TimeConfig ReadTime(YamlMap map) {
   TimeConfig time;
-  time.duration_s = map.Number("duration_s", time.duration_s);
-  map.Require(time.duration_s > 0.0, "duration_s", "> 0", time.duration_s);
-  time.physics_step_s = map.Number("physics_step_s", time.physics_step_s);
-  map.Require(time.physics_step_s > 0.0 && time.physics_step_s <= 1e-2, "physics_step_s",
-              "in (0, 0.01]", time.physics_step_s);
-  time.control_period_s = map.Number("control_period_s", time.control_period_s);
-  const double ratio = time.control_period_s / time.physics_step_s;
-  time.substeps = static_cast<int>(std::lround(ratio));
-  if (time.substeps < 1 || std::abs(ratio - time.substeps) > 1e-9 * ratio) {
-    map.Fail("control_period_s",
-             fmt::format("must be an integer multiple of physics_step_s = {:g}, got {:g}",
-                         time.physics_step_s, time.control_period_s));
+  time.duration_s = map.Number("duration_s", time.duration_s, AboveUpTo(0.0, kMaxDuration_s));
+  time.physics_step_s = map.Number("physics_step_s", time.physics_step_s, Closed(1e-7, 1e-2));
+  time.control_period_s = map.Number("control_period_s", time.control_period_s, Closed(1e-7, 1.0));
+  // Whole multiples: the controller acts every `substeps` physics steps, and the run ends on a
+  // control step, so the duration recorded is the duration run.
+  auto multiple = [&](const char* key, double value, double unit, const char* unit_key) {
+    const double ratio = value / unit;
+    const long count = std::lround(ratio);
+    if (count < 1 || std::abs(ratio - count) > 1e-9 * ratio) {
+      map.Fail(key, fmt::format("must be an integer multiple of {} = {:g}, got {:g}", unit_key,
+                                unit, value));
+    }
+    return count;
+  };
+  time.substeps = static_cast<int>(
+      multiple("control_period_s", time.control_period_s, time.physics_step_s, "physics_step_s"));
+  const long periods =
+      multiple("duration_s", time.duration_s, time.control_period_s, "control_period_s");
+  if (periods < kMinControlPeriods) {
+    map.Fail("duration_s",
+             fmt::format("must last at least {} control periods ({:g} s), got {:g} s",
+                         kMinControlPeriods, kMinControlPeriods * time.control_period_s,
+                         time.duration_s));
+  }
+  time.max_physics_steps =
+      map.Number("max_physics_steps", time.max_physics_steps, Closed(1.0, kPhysicsStepsCeiling));
+  const double physics_steps = static_cast<double>(periods) * time.substeps;
+  if (physics_steps > time.max_physics_steps) {
+    map.Fail("duration_s",
+             fmt::format("would take {:.3g} physics steps (duration_s / physics_step_s); the limit "
+                         "is {:.3g} (simulation.max_physics_steps, at most {:.0e})",
+                         physics_steps, time.max_physics_steps, kPhysicsStepsCeiling));
+  }
+  if (periods > kMaxControlSteps) {
+    map.Fail("duration_s",
+             fmt::format("would record {:.3g} control periods (duration_s / control_period_s); "
+                         "the time series holds at most {:.0e} rows",
+                         static_cast<double>(periods), static_cast<double>(kMaxControlSteps)));
   }
   map.Finish();
   return time;
 }
 
-Reference ReadReference(YamlMap map, PlantKind plant) {
+// The reference changes while the run lasts, leaving the metrics' steady-state window after its
+// last change: a step after the end would "settle" at once and pass every spec.
+Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
+                        double steady_state_window_s) {
+  const double latest = time.duration_s - steady_state_window_s;
+  auto check_time = [&](YamlMap& item, double time_s) {
+    // A relative allowance for the rounding of duration - window (0.12 - 0.02 > 0.1).
+    if (time_s >= 0.0 && time_s <= latest + 1e-12 * time.duration_s) return;
+    item.Fail("time_s",
+              fmt::format("must be in [0, {:g}] s: a change of the reference must leave "
+                          "metrics.steady_state_window_s = {:g} s before the end of the "
+                          "run at {:g} s, got {:g}",
+                          std::max(latest, 0.0), steady_state_window_s, time.duration_s, time_s));
+  };
   Reference r;
   const std::string unit = UnitsOf(plant).edge;
   const std::string kind = map.Choice("type", {"step", "steps", "sine"}, std::nullopt);
   if (kind == "step") {
     r.kind = Reference::Kind::kStep;
     const double time_s = map.Number("time_s", 1.0);
-    map.Require(time_s >= 0.0, "time_s", ">= 0", time_s);
+    check_time(map, time_s);
     const auto amplitude = LoopQuantity(map, "amplitude", plant);
     if (!amplitude) MissingLoopQuantity(map, "amplitude", plant, "the step size");
     r.steps = {{time_s, *amplitude}};
   } else if (kind == "steps") {
     r.kind = Reference::Kind::kSteps;
-    for (YamlMap& item : map.MapList("steps")) {
+    std::vector<YamlMap> items = map.MapList("steps");
+    if (items.size() > kMaxReferenceSteps) {
+      map.Fail("steps", fmt::format("at most {} steps, got {}", kMaxReferenceSteps, items.size()));
+    }
+    for (YamlMap& item : items) {
       Reference::Step step;
       step.time_s = item.Number("time_s", std::nullopt);
+      check_time(item, step.time_s);
       const auto value = LoopQuantity(item, "value", plant);
       if (!value) MissingLoopQuantity(item, "value", plant, "the reference level");
       step.value = *value;
@@ -369,23 +408,33 @@ Reference ReadReference(YamlMap map, PlantKind plant) {
     r.kind = Reference::Kind::kSine;
     r.amplitude = LoopQuantity(map, "amplitude", plant).value_or(0.0);
     r.offset = LoopQuantity(map, "offset", plant).value_or(0.0);
+    // Sampled once a control period, a tone at or above the Nyquist frequency is not a sine.
+    const double nyquist_Hz = 0.5 / time.control_period_s;
     r.frequency_Hz = map.Number("frequency_Hz", std::nullopt);
-    map.Require(r.frequency_Hz > 0.0, "frequency_Hz", "> 0", r.frequency_Hz);
+    map.Require(r.frequency_Hz > 0.0 && r.frequency_Hz < nyquist_Hz, "frequency_Hz",
+                fmt::format("in (0, {:g}) (below the Nyquist frequency 1 / (2 control_period_s))",
+                            nyquist_Hz),
+                r.frequency_Hz);
     r.start_s = map.Number("time_s", 1.0);
+    check_time(map, r.start_s);
   }
   map.Finish();
   return r;
 }
 
-models::Disturbance ReadDisturbance(YamlMap map, double default_start_s) {
+models::Disturbance ReadDisturbance(YamlMap map, double default_start_s, const TimeConfig& time) {
   models::Disturbance d;
   const std::string kind = map.Choice("type", {"none", "constant", "sine"}, "none");
   d.kind = kind == "constant" ? models::Disturbance::Kind::kConstant
            : kind == "sine"   ? models::Disturbance::Kind::kSine
                               : models::Disturbance::Kind::kNone;
-  d.volts = map.Number("volts", 0.0);
-  d.start_s = map.Number("start_s", default_start_s);
-  d.frequency_Hz = map.Number("frequency_Hz", 0.0);
+  d.volts = map.Number("volts", 0.0, Closed(-1e3, 1e3));
+  // A start after the end is allowed: a short run of a scene (a video's first 0.2 s) simply ends
+  // before its disturbance begins, and no metric pretends otherwise.
+  d.start_s = map.Number("start_s", default_start_s, Closed(0.0, kMaxDuration_s));
+  // Applied every physics step: below that rate's Nyquist frequency.
+  const double nyquist_Hz = 0.5 / time.physics_step_s;
+  d.frequency_Hz = map.Number("frequency_Hz", 0.0, FromBelow(0.0, nyquist_Hz));
   if (d.kind == models::Disturbance::Kind::kSine) {
     map.Require(d.frequency_Hz > 0.0, "frequency_Hz", "> 0", d.frequency_Hz);
   }
@@ -393,7 +442,7 @@ models::Disturbance ReadDisturbance(YamlMap map, double default_start_s) {
   return d;
 }
 
-MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
+MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) {
   MetricsConfig m;
   const auto band = LoopQuantity(map, "settling_band", plant);
   if (band) {
@@ -410,11 +459,10 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant) {
     map.Number("settling_band_pct", 0.0);  // known key
     if (!band) m.settling_band_pct = 1.0;
   }
-  m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s);
-  m.late_window_s = map.Number("late_window_s", m.late_window_s);
-  map.Require(m.late_window_s > 0.0, "late_window_s", "> 0", m.late_window_s);
-  map.Require(m.steady_state_window_s > 0.0, "steady_state_window_s", "> 0",
-              m.steady_state_window_s);
+  // Windows at the end of the run, each at least one control period and inside the run.
+  const Bounds inside = Closed(time.control_period_s, time.duration_s);
+  m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s, inside);
+  m.late_window_s = map.Number("late_window_s", m.late_window_s, inside);
   YamlMap specs = map.Map("specs");
   auto optional_number = [&](const char* key) -> std::optional<double> {
     if (!specs.Has(key)) {
@@ -445,12 +493,18 @@ Camera ReadCamera(YamlMap map) {
     if (p.empty()) return std::nullopt;
     if (p.size() != 3)
       map.Fail(key, fmt::format("expected [x, y, z] in m, got {} numbers", p.size()));
+    for (double x : p) {
+      map.Require(std::abs(x) <= 100.0, key, "coordinates in [-100, 100] m", x);
+    }
     return std::array<double, 3>{p[0], p[1], p[2]};
   };
   camera.eye = point("eye_m");
   camera.target = point("target_m");
   if (camera.eye.has_value() != camera.target.has_value()) {
     map.Fail(camera.eye ? "target_m" : "eye_m", "give eye_m and target_m together");
+  }
+  if (camera.eye && *camera.eye == *camera.target) {
+    map.Fail("target_m", "must differ from eye_m: the camera needs a direction");
   }
   camera.field_of_view_deg = map.Number("field_of_view_deg", camera.field_of_view_deg);
   map.Require(camera.field_of_view_deg > 1.0 && camera.field_of_view_deg < 150.0,
@@ -546,13 +600,15 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   YamlMap plant = top.Map("plant");
   const std::string plant_type = plant.Choice("type", {"servo", "maglev"}, std::nullopt);
   config.plant = plant_type == "maglev" ? PlantKind::kMaglev : PlantKind::kServo;
-  config.reference = ReadReference(top.Map("reference"), config.plant);
+  config.metrics = ReadMetrics(top.Map("metrics"), config.plant, config.time);
+  config.reference = ReadReference(top.Map("reference"), config.plant, config.time,
+                                   config.metrics.steady_state_window_s);
   const models::Disturbance disturbance =
-      ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s());
+      ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s(), config.time);
   double command_min = 0.0, command_max = 0.0;
   controllers::StateSpace design_model;
   if (config.plant == PlantKind::kServo) {
-    const ServoReading servo = ReadServo(plant, config.time.physics_step_s);
+    const ServoReading servo = ReadServo(plant, config.time);
     design_model = ServoLoopModel(servo.nominal);
     config.servo = WithModelError(servo.nominal, servo.a_scale);
     config.servo_a_scale = servo.a_scale;
@@ -560,7 +616,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     command_min = -config.servo.amplifier_limit_V;
     command_max = config.servo.amplifier_limit_V;
   } else {
-    config.maglev = ReadMaglev(plant);
+    config.maglev = ReadMaglev(plant, config.time);
     config.maglev.sample_period_s = config.time.control_period_s;
     config.maglev.disturbance = disturbance;
     design_model = MaglevLoopModel(config.maglev);
@@ -569,8 +625,8 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     command_min = config.maglev.amplifier_min_V - v_eq;
     command_max = config.maglev.amplifier_max_V - v_eq;
   }
-  config.controller = ReadController(top.Map("controller"), command_min, command_max, design_model);
-  config.metrics = ReadMetrics(top.Map("metrics"), config.plant);
+  config.controller = ReadController(top.Map("controller"), command_min, command_max, design_model,
+                                     config.time.control_period_s);
   config.camera = ReadCamera(top.Map("render"));
   top.Finish();
   return config;

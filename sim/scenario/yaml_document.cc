@@ -85,9 +85,8 @@ YAML::Node ParseYamlDocument(const std::string& text, const YamlOrigin& origin,
                              const std::string& path) {
   if (const auto bad = FirstBadTextByte(text)) {
     const TextPosition at = PositionOf(text, *bad);
-    const std::string location = origin.has_lines
-                                     ? fmt::format("{}:{}:{}", origin.label, at.line, at.column)
-                                     : origin.label;
+    const std::string location =
+        origin.has_lines ? fmt::format("{}:{}:{}", origin.label, at.line, at.column) : origin.label;
     throw ConfigError(location, "(text)", BadByteProblem(text, *bad));
   }
   std::vector<YAML::Node> documents;

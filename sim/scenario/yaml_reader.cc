@@ -26,6 +26,20 @@ std::string Shown(const YAML::Node& node) {
 
 }  // namespace
 
+bool Bounds::Contains(double value) const {
+  const bool above = low_open ? value > low : value >= low;
+  const bool below = high_open ? value < high : value <= high;
+  return above && below;
+}
+
+std::string Bounds::Text() const {
+  return fmt::format("{}{}, {}{}", low_open ? "(" : "[", low, high, high_open ? ")" : "]");
+}
+
+Bounds Bounds::Scaled(double factor) const {
+  return {low * factor, high * factor, low_open, high_open};
+}
+
 const YamlOrigin& YamlSource::OriginOf(std::string path) const {
   for (;;) {
     const auto found = origins.find(path);
@@ -142,6 +156,23 @@ int YamlMap::Integer(const std::string& key, std::optional<int> fallback) {
   return Parse<int>(key, fallback, "an integer");
 }
 
+double YamlMap::Number(const std::string& key, std::optional<double> fallback,
+                       const Bounds& bounds) {
+  const double value = Number(key, fallback);
+  if (Has(key) && !bounds.Contains(value)) {
+    Fail(key, fmt::format("must be in {}, got {}", bounds.Text(), value));
+  }
+  return value;
+}
+
+int YamlMap::Integer(const std::string& key, std::optional<int> fallback, const Bounds& bounds) {
+  const int value = Integer(key, fallback);
+  if (Has(key) && !bounds.Contains(value)) {
+    Fail(key, fmt::format("must be an integer in {}, got {}", bounds.Text(), value));
+  }
+  return value;
+}
+
 std::string YamlMap::Text(const std::string& key, std::optional<std::string> fallback) {
   Use(key);
   if (!Has(key)) {
@@ -161,29 +192,32 @@ std::string YamlMap::Choice(const std::string& key, const std::vector<std::strin
   Fail(key, fmt::format("unknown value '{}'; expected one of {}", value, Join(choices)));
 }
 
-std::optional<double> YamlMap::Angle(const std::string& base) {
-  const std::string deg = base + "_deg";
-  const std::string rad = base + "_rad";
-  Use(deg);
-  Use(rad);
-  if (Has(deg) && Has(rad)) Fail(rad, fmt::format("give either {} or {}, not both", deg, rad));
-  if (Has(deg)) return DegToRad(Number(deg, std::nullopt));
-  if (Has(rad)) return Number(rad, std::nullopt);
+std::optional<double> YamlMap::Quantity(const std::string& small, const std::string& si,
+                                        double si_per_small, std::optional<Bounds> small_bounds) {
+  Use(small);
+  Use(si);
+  if (Has(small) && Has(si)) Fail(si, fmt::format("give either {} or {}, not both", small, si));
+  if (Has(small)) {
+    return si_per_small * (small_bounds ? Number(small, std::nullopt, *small_bounds)
+                                        : Number(small, std::nullopt));
+  }
+  if (Has(si)) {
+    return small_bounds ? Number(si, std::nullopt, small_bounds->Scaled(si_per_small))
+                        : Number(si, std::nullopt);
+  }
   return std::nullopt;
 }
 
-std::optional<double> YamlMap::Length(const std::string& base) {
-  const std::string mm = base + "_mm";
-  const std::string m = base + "_m";
-  Use(mm);
-  Use(m);
-  if (Has(mm) && Has(m)) Fail(m, fmt::format("give either {} or {}, not both", mm, m));
-  if (Has(mm)) return MmToM(Number(mm, std::nullopt));
-  if (Has(m)) return Number(m, std::nullopt);
-  return std::nullopt;
+std::optional<double> YamlMap::Angle(const std::string& base, std::optional<Bounds> deg_bounds) {
+  return Quantity(base + "_deg", base + "_rad", DegToRad(1.0), deg_bounds);
 }
 
-std::vector<double> YamlMap::NumberList(const std::string& key, bool optional) {
+std::optional<double> YamlMap::Length(const std::string& base, std::optional<Bounds> mm_bounds) {
+  return Quantity(base + "_mm", base + "_m", MmToM(1.0), mm_bounds);
+}
+
+std::vector<double> YamlMap::NumberList(const std::string& key, bool optional,
+                                        std::size_t max_length) {
   Use(key);
   std::vector<double> values;
   if (!Has(key)) {
@@ -192,6 +226,9 @@ std::vector<double> YamlMap::NumberList(const std::string& key, bool optional) {
   }
   const YAML::Node list = node_[key];
   if (!list.IsSequence()) Fail(key, "expected a list of numbers, got " + Shown(list));
+  if (list.size() > max_length) {
+    Fail(key, fmt::format("at most {} numbers, got {}", max_length, list.size()));
+  }
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string text = list[i].IsScalar() ? list[i].Scalar() : "";
     double value = 0.0;

@@ -34,6 +34,20 @@ struct YamlSource {
   void Attribute(const std::string& path, YamlOrigin origin);
 };
 
+/// The interval a value must lie in: what a real bench can have (scenes/README.md gives each
+/// key's).
+struct Bounds {
+  double low, high;
+  bool low_open = false, high_open = false;
+  bool Contains(double value) const;
+  std::string Text() const;            // "(0, 1000]"
+  Bounds Scaled(double factor) const;  // the same interval in another unit (factor > 0)
+};
+/// Shorthands: [low, high], (low, high], [low, high).
+inline Bounds Closed(double low, double high) { return {low, high}; }
+inline Bounds AboveUpTo(double low, double high) { return {low, high, true, false}; }
+inline Bounds FromBelow(double low, double high) { return {low, high, false, true}; }
+
 class YamlMap {
  public:
   /// Throws ConfigError unless `node` is a mapping.
@@ -46,16 +60,26 @@ class YamlMap {
   /// A number; `fallback` empty means the key is required.
   double Number(const std::string& key, std::optional<double> fallback);
   int Integer(const std::string& key, std::optional<int> fallback);
+  /// The same, refused with "must be in [a, b], got x" outside `bounds` (a default is not checked).
+  double Number(const std::string& key, std::optional<double> fallback, const Bounds& bounds);
+  int Integer(const std::string& key, std::optional<int> fallback, const Bounds& bounds);
   std::string Text(const std::string& key, std::optional<std::string> fallback);
   /// One of `choices`; the error lists them.
   std::string Choice(const std::string& key, const std::vector<std::string>& choices,
                      std::optional<std::string> fallback);
-  /// An angle given as `<base>_deg` or `<base>_rad` (not both); returned in rad.
-  std::optional<double> Angle(const std::string& base);
-  /// A length given as `<base>_mm` or `<base>_m`; returned in m.
-  std::optional<double> Length(const std::string& base);
-  /// A list of numbers, e.g. `[1, 2.5, 3]`; absent gives {} when `optional`, else an error.
-  std::vector<double> NumberList(const std::string& key, bool optional);
+  /// An angle given as `<base>_deg` or `<base>_rad` (not both); returned in rad. `deg_bounds`, in
+  /// degrees, is checked in the unit the key was given in.
+  std::optional<double> Angle(const std::string& base,
+                              std::optional<Bounds> deg_bounds = std::nullopt);
+  /// A length given as `<base>_mm` or `<base>_m`; returned in m. `mm_bounds` as for Angle.
+  std::optional<double> Length(const std::string& base,
+                               std::optional<Bounds> mm_bounds = std::nullopt);
+  /// Lists of numbers (coefficients, gains, poles, points) are at most this long.
+  static constexpr std::size_t kMaxListLength = 64;
+  /// A list of at most max_length numbers, e.g. `[1, 2.5, 3]`; absent gives {} when
+  /// `optional`, else an error.
+  std::vector<double> NumberList(const std::string& key, bool optional,
+                                 std::size_t max_length = kMaxListLength);
   /// A child mapping; an absent key gives an empty map at this map's location.
   YamlMap Map(const std::string& key);
   /// A child sequence of mappings.
@@ -77,6 +101,8 @@ class YamlMap {
   void Use(const std::string& key);
   template <typename T>
   T Parse(const std::string& key, std::optional<T> fallback, const char* expected);
+  std::optional<double> Quantity(const std::string& small, const std::string& si,
+                                 double si_per_small, std::optional<Bounds> small_bounds);
 
   YAML::Node node_;
   YAML::Node anchor_;  // node_ if present, else the parent: what locations point at

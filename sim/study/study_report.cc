@@ -52,7 +52,9 @@ const PredictedCycle* ShownCycle(const BacklashPrediction& p) {
 }
 
 std::string CycleText(const StudyRun& run) {
-  if (run.status == "error" || run.status == "diverged") return run.status;
+  if (run.status == "error" || run.status == "diverged" || run.status == "invalid") {
+    return run.status;
+  }
   if (!run.measured) return "-";
   const LimitCycle& c = run.measured->cycle;
   if (!c.found) return c.verdict;

@@ -85,9 +85,11 @@ RenderOptions Small() {
 }
 
 TEST(RenderTest, ServoGolden) {
-  ExpectLikeGolden(DrawAtEnd(Scene("servo_pid_backlash.yaml", {"simulation.duration_s=1.1"}),
-                             Small(), CameraPreset::kIso),
-                   "servo_pid_backlash_1.1s");
+  ExpectLikeGolden(
+      DrawAtEnd(Scene("servo_pid_backlash.yaml",
+                      {"simulation.duration_s=1.1", "metrics.steady_state_window_s=0.1"}),
+                Small(), CameraPreset::kIso),
+      "servo_pid_backlash_1.1s");
 }
 
 TEST(RenderTest, MaglevGolden) {
@@ -103,7 +105,8 @@ std::string Bytes(const fs::path& path) {
 
 // Two runs, two renderers: the same pixels and byte-identical PNG files.
 TEST(RenderTest, SameRunSamePng) {
-  const auto config = Scene("servo_pid_backlash.yaml", {"simulation.duration_s=1.05"});
+  const auto config = Scene("servo_pid_backlash.yaml",
+                            {"simulation.duration_s=1.05", "metrics.steady_state_window_s=0.05"});
   const fs::path out(GEARSIM_TEST_OUTPUT_DIR);
   const Image first = DrawAtEnd(config, Small(), CameraPreset::kIso);
   const Image second = DrawAtEnd(config, Small(), CameraPreset::kIso);
@@ -117,7 +120,8 @@ TEST(RenderTest, SameRunSamePng) {
 // simulation's load angle says (the load gear sits at the image centre for equal wheels).
 TEST(RenderTest, PointerInTheImageIsTheLoadAngle) {
   for (const char* t : {"1.03", "1.2", "2.0"}) {
-    const auto config = Scene("servo_pid.yaml", {std::string("simulation.duration_s=") + t});
+    const auto config = Scene("servo_pid.yaml", {std::string("simulation.duration_s=") + t,
+                                                 "metrics.steady_state_window_s=0.03"});
     sim::Simulator simulator(config);
     simulator.Run();
     RenderOptions options;
@@ -159,8 +163,10 @@ TEST(RenderTest, VideoOpensWithLibavformat) {
   options.video = path;
   options.video_settings = {160, 120, 30, 23, "veryfast"};
   sim::ExportStats stats;
-  sim::RunScenarioWithPictures(Scene("servo_pid.yaml", {"simulation.duration_s=0.5"}), options,
-                               &stats);
+  sim::RunScenarioWithPictures(
+      Scene("servo_pid.yaml", {"simulation.duration_s=0.5", "reference.time_s=0.1",
+                               "metrics.steady_state_window_s=0.1"}),
+      options, &stats);
   EXPECT_EQ(stats.frames, 15);
   AVFormatContext* format = nullptr;
   ASSERT_EQ(avformat_open_input(&format, path.c_str(), nullptr, nullptr), 0);

@@ -1,4 +1,4 @@
-# expect: {file}:4:12: plant.mass_kg: must be > 0, got -0.2
+# expect: {file}:4:12: plant.mass_kg: must be in [0.001, 10], got -0.2
 plant:
   type: maglev
   mass_kg: -0.2

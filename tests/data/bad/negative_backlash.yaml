@@ -1,4 +1,4 @@
-# expect: {file}:5:32: plant.meshes.motor_load.backlash_deg: must be >= 0, got -0.5
+# expect: {file}:5:32: plant.meshes.motor_load.backlash_deg: must be in [0, 30], got -0.5
 plant:
   type: servo
   meshes:

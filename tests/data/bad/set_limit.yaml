@@ -1,4 +1,4 @@
-# expect: --set plant.amplifier.limit_V=-5: plant.amplifier.limit_V: must be > 0, got -5
+# expect: --set plant.amplifier.limit_V=-5: plant.amplifier.limit_V: must be in (0, 1000], got -5
 # set: plant.amplifier.limit_V=-5
 plant: {type: servo}
 reference: {type: step, amplitude_deg: 10}

@@ -1,4 +1,4 @@
-# expect: {file}:5:21: plant.gears.sensor.teeth: must be an integer >= 6, got -3
+# expect: {file}:5:21: plant.gears.sensor.teeth: must be an integer in [6, 1000], got -3
 plant:
   type: servo
   gears:

@@ -278,5 +278,31 @@ TEST(AnalysisTest, BodeTableIsThePlantAndTheLoop) {
   EXPECT_NEAR(crossover_phase, margin - 180.0, 1.0);  // one row of the log grid is ~0.3 deg
 }
 
+// A PID without a derivative filter is improper, C = kp + ki/s + kd s, yet its loop L = C P is
+// proper: the continuous open loop is kp + ki/s + kd s times the servo's textbook P(s) at every
+// frequency, the margins come out of it, and the sampled loop is the backward difference the
+// controller runs.
+TEST(AnalysisTest, IdealDerivativePidHasAnHonestLoop) {
+  ScenarioConfig config = testing::LoadScene("servo_pid.yaml");
+  config.controller.pid.derivative_filter_s = 0.0;
+  const controllers::PidParams& pid = config.controller.pid;
+  ASSERT_NE(pid.kd, 0.0);
+  const ScenarioLoop loop = LoopOf(config);
+  const double n = 14.0, k = 7.67e-3, r = 2.6, j = 3.87e-7 * n * n + 3.42e-5;
+  for (double w : {0.3, 3.0, 30.0, 300.0, 3000.0}) {
+    const std::complex<double> s(0.0, w);
+    const std::complex<double> p = n * k / (s * (r * j * s + n * n * k * k));
+    const std::complex<double> c = pid.kp + pid.ki / s + pid.kd * s;
+    const std::complex<double> l = ContinuousAt(loop.open_loop, w);
+    EXPECT_LT(std::abs(l - c * p), 1e-9 * std::abs(c * p)) << w;
+  }
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_TRUE(a.loop);
+  EXPECT_TRUE(a.loop->closed_loop_stable);
+  ASSERT_FALSE(a.loop->margins.gain_crossovers.empty());
+  EXPECT_GT(a.loop->margins.gain_crossovers[0].margin, 0.0);
+  EXPECT_TRUE(a.sampled.stable);
+}
+
 }  // namespace
 }  // namespace gearsim::sim

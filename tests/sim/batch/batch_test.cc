@@ -87,18 +87,20 @@ TEST(BatchTest, AKilledBatchRerunGivesTheUninterruptedSummary) {
 TEST(BatchTest, BadPointsAreMarkedAndTheRestGoOn) {
   const testing::ScratchDir scratch;
   const Sweep sweep = Load(R"(
-base: servo_pid.yaml
+base: ../tests/data/servo_tf_gain.yaml
 axes:
   - {key: simulation.duration_s, values: [1.5]}
   - zip:
-      - {key: plant.amplifier.limit_V, values: [5, 1.0e12, 5, 5]}
-      - {key: controller.kp, values: [14.58, 1.0e5, 14.58, 14.58]}
+      - {key: controller.tf.gain, values: [14.58, -1000, 14.58, 14.58]}
+      - {key: plant.amplifier.limit_V, values: [5, 1000, 5, 5]}
+      - {key: plant.motor.torque_constant_Nm_per_A, values: [7.67e-3, 1e-3, 7.67e-3, 7.67e-3]}
       - {key: plant.motor.resistance_ohm, values: [2.6, 2.6, -1, 2.6]}
 )");
   const fs::path out = scratch / "poison";
   const BatchCounts counts = RunBatch(sweep, Options(out, 2));
   EXPECT_EQ(counts.diverged, 1u);
-  EXPECT_EQ(counts.error, 1u);
+  EXPECT_EQ(counts.invalid, 1u);
+  EXPECT_EQ(counts.error, 0u);
   EXPECT_EQ(counts.ok + counts.spec_failed, 2u);
   std::istringstream rows(testing::ReadFile(out / "summary.csv"));
   std::string header, row;
@@ -107,13 +109,15 @@ axes:
   while (std::getline(rows, row)) {
     std::stringstream fields(row);
     std::string field;
-    for (int i = 0; i < 6; ++i) std::getline(fields, field, ',');  // index, 4 keys, status
+    for (int i = 0; i < 7; ++i) std::getline(fields, field, ',');  // index, 5 keys, status
     status.push_back(field);
   }
   ASSERT_EQ(status.size(), 4u);
   EXPECT_EQ(status[1], "diverged");
-  EXPECT_EQ(status[2], "error");
-  EXPECT_NE(testing::ReadFile(out / "summary.csv").find("resistance_ohm: must be > 0"),
+  EXPECT_EQ(status[2], "invalid");
+  // The reason's commas are semicolons in the CSV.
+  EXPECT_NE(testing::ReadFile(out / "summary.csv")
+                .find("resistance_ohm: must be in [0.001; 1000]; got -1"),
             std::string::npos);
 }
 
@@ -137,7 +141,7 @@ TEST(BatchTest, SavedRunsHoldEachPointsOutputs) {
   const Sweep sweep = Load(R"(
 base: servo_pid.yaml
 axes:
-  - {key: simulation.duration_s, values: [1.2, 1.4]}
+  - {key: simulation.duration_s, values: [1.5, 1.6]}
 )");
   RunBatch(sweep, o);
   const auto manifest = nlohmann::json::parse(testing::ReadFile(out / "manifest.json"));

@@ -97,11 +97,13 @@ TEST(CliTest, DivergedRunExitsThreeAndWritesNothing) {
   const gearsim::testing::ScratchDir scratch;
   const fs::path out = scratch / "diverged";
   const Result r = RunCli(
-      "run --set plant.amplifier.limit_V=1e12 --set controller.kp=1e5 scenes/servo_pid.yaml "
+      "run --set plant.amplifier.limit_V=1000 --set plant.motor.torque_constant_Nm_per_A=1e-3 "
+      "--set 'controller={type: transfer_function, tf: {num: [-1000], den: [1]}}' "
+      "scenes/servo_pid.yaml "
       "--out " +
       out.string());
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_EQ(r.output.rfind("simulation failed: t = 1.0", 0), 0u) << r.output;
+  EXPECT_EQ(r.output.rfind("simulation failed: t = 1.", 0), 0u) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -161,7 +163,8 @@ TEST(CliTest, RunWritesAVideoOrNothing) {
   const gearsim::testing::ScratchDir scratch;
   const fs::path out = scratch / "video";
   const Result r = RunCli(
-      "run scenes/servo_pid.yaml --set simulation.duration_s=0.2 --size 160x120 "
+      "run scenes/servo_pid.yaml --set simulation.duration_s=0.2 --set reference.time_s=0.1 "
+      "--set metrics.steady_state_window_s=0.1 --size 160x120 "
       "--video " +
       (out / "v.mp4").string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;

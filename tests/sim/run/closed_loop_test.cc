@@ -149,18 +149,20 @@ TEST(ClosedLoopTest, BacklashRunRecordsEveryContactState) {
   for (double g : gap) ASSERT_LE(std::abs(g), DegToRad(0.5) + 1e-12);
 }
 
-// An unstable loop with an amplifier that never saturates runs away: the run stops with a
-// SimulationError naming the time and the first bad signal, instead of writing nonsense.
+// Positive feedback (a negative proportional gain) with a strong amplifier and a weak motor
+// constant (no-load rotor speed 1000 V / 1e-3 V s/rad = 1e6 rad/s) runs away: the run stops
+// with a SimulationError naming the time and the first bad signal, instead of writing nonsense.
 TEST(ClosedLoopTest, RunawayLoopIsASimulationError) {
   const auto config =
-      LoadScene("servo_pid.yaml", {"plant.amplifier.limit_V=1.0e12", "controller.kp=1.0e5",
-                                   "controller.kd=0", "controller.ki=0"});
+      LoadScene("servo_pid.yaml",
+                {"controller={type: transfer_function, tf: {num: [-1000], den: [1]}}",
+                 "plant.amplifier.limit_V=1000", "plant.motor.torque_constant_Nm_per_A=1e-3"});
   try {
     RunScenario(config);
     FAIL() << "expected a SimulationError";
   } catch (const SimulationError& e) {
     EXPECT_GT(e.time_s(), 1.0);  // it starts at the step
-    EXPECT_LT(e.time_s(), 1.1);
+    EXPECT_LT(e.time_s(), 1.5);
     EXPECT_NE(std::string(e.what()).find("rotor.speed_rad_s: "), std::string::npos) << e.what();
   }
 }

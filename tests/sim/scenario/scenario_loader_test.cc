@@ -100,7 +100,7 @@ TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(),
                  "--set plant.meshes.motor_load.backlash_deg=-1: "
-                 "plant.meshes.motor_load.backlash_deg: must be >= 0, got -1");
+                 "plant.meshes.motor_load.backlash_deg: must be in [0, 30], got -1");
   }
   try {
     testing::LoadScene("servo_pid.yaml", {"plant.meshes.motor_load.backlash_mm=1"});
