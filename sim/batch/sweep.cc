@@ -188,6 +188,13 @@ double InverseNormalCdf(double p) {
 
 Sweep LoadSweepText(const std::string& text, const std::string& file) {
   const YAML::Node root = ParseYamlDocument(text, {file, true});
+  if (!root.IsMap()) {
+    const YAML::Mark mark = root.Mark();
+    throw ConfigError(mark.is_null()
+                          ? file + ":1:1"
+                          : fmt::format("{}:{}:{}", file, mark.line + 1, mark.column + 1),
+                      "(top level)", "expected a mapping with base and axes (or monte_carlo)");
+  }
   YamlSource source;
   source.Attribute("", {file, true});
   YamlMap top(root, "", source);

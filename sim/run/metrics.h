@@ -24,7 +24,7 @@ struct StepResponse {
 
 struct SpecCheck {
   std::string name;
-  double value = 0.0;
+  double value = 0.0;  // infinite when the metric was never reached (it never settled)
   double limit = 0.0;
   bool passed = false;
 };

@@ -87,7 +87,11 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   nlohmann::json checks = nlohmann::json::array();
   for (const SpecCheck& c : m.checks) {
     checks.push_back(
-        {{"metric", c.name}, {"value", Value(c.value)}, {"limit", c.limit}, {"passed", c.passed}});
+        {{"metric", c.name},
+         // A check's value is infinite when the metric was never reached (no settling).
+         {"value", std::isinf(c.value) ? nlohmann::json(nullptr) : Value(c.value)},
+         {"limit", c.limit},
+         {"passed", c.passed}});
   }
   j["specs"] = checks;
   j["passed"] = m.passed;

@@ -513,6 +513,13 @@ Camera ReadCamera(YamlMap map) {
   return camera;
 }
 
+// Where a document that is not a mapping starts: its node, or line 1 of an empty file.
+std::string TopLocation(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? file + ":1:1"
+                        : fmt::format("{}:{}:{}", file, mark.line + 1, mark.column + 1);
+}
+
 // Deep-merges `derived` over `base`: mappings merge key by key (unless their `type` differs),
 // anything else replaces.
 void MergeOver(YAML::Node base, const YAML::Node& derived, const std::string& prefix,
@@ -567,7 +574,9 @@ YAML::Node ResolveExtends(const YAML::Node& root, const std::string& file, YamlS
     throw ConfigError(location, "extends", fmt::format("'{}' {}", base_file, e.what()));
   }
   YAML::Node base = ResolveExtends(ParseYaml(text, base_file), base_file, source, depth + 1);
-  if (!base.IsMap()) throw ConfigError(base_file, "(top level)", "expected a mapping");
+  if (!base.IsMap()) {
+    throw ConfigError(TopLocation(base_file, base), "(top level)", "expected a mapping");
+  }
   MergeOver(base, root, "", file, source);
   return base;
 }
@@ -583,7 +592,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   if (queried_keys && parsed.IsMap() && parsed["extends"]) queried_keys->insert("extends");
   YAML::Node root = ResolveExtends(parsed, file, source, 0);
   if (!root.IsMap()) {
-    throw ConfigError(file, "(top level)",
+    throw ConfigError(TopLocation(file, root), "(top level)",
                       "expected a mapping with plant, reference, controller, ...");
   }
   for (const std::string& o : overrides) ApplyOverride(root, o, source);

@@ -23,7 +23,7 @@ std::string Child(const std::string& path, const std::string& key) {
 // Walks the tree once, depth first, with the chain of enclosing nodes for the cycle check.
 class TreeCheck {
  public:
-  explicit TreeCheck(const YamlOrigin& origin) : origin_(origin) {}
+  TreeCheck(const YamlOrigin& origin, const std::string& text) : origin_(origin), text_(text) {}
 
   void Visit(const YAML::Node& node, const std::string& path) {
     if (++visited_ > kMaxYamlNodes) {
@@ -32,7 +32,10 @@ class TreeCheck {
                                     "an alias); no scenario needs that many",
                                     kMaxYamlNodes));
     }
-    if (!node.IsMap() && !node.IsSequence()) return;
+    if (!node.IsMap() && !node.IsSequence()) {
+      RequireClosedQuote(node, path);
+      return;
+    }
     for (const YAML::Node& enclosing : chain_) {
       if (node.is(enclosing)) {
         throw ConfigError(At(origin_, node.Mark()), path,
@@ -55,6 +58,29 @@ class TreeCheck {
   }
 
  private:
+  // yaml-cpp takes a quoted scalar left open at the end of the file as a value running to the
+  // end: `name: "open` and everything after it would become the name.
+  void RequireClosedQuote(const YAML::Node& node, const std::string& path) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.is_null() || mark.pos < 0) return;
+    const auto start = static_cast<std::size_t>(mark.pos);
+    if (start >= text_.size() || (text_[start] != '"' && text_[start] != '\'')) return;
+    const char quote = text_[start];
+    for (std::size_t i = start + 1; i < text_.size(); ++i) {
+      if (quote == '"' && text_[i] == '\\') {
+        ++i;  // an escaped character, a quote among them
+      } else if (text_[i] == quote) {
+        if (quote == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'') {
+          ++i;  // '' is a quote inside single quotes
+        } else {
+          return;
+        }
+      }
+    }
+    throw ConfigError(At(origin_, mark), path.empty() ? "(top level)" : path,
+                      fmt::format("a quoted value that never closes: add the closing {}", quote));
+  }
+
   void VisitMap(const YAML::Node& node, const std::string& path) {
     std::map<std::string, YAML::Mark> seen;
     for (const auto& entry : node) {
@@ -62,6 +88,7 @@ class TreeCheck {
         throw ConfigError(At(origin_, entry.first.Mark()), path.empty() ? "(top level)" : path,
                           "a key must be plain text, not a list, a mapping or nothing");
       }
+      RequireClosedQuote(entry.first, path);
       const std::string key = entry.first.Scalar();
       const auto [first, fresh] = seen.emplace(key, entry.first.Mark());
       if (!fresh) {
@@ -75,6 +102,7 @@ class TreeCheck {
   }
 
   const YamlOrigin& origin_;
+  const std::string& text_;
   std::vector<YAML::Node> chain_;
   std::size_t visited_ = 0;
 };
@@ -100,7 +128,7 @@ YAML::Node ParseYamlDocument(const std::string& text, const YamlOrigin& origin,
                       "a second YAML document (after '---'); give one document");
   }
   YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
-  TreeCheck(origin).Visit(root, path);
+  TreeCheck(origin, text).Visit(root, path);
   return root;
 }
 

@@ -148,6 +148,18 @@ T YamlMap::Parse(const std::string& key, std::optional<T> fallback, const char* 
   return value;
 }
 
+std::string YamlMap::GivenAs(const std::string& key) const {
+  if (Has(key)) return key;
+  for (const auto& [si, edge] : {std::pair{"_m", "_mm"}, std::pair{"_rad", "_deg"}}) {
+    const std::string suffix = si;
+    if (key.size() > suffix.size() && key.ends_with(suffix)) {
+      const std::string variant = key.substr(0, key.size() - suffix.size()) + edge;
+      if (Has(variant)) return variant;
+    }
+  }
+  return key;
+}
+
 double YamlMap::Number(const std::string& key, std::optional<double> fallback) {
   return Parse<double>(key, fallback, "a finite number");
 }
@@ -159,16 +171,22 @@ int YamlMap::Integer(const std::string& key, std::optional<int> fallback) {
 double YamlMap::Number(const std::string& key, std::optional<double> fallback,
                        const Bounds& bounds) {
   const double value = Number(key, fallback);
-  if (Has(key) && !bounds.Contains(value)) {
-    Fail(key, fmt::format("must be in {}, got {}", bounds.Text(), value));
+  // A default is checked too: a bound may depend on other keys (the maglev's operating voltage
+  // inside the driver's range).
+  if (!bounds.Contains(value)) {
+    Fail(key, Has(key) ? fmt::format("must be in {}, got {}", bounds.Text(), value)
+                       : fmt::format("missing, and its default {} is outside {} here; give it",
+                                     value, bounds.Text()));
   }
   return value;
 }
 
 int YamlMap::Integer(const std::string& key, std::optional<int> fallback, const Bounds& bounds) {
   const int value = Integer(key, fallback);
-  if (Has(key) && !bounds.Contains(value)) {
-    Fail(key, fmt::format("must be an integer in {}, got {}", bounds.Text(), value));
+  if (!bounds.Contains(value)) {
+    Fail(key, Has(key) ? fmt::format("must be an integer in {}, got {}", bounds.Text(), value)
+                       : fmt::format("missing, and its default {} is outside {} here; give it",
+                                     value, bounds.Text()));
   }
   return value;
 }

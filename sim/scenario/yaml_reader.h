@@ -56,6 +56,10 @@ class YamlMap {
           const YAML::Node& parent = YAML::Node());
 
   bool Has(const std::string& key) const;
+  /// The key as this map gives it: `key` (an SI name such as floor_gap_m), or its edge-unit
+  /// variant (floor_gap_mm, backlash_deg) when only that is here; so a check on the SI value
+  /// points at the line the user wrote.
+  std::string GivenAs(const std::string& key) const;
   bool IsList(const std::string& key) const { return Has(key) && node_[key].IsSequence(); }
   /// A number; `fallback` empty means the key is required.
   double Number(const std::string& key, std::optional<double> fallback);
@@ -120,7 +124,7 @@ void ValidateAt(YamlMap& map, Check&& check) {
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();
     const auto colon = message.find(": ");
-    map.Fail(message.substr(0, colon), message.substr(colon + 2));
+    map.Fail(map.GivenAs(message.substr(0, colon)), message.substr(colon + 2));
   }
 }
 
