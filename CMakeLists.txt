@@ -35,6 +35,19 @@ if(GEARSIM_SANITIZE)
   add_link_options(-fsanitize=${GEARSIM_SANITIZE})
 endif()
 
+# The fuzz targets of the input parsers (fuzz/, scripts/fuzz.sh): clang's libFuzzer with
+# AddressSanitizer and UBSan; only the libraries they need and the targets are built.
+option(GEARSIM_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(GEARSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GEARSIM_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+  set(GEARSIM_SANITIZE "fuzzer-no-link,address,undefined")
+endif()
+
 # One place that sets the standard, warnings and include root for every target of ours.
 function(gearsim_target_defaults target)
   target_compile_options(${target} PRIVATE ${GEARSIM_WARNINGS})
@@ -89,6 +102,9 @@ add_subdirectory(sim)
 add_subdirectory(tests)
 if(GEARSIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(GEARSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Every header must compile on its own (STYLE.md: headers stand alone): one tiny translation unit

@@ -11,6 +11,7 @@ gearsim_add_test(models_test
   DEPS gearsim_models)
 gearsim_add_test(sim_test
   SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
+          sim/scenario/scenario_record_test.cc
           sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
           sim/run/state_feedback_loop_test.cc
           sim/analysis/analysis_test.cc sim/analysis/design_test.cc

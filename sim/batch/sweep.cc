@@ -101,7 +101,7 @@ struct Distribution {
 std::vector<Axis> ReadMonteCarlo(YamlMap map) {
   const int samples = map.Integer("samples", std::nullopt);
   map.Require(samples >= 1 && samples <= 1000000, "samples", "in [1, 1000000]", samples);
-  const auto seed = static_cast<std::uint64_t>(map.Integer("seed", 1));
+  const auto seed = static_cast<std::uint64_t>(map.Integer("seed", 1, Closed(0, kMaxSeed)));
   const bool latin =
       map.Choice("method", {"random", "latin_hypercube"}, "random") == "latin_hypercube";
   std::mt19937_64 rng(seed);

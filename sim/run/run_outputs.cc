@@ -9,6 +9,7 @@
 #include "sim/core/files.h"
 #include "sim/core/hash.h"
 #include "sim/core/version.h"
+#include "sim/scenario/scenario_record.h"
 
 namespace gearsim::sim {
 namespace {
@@ -48,7 +49,7 @@ nlohmann::json Optional(const std::optional<double>& value) {
 }  // namespace
 
 std::string InputHash(const ScenarioConfig& config) {
-  return HashText(config.resolved_yaml + "\ngearsim " + Version());
+  return HashText(RecordScenario(config) + "\ngearsim " + Version());
 }
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
@@ -97,7 +98,7 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   j["passed"] = m.passed;
   j["physics_steps"] = result.physics_steps;
   j["scenario_file"] = config.source_file;
-  j["scenario"] = ToJson(YAML::Load(config.resolved_yaml));
+  j["scenario"] = ToJson(YAML::Load(RecordScenario(config)));
   j["gearsim_version"] = Version();
   j["input_hash"] = InputHash(config);
   return j;

@@ -10,7 +10,8 @@
 
 namespace gearsim::sim {
 
-/// FNV-1a 64 of the resolved scenario text and the gearsim version, as 16 hex digits.
+/// FNV-1a 64 of the recorded scenario (RecordScenario: what runs) and the gearsim version, as 16
+/// hex digits: two texts that load to the same configuration have the same hash.
 std::string InputHash(const ScenarioConfig& config);
 
 /// metrics.json: every metric, pass/fail per spec, the resolved scenario, version and hash.

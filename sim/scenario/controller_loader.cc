@@ -224,9 +224,16 @@ ControllerConfig ReadController(YamlMap map, double command_min, double command_
   const std::string method = map.Choice("discretization", {"tustin", "zoh"}, "tustin");
   c.discretization.method =
       method == "zoh" ? controllers::Discretization::kZoh : controllers::Discretization::kTustin;
-  // tan(w T / 2) / w reaches infinity at the Nyquist frequency.
-  const double prewarp_Hz = map.Number("prewarp_Hz", 0.0, FromBelow(0.0, 0.5 / control_period_s));
-  c.discretization.prewarp_rad_s = 2.0 * kPi * prewarp_Hz;
+  // In Hz, or rad/s (the recorded scenario's key). tan(w T / 2) / w is infinite at Nyquist.
+  if (map.Has("prewarp_Hz") && map.Has("prewarp_rad_s")) {
+    map.Fail("prewarp_rad_s", "give either prewarp_Hz or prewarp_rad_s, not both");
+  }
+  const double nyquist_Hz = 0.5 / control_period_s;
+  c.discretization.prewarp_rad_s =
+      map.Has("prewarp_rad_s")
+          ? map.Number("prewarp_rad_s", std::nullopt, FromBelow(0.0, 2.0 * kPi * nyquist_Hz))
+          : 2.0 * kPi * map.Number("prewarp_Hz", 0.0, FromBelow(0.0, nyquist_Hz));
+  map.Number("prewarp_rad_s", 0.0);  // known key
   const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
   c.limits = {command_min, command_max,
               aw == "none" ? controllers::AntiWindup::kNone : controllers::AntiWindup::kClamp};

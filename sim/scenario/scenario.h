@@ -111,7 +111,8 @@ struct ScenarioConfig {
   std::string source_file;
   std::string resolved_yaml;  // the scenario tree after --set overrides, as YAML text
   PlantKind plant = PlantKind::kServo;
-  models::ServoParams servo;  // plant == kServo
+  models::ServoParams servo;          // plant == kServo: as simulated (with the model error)
+  models::ServoParams servo_nominal;  // plant == kServo: as the scene gives it (the record's)
   /// Model error: the simulated servo's A[1][1] is this times the nominal one the controller was
   /// designed on (folded into servo's load friction; 1 = none).
   double servo_a_scale = 1.0;

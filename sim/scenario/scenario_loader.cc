@@ -186,8 +186,8 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
   servo.sensor.adc_range_V =
       sensor.Number("adc_range_V", servo.sensor.adc_range_V, AboveUpTo(0.0, 1e3));
   servo.sensor.noise_std_V = sensor.Number("noise_std_V", servo.sensor.noise_std_V, Closed(0, 10));
-  servo.sensor.seed =
-      static_cast<std::uint64_t>(sensor.Integer("seed", static_cast<int>(servo.sensor.seed)));
+  servo.sensor.seed = static_cast<std::uint64_t>(
+      sensor.Integer("seed", static_cast<int>(servo.sensor.seed), Closed(0, kMaxSeed)));
   ValidateAt(sensor, [&] { servo.sensor.Validate(); });
   sensor.Finish();
 
@@ -199,7 +199,15 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
   ValidateAt(plant, [&] { train.Validate(physics_step_s); });
   YamlMap kick = plant.Map("load_kick");
   servo.load_kick.time_s = kick.Number("time_s", 0.0, FromBelow(0.0, duration_s));
-  servo.load_kick.speed_rad_s = DegToRad(kick.Number("speed_deg_s", 0.0, Closed(-1e5, 1e5)));
+  // deg/s, or rad/s (the recorded scenario's key: a record must load back bit for bit).
+  if (kick.Has("speed_deg_s") && kick.Has("speed_rad_s")) {
+    kick.Fail("speed_rad_s", "give either speed_deg_s or speed_rad_s, not both");
+  }
+  servo.load_kick.speed_rad_s =
+      kick.Has("speed_rad_s")
+          ? kick.Number("speed_rad_s", std::nullopt, Closed(-DegToRad(1e5), DegToRad(1e5)))
+          : DegToRad(kick.Number("speed_deg_s", 0.0, Closed(-1e5, 1e5)));
+  kick.Number("speed_rad_s", 0.0);  // known key
   kick.Finish();
   YamlMap error = plant.Map("model_error");
   reading.a_scale = error.Number("a_scale", 1.0);
@@ -276,8 +284,8 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
     sensor.Require(p.sensor_noise.cutoff_Hz > 0.0, "cutoff_Hz", "> 0 for band-limited noise",
                    p.sensor_noise.cutoff_Hz);
   }
-  p.sensor_noise.seed =
-      static_cast<std::uint64_t>(sensor.Integer("seed", static_cast<int>(p.sensor_noise.seed)));
+  p.sensor_noise.seed = static_cast<std::uint64_t>(
+      sensor.Integer("seed", static_cast<int>(p.sensor_noise.seed), Closed(0, kMaxSeed)));
   sensor.Finish();
   YamlMap initial = plant.Map("initial");
   const auto offset = initial.Length("offset");
@@ -619,6 +627,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   if (config.plant == PlantKind::kServo) {
     const ServoReading servo = ReadServo(plant, config.time);
     design_model = ServoLoopModel(servo.nominal);
+    config.servo_nominal = servo.nominal;
     config.servo = WithModelError(servo.nominal, servo.a_scale);
     config.servo_a_scale = servo.a_scale;
     config.servo.disturbance = disturbance;

@@ -43,6 +43,9 @@ struct Bounds {
   std::string Text() const;            // "(0, 1000]"
   Bounds Scaled(double factor) const;  // the same interval in another unit (factor > 0)
 };
+/// Noise and sampling seeds are integers in [0, kMaxSeed].
+inline constexpr double kMaxSeed = 2147483647.0;
+
 /// Shorthands: [low, high], (low, high], [low, high).
 inline Bounds Closed(double low, double high) { return {low, high}; }
 inline Bounds AboveUpTo(double low, double high) { return {low, high, true, false}; }

@@ -24,6 +24,7 @@
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"
+#include "sim/scenario/scenario_record.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
 
@@ -58,6 +59,9 @@ void Judge(const std::string& label, const std::function<ScenarioConfig()>& load
     ADD_FAILURE() << label << ": not a ConfigError: " << e.what();
     return;
   }
+  // What it records is what it loaded: the record loads back to the same record.
+  const std::string record = RecordScenario(config);
+  EXPECT_EQ(RecordScenario(LoadScenarioText(record, "recorded.yaml")), record) << label;
   try {
     const RunResult result = RunScenario(config);
     ++tally.ran;
