@@ -11,6 +11,7 @@ packages=(
   libfreetype-dev fonts-dejavu-core  # off-screen rendering, video, PNG, HUD text
   gnuplot-nox  # the backlash study's plots (PNG and SVG)
   slurm-wlm munge  # the job-array scripts' test on a one-node cluster (tests/slurm)
+  clang libclang-rt-14-dev  # libFuzzer for the input parsers' fuzz targets (scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,7 +14,8 @@ gearsim_add_test(sim_test
           sim/scenario/scenario_record_test.cc
           sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
           sim/run/state_feedback_loop_test.cc
-          sim/analysis/analysis_test.cc sim/analysis/design_test.cc
+          sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
+          sim/analysis/design_test.cc
           sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
           sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
           sim/study/limit_cycle_test.cc sim/study/study_test.cc

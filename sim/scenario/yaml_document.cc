@@ -1,8 +1,10 @@
 #include "sim/scenario/yaml_document.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <map>
+#include <sstream>
 #include <vector>
 
 #include "sim/core/errors.h"
@@ -15,6 +17,23 @@ std::string At(const YamlOrigin& origin, const YAML::Mark& mark) {
   if (!origin.has_lines || mark.is_null()) return origin.label;
   return fmt::format("{}:{}:{}", origin.label, mark.line + 1, mark.column + 1);
 }
+
+// Where each document starts; the rest of the parse is ignored.
+struct DocumentStarts final : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 std::string Child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
@@ -117,17 +136,24 @@ YAML::Node ParseYamlDocument(const std::string& text, const YamlOrigin& origin,
         origin.has_lines ? fmt::format("{}:{}:{}", origin.label, at.line, at.column) : origin.label;
     throw ConfigError(location, "(text)", BadByteProblem(text, *bad));
   }
-  std::vector<YAML::Node> documents;
+  // Count the documents first, at most two: YAML::LoadAll never ends on some inputs (a stray
+  // ',' at the top level makes yaml-cpp 0.7 yield empty documents forever; found by fuzzing).
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentStarts starts;
+    for (int i = 0; i < 2 && parser.HandleNextDocument(starts); ++i) {
+    }
+    if (starts.marks.size() > 1) {
+      throw ConfigError(At(origin, starts.marks[1]), "(document)",
+                        "a second YAML document starts here (after '---', or text the first "
+                        "cannot hold, such as a stray ','); give one document");
+    }
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(At(origin, e.mark), "YAML syntax", e.msg);
   }
-  if (documents.size() > 1) {
-    throw ConfigError(At(origin, documents[1].Mark()), "(document)",
-                      "a second YAML document (after '---'); give one document");
-  }
-  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
   TreeCheck(origin, text).Visit(root, path);
   return root;
 }

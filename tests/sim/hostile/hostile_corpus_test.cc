@@ -423,6 +423,8 @@ TEST(HostileCorpusTest, MalformedSweeps) {
       {"a second document", base + axis + "---\n" + axis},
       {"invalid UTF-8", base + axis + "name: \"\xff\"\n"},
       {"an alias cycle", base + "axes: &a [*a]\n"},
+      // Fuzzing found it: yaml-cpp's LoadAll yields empty documents forever after a stray ','.
+      {"a stray comma", "# a comment\n, values: [1]\n  - {key: controller.kp}\n"},
   };
   Tally tally;
   int n = 0;

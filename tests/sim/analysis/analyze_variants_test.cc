@@ -1,0 +1,94 @@
+// `analyze` (the analysis, its report, its JSON and its Bode table) of every shipped scene and of
+// the variants users make of them: controllers without a derivative filter or with ZOH, prewarp,
+// every estimator, play in either mesh, an elastic mesh, the model errors, short runs that end
+// before or just after the step, steps and sine references, sensor noise. This runs in the
+// sanitizer job too: what the review found (a heap overflow in the realization, a null
+// dereference after the run's end) must not come back anywhere in this grid.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/analysis/analysis.h"
+#include "sim/analysis/loop_response.h"
+#include "sim/core/errors.h"
+#include "sim/scenario/plant_descriptor.h"
+#include "tests/support/files.h"
+#include "tests/support/scenes.h"
+
+namespace gearsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::vector<std::string>> kVariants = {
+    {},
+    {"controller.derivative_filter_s=0"},
+    {"controller.kd=0", "controller.derivative_filter_s=0"},
+    {"controller.ki=0"},
+    {"controller.discretization=zoh"},
+    {"controller.prewarp_Hz=20"},
+    {"controller.estimator.type=ideal_state"},
+    {"controller.estimator.type=filtered_derivative"},
+    {"controller.estimator.speedup=2"},
+    {"plant.meshes.motor_load.backlash_deg=1"},
+    {"plant.meshes.load_sensor.backlash_deg=0.5"},
+    {"plant.meshes.motor_load={backlash_deg: 0.5, law: elastic, stiffness_Nm_per_rad: 40}"},
+    {"plant.model_error.a_scale=1.2"},
+    {"simulation.duration_s=0.6", "reference.time_s=0.05", "metrics.steady_state_window_s=0.5"},
+    {"reference={type: steps, steps: [{time_s: 0.1, value_deg: 10}, {time_s: 0.5, value_deg: "
+     "-5}]}"},
+    {"reference={type: sine, amplitude_deg: 5, frequency_Hz: 1}"},
+    {"reference={type: steps, steps: [{time_s: 0.01, value_mm: 0.005}]}"},
+    {"plant.sensor.noise_std_V=0.01", "plant.sensor.adc_bits=10"},
+    {"plant.sensor={noise: white, level_mm: 0.001}"},
+    {"disturbance={type: sine, volts: 0.2, frequency_Hz: 50}"},
+};
+
+TEST(AnalyzeVariantsTest, EveryShippedSceneAndItsCommonVariants) {
+  const testing::ScratchDir scratch;
+  int analysed = 0, refused = 0, unlinearizable = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(GEARSIM_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    for (const std::vector<std::string>& sets : kVariants) {
+      std::string label = entry.path().filename().string();
+      for (const std::string& s : sets) label += " --set " + s;
+      ScenarioConfig config;
+      try {
+        config = LoadScenario(entry.path().string(), sets);
+      } catch (const ConfigError&) {
+        ++refused;  // a variant of the other plant or controller kind
+        continue;
+      }
+      try {
+        const Analysis a = AnalyzeScenario(config);
+        EXPECT_FALSE(AnalysisReport(a).empty()) << label;
+        EXPECT_FALSE(ToJson(a).dump().empty()) << label;
+        EXPECT_TRUE(std::isfinite(a.sampled.largest_z_pole_magnitude)) << label;
+        WriteBode(scratch / "bode.csv", LoopOf(config),
+                  10.0 * DescriptorOf(config).lowest_frequency_rad_s());
+        ++analysed;
+      } catch (const SimulationError& e) {
+        // The numeric linearization needs the meshes in contact; a soft elastic mesh can open
+        // its play while it settles: a clean refusal (exit 3) naming the time and the mesh.
+        ++unlinearizable;
+        EXPECT_NE(std::string(e.what()).find("the play opened during the numeric linearization"),
+                  std::string::npos)
+            << label << ": " << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << label << ": " << e.what();
+      }
+    }
+  }
+  std::printf(
+      "analysed %d scene variants (%d do not apply to their scene, %d open their play "
+      "while linearized)\n",
+      analysed, refused, unlinearizable);
+  EXPECT_GE(analysed, 80);
+}
+
+}  // namespace
+}  // namespace gearsim::sim
