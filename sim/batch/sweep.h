@@ -24,10 +24,11 @@ struct Sweep {
 };
 
 /// Longest axis (`values`, `linspace`/`logspace` count), and the points a sweep may have
-/// (`max_points`: its default, and the ceiling a sweep may raise it to).
+/// (`max_points`: its default, some 15 min of 5 s servo runs on two cores, and the ceiling a
+/// sweep may raise it to, which keeps the points' overrides in memory within a few hundred MB).
 inline constexpr std::size_t kMaxAxisValues = 100000;
-inline constexpr int kDefaultMaxPoints = 100000;
-inline constexpr int kMaxPointsCeiling = 10000000;
+inline constexpr int kDefaultMaxPoints = 10000;
+inline constexpr int kMaxPointsCeiling = 1000000;
 
 /// Grid axes (`values`, `linspace`, `logspace`; `zip` groups vary together; the axes form the
 /// Cartesian product, the first the slowest) and/or Monte Carlo samples (uniform, normal,

@@ -97,6 +97,21 @@ TEST(SweepTest, DuplicateKeysAndTwoAxesOnOneKeyNameBothLines) {
 }
 
 // Monte Carlo: the seed fixes the samples; Latin hypercube puts one sample in each stratum.
+// A sweep larger than max_points (default 10000) is refused with its size, before any point is
+// built; raising max_points admits it.
+TEST(SweepTest, ASweepBeyondMaxPointsIsRefusedWithItsSize) {
+  const std::string axes = R"(base: servo_pid.yaml
+axes:
+  - {key: controller.kp, linspace: {start: 10, stop: 20, count: 200}}
+  - {key: controller.ki, linspace: {start: 100, stop: 150, count: 60}}
+)";
+  EXPECT_EQ(ErrorOf(axes), std::string(GEARSIM_SOURCE_DIR) +
+                               "/scenes/test.sweep.yaml:3:3: axes: the sweep would have 12000 "
+                               "points (200 x 60); the limit is max_points = 10000 (raise it up "
+                               "to 1000000)");
+  EXPECT_EQ(Load(axes + "max_points: 12000\n").points.size(), 12000u);
+}
+
 TEST(SweepTest, MonteCarloSeedsAndStrata) {
   auto text = [](int seed, const char* method) {
     return "base: servo_pid.yaml\nmonte_carlo:\n  samples: 50\n  seed: " + std::to_string(seed) +
