@@ -182,6 +182,30 @@ void GearTrainParams::Validate(double physics_step_s) const {
           name, physics_step_s, k_max, d_max, s.stiffness_Nm_per_rad, s.damping_Nm_s_per_rad));
     }
   }
+  // The viscous friction torques are applied explicitly too: with b dt / J above 1 (J: every
+  // body rigidly joined to the one braked, reflected to its axis) a step overshoots and grows.
+  const std::array<std::pair<int, double>, 2> braked = {
+      {{Index(Body::kRotor), rotor_friction_Nm_s_per_rad},
+       {Index(Body::kLoadGear), load_friction_Nm_s_per_rad}}};
+  for (const auto& [body, friction] : braked) {
+    double j_group = j[body];
+    auto add = [&](int i) { j_group += j[i] * std::pow(ratio[i] / ratio[body], 2); };
+    for (int i = body - 1; i >= 0 && SpecOf(*this, static_cast<Mesh>(i)).backlash_rad == 0.0; --i) {
+      add(i);
+    }
+    for (int i = body + 1;
+         i < kBodies && SpecOf(*this, static_cast<Mesh>(i - 1)).backlash_rad == 0.0; ++i) {
+      add(i);
+    }
+    if (friction * physics_step_s / j_group > kMaxElasticStepProduct) {
+      throw std::invalid_argument(fmt::format(
+          "{}: too much friction for physics_step_s = {:g} (the explicit friction torque would "
+          "go unstable on {:.4g} kg m^2); expected <= {:.4g}, got {:g}",
+          body == Index(Body::kRotor) ? "motor.friction_Nm_s_per_rad"
+                                      : "load_friction_Nm_s_per_rad",
+          physics_step_s, j_group, kMaxElasticStepProduct * j_group / physics_step_s, friction));
+    }
+  }
   if (solver_iterations < 1) {
     throw std::invalid_argument(
         fmt::format("solver_iterations: must be >= 1, got {}", solver_iterations));

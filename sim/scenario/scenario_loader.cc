@@ -221,6 +221,14 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
                             "negative)",
                             lowest),
                 reading.a_scale);
+  // The friction the error adds must be one the physics step can integrate.
+  ValidateAt(error, [&] {
+    try {
+      WithModelError(servo, reading.a_scale).train.Validate(physics_step_s);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("a_scale: ") + e.what());
+    }
+  });
   error.Finish();
   plant.Finish();
   return reading;
