@@ -507,7 +507,9 @@ int main(int argc, char** argv) {
       ->add_option("--kick-deg-s", st.kick_deg_s,
                    "Load kick size: uniform in [0.5, 1] of this, random sign (seeded)")
       ->capture_default_str();
-  backlash->add_option("--seed", st.seed, "Seed of the kicks")->capture_default_str();
+  backlash->add_option("--seed", st.seed, "Seed of the kicks")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{2147483647}));
   backlash->add_option("--window-s", st.window_s, "Late window: the last this many seconds")
       ->capture_default_str();
   backlash->add_option("-j,--jobs", st.jobs, "Worker processes")

@@ -504,6 +504,11 @@ TEST(HostileCorpusTest, HostileCommandLines) {
       {"run " + scratch.path().string() + " --out " + out, scratch.path().string()},
       {"run " + (scratch / "missing.yaml").string() + " --out " + out, "missing.yaml"},
       {"analyze " + scene + " --bode ''", "--bode"},
+      {"study backlash --seed -1 --out " + out, "--seed"},
+      {"study backlash --play-deg 0:2:1e-9 --out " + out, "--play-deg"},
+      {"study backlash --window-s -1 --out " + out, "--window-s"},
+      {"study backlash --kick-deg-s nan --out " + out, "--kick-deg-s"},
+      {"study backlash -j 0 --out " + out, "--jobs"},
   };
   Tally tally;
   for (const auto& [arguments, named] : lines) {
