@@ -187,7 +187,9 @@ void GearTrainParams::Validate(double physics_step_s) const {
   const std::array<std::pair<int, double>, 2> braked = {
       {{Index(Body::kRotor), rotor_friction_Nm_s_per_rad},
        {Index(Body::kLoadGear), load_friction_Nm_s_per_rad}}};
-  for (const auto& [body, friction] : braked) {
+  for (const auto& brake : braked) {
+    const int body = brake.first;  // not a structured binding: clang 14 cannot capture one
+    const double friction = brake.second;
     double j_group = j[body];
     auto add = [&](int i) { j_group += j[i] * std::pow(ratio[i] / ratio[body], 2); };
     for (int i = body - 1; i >= 0 && SpecOf(*this, static_cast<Mesh>(i)).backlash_rad == 0.0; --i) {
