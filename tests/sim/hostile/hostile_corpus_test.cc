@@ -11,11 +11,11 @@
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -43,7 +43,43 @@ struct Tally {
 };
 
 // file:line:col, or the --set it came from, then the key.
-const std::regex kLocated(R"(^([^:]+\.yaml:[0-9]+:[0-9]+|--set [^:]+): [^:]+: .+)");
+// (By hand: GCC 12's std::regex trips -Wmaybe-uninitialized under the sanitizers.)
+bool Digits(const std::string& text, std::size_t& at) {
+  const std::size_t start = at;
+  while (at < text.size() && std::isdigit(static_cast<unsigned char>(text[at]))) ++at;
+  return at > start;
+}
+
+// "FILE.yaml:LINE:COL: KEY: PROBLEM" or "--set K=V: KEY: PROBLEM", KEY without a colon.
+bool Located(const std::string& what) {
+  std::size_t at = 0;
+  if (what.rfind("--set ", 0) == 0) {
+    at = what.find(": ");
+    if (at == std::string::npos) return false;
+  } else {
+    at = what.find(".yaml:");
+    if (at == std::string::npos || what.substr(0, at).find(':') != std::string::npos) return false;
+    at += 6;
+    if (!Digits(what, at) || at >= what.size() || what[at++] != ':' || !Digits(what, at)) {
+      return false;
+    }
+    if (what.compare(at, 2, ": ") != 0) return false;
+  }
+  const std::size_t key = at + 2, end = what.find(": ", key);
+  return end != std::string::npos && end > key &&
+         what.substr(key, end - key).find(':') == std::string::npos && end + 2 < what.size();
+}
+
+// "t = SECONDS s: SIGNAL: PROBLEM"
+bool TimedAndNamed(const std::string& what) {
+  std::size_t at = 4;
+  if (what.rfind("t = ", 0) != 0 || !Digits(what, at) || what.compare(at, 1, ".") != 0) {
+    return false;
+  }
+  ++at;
+  return Digits(what, at) && what.compare(at, 4, " s: ") == 0 &&
+         what.find(": ", at + 4) != std::string::npos;
+}
 
 // Loads (and, when accepted, runs) one input; any failure is reported against `label`.
 void Judge(const std::string& label, const std::function<ScenarioConfig()>& load, Tally& tally) {
@@ -53,7 +89,7 @@ void Judge(const std::string& label, const std::function<ScenarioConfig()>& load
     config = load();
   } catch (const ConfigError& e) {
     ++tally.refused;
-    EXPECT_TRUE(std::regex_search(e.what(), kLocated)) << label << "\n  " << e.what();
+    EXPECT_TRUE(Located(e.what())) << label << "\n  " << e.what();
     return;
   } catch (const std::exception& e) {
     ADD_FAILURE() << label << ": not a ConfigError: " << e.what();
@@ -74,8 +110,7 @@ void Judge(const std::string& label, const std::function<ScenarioConfig()>& load
     }
   } catch (const SimulationError& e) {
     ++tally.diverged;
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(R"(^t = [0-9.]+ s: \S+: )")))
-        << label << "\n  " << e.what();
+    EXPECT_TRUE(TimedAndNamed(e.what())) << label << "\n  " << e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << label << ": the run threw " << e.what();
   }
@@ -436,7 +471,7 @@ TEST(HostileCorpusTest, MalformedSweeps) {
       ADD_FAILURE() << what << " loaded";
     } catch (const ConfigError& e) {
       ++tally.refused;
-      EXPECT_TRUE(std::regex_search(e.what(), kLocated)) << what << "\n  " << e.what();
+      EXPECT_TRUE(Located(e.what())) << what << "\n  " << e.what();
     } catch (const std::exception& e) {
       ADD_FAILURE() << what << ": not a ConfigError: " << e.what();
     }
