@@ -46,11 +46,14 @@ nlohmann::json Optional(const std::optional<double>& value) {
   return value ? Value(*value) : nlohmann::json(nullptr);
 }
 
+// The input hash of a recorded scenario (RecordScenario's text).
+std::string HashOfRecord(const std::string& record) {
+  return HashText(record + "\ngearsim " + Version());
+}
+
 }  // namespace
 
-std::string InputHash(const ScenarioConfig& config) {
-  return HashText(RecordScenario(config) + "\ngearsim " + Version());
-}
+std::string InputHash(const ScenarioConfig& config) { return HashOfRecord(RecordScenario(config)); }
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
   const Metrics& m = result.metrics;
@@ -98,9 +101,11 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   j["passed"] = m.passed;
   j["physics_steps"] = result.physics_steps;
   j["scenario_file"] = config.source_file;
-  j["scenario"] = ToJson(YAML::Load(RecordScenario(config)));
+  // Emitted once: the recorded scenario and its hash.
+  const std::string record = RecordScenario(config);
+  j["scenario"] = ToJson(YAML::Load(record));
   j["gearsim_version"] = Version();
-  j["input_hash"] = InputHash(config);
+  j["input_hash"] = HashOfRecord(record);
   return j;
 }
 

@@ -168,26 +168,26 @@ int YamlMap::Integer(const std::string& key, std::optional<int> fallback) {
   return Parse<int>(key, fallback, "an integer");
 }
 
+void YamlMap::RequireWithin(const std::string& key, double value, const Bounds& bounds,
+                            const char* what) const {
+  // A default is checked too: a bound may depend on other keys (the maglev's operating voltage
+  // inside the driver's range).
+  if (bounds.Contains(value)) return;
+  Fail(key, Has(key) ? fmt::format("must be {}in {}, got {}", what, bounds.Text(), value)
+                     : fmt::format("missing, and its default {} is outside {} here; give it", value,
+                                   bounds.Text()));
+}
+
 double YamlMap::Number(const std::string& key, std::optional<double> fallback,
                        const Bounds& bounds) {
   const double value = Number(key, fallback);
-  // A default is checked too: a bound may depend on other keys (the maglev's operating voltage
-  // inside the driver's range).
-  if (!bounds.Contains(value)) {
-    Fail(key, Has(key) ? fmt::format("must be in {}, got {}", bounds.Text(), value)
-                       : fmt::format("missing, and its default {} is outside {} here; give it",
-                                     value, bounds.Text()));
-  }
+  RequireWithin(key, value, bounds, "");
   return value;
 }
 
 int YamlMap::Integer(const std::string& key, std::optional<int> fallback, const Bounds& bounds) {
   const int value = Integer(key, fallback);
-  if (!bounds.Contains(value)) {
-    Fail(key, Has(key) ? fmt::format("must be an integer in {}, got {}", bounds.Text(), value)
-                       : fmt::format("missing, and its default {} is outside {} here; give it",
-                                     value, bounds.Text()));
-  }
+  RequireWithin(key, value, bounds, "an integer ");
   return value;
 }
 

@@ -102,6 +102,10 @@ class YamlMap {
 
   /// Checks one value: throws "<key>: must be <condition>, got <value>" when `ok` is false.
   void Require(bool ok, const std::string& key, const std::string& condition, double value) const;
+  /// Fails unless `value` (read from `key`, or its default) is within `bounds`; `what` names the
+  /// kind ("an integer ") in the message.
+  void RequireWithin(const std::string& key, double value, const Bounds& bounds,
+                     const char* what) const;
 
  private:
   YAML::Node Scalar(const std::string& key) const;
