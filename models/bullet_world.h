@@ -26,8 +26,12 @@ class CollisionFreeMultiBodyWorld final : public btMultiBodyDynamicsWorld {
   void predictUnconstraintMotion(btScalar) override {}
 };
 
+/// Without collision detection (the lumped mesh laws): our exact row solver inside Bullet's MLCP
+/// solver. With it (the teeth law): Bullet's sequential-impulse multibody solver, since a tooth
+/// contact has more rows than the exact solver takes and they are degenerate (every pair of one
+/// mesh acts along nearly the same joint-space direction), which projected Gauss-Seidel handles.
 struct BulletWorld {
-  BulletWorld();
+  explicit BulletWorld(bool detect_collisions = false);
   ~BulletWorld();
 
   /// Exactly one step of dt_s: maxSubSteps = 0 makes Bullet take the given step as it is, with no
@@ -35,14 +39,15 @@ struct BulletWorld {
   void StepOnce(double dt_s) { world->stepSimulation(dt_s, 0); }
 
   /// Steps in which the exact row solver found no solution and Bullet fell back to Gauss-Seidel.
-  int solver_fallbacks() const { return solver->getNumFallbacks(); }
+  int solver_fallbacks() const { return mlcp ? mlcp->getNumFallbacks() : 0; }
 
   std::unique_ptr<btDefaultCollisionConfiguration> configuration;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<SmallMlcpSolver> lcp;
-  std::unique_ptr<btMultiBodyMLCPConstraintSolver> solver;
-  std::unique_ptr<CollisionFreeMultiBodyWorld> world;
+  std::unique_ptr<SmallMlcpSolver> lcp;  // null when detecting collisions
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  btMultiBodyMLCPConstraintSolver* mlcp = nullptr;  // solver, when it is the exact one
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
 };
 
 }  // namespace gearsim::models

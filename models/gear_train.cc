@@ -11,7 +11,9 @@
 
 #include "models/bullet_world.h"
 #include "models/mesh_constraint.h"
+#include "models/tooth_contact.h"
 #include "sim/core/errors.h"
+#include "sim/core/units.h"
 
 namespace gearsim::models {
 namespace {
@@ -47,19 +49,48 @@ const MeshSpec& SpecOf(const GearTrainParams& p, Mesh m) {
 }
 
 void ValidateGear(const char* name, const GearSpec& g) {
-  if (g.teeth < 6)
-    throw std::invalid_argument(fmt::format("{}.teeth: must be >= 6, got {}", name, g.teeth));
-  if (!(g.module_m > 0.0))
-    throw std::invalid_argument(fmt::format("{}.module: must be > 0, got {}", name, g.module_m));
-  if (!(g.face_width_m > 0.0))
-    throw std::invalid_argument(
-        fmt::format("{}.face_width: must be > 0, got {}", name, g.face_width_m));
+  g.Validate(name);
   if (!(g.mass_kg > 0.0))
     throw std::invalid_argument(fmt::format("{}.mass_kg: must be > 0, got {}", name, g.mass_kg));
   if (g.inertia_kg_m2 && !(*g.inertia_kg_m2 > 0.0)) {
     throw std::invalid_argument(
         fmt::format("{}.inertia_kg_m2: must be > 0, got {}", name, *g.inertia_kg_m2));
   }
+}
+
+void ValidateToothContact(const GearTrainParams& p) {
+  if (p.gearhead.law == ContactLaw::kTeeth) {
+    throw std::invalid_argument(
+        "gearhead.law: the gearhead is inside the motor and has no teeth here; expected dead_zone "
+        "or elastic");
+  }
+  if (!p.has_tooth_contact()) return;
+  if (p.gearhead.backlash_rad != 0.0) {
+    throw std::invalid_argument(fmt::format(
+        "gearhead.backlash: must be 0 with a teeth mesh, got {:g} deg: the rotor then rides on "
+        "the motor gear's link (a light motor gear between the rotor and a tooth contact would "
+        "make Bullet's iterative contact solver converge very slowly)",
+        RadToDeg(p.gearhead.backlash_rad)));
+  }
+  for (Mesh mesh : {Mesh::kMotorLoad, Mesh::kLoadSensor}) {
+    if (SpecOf(p, mesh).law == ContactLaw::kTeeth) MeshGeometryOf(p, mesh);  // throws
+  }
+  const ToothContactSettings& t = p.tooth_contact;
+  const double module =
+      std::min({p.motor_gear.module_m, p.load_gear.module_m, p.sensor_gear.module_m});
+  auto require = [](bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument("tooth_contact." + message);
+  };
+  require(t.world_scale >= 1.0 && t.world_scale <= 1e4,
+          fmt::format("world_scale: must be in [1, 1e4], got {:g}", t.world_scale));
+  require(t.margin_m > 0.0 && t.margin_m <= 0.01 * module,
+          fmt::format("margin_m: must be in (0, {:g}] (a hundredth of the module), got {:g}",
+                      0.01 * module, t.margin_m));
+  require(t.erp >= 0.0 && t.erp <= 1.0, fmt::format("erp: must be in [0, 1], got {:g}", t.erp));
+  require(t.flank_samples >= 2 && t.flank_samples <= 256,
+          fmt::format("flank_samples: must be in [2, 256], got {}", t.flank_samples));
+  require(t.solver_iterations >= 1 && t.solver_iterations <= 1000,
+          fmt::format("solver_iterations: must be in [1, 1000], got {}", t.solver_iterations));
 }
 
 }  // namespace
@@ -77,6 +108,41 @@ std::array<double, 4> RatiosToLoad(const GearTrainParams& p) {
 }
 
 std::array<double, 4> PhysicalSense() { return {-1.0, -1.0, 1.0, -1.0}; }
+
+bool GearTrainParams::has_tooth_contact() const {
+  return motor_load.law == ContactLaw::kTeeth || load_sensor.law == ContactLaw::kTeeth;
+}
+
+MeshGeometry MeshGeometryOf(const GearTrainParams& p, Mesh mesh) {
+  GEARSIM_DEMAND(mesh != Mesh::kGearhead);
+  const bool motor_load = mesh == Mesh::kMotorLoad;
+  return MeshOf(motor_load ? p.motor_gear : p.load_gear, motor_load ? p.load_gear : p.sensor_gear,
+                (motor_load ? p.motor_load : p.load_sensor).centre_distance_error_m,
+                std::string("meshes.") + kMeshNames[Index(mesh)]);
+}
+
+TrainLayout LayoutOf(const GearTrainParams& p) {
+  // A lumped mesh stands at the reference centre distance r_1 + r_2, a tooth mesh at a_0 + error.
+  auto distance = [&](Mesh mesh, const GearSpec& a, const GearSpec& b) {
+    const MeshSpec& spec = SpecOf(p, mesh);
+    return spec.law == ContactLaw::kTeeth ? MeshGeometryOf(p, mesh).centre_distance_m
+                                          : a.reference_radius_m() + b.reference_radius_m();
+  };
+  TrainLayout layout;
+  const double x_motor = -distance(Mesh::kMotorLoad, p.motor_gear, p.load_gear);
+  const double x_sensor = distance(Mesh::kLoadSensor, p.load_gear, p.sensor_gear);
+  layout.centre_m = {{{x_motor, 0.0}, {x_motor, 0.0}, {0.0, 0.0}, {x_sensor, 0.0}}};
+  // The load gear's tooth 0 points at the sensor gear (+x), which must show it the middle of a
+  // space: its tooth 0 sits half a pitch from the line of centres. Towards the motor gear (-x)
+  // the load gear is turned by w = pi - (the nearest tooth centre); turning the load by w would
+  // put a tooth on the line, facing a space of the motor gear; undoing it turns the motor gear
+  // by w z_l / z_m the other way (external mesh).
+  const double pitch_load = 2.0 * kPi / p.load_gear.teeth;
+  const double w = kPi - pitch_load * std::round(kPi / pitch_load);
+  const double motor_phase = kPi / p.motor_gear.teeth + w * p.load_gear.teeth / p.motor_gear.teeth;
+  layout.phase_rad = {motor_phase, motor_phase, 0.0, kPi - kPi / p.sensor_gear.teeth};
+  return layout;
+}
 
 std::array<double, 4> ResolveInertias(const GearTrainParams& p) {
   const auto ratio = RatiosToLoad(p);
@@ -131,6 +197,7 @@ void GearTrainParams::Validate(double physics_step_s) const {
         "({:.4g} kg m^2), got {:.4g}; make those wheels lighter or use inertia_mode: per_wheel",
         load_axis_inertia_kg_m2 - j[2], load_axis_inertia_kg_m2));
   }
+  ValidateToothContact(*this);
   const auto ratio = RatiosToLoad(*this);
   for (int m = 0; m < kMeshes; ++m) {
     const MeshSpec& s = SpecOf(*this, static_cast<Mesh>(m));
@@ -215,32 +282,52 @@ void GearTrainParams::Validate(double physics_step_s) const {
 }
 
 struct GearTrain::Impl {
+  explicit Impl(bool with_teeth) : bullet(with_teeth), teeth(with_teeth) {}
   BulletWorld bullet;  // declared first: destroyed last
+  bool teeth;
   btMultiBody* body = nullptr;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::unique_ptr<ToothContact> tooth_contact;  // the teeth law's colliders and readings
   std::vector<std::unique_ptr<MeshConstraint>> constraints;  // only rigid meshes
   std::array<MeshConstraint*, kMeshes> rigid_mesh{};         // null for elastic meshes
   std::array<double, kMeshes> elastic_torque_Nm{};           // along +delta on the driven wheel
   std::array<double, 4> ratio{};
   std::array<double, 4> sense = PhysicalSense();
+  // Body i is joint link[i] of the multibody, turned factor[i] times as far: with a tooth mesh
+  // the rotor rides on the motor gear's link (factor N); otherwise every body has its own link.
+  std::array<int, 4> link = {0, 1, 2, 3};
+  std::array<double, 4> factor = {1.0, 1.0, 1.0, 1.0};
   std::array<double, kMeshes> coefficient_driver{};  // d(delta)/d(q_driver), physical q
   std::array<double, kMeshes> coefficient_driven{};
   double motor_torque_Nm = 0.0;
   double load_torque_Nm = 0.0;
   double last_dt_s = 1.0;
+  double gearhead_torque_Nm = 0.0;  // merged rotor: what the gearhead passed on (signal sense)
 
   ~Impl() {
     for (auto& c : constraints) bullet.world->removeMultiBodyConstraint(c.get());
     for (auto& c : colliders) bullet.world->removeCollisionObject(c.get());
+    tooth_contact.reset();
     if (body) {
       bullet.world->removeMultiBody(body);
       delete body;
     }
   }
 
-  double q(int i) const { return body->getJointPos(i); }
-  double qd(int i) const { return body->getJointVel(i); }
+  // Bullet moves the colliders to the links at the end of a step; after the joints are set by
+  // hand (construction, SetState) the next collision detection would see the old poses.
+  void SyncColliders() {
+    btAlignedObjectArray<btQuaternion> rotation;
+    btAlignedObjectArray<btVector3> origin;
+    body->forwardKinematics(rotation, origin);
+    body->updateCollisionObjectWorldTransforms(rotation, origin);
+  }
+
+  double q(int i) const { return factor[i] * body->getJointPos(link[i]); }
+  double qd(int i) const { return factor[i] * body->getJointVel(link[i]); }
+  // A generalized torque on body i (physical sense) as the torque on its link.
+  void AddTorque(int i, double torque) { body->addJointTorque(link[i], factor[i] * torque); }
   double Gap(int m) const {
     return coefficient_driver[m] * q(Index(kMeshEnds[m].driver)) +
            coefficient_driven[m] * q(Index(kMeshEnds[m].driven));
@@ -252,29 +339,47 @@ struct GearTrain::Impl {
 };
 
 GearTrain::GearTrain(const GearTrainParams& params)
-    : params_(params), impl_(std::make_unique<Impl>()) {
+    : params_(params), impl_(std::make_unique<Impl>(params.has_tooth_contact())) {
   Impl& s = *impl_;
   s.ratio = RatiosToLoad(params_);
   const auto inertia = ResolveInertias(params_);
   const std::array<const GearSpec*, 4> gear = {&params_.motor_gear, &params_.motor_gear,
                                                &params_.load_gear, &params_.sensor_gear};
+  if (s.teeth) {
+    s.link = {0, 0, 1, 2};
+    s.factor = {params_.gearhead_ratio, 1.0, 1.0, 1.0};
+  }
+  const int links = s.link.back() + 1;
 
-  // Wheel centres: load gear right of the motor gear, sensor gear above the load gear; the
-  // rotor sits behind the motor gear on its axis. Only the renderer cares about these.
-  const double r_motor = params_.motor_gear.pitch_radius_m();
-  const double r_load = params_.load_gear.pitch_radius_m();
-  const double r_sensor = params_.sensor_gear.pitch_radius_m();
-  const std::array<btVector3, 4> centre = {btVector3(0, 0, -0.03), btVector3(0, 0, 0),
-                                           btVector3(r_motor + r_load, 0, 0),
-                                           btVector3(r_motor + r_load, r_load + r_sensor, 0)};
+  // Lumped laws: only the renderer cares where the wheels are (load gear right of the motor
+  // gear, sensor gear above it, the rotor behind the motor gear). Teeth: the layout the contact
+  // shapes need, scaled to Bullet's world.
+  std::array<btVector3, 4> centre;
+  if (s.teeth) {
+    const TrainLayout layout = LayoutOf(params_);
+    const double scale = params_.tooth_contact.world_scale;
+    for (int i = 0; i < kBodies; ++i) {
+      centre[i] = btVector3(layout.centre_m[i][0] * scale, layout.centre_m[i][1] * scale, 0);
+    }
+  } else {
+    const double r_motor = params_.motor_gear.pitch_radius_m();
+    const double r_load = params_.load_gear.pitch_radius_m();
+    const double r_sensor = params_.sensor_gear.pitch_radius_m();
+    centre = {btVector3(0, 0, -0.03), btVector3(0, 0, 0), btVector3(r_motor + r_load, 0, 0),
+              btVector3(r_motor + r_load, r_load + r_sensor, 0)};
+  }
 
-  s.body = new btMultiBody(kBodies, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
+  s.body = new btMultiBody(links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
                            /*canSleep=*/false);
-  for (int i = 0; i < kBodies; ++i) {
+  for (int i = s.teeth ? 1 : 0; i < kBodies; ++i) {
     const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
     const double mass = i == 0 ? 0.05 : gear[i]->mass_kg;
     const double transverse = 0.25 * mass * radius * radius;
-    s.body->setupRevolute(i, mass, btVector3(transverse, transverse, inertia[i]), -1,
+    // A merged rotor adds its inertia reflected through the gearhead: J_mg + N^2 J_m.
+    const double axial = s.teeth && i == Index(Body::kMotorGear)
+                             ? inertia[i] + std::pow(s.factor[0], 2) * inertia[0]
+                             : inertia[i];
+    s.body->setupRevolute(s.link[i], mass, btVector3(transverse, transverse, axial), -1,
                           btQuaternion::getIdentity(), btVector3(0, 0, 1), centre[i],
                           btVector3(0, 0, 0), true);
   }
@@ -282,23 +387,33 @@ GearTrain::GearTrain(const GearTrainParams& params)
   s.body->setLinearDamping(0.0);
   s.body->setAngularDamping(0.0);
   s.body->setMaxCoordinateVelocity(kMaxJointSpeed_rad_s);
-  s.body->setHasSelfCollision(false);
+  s.body->setHasSelfCollision(s.teeth);
   s.body->setUseGyroTerm(false);  // every wheel spins about its principal axis
   s.bullet.world->addMultiBody(s.body);
-  s.bullet.world->getSolverInfo().m_numIterations = params_.solver_iterations;
+  btContactSolverInfo& solver = s.bullet.world->getSolverInfo();
+  solver.m_numIterations =
+      s.teeth ? params_.tooth_contact.solver_iterations : params_.solver_iterations;
 
-  // Bullet solves multibody constraint rows only on links that have a collider; group and mask 0
-  // keep them out of collision detection.
-  for (int i = 0; i < kBodies; ++i) {
-    const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
-    s.shapes.push_back(std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, 0.002)));
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(s.body, i);
-    collider->setCollisionShape(s.shapes.back().get());
-    collider->setWorldTransform(s.body->getLink(i).m_cachedWorldTransform);
-    collider->setActivationState(DISABLE_DEACTIVATION);
-    s.bullet.world->addCollisionObject(collider.get(), 0, 0);
-    s.body->getLink(i).m_collider = collider.get();
-    s.colliders.push_back(std::move(collider));
+  if (s.teeth) {
+    solver.m_erp2 = params_.tooth_contact.erp;
+    solver.m_restitutionVelocityThreshold = 0.0;  // in world units: the scaled speeds
+    s.tooth_contact = std::make_unique<ToothContact>(params_, LayoutOf(params_),
+                                                     s.bullet.world.get(), s.body, s.link);
+    s.SyncColliders();
+  } else {
+    // Bullet solves multibody constraint rows only on links that have a collider; group and
+    // mask 0 keep them out of collision detection.
+    for (int i = 0; i < kBodies; ++i) {
+      const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
+      s.shapes.push_back(std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, 0.002)));
+      auto collider = std::make_unique<btMultiBodyLinkCollider>(s.body, i);
+      collider->setCollisionShape(s.shapes.back().get());
+      collider->setWorldTransform(s.body->getLink(i).m_cachedWorldTransform);
+      collider->setActivationState(DISABLE_DEACTIVATION);
+      s.bullet.world->addCollisionObject(collider.get(), 0, 0);
+      s.body->getLink(i).m_collider = collider.get();
+      s.colliders.push_back(std::move(collider));
+    }
   }
 
   for (int m = 0; m < kMeshes; ++m) {
@@ -309,9 +424,11 @@ GearTrain::GearTrain(const GearTrainParams& params)
     s.coefficient_driver[m] = -(s.ratio[b] / s.ratio[a]) * s.sense[a];
     const MeshSpec& spec = SpecOf(params_, static_cast<Mesh>(m));
     if (spec.law == ContactLaw::kElastic && spec.backlash_rad > 0.0) continue;
-    auto constraint = std::make_unique<MeshConstraint>(s.body, a, b, s.coefficient_driver[m],
-                                                       s.coefficient_driven[m], spec.backlash_rad,
-                                                       spec.restitution);
+    if (spec.law == ContactLaw::kTeeth || s.link[a] == s.link[b]) continue;
+    // The row acts on the links: d(delta)/d(q_link) = coefficient * factor.
+    auto constraint = std::make_unique<MeshConstraint>(
+        s.body, s.link[a], s.link[b], s.coefficient_driver[m] * s.factor[a],
+        s.coefficient_driven[m] * s.factor[b], spec.backlash_rad, spec.restitution);
     s.bullet.world->addMultiBodyConstraint(constraint.get());
     s.rigid_mesh[m] = constraint.get();
     s.constraints.push_back(std::move(constraint));
@@ -327,10 +444,10 @@ void GearTrain::PreStep() {
   Impl& s = *impl_;
   const int rotor = Index(Body::kRotor);
   const int load = Index(Body::kLoadGear);
-  s.body->addJointTorque(rotor, s.sense[rotor] * s.motor_torque_Nm -
-                                    params_.rotor_friction_Nm_s_per_rad * s.qd(rotor));
-  s.body->addJointTorque(
-      load, s.sense[load] * s.load_torque_Nm - params_.load_friction_Nm_s_per_rad * s.qd(load));
+  s.AddTorque(rotor, s.sense[rotor] * s.motor_torque_Nm -
+                         params_.rotor_friction_Nm_s_per_rad * s.qd(rotor));
+  s.AddTorque(load,
+              s.sense[load] * s.load_torque_Nm - params_.load_friction_Nm_s_per_rad * s.qd(load));
 
   for (int m = 0; m < kMeshes; ++m) {
     s.elastic_torque_Nm[m] = 0.0;
@@ -351,16 +468,25 @@ void GearTrain::PreStep() {
     const double torque_along_delta = -flank * push;  // on the driven wheel, along +delta
     s.elastic_torque_Nm[m] = torque_along_delta;
     // Generalized forces -dV/dq = torque_along_delta * d(delta)/dq for both wheels.
-    s.body->addJointTorque(Index(kMeshEnds[m].driven),
-                           torque_along_delta * s.coefficient_driven[m]);
-    s.body->addJointTorque(Index(kMeshEnds[m].driver),
-                           torque_along_delta * s.coefficient_driver[m]);
+    s.AddTorque(Index(kMeshEnds[m].driven), torque_along_delta * s.coefficient_driven[m]);
+    s.AddTorque(Index(kMeshEnds[m].driver), torque_along_delta * s.coefficient_driver[m]);
   }
 }
 
 void GearTrain::StepPhysics(double dt_s) {
-  impl_->last_dt_s = dt_s;
-  impl_->bullet.StepOnce(dt_s);
+  Impl& s = *impl_;
+  s.last_dt_s = dt_s;
+  const double rotor_speed = speed_rad_s(Body::kRotor);
+  s.bullet.StepOnce(dt_s);
+  if (!s.teeth) return;
+  // The rotor's own equation gives what the (merged, rigid) gearhead passed to the motor gear:
+  // J_m dw/dt = tau_m - b_m w - tau_gearhead / N, with the friction as PreStep applied it.
+  const double n = params_.gearhead_ratio;
+  const double acceleration = (speed_rad_s(Body::kRotor) - rotor_speed) / dt_s;
+  s.gearhead_torque_Nm =
+      n * (s.motor_torque_Nm - params_.rotor_friction_Nm_s_per_rad * rotor_speed -
+           params_.rotor_inertia_kg_m2 * acceleration);
+  s.tooth_contact->Read(dt_s);
 }
 
 double GearTrain::angle_rad(Body body) const {
@@ -375,6 +501,12 @@ double GearTrain::gap_rad(Mesh mesh) const { return impl_->Gap(Index(mesh)); }
 
 double GearTrain::mesh_torque_Nm(Mesh mesh) const {
   const int m = Index(mesh);
+  if (impl_->teeth && mesh == Mesh::kGearhead) return impl_->gearhead_torque_Nm;
+  if (impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh)) {
+    // Along +delta on the driven wheel: its signal sense times the physical (+z) torque.
+    return impl_->sense[Index(kMeshEnds[m].driven)] *
+           impl_->tooth_contact->reading(mesh).driven_torque_Nm;
+  }
   if (impl_->rigid_mesh[m]) return impl_->rigid_mesh[m]->driven_torque_Nm(impl_->last_dt_s);
   return impl_->elastic_torque_Nm[m];
 }
@@ -382,8 +514,14 @@ double GearTrain::mesh_torque_Nm(Mesh mesh) const {
 ContactState GearTrain::contact_state(Mesh mesh) const {
   const int m = Index(mesh);
   const double torque = mesh_torque_Nm(mesh);
-  const bool touching =
-      impl_->rigid_mesh[m] ? impl_->rigid_mesh[m]->in_contact(impl_->last_dt_s) : torque != 0.0;
+  bool touching = torque != 0.0;
+  if (impl_->rigid_mesh[m]) {
+    touching = impl_->rigid_mesh[m]->in_contact(impl_->last_dt_s);
+  } else if (impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh)) {
+    touching = impl_->tooth_contact->reading(mesh).pairs_in_contact > 0;
+  } else if (impl_->teeth && mesh == Mesh::kGearhead) {
+    touching = std::abs(torque) > MeshConstraint::kMinContactTorque_Nm;  // a rigid ratio
+  }
   if (!touching) return ContactState::kFree;
   // Driving: the mesh torque pushes the driven wheel along its motion (or, at rest, along +).
   const double speed = speed_rad_s(kMeshEnds[m].driven);
@@ -394,14 +532,29 @@ ContactState GearTrain::contact_state(Mesh mesh) const {
 int GearTrain::solver_fallbacks() const { return impl_->bullet.solver_fallbacks(); }
 
 int GearTrain::impacts(Mesh mesh) const {
+  if (impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh)) {
+    return impl_->tooth_contact->impacts(mesh);
+  }
   const MeshConstraint* rigid = impl_->rigid_mesh[Index(mesh)];
   return rigid ? rigid->impacts() : 0;
 }
 
+int GearTrain::tooth_pairs_in_contact(Mesh mesh) const {
+  const bool teeth = impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh);
+  return teeth ? impl_->tooth_contact->reading(mesh).pairs_in_contact : 0;
+}
+
+double GearTrain::normal_force_N(Mesh mesh) const {
+  const bool teeth = impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh);
+  return teeth ? impl_->tooth_contact->reading(mesh).normal_force_N : 0.0;
+}
+
 void GearTrain::SetState(Body body, double angle_rad, double speed_rad_s) {
   const int i = Index(body);
-  impl_->body->setJointPos(i, impl_->sense[i] * angle_rad);
-  impl_->body->setJointVel(i, impl_->sense[i] * speed_rad_s);
+  // A merged rotor and the motor gear share one link: setting either sets both.
+  impl_->body->setJointPos(impl_->link[i], impl_->sense[i] * angle_rad / impl_->factor[i]);
+  impl_->body->setJointVel(impl_->link[i], impl_->sense[i] * speed_rad_s / impl_->factor[i]);
+  if (impl_->teeth) impl_->SyncColliders();
 }
 
 }  // namespace gearsim::models

@@ -7,33 +7,48 @@
 #include <optional>
 #include <string>
 
+#include "sim/core/gear_geometry.h"
+
 namespace gearsim::models {
 
-/// A spur wheel. Its pitch radius m z / 2 sets the centre distances; its inertia is either given
-/// or that of a solid disc of the pitch radius, m r^2 / 2.
-struct GearSpec {
-  int teeth = 40;
-  double module_m = 0.5e-3;
-  double face_width_m = 4e-3;
+/// A spur wheel: its involute cutting data (sim/core/gear_geometry.h) and its mass. Its inertia
+/// is either given or that of a solid disc of the reference radius, m r^2 / 2.
+struct GearSpec : InvoluteWheel {
   double mass_kg = 0.01;
   std::optional<double> inertia_kg_m2;  // about the wheel's own axis
 
-  double pitch_radius_m() const { return 0.5 * module_m * teeth; }
+  double pitch_radius_m() const { return reference_radius_m(); }
   double inertia() const;
 };
 
 enum class ContactLaw {
   kDeadZone,  // rigid unilateral rows at both flanks, Bullet's constraint solver, restitution
   kElastic,   // spring-damper outside the gap (Modelica ElastoBacklash law)
+  kTeeth,     // the involute teeth as Bullet collision shapes, real contacts (tooth_contact.h)
 };
 
-/// Both laws reduce to the same exact bilateral ratio row when backlash_rad is 0.
+/// The lumped laws reduce to the same exact bilateral ratio row when backlash_rad is 0. For the
+/// teeth law the play follows from the wheels' thinning and the centre distance error, and
+/// backlash_rad holds that computed play (MeshOf in gear_geometry.h).
 struct MeshSpec {
   double backlash_rad = 0.0;  // total play, measured as angle at the driven wheel
   ContactLaw law = ContactLaw::kDeadZone;
-  double restitution = 0.0;           // dead_zone: e in [0, 1]
-  double stiffness_Nm_per_rad = 0.0;  // elastic: k (torque at the driven wheel)
-  double damping_Nm_s_per_rad = 0.0;  // elastic: d
+  double restitution = 0.0;              // dead_zone and teeth: e in [0, 1]
+  double stiffness_Nm_per_rad = 0.0;     // elastic: k (torque at the driven wheel)
+  double damping_Nm_s_per_rad = 0.0;     // elastic: d
+  double centre_distance_error_m = 0.0;  // teeth: a - a_0
+};
+
+/// How the teeth law sets up Bullet (docs/model.md, "Tooth contact", has the measurements that
+/// chose the defaults). The world is scaled: every length is multiplied by world_scale inside
+/// Bullet, whose collision tolerances are made for bodies of about a metre; joint angles, speeds,
+/// inertias and torques are unchanged by the scaling (the joints are revolute).
+struct ToothContactSettings {
+  double world_scale = 100.0;
+  double margin_m = 1e-7;  // collision margin, real metres; the hulls are inset by it
+  double erp = 0.2;        // Bullet's contact ERP: share of a penetration removed per step
+  int flank_samples = 16;  // chords per involute flank of a tooth's hull
+  int solver_iterations = 20;
 };
 
 enum class InertiaMode {
@@ -52,6 +67,12 @@ struct GearTrainParams {
   double load_friction_Nm_s_per_rad = 0.0;   // b_l
   MeshSpec motor_load, load_sensor;
   int solver_iterations = 10;
+  ToothContactSettings tooth_contact;
+
+  /// True when a mesh uses the teeth law: Bullet then detects contacts and solves them with its
+  /// sequential-impulse solver, and the rotor rides on the motor gear's link (a rigid gearhead
+  /// is a ratio: one link of inertia J_mg + N^2 J_m).
+  bool has_tooth_contact() const;
 
   /// Throws std::invalid_argument naming the field, e.g. when the wheels outweigh J_l.
   void Validate(double physics_step_s) const;
@@ -83,6 +104,20 @@ std::array<double, 4> RatiosToLoad(const GearTrainParams& params);
 /// Physical direction of each body relative to the load gear's positive sense (+1 or -1):
 /// external meshes reverse rotation, the gearhead does not.
 std::array<double, 4> PhysicalSense();
+
+/// Where the wheels stand and how their teeth are turned at zero angles, shared by the contact
+/// shapes and the renderer: the load gear at the origin, the motor gear at -a (motor-load centre
+/// distance) on x, the sensor gear at +a (load-sensor) on x, axes along z. `phase_rad` is the
+/// angle of a wheel's tooth 0 at zero joint angle, chosen so that every play is centred (the gap
+/// is 0 in the middle of the play). Physical (not signal) angles, counter-clockwise about +z.
+struct TrainLayout {
+  std::array<std::array<double, 2>, 4> centre_m{};  // per body; the rotor shares the motor gear's
+  std::array<double, 4> phase_rad{};
+};
+TrainLayout LayoutOf(const GearTrainParams& params);
+
+/// The involute geometry of a mesh (motor_load or load_sensor) from its wheels and tolerances.
+MeshGeometry MeshGeometryOf(const GearTrainParams& params, Mesh mesh);
 
 /// J_eq and b_eq of the reduced model at the load axis: sum of J_i r_i^2 and b_i r_i^2.
 double ReflectedInertiaAtLoad(const GearTrainParams& params);
@@ -119,6 +154,11 @@ class GearTrain {
   /// Torque the mesh transmits to its driven wheel in the last step (signal sense, N m).
   double mesh_torque_Nm(Mesh mesh) const;
   ContactState contact_state(Mesh mesh) const;
+  /// Teeth law: tooth pairs that carried a contact impulse in the last step, and the sum of their
+  /// normal forces (N, real units). 0 for the lumped laws.
+  int tooth_pairs_in_contact(Mesh mesh) const;
+  double normal_force_N(Mesh mesh) const;
+
   /// Dead-zone impacts of a mesh so far (teeth that crossed the play and hit a flank); the
   /// elastic law and zero play have none.
   int impacts(Mesh mesh) const;

@@ -88,6 +88,15 @@ void ServoPlant::Record(SignalSink& sink) const {
     sink.Add(name + ".torque_Nm", train_.mesh_torque_Nm(mesh));
     sink.Add(name + ".contact", static_cast<double>(train_.contact_state(mesh)));
     sink.Add(name + ".impacts", train_.impacts(mesh));
+    const MeshSpec& spec = mesh == Mesh::kMotorLoad    ? params_.train.motor_load
+                           : mesh == Mesh::kLoadSensor ? params_.train.load_sensor
+                                                       : params_.train.gearhead;
+    if (spec.law != ContactLaw::kTeeth) continue;
+    // The gear engineer's name for the gap coordinate: driven angle minus the ratio times the
+    // driver angle. With teeth it carries the mesh-period ripple of the contact.
+    sink.Add(name + ".transmission_error_rad", train_.gap_rad(mesh));
+    sink.Add(name + ".tooth_pairs", train_.tooth_pairs_in_contact(mesh));
+    sink.Add(name + ".normal_force_N", train_.normal_force_N(mesh));
   }
 }
 

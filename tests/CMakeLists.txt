@@ -4,6 +4,9 @@ gearsim_add_test(controllers_test
           controllers/linear_analysis_test.cc controllers/pole_placement_test.cc
           controllers/state_feedback_test.cc controllers/describing_function_test.cc
   DEPS gearsim_controllers gearsim_models)
+gearsim_add_test(core_test
+  SOURCES sim/core/gear_geometry_test.cc
+  DEPS gearsim_core)
 gearsim_add_test(models_test
   SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
           models/backlash_test.cc models/sensor_test.cc models/impact_conservation_test.cc

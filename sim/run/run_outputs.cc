@@ -8,6 +8,7 @@
 
 #include "sim/core/files.h"
 #include "sim/core/hash.h"
+#include "sim/core/units.h"
 #include "sim/core/version.h"
 #include "sim/scenario/scenario_record.h"
 
@@ -100,6 +101,19 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   j["specs"] = checks;
   j["passed"] = m.passed;
   j["physics_steps"] = result.physics_steps;
+  for (const ToothMeshReport& t : result.tooth_meshes) {
+    const MeshGeometry& g = t.geometry;
+    j["tooth_meshes"][models::kMeshNames[static_cast<int>(t.mesh)]] = {
+        {"play_computed_rad", g.play_at_driven_rad},
+        {"play_measured_rad", t.measured.play_rad()},
+        {"measured_stops_rad", {t.measured.lower_rad, t.measured.upper_rad}},
+        {"circumferential_backlash_m", g.circumferential_backlash_m},
+        {"normal_backlash_m", g.normal_backlash_m},
+        {"nominal_centre_distance_m", g.nominal_centre_distance_m},
+        {"centre_distance_m", g.centre_distance_m},
+        {"operating_pressure_angle_rad", g.operating_pressure_angle_rad},
+        {"contact_ratio", g.contact_ratio}};
+  }
   j["scenario_file"] = config.source_file;
   // Emitted once: the recorded scenario and its hash.
   const std::string record = RecordScenario(config);
@@ -136,6 +150,15 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
       u.si, m.ise, u.si, m.saturation_time_s, m.peak_current_A);
   for (const auto& e : result.events)
     out += fmt::format("event      {} at t = {:.5f} s\n", e.what, e.time_s);
+  for (const ToothMeshReport& t : result.tooth_meshes) {
+    const MeshGeometry& g = t.geometry;
+    out += fmt::format(
+        "teeth      {}: play {:.4f} deg computed, {:.4f} deg measured (backlash {:.2f} um on the "
+        "operating pitch circle; a = {:.4f} mm, alpha_w = {:.3f} deg, contact ratio {:.3f})\n",
+        models::kMeshNames[static_cast<int>(t.mesh)], RadToDeg(g.play_at_driven_rad),
+        RadToDeg(t.measured.play_rad()), 1e6 * g.circumferential_backlash_m,
+        MToMm(g.centre_distance_m), RadToDeg(g.operating_pressure_angle_rad), g.contact_ratio);
+  }
   if (m.disturbance_attenuation) {
     out += fmt::format("input tone at the output  {:.4g} {} ({:.4g} {} per V)\n",
                        u.edge_per_si * *m.disturbance_output_amplitude, u.edge,

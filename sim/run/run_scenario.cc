@@ -36,7 +36,22 @@ void MeasureTones(const ScenarioConfig& config, RunResult& result) {
 RunResult RunScenario(const ScenarioConfig& config) {
   Simulator simulator(config);
   simulator.Run();
-  return ResultOf(config, simulator);
+  RunResult result = ResultOf(config, simulator);
+  result.tooth_meshes = ReportToothMeshes(config);
+  return result;
+}
+
+std::vector<ToothMeshReport> ReportToothMeshes(const ScenarioConfig& config) {
+  std::vector<ToothMeshReport> reports;
+  if (config.plant != PlantKind::kServo) return reports;
+  const models::GearTrainParams& train = config.servo.train;
+  for (models::Mesh mesh : {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor}) {
+    const auto& spec = mesh == models::Mesh::kMotorLoad ? train.motor_load : train.load_sensor;
+    if (spec.law != models::ContactLaw::kTeeth) continue;
+    reports.push_back({mesh, models::MeshGeometryOf(train, mesh),
+                       models::MeasurePlay(train, mesh, config.time.physics_step_s)});
+  }
+  return reports;
 }
 
 RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {

@@ -4,14 +4,23 @@
 #include <vector>
 
 #include "models/maglev_ball.h"
+#include "models/play_probe.h"
 #include "sim/run/metrics.h"
 #include "sim/run/recorder.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
 
+/// A teeth-law mesh: its play from the geometry and as the play probe found it in Bullet.
+struct ToothMeshReport {
+  models::Mesh mesh = models::Mesh::kMotorLoad;
+  MeshGeometry geometry;
+  models::PlayMeasurement measured;
+};
+
 struct RunResult {
   Recorder recorder;
+  std::vector<ToothMeshReport> tooth_meshes;
   std::vector<models::MaglevEvent> events;
   Metrics metrics;
   long physics_steps = 0;
@@ -21,6 +30,8 @@ class Simulator;
 
 /// Simulates the scenario and computes its metrics. Throws SimulationError on divergence.
 RunResult RunScenario(const ScenarioConfig& config);
+/// The computed and measured play of every teeth-law mesh of a servo scene (none otherwise).
+std::vector<ToothMeshReport> ReportToothMeshes(const ScenarioConfig& config);
 /// The result of a finished simulation: its record, metrics and events.
 RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator);
 

@@ -63,11 +63,27 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
   source.Attribute(path, origin);
 }
 
-MeshSpec ReadMesh(YamlMap map) {
+// `play_given`: whether the file gave a backlash_deg (or _rad) other than 0, which the teeth law
+// turns into a thinning.
+// The gearhead reads the same keys as a mesh, without the teeth law's centre distance.
+MeshSpec ReadMesh(YamlMap& map, bool* play_given = nullptr, bool gearhead = false) {
   MeshSpec mesh;
-  mesh.backlash_rad = map.Angle("backlash", Closed(0.0, kMaxBacklash_deg)).value_or(0.0);
-  const std::string law = map.Choice("law", {"dead_zone", "elastic"}, "dead_zone");
-  mesh.law = law == "elastic" ? ContactLaw::kElastic : ContactLaw::kDeadZone;
+  const auto backlash = map.Angle("backlash", Closed(0.0, kMaxBacklash_deg));
+  mesh.backlash_rad = backlash.value_or(0.0);
+  // 0 leaves a teeth mesh's play to its thinnings (a base scene's ideal mesh says 0).
+  if (play_given) *play_given = backlash.value_or(0.0) != 0.0;
+  const std::string law = map.Choice("law", {"dead_zone", "elastic", "teeth"}, "dead_zone");
+  mesh.law = law == "elastic" ? ContactLaw::kElastic
+             : law == "teeth" ? ContactLaw::kTeeth
+                              : ContactLaw::kDeadZone;
+  if (!gearhead) {
+    mesh.centre_distance_error_m =
+        map.Length("centre_distance_error", Closed(-5.0, 5.0)).value_or(0.0);
+  }
+  if (mesh.law != ContactLaw::kTeeth && mesh.centre_distance_error_m != 0.0) {
+    map.Fail(map.GivenAs("centre_distance_error_m"),
+             "only the teeth law has a centre distance; the lumped laws take backlash_deg");
+  }
   mesh.restitution = map.Number("restitution", 0.0, Closed(0.0, 1.0));
   const bool elastic = mesh.law == ContactLaw::kElastic;
   mesh.stiffness_Nm_per_rad =
@@ -83,6 +99,14 @@ GearSpec ReadGear(YamlMap map) {
   gear.teeth = map.Integer("teeth", gear.teeth, Closed(6, 1000));
   gear.module_m = map.Length("module", Closed(0.05, 50.0)).value_or(gear.module_m);
   gear.face_width_m = map.Length("face_width", Closed(0.5, 500.0)).value_or(gear.face_width_m);
+  gear.pressure_angle_rad =
+      map.Angle("pressure_angle", Closed(10.0, 35.0)).value_or(gear.pressure_angle_rad);
+  gear.addendum_coefficient =
+      map.Number("addendum_coefficient", gear.addendum_coefficient, Closed(0.5, 1.5));
+  gear.dedendum_coefficient =
+      map.Number("dedendum_coefficient", gear.dedendum_coefficient, Closed(0.6, 2.0));
+  gear.profile_shift = map.Number("profile_shift", gear.profile_shift, Closed(-1.0, 1.0));
+  gear.thinning_m = map.Length("thinning", Closed(0.0, 10.0)).value_or(0.0);
   gear.mass_kg = map.Number("mass_kg", gear.mass_kg, Closed(1e-4, 100.0));
   if (map.Has("inertia_kg_m2")) {
     gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt, Closed(1e-12, 10.0));
@@ -91,6 +115,70 @@ GearSpec ReadGear(YamlMap map) {
   }
   map.Finish();
   return gear;
+}
+
+void ReadToothContact(YamlMap map, models::ToothContactSettings& t) {
+  t.world_scale = map.Number("world_scale", t.world_scale, Closed(1.0, 1e4));
+  t.margin_m = map.Length("margin", AboveUpTo(0.0, 1e-2)).value_or(t.margin_m);
+  t.erp = map.Number("erp", t.erp, Closed(0.0, 1.0));
+  t.flank_samples = map.Integer("flank_samples", t.flank_samples, Closed(2, 256));
+  t.solver_iterations = map.Integer("solver_iterations", t.solver_iterations, Closed(1, 1000));
+  map.Finish();
+}
+
+// The teeth law's play follows from the geometry. backlash_deg (not 0) may stand in for the
+// thinning of the mesh's outer wheel (the motor gear for motor_load, the sensor gear for
+// load_sensor: the load gear is in both meshes); without it the thinnings given are used. Either
+// way the mesh's backlash_rad becomes the computed play. A thinning on a wheel no tooth mesh uses
+// is refused.
+void ResolveToothPlay(YamlMap& plant, YamlMap& mesh_map, bool play_given, models::Mesh mesh,
+                      models::GearTrainParams& train) {
+  YamlMap gears = plant.Map("gears");
+  const bool motor_load = mesh == models::Mesh::kMotorLoad;
+  MeshSpec& spec = motor_load ? train.motor_load : train.load_sensor;
+  GearSpec& outer = motor_load ? train.motor_gear : train.sensor_gear;
+  const char* outer_name = motor_load ? "motor" : "sensor";
+  YamlMap outer_map = gears.Map(outer_name);
+  const bool teeth = spec.law == ContactLaw::kTeeth;
+  const bool load_in_teeth = train.has_tooth_contact();
+  if (!teeth && outer.thinning_m != 0.0) {
+    outer_map.Fail(outer_map.GivenAs("thinning_m"),
+                   fmt::format("only the teeth law thins teeth; meshes.{} has law dead_zone or "
+                               "elastic and takes backlash_deg",
+                               models::kMeshNames[static_cast<int>(mesh)]));
+  }
+  if (!motor_load && !load_in_teeth && train.load_gear.thinning_m != 0.0) {
+    YamlMap load_map = gears.Map("load");
+    load_map.Fail(load_map.GivenAs("thinning_m"),
+                  "only the teeth law thins teeth, and no mesh of the load gear uses it");
+  }
+  if (!teeth) return;
+  if (play_given && outer.thinning_m != 0.0) {
+    mesh_map.Fail(mesh_map.GivenAs("backlash_rad"),
+                  fmt::format("with law teeth the play comes from the teeth: give backlash_deg or "
+                              "gears.{}.thinning_mm, not both",
+                              outer_name));
+  }
+  if (play_given) {
+    const double wanted = spec.backlash_rad;
+    outer.thinning_m = 0.0;
+    ValidateAt(mesh_map, [&] {
+      outer.thinning_m = gearsim::ThinningForPlay(motor_load ? train.motor_gear : train.load_gear,
+                                                  motor_load ? train.load_gear : train.sensor_gear,
+                                                  spec.centre_distance_error_m, wanted,
+                                                  /*thin_the_driver=*/motor_load);
+      if (outer.thinning_m < 0.0) {
+        throw std::invalid_argument(fmt::format(
+            "backlash_rad: {:g} deg is less than the centre distance error alone gives; a thinning "
+            "cannot be negative",
+            RadToDeg(wanted)));
+      }
+    });
+  }
+  ValidateAt(plant, [&] {
+    outer.Validate(std::string("gears.") + outer_name);
+    spec.backlash_rad = models::MeshGeometryOf(train, mesh).play_at_driven_rad;
+  });
 }
 
 // The loop's output quantity in a key: an angle for the servo, a length for the maglev.
@@ -155,7 +243,12 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
 
   YamlMap gearhead = plant.Map("gearhead");
   train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio, Closed(0.1, 1000.0));
-  train.gearhead = ReadMesh(gearhead);  // the same keys as a mesh, plus ratio
+  train.gearhead = ReadMesh(gearhead, nullptr, /*gearhead=*/true);  // plus ratio
+  if (train.gearhead.law == ContactLaw::kTeeth) {
+    gearhead.Fail("law",
+                  "the gearhead is inside the motor and has no teeth here; expected "
+                  "dead_zone or elastic");
+  }
 
   YamlMap gears = plant.Map("gears");
   train.motor_gear = ReadGear(gears.Map("motor"));
@@ -175,9 +268,15 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
       plant.Integer("solver_iterations", train.solver_iterations, Closed(1, 1000));
 
   YamlMap meshes = plant.Map("meshes");
-  train.motor_load = ReadMesh(meshes.Map("motor_load"));
-  train.load_sensor = ReadMesh(meshes.Map("load_sensor"));
+  YamlMap motor_load = meshes.Map("motor_load");
+  YamlMap load_sensor = meshes.Map("load_sensor");
+  bool motor_load_play = false, load_sensor_play = false;
+  train.motor_load = ReadMesh(motor_load, &motor_load_play);
+  train.load_sensor = ReadMesh(load_sensor, &load_sensor_play);
   meshes.Finish();
+  ReadToothContact(plant.Map("tooth_contact"), train.tooth_contact);
+  ResolveToothPlay(plant, motor_load, motor_load_play, models::Mesh::kMotorLoad, train);
+  ResolveToothPlay(plant, load_sensor, load_sensor_play, models::Mesh::kLoadSensor, train);
 
   YamlMap sensor = plant.Map("sensor");
   servo.sensor.gain_V_per_rad =

@@ -33,8 +33,11 @@ const char* AntiWindupName(controllers::AntiWindup a) {
 
 YAML::Node Mesh(const models::MeshSpec& mesh) {
   YAML::Node m;
-  m["backlash_rad"] = Number(mesh.backlash_rad);
-  m["law"] = mesh.law == models::ContactLaw::kElastic ? "elastic" : "dead_zone";
+  const bool teeth = mesh.law == models::ContactLaw::kTeeth;
+  // A teeth mesh's play follows from its wheels' thinning and its centre distance error.
+  if (!teeth) m["backlash_rad"] = Number(mesh.backlash_rad);
+  m["law"] = teeth ? "teeth" : mesh.law == models::ContactLaw::kElastic ? "elastic" : "dead_zone";
+  if (teeth) m["centre_distance_error_m"] = Number(mesh.centre_distance_error_m);
   m["restitution"] = Number(mesh.restitution);
   m["stiffness_Nm_per_rad"] = Number(mesh.stiffness_Nm_per_rad);
   m["damping_Nm_s_per_rad"] = Number(mesh.damping_Nm_s_per_rad);
@@ -46,6 +49,11 @@ YAML::Node Gear(const models::GearSpec& gear) {
   g["teeth"] = gear.teeth;
   g["module_m"] = Number(gear.module_m);
   g["face_width_m"] = Number(gear.face_width_m);
+  g["pressure_angle_rad"] = Number(gear.pressure_angle_rad);
+  g["addendum_coefficient"] = Number(gear.addendum_coefficient);
+  g["dedendum_coefficient"] = Number(gear.dedendum_coefficient);
+  g["profile_shift"] = Number(gear.profile_shift);
+  g["thinning_m"] = Number(gear.thinning_m);
   g["mass_kg"] = Number(gear.mass_kg);
   if (gear.inertia_kg_m2) g["inertia_kg_m2"] = Number(*gear.inertia_kg_m2);
   return g;
@@ -72,6 +80,14 @@ YAML::Node ServoSection(const models::ServoParams& s, double a_scale) {
   p["solver_iterations"] = s.train.solver_iterations;
   p["meshes"]["motor_load"] = Mesh(s.train.motor_load);
   p["meshes"]["load_sensor"] = Mesh(s.train.load_sensor);
+  if (s.train.has_tooth_contact()) {
+    const models::ToothContactSettings& t = s.train.tooth_contact;
+    p["tooth_contact"]["world_scale"] = Number(t.world_scale);
+    p["tooth_contact"]["margin_m"] = Number(t.margin_m);
+    p["tooth_contact"]["erp"] = Number(t.erp);
+    p["tooth_contact"]["flank_samples"] = t.flank_samples;
+    p["tooth_contact"]["solver_iterations"] = t.solver_iterations;
+  }
   p["sensor"]["gain_V_per_rad"] = Number(s.sensor.gain_V_per_rad);
   p["sensor"]["adc_bits"] = s.sensor.adc_bits;
   p["sensor"]["adc_range_V"] = Number(s.sensor.adc_range_V);

@@ -1,4 +1,4 @@
-# expect: {file}:5:40: plant.meshes.motor_load.law: unknown value 'dead-zone'; expected one of dead_zone, elastic
+# expect: {file}:5:40: plant.meshes.motor_load.law: unknown value 'dead-zone'; expected one of dead_zone, elastic, teeth
 plant:
   type: servo
   meshes:

@@ -108,7 +108,8 @@ TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
               "--set plant.meshes.motor_load.backlash_mm=1: plant.meshes.motor_load.backlash_mm: "
-              "unknown key; expected one of backlash_deg, backlash_rad, damping_Nm_s_per_rad, law, "
+              "unknown key; expected one of backlash_deg, backlash_rad, centre_distance_error_m, "
+              "centre_distance_error_mm, damping_Nm_s_per_rad, law, "
               "restitution, stiffness_Nm_per_rad");
   }
 }

@@ -1,0 +1,64 @@
+#include "models/play_probe.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/core/errors.h"
+
+namespace gearsim::models {
+namespace {
+
+constexpr double kHeavier = 1e6;
+constexpr int kContactSteps = 3;
+
+GearSpec& GearOf(GearTrainParams& p, int body) {
+  return body == 1 ? p.motor_gear : body == 2 ? p.load_gear : p.sensor_gear;
+}
+
+}  // namespace
+
+PlayMeasurement MeasurePlay(const GearTrainParams& params, Mesh mesh, double physics_step_s) {
+  GEARSIM_DEMAND(mesh != Mesh::kGearhead);
+  const int driven = static_cast<int>(mesh) + 1;  // motor_load: the load gear; load_sensor: sensor
+  const int driver = driven - 1;
+  GearTrainParams p = params;
+  const auto inertia = ResolveInertias(params);
+  p.inertia_mode = InertiaMode::kPerWheel;
+  for (int body = 1; body < 4; ++body) GearOf(p, body).inertia_kg_m2 = inertia[body];
+  GearOf(p, driven).inertia_kg_m2 = inertia[driven] * kHeavier;
+  p.rotor_friction_Nm_s_per_rad = p.load_friction_Nm_s_per_rad = 0.0;
+  (mesh == Mesh::kMotorLoad ? p.motor_load : p.load_sensor).restitution = 0.0;
+  GearTrain train(p);
+
+  const auto ratio = RatiosToLoad(params);
+  const MeshSpec& spec = mesh == Mesh::kMotorLoad ? params.motor_load : params.load_sensor;
+  // delta = theta_driven - (r_driven / r_driver) theta_driver: with the driven side held, the
+  // driver turns at -delta_rate r_driver / r_driven.
+  const double expected_half = std::max(0.5 * spec.backlash_rad, 1e-4);
+  const double delta_rate = expected_half / (kProbeSteps * physics_step_s);
+  PlayMeasurement result;
+  for (double direction : {1.0, -1.0}) {
+    for (int body = 0; body < 4; ++body) train.SetState(static_cast<Body>(body), 0.0, 0.0);
+    int in_contact = 0;
+    int step = 0;
+    for (; step < 4 * kProbeSteps && in_contact < kContactSteps; ++step) {
+      const double driver_speed = -direction * delta_rate * ratio[driver] / ratio[driven];
+      for (int body = 0; body <= driver; ++body) {
+        const Body b = static_cast<Body>(body);
+        train.SetState(b, train.angle_rad(b), driver_speed * ratio[body] / ratio[driver]);
+      }
+      for (int body = driven; body < 4; ++body) train.SetState(static_cast<Body>(body), 0.0, 0.0);
+      train.PreStep();
+      train.StepPhysics(physics_step_s);
+      in_contact = train.contact_state(mesh) == ContactState::kFree ? 0 : in_contact + 1;
+    }
+    if (in_contact < kContactSteps) {
+      throw SimulationError(step * physics_step_s, std::string(kMeshNames[driven - 1]) + ".gap_rad",
+                            "the play probe met no flank");
+    }
+    (direction > 0.0 ? result.upper_rad : result.lower_rad) = train.gap_rad(mesh);
+  }
+  return result;
+}
+
+}  // namespace gearsim::models
