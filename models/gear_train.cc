@@ -87,8 +87,9 @@ void ValidateToothContact(const GearTrainParams& p) {
           fmt::format("margin_m: must be in (0, {:g}] (a hundredth of the module), got {:g}",
                       0.01 * module, t.margin_m));
   require(t.erp >= 0.0 && t.erp <= 1.0, fmt::format("erp: must be in [0, 1], got {:g}", t.erp));
-  require(t.flank_samples >= 2 && t.flank_samples <= 256,
-          fmt::format("flank_samples: must be in [2, 256], got {}", t.flank_samples));
+  require(t.contact_band_m > 0.0 && t.contact_band_m <= 0.1 * module,
+          fmt::format("contact_band_m: must be in (0, {:g}] (a tenth of the module), got {:g}",
+                      0.1 * module, t.contact_band_m));
   require(t.solver_iterations >= 1 && t.solver_iterations <= 1000,
           fmt::format("solver_iterations: must be in [1, 1000], got {}", t.solver_iterations));
 }
@@ -518,7 +519,14 @@ ContactState GearTrain::contact_state(Mesh mesh) const {
   if (impl_->rigid_mesh[m]) {
     touching = impl_->rigid_mesh[m]->in_contact(impl_->last_dt_s);
   } else if (impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh)) {
-    touching = impl_->tooth_contact->reading(mesh).pairs_in_contact > 0;
+    touching = impl_->tooth_contact->reading(mesh).touching;
+    // Touching without load this step: a flank can only push the driven wheel back towards the
+    // middle of the play.
+    if (touching && torque == 0.0) {
+      const double speed = speed_rad_s(kMeshEnds[m].driven);
+      return -gap_rad(mesh) * (speed != 0.0 ? speed : 1.0) >= 0.0 ? ContactState::kDriving
+                                                                  : ContactState::kBraking;
+    }
   } else if (impl_->teeth && mesh == Mesh::kGearhead) {
     touching = std::abs(torque) > MeshConstraint::kMinContactTorque_Nm;  // a rigid ratio
   }
@@ -542,6 +550,11 @@ int GearTrain::impacts(Mesh mesh) const {
 int GearTrain::tooth_pairs_in_contact(Mesh mesh) const {
   const bool teeth = impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh);
   return teeth ? impl_->tooth_contact->reading(mesh).pairs_in_contact : 0;
+}
+
+double GearTrain::penetration_m(Mesh mesh) const {
+  const bool teeth = impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh);
+  return teeth ? impl_->tooth_contact->reading(mesh).penetration_m : 0.0;
 }
 
 double GearTrain::normal_force_N(Mesh mesh) const {

@@ -45,9 +45,9 @@ struct MeshSpec {
 /// inertias and torques are unchanged by the scaling (the joints are revolute).
 struct ToothContactSettings {
   double world_scale = 100.0;
-  double margin_m = 1e-7;  // collision margin, real metres; the hulls are inset by it
-  double erp = 0.2;        // Bullet's contact ERP: share of a penetration removed per step
-  int flank_samples = 16;  // chords per involute flank of a tooth's hull
+  double margin_m = 1e-7;        // collision margin, real metres; the hulls are inset by it
+  double erp = 0.2;              // Bullet's contact ERP: share of a penetration removed per step
+  double contact_band_m = 5e-6;  // flanks this close count as touching (contact state, pairs)
   int solver_iterations = 20;
 };
 
@@ -154,10 +154,13 @@ class GearTrain {
   /// Torque the mesh transmits to its driven wheel in the last step (signal sense, N m).
   double mesh_torque_Nm(Mesh mesh) const;
   ContactState contact_state(Mesh mesh) const;
-  /// Teeth law: tooth pairs that carried a contact impulse in the last step, and the sum of their
-  /// normal forces (N, real units). 0 for the lumped laws.
+  /// Teeth law: tooth pairs touching on the path of contact in the last step (tooth_contact.h),
+  /// and the sum of the contact normal forces (N, real units). 0 for the lumped laws.
   int tooth_pairs_in_contact(Mesh mesh) const;
   double normal_force_N(Mesh mesh) const;
+  /// Teeth law: the deepest overlap of the tooth hulls at the last step (m, real), what the rigid
+  /// contact leaves; 0 for the lumped laws.
+  double penetration_m(Mesh mesh) const;
 
   /// Dead-zone impacts of a mesh so far (teeth that crossed the play and hit a flank); the
   /// elastic law and zero play have none.

@@ -50,7 +50,9 @@ PlayMeasurement MeasurePlay(const GearTrainParams& params, Mesh mesh, double phy
       for (int body = driven; body < 4; ++body) train.SetState(static_cast<Body>(body), 0.0, 0.0);
       train.PreStep();
       train.StepPhysics(physics_step_s);
-      in_contact = train.contact_state(mesh) == ContactState::kFree ? 0 : in_contact + 1;
+      // A stop is a flank that carries the push, not one merely within the contact band.
+      const bool pushed = std::abs(train.mesh_torque_Nm(mesh)) > 1e-12;
+      in_contact = pushed ? in_contact + 1 : 0;
     }
     if (in_contact < kContactSteps) {
       throw SimulationError(step * physics_step_s, std::string(kMeshNames[driven - 1]) + ".gap_rad",

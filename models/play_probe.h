@@ -17,7 +17,7 @@ struct PlayMeasurement {
 /// the driver rather than pushing it away, and the driver side is given, every step, the speed
 /// that closes the gap by a 1/kProbeSteps of the expected half play per step, at the ideal
 /// ratios (so the other meshes stay centred). A flank has stopped the driver when the mesh has
-/// been in contact for three steps. Works for every law: the dead-zone rows give the backlash.
+/// carried torque for three steps. Works for every law: the dead-zone rows give the backlash.
 /// Throws SimulationError if no flank is met within 4 kProbeSteps steps.
 PlayMeasurement MeasurePlay(const GearTrainParams& params, Mesh mesh, double physics_step_s);
 

@@ -11,16 +11,14 @@
 namespace gearsim::models {
 namespace {
 
-// x - pitch * round(x / pitch): in [-pitch/2, pitch/2].
-double Wrap(double x, double pitch) { return x - pitch * std::round(x / pitch); }
-
-ShapeGeometry Gear(const GearSpec& g, double thinning_m) {
+// The drawn wheel: the simulated one for a wheel in a tooth mesh (its own thinning, at the
+// centre distance it runs at); otherwise thinned by the play of its lumped mesh, which is shown
+// on the driving wheels.
+ShapeGeometry Gear(const GearSpec& g, bool teeth, double lumped_play_arc_m) {
   ShapeGeometry m;
   m.kind = ShapeGeometry::Kind::kSpurGear;
-  m.teeth = g.teeth;
-  m.module_m = g.module_m;
-  m.face_width_m = g.face_width_m;
-  m.thinning_m = thinning_m;
+  m.wheel = g;
+  if (!teeth) m.wheel.thinning_m = lumped_play_arc_m;
   return m;
 }
 
@@ -43,32 +41,30 @@ ShapeGeometry Cylinder(double radius, double length) {
 
 void ServoPlant::AddShapes(Snapshot& snapshot) const {
   const GearTrainParams& p = params_.train;
-  const double r_motor = 0.5 * p.motor_gear.module_m * p.motor_gear.teeth;
-  const double r_load = 0.5 * p.load_gear.module_m * p.load_gear.teeth;
-  const double r_sensor = 0.5 * p.sensor_gear.module_m * p.sensor_gear.teeth;
-  const double x_motor = -(r_motor + r_load), x_sensor = r_load + r_sensor;
-  const double pitch_load = 2.0 * kPi / p.load_gear.teeth;
-  const double circular_pitch = kPi * p.load_gear.module_m;
-  // Zero angles put every play in its middle: the load gear's tooth 0 points at the sensor gear,
-  // which shows it a space; the motor gear's teeth interleave with the load gear's at angle pi.
-  const double sensor_phase = kPi - kPi / p.sensor_gear.teeth;
-  const double load_offset = Wrap(kPi, pitch_load) * r_load;  // load tooth arc from the line
-  const double motor_phase = -(0.5 * circular_pitch - load_offset) / r_motor;
+  const TrainLayout layout = LayoutOf(p);
+  const double r_motor = p.motor_gear.reference_radius_m();
+  const double r_load = p.load_gear.reference_radius_m();
+  const double r_sensor = p.sensor_gear.reference_radius_m();
+  const double x_motor = layout.centre_m[1][0], x_sensor = layout.centre_m[3][0];
   const auto sense = PhysicalSense();
   auto angle = [&](Body b) { return sense[static_cast<int>(b)] * train_.angle_rad(b); };
   const Rgb steel{0.72f, 0.74f, 0.78f}, brass{0.85f, 0.68f, 0.32f}, dark{0.22f, 0.23f, 0.26f},
       red{0.9f, 0.08f, 0.06f}, plate{0.46f, 0.5f, 0.56f};
-  // The play is shown on the driving wheels: their teeth are thinner by the mesh's arc of play.
-  snapshot.shapes.push_back({Gear(p.motor_gear, p.motor_load.backlash_rad * r_load),
+  const bool ml_teeth = p.motor_load.law == ContactLaw::kTeeth;
+  const bool ls_teeth = p.load_sensor.law == ContactLaw::kTeeth;
+  snapshot.shapes.push_back({Gear(p.motor_gear, ml_teeth, p.motor_load.backlash_rad * r_load),
                              {x_motor, 0.0, 0.0},
-                             motor_phase + angle(Body::kMotorGear),
+                             layout.phase_rad[1] + angle(Body::kMotorGear),
                              0.0,
                              steel});
-  snapshot.shapes.push_back(
-      {Gear(p.load_gear, 0.0), {0.0, 0.0, 0.0}, angle(Body::kLoadGear), 0.0, brass});
-  snapshot.shapes.push_back({Gear(p.sensor_gear, p.load_sensor.backlash_rad * r_sensor),
+  snapshot.shapes.push_back({Gear(p.load_gear, ml_teeth || ls_teeth, 0.0),
+                             {0.0, 0.0, 0.0},
+                             layout.phase_rad[2] + angle(Body::kLoadGear),
+                             0.0,
+                             brass});
+  snapshot.shapes.push_back({Gear(p.sensor_gear, ls_teeth, p.load_sensor.backlash_rad * r_sensor),
                              {x_sensor, 0.0, 0.0},
-                             sensor_phase + angle(Body::kSensorGear),
+                             layout.phase_rad[3] + angle(Body::kSensorGear),
                              0.0,
                              steel});
   const double w =

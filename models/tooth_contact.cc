@@ -1,7 +1,9 @@
 #include "models/tooth_contact.h"
 
+#include <BulletCollision/CollisionShapes/btConvexInternalShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace gearsim::models {
@@ -24,20 +26,37 @@ const GearSpec& GearOf(const GearTrainParams& p, Body b) {
   return b == Body::kLoadGear ? p.load_gear : b == Body::kSensorGear ? p.sensor_gear : p.motor_gear;
 }
 
-// One tooth as a hull in the wheel's frame (centred on +x), both end faces, scaled to the world.
-std::unique_ptr<btConvexHullShape> ToothHull(const InvoluteWheel& wheel,
-                                             const ToothContactSettings& s) {
-  auto hull = std::make_unique<btConvexHullShape>();
-  const double half_width = 0.5 * wheel.face_width_m * s.world_scale;
-  for (const auto& p : ToothOutline(wheel, s.flank_samples, s.margin_m)) {
-    for (double z : {-half_width, half_width}) {
-      hull->addPoint(btVector3(p[0] * s.world_scale, p[1] * s.world_scale, z), false);
-    }
+// One tooth as Bullet sees it: the exact involute region of ToothProfile, extruded along z by
+// the face width, in world units. Its core is inset by the margin, which Bullet adds back.
+class InvoluteToothShape final : public btConvexInternalAabbCachingShape {
+ public:
+  InvoluteToothShape(const InvoluteWheel& wheel, const ToothContactSettings& s)
+      : profile_(wheel, s.margin_m),
+        scale_(s.world_scale),
+        half_width_(0.5 * (wheel.face_width_m - 2.0 * s.margin_m) * s.world_scale) {
+    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
+    setMargin(s.margin_m * s.world_scale);
+    recalcLocalAabb();
   }
-  hull->recalcLocalAabb();
-  hull->setMargin(s.margin_m * s.world_scale);
-  return hull;
-}
+
+  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& d) const override {
+    const auto p = profile_.Support(d.x(), d.y());
+    return btVector3(p[0] * scale_, p[1] * scale_, d.z() >= 0.0 ? half_width_ : -half_width_);
+  }
+  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* vectors, btVector3* out,
+                                                         int count) const override {
+    for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(vectors[i]);
+  }
+  // Never asked for: a multibody link's inertia is its joint's, set in GearTrain.
+  void calculateLocalInertia(btScalar, btVector3& inertia) const override {
+    inertia.setValue(0, 0, 0);
+  }
+  const char* getName() const override { return "InvoluteTooth"; }
+
+ private:
+  ToothProfile profile_;
+  double scale_, half_width_;
+};
 
 }  // namespace
 
@@ -52,11 +71,7 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     const auto [a, b] = kMeshWheels[m];
     mask[static_cast<int>(a)] |= Bit(b);
     mask[static_cast<int>(b)] |= Bit(a);
-    const int samples = params.tooth_contact.flank_samples;
-    touching_world_[m] = (2.0 * (FlankChordError(GearOf(params, a), samples) +
-                                 FlankChordError(GearOf(params, b), samples)) +
-                          1e-9) *
-                         scale_;
+    touching_world_[m] = params.tooth_contact.contact_band_m * scale_;
   }
   // Combined restitution is the product of the two colliders': the load gear takes 1 and each
   // outer wheel its mesh's e.
@@ -69,7 +84,7 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
     const GearSpec& gear = GearOf(params, wheel);
     if (mask[i] != 0) {
-      shapes_.push_back(ToothHull(gear, params.tooth_contact));
+      shapes_.push_back(std::make_unique<InvoluteToothShape>(gear, params.tooth_contact));
       btCollisionShape* tooth = shapes_.back().get();
       auto compound = std::make_unique<btCompoundShape>(true, gear.teeth);
       for (int k = 0; k < gear.teeth; ++k) {
@@ -95,6 +110,34 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     body->getLink(link).m_collider = collider.get();
     collider_[i] = std::move(collider);
   }
+  for (int m = 1; m < 3; ++m) {
+    if (!tooth_mesh_[m]) continue;
+    const MeshGeometry g = MeshGeometryOf(params, static_cast<Mesh>(m));
+    const btVector3& c1 = centre_world_[static_cast<int>(kMeshWheels[m][0])];
+    const btVector3& c2 = centre_world_[static_cast<int>(kMeshWheels[m][1])];
+    const btVector3 e = (c2 - c1).normalized(), n(-e.y(), e.x(), 0.0);
+    const double a = g.operating_pressure_angle_rad;
+    Path& path = path_[m];
+    path.pitch_point = c1 + e * (g.operating_radius_m[0] * scale_);
+    path.along_upper = n * std::cos(a) + e * std::sin(a);
+    path.along_lower = n * std::cos(a) - e * std::sin(a);
+    path.tip_driver = GearOf(params, kMeshWheels[m][0]).tip_radius_m() * scale_;
+    path.tip_driven = GearOf(params, kMeshWheels[m][1]).tip_radius_m() * scale_;
+    // Exact involutes touch on the line of action; the band allows for a pair about to engage.
+    path.width = params.tooth_contact.contact_band_m * scale_;
+  }
+}
+
+bool ToothContact::OnPath(int m, const btVector3& x) const {
+  const Path& p = path_[m];
+  const btVector3 r = x - p.pitch_point;
+  const double off =
+      std::min(std::abs(r.cross(p.along_upper).z()), std::abs(r.cross(p.along_lower).z()));
+  const btVector3& c1 = centre_world_[static_cast<int>(kMeshWheels[m][0])];
+  const btVector3& c2 = centre_world_[static_cast<int>(kMeshWheels[m][1])];
+  const btVector3 flat(x.x(), x.y(), 0.0);
+  return off <= p.width && (flat - c1).length() <= p.tip_driver + p.width &&
+         (flat - c2).length() <= p.tip_driven + p.width;
 }
 
 ToothContact::~ToothContact() {
@@ -106,8 +149,7 @@ ToothContact::~ToothContact() {
 void ToothContact::Read(double dt_s) {
   const auto before = reading_;
   reading_ = {};
-  std::array<bool, 3> loaded{};
-  std::array<int, 3> touching_pairs{};
+
   btDispatcher* dispatcher = world_->getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
@@ -120,13 +162,18 @@ void ToothContact::Read(double dt_s) {
       const bool driven_is_b = manifold->getBody1() == collider_[driven].get() &&
                                manifold->getBody0() == collider_[driver].get();
       if (!driven_is_a && !driven_is_b) continue;
-      bool touching = false;
+      bool on_path = false;
       for (int j = 0; j < manifold->getNumContacts(); ++j) {
         const btManifoldPoint& point = manifold->getContactPoint(j);
-        touching = touching || point.getDistance() <= touching_world_[m];
+        if (point.getDistance() <= touching_world_[m]) {
+          reading_[m].touching = true;
+          on_path = on_path ||
+                    OnPath(m, 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
+        }
+        reading_[m].penetration_m =
+            std::max(reading_[m].penetration_m, -point.getDistance() / scale_);
         const double impulse = point.getAppliedImpulse();
         if (!(impulse > 0.0)) continue;
-        loaded[m] = true;
         // The normal on B points from B to A: the impulse pushes A along it and B against it.
         const btVector3 push = point.m_normalWorldOnB * (driven_is_a ? impulse : -impulse);
         const btVector3 at =
@@ -136,12 +183,11 @@ void ToothContact::Read(double dt_s) {
         reading_[m].driven_torque_Nm += (at - centre_world_[driven]).cross(push).z() / dt_s;
         reading_[m].normal_force_N += impulse * scale_ / dt_s;
       }
-      if (touching) ++touching_pairs[m];
+      if (on_path) ++reading_[m].pairs_in_contact;
     }
   }
   for (int m = 1; m < 3; ++m) {
-    reading_[m].pairs_in_contact = loaded[m] ? touching_pairs[m] : 0;
-    if (before[m].pairs_in_contact == 0 && reading_[m].pairs_in_contact > 0) ++impacts_[m];
+    if (!before[m].touching && reading_[m].touching) ++impacts_[m];
   }
 }
 

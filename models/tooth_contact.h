@@ -1,7 +1,10 @@
 #pragma once
-// The teeth law: each wheel of a tooth mesh is a Bullet compound of one convex hull per tooth
-// (the involute outline of sim/core/gear_geometry.h, inset by the collision margin that Bullet
-// adds back), attached to its multibody link as the link's collider. The meshing wheels collide
+// The teeth law: each wheel of a tooth mesh is a Bullet compound of one convex shape per tooth,
+// the exact involute tooth of sim/core/gear_geometry.h given to GJK by its support function
+// (ToothProfile; its core inset by the collision margin that Bullet adds back), attached to its
+// multibody link as the link's collider. Exact, not polygonal: a polygon's facets turn the
+// ratio by up to half a chord's angle (about 1 % for 16 chords), which at speed throws the
+// driven wheel off the flank at every facet. The meshing wheels collide
 // with each other only (collision groups), and Bullet's contacts between their teeth are the mesh.
 //
 // The world is scaled by settings.world_scale: Bullet's collision tolerances (contact breaking
@@ -9,7 +12,6 @@
 // here is half a millimetre. Joint coordinates are angles, so the dynamics does not change.
 
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
-#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -26,10 +28,13 @@ namespace gearsim::models {
 struct ToothMeshReading {
   double driven_torque_Nm = 0.0;  // about the driven wheel's axis, physical sense (+z)
   double normal_force_N = 0.0;    // sum over the contact points, real newtons
-  // Tooth pairs touching while the mesh carries load: pairs whose flanks are within the outlines'
-  // own tolerance (2 x FlankChordError of each wheel) of touching. Rigid teeth put the whole load
-  // on one pair; the other pair of a two-pair zone still touches within that tolerance.
+  // Touching: a pair's flanks within the contact band (settings.contact_band_m): rigid contacts
+  // hand the load between pairs and leave sub-micrometre gaps that are not the teeth leaving.
+  bool touching = false;
+  // Touching pairs whose contact lies on the path of contact (the line of action between the
+  // tip circles, within the band): 1 or 2, in the proportion of the contact ratio.
   int pairs_in_contact = 0;
+  double penetration_m = 0.0;  // the deepest overlap of the hulls (real metres, >= 0)
 };
 
 class ToothContact {
@@ -48,7 +53,7 @@ class ToothContact {
   void Read(double dt_s);
   const ToothMeshReading& reading(Mesh mesh) const { return reading_[static_cast<int>(mesh)]; }
   bool is_tooth_mesh(Mesh mesh) const { return tooth_mesh_[static_cast<int>(mesh)]; }
-  /// Flank arrivals so far: steps that found the mesh in contact after a step without contact.
+  /// Flank arrivals so far: steps that found the mesh touching after a step that did not.
   int impacts(Mesh mesh) const { return impacts_[static_cast<int>(mesh)]; }
 
  private:
@@ -60,6 +65,13 @@ class ToothContact {
   std::array<btVector3, 4> centre_world_;
   std::array<bool, 3> tooth_mesh_{};
   std::array<double, 3> touching_world_{};  // per mesh, world units
+  // Per mesh, world units: the pitch point, the two lines of action, the tip radii.
+  struct Path {
+    btVector3 pitch_point, along_upper, along_lower;
+    double tip_driver = 0.0, tip_driven = 0.0, width = 0.0;
+  };
+  std::array<Path, 3> path_{};
+  bool OnPath(int mesh, const btVector3& point) const;
   std::array<ToothMeshReading, 3> reading_{};
   std::array<int, 3> impacts_{};
 };

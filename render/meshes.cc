@@ -3,14 +3,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/core/gear_geometry.h"
 #include "sim/core/units.h"
 
 namespace gearsim::render {
 namespace {
-
-constexpr double kPressureAngle = DegToRad(20.0);
-
-double Involute(double alpha) { return std::tan(alpha) - alpha; }
 
 struct Builder {
   Mesh mesh;
@@ -100,47 +97,10 @@ Mesh Sphere(double radius) {
 
 }  // namespace
 
-std::vector<std::array<double, 2>> GearOutline(const ShapeGeometry& spec) {
-  const int z = spec.teeth;
-  const double m = spec.module_m;
-  if (z < 6 || !(m > 0.0)) throw std::invalid_argument("gear mesh: need teeth >= 6, module > 0");
-  const double rp = 0.5 * m * z, rb = rp * std::cos(kPressureAngle);
-  const double ra = rp + m, rf = rp - 1.25 * m;
-  const double pitch_angle = 2.0 * kPi / z;
-  // Half the tooth's angular thickness at the pitch circle, thinned for the play.
-  const double half_pitch_thickness = 0.25 * pitch_angle - 0.5 * spec.thinning_m / rp;
-  // Angle of the flank from the tooth's centre line at radius r (involute from the base circle).
-  auto flank = [&](double r) {
-    const double alpha = std::acos(std::min(1.0, rb / r));
-    return half_pitch_thickness + Involute(kPressureAngle) - Involute(alpha);
-  };
-  const double r_start = std::max(rf, rb);
-  constexpr int kFlankSamples = 8;
-  std::vector<std::array<double, 2>> outline;
-  auto polar = [&](double r, double a) { outline.push_back({r * std::cos(a), r * std::sin(a)}); };
-  for (int k = 0; k < z; ++k) {
-    const double centre = k * pitch_angle;
-    const double root_half = flank(r_start);
-    // Root: from the middle of the space before this tooth to the flank's foot.
-    polar(rf, centre - 0.5 * pitch_angle);
-    polar(rf, centre - root_half);
-    for (int i = 0; i <= kFlankSamples; ++i) {
-      const double r = r_start + (ra - r_start) * i / kFlankSamples;
-      polar(r, centre - flank(r));
-    }
-    for (int i = kFlankSamples; i >= 0; --i) {
-      const double r = r_start + (ra - r_start) * i / kFlankSamples;
-      polar(r, centre + flank(r));
-    }
-    polar(rf, centre + root_half);
-  }
-  return outline;
-}
-
 Mesh BuildMesh(const ShapeGeometry& spec) {
   switch (spec.kind) {
     case ShapeGeometry::Kind::kSpurGear:
-      return Extrude(GearOutline(spec), spec.face_width_m);
+      return Extrude(WheelOutline(spec.wheel, spec.flank_samples), spec.wheel.face_width_m);
     case ShapeGeometry::Kind::kBox:
       return Box(spec.size);
     case ShapeGeometry::Kind::kCylinder:

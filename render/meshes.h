@@ -1,5 +1,5 @@
 #pragma once
-// Triangle meshes for the snapshot's shapes: procedural involute spur gears and primitives.
+// Triangle meshes for the snapshot's shapes: involute spur gears and primitives.
 
 #include <vector>
 
@@ -13,11 +13,7 @@ struct Mesh {
   std::size_t triangle_count() const { return vertices.size() / 18; }
 };
 
+/// A spur gear is the outline of sim/core/gear_geometry.h (WheelOutline) extruded.
 Mesh BuildMesh(const ShapeGeometry& spec);
-
-/// The outline of a spur gear in its plane, counter-clockwise, as (x, y) pairs: per tooth the
-/// root arc, the involute flank up to the addendum circle, the tip land and the other flank.
-/// Pressure angle 20 deg, addendum m, dedendum 1.25 m.
-std::vector<std::array<double, 2>> GearOutline(const ShapeGeometry& spec);
 
 }  // namespace gearsim::render

@@ -11,12 +11,13 @@ gearsim_add_test(models_test
   SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
           models/backlash_test.cc models/sensor_test.cc models/impact_conservation_test.cc
           models/small_mlcp_solver_test.cc models/maglev_ball_test.cc
+          models/tooth_contact_test.cc
   DEPS gearsim_models)
 gearsim_add_test(sim_test
   SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
           sim/scenario/scenario_record_test.cc
           sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
-          sim/run/state_feedback_loop_test.cc
+          sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
           sim/analysis/design_test.cc
           sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc

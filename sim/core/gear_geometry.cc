@@ -175,6 +175,55 @@ std::vector<std::array<double, 2>> ToothOutline(const InvoluteWheel& w, int flan
   return outline;
 }
 
+ToothProfile::ToothProfile(const InvoluteWheel& w, double inset_m)
+    : base_radius_(w.base_radius_m()),
+      base_half_angle_(w.HalfThicknessAngle(w.base_radius_m()) - inset_m / w.base_radius_m()),
+      roll_form_(std::sqrt(std::max(0.0, Square(FormRadius(w) / w.base_radius_m()) - 1.0))),
+      roll_tip_(std::sqrt(Square((w.tip_radius_m() - inset_m) / w.base_radius_m()) - 1.0)),
+      tip_radius_(w.tip_radius_m() - inset_m),
+      tip_half_angle_(w.HalfThicknessAngle(w.tip_radius_m() - inset_m) -
+                      inset_m / w.base_radius_m()) {
+  for (double side : {1.0, -1.0}) {
+    corners_.push_back(Polar(tip_radius_, side * tip_half_angle_));
+    const auto form = Flank(roll_form_, side);
+    corners_.push_back(form);
+    const double root = w.root_radius_m();
+    if (root < FormRadius(w)) {
+      const double angle = std::atan2(form[1], form[0]);
+      corners_.push_back(Polar(root, angle));
+    }
+  }
+}
+
+// The flank on the side of positive angles (side +1) or its mirror image (side -1) at roll t:
+// r_b (e(psi_b - t) + t e_perp(psi_b - t)), whose polar angle is psi_b - inv(atan t).
+std::array<double, 2> ToothProfile::Flank(double roll, double side) const {
+  const double a = base_half_angle_ - roll;
+  const double x = base_radius_ * (std::cos(a) - roll * std::sin(a));
+  const double y = base_radius_ * (std::sin(a) + roll * std::cos(a));
+  return {x, side * y};
+}
+
+std::array<double, 2> ToothProfile::Support(double dx, double dy) const {
+  const double direction = std::atan2(dy, dx);
+  std::array<double, 2> best = corners_.front();
+  double reach = best[0] * dx + best[1] * dy;
+  auto consider = [&](const std::array<double, 2>& p) {
+    const double r = p[0] * dx + p[1] * dy;
+    if (r > reach) reach = r, best = p;
+  };
+  for (const auto& corner : corners_) consider(corner);
+  // The upper flank's outward normal at roll t points at psi_b - t + pi/2; the lower flank's at
+  // -(psi_b - t + pi/2). Wrapped into (-pi, pi] around the flank's own range.
+  for (double side : {1.0, -1.0}) {
+    double roll = base_half_angle_ + 0.5 * kPi - side * direction;
+    roll -= 2.0 * kPi * std::round(roll / (2.0 * kPi));
+    if (roll >= roll_form_ && roll <= roll_tip_) consider(Flank(roll, side));
+  }
+  if (std::abs(direction) <= tip_half_angle_) consider(Polar(tip_radius_, direction));
+  return best;
+}
+
 std::vector<std::array<double, 2>> WheelOutline(const InvoluteWheel& w, int flank_samples) {
   const auto tooth = ToothOutline(w, flank_samples);
   const double pitch = w.angular_pitch_rad();

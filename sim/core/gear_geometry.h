@@ -47,6 +47,8 @@ struct InvoluteWheel {
   /// Throws std::invalid_argument naming the field (prefix, e.g. "gears.motor") when the tooth
   /// cannot be cut: pointed tip, thinning beyond the thickness, shift out of range.
   void Validate(const std::string& name) const;
+
+  bool operator==(const InvoluteWheel&) const = default;
 };
 
 /// The outline of one tooth, centred on the +x axis, counter-clockwise from the root at the
@@ -66,6 +68,24 @@ std::vector<double> FlankRadii(const InvoluteWheel& wheel, int flank_samples, do
 /// lies inside the tooth by at most this (the flank is convex), which makes a polygonal mesh's
 /// play larger than the involute one.
 double FlankChordError(const InvoluteWheel& wheel, int flank_samples);
+
+/// One tooth as the exact convex region it is (the involute flanks, the tip arc, the radial feet
+/// down to the root circle), centred on the +x axis, its flanks moved inward by `inset_m` as
+/// ToothOutline does. Support(d) is the point of the region farthest along d: the flank point
+/// whose normal is d (the involute's normal at roll t is at angle psi_b - t + pi/2, psi_b the half
+/// angle at the base circle), the tip arc's point, or a corner. Bullet's GJK needs nothing else to
+/// find the distance between two such teeth, so contacts are between true involutes.
+class ToothProfile {
+ public:
+  ToothProfile(const InvoluteWheel& wheel, double inset_m);
+  std::array<double, 2> Support(double dx, double dy) const;
+  double tip_radius_m() const { return tip_radius_; }
+
+ private:
+  std::array<double, 2> Flank(double roll, double side) const;
+  double base_radius_, base_half_angle_, roll_form_, roll_tip_, tip_radius_, tip_half_angle_;
+  std::vector<std::array<double, 2>> corners_;
+};
 
 /// The whole wheel, counter-clockwise, tooth k centred at angle k 2 pi / z: per tooth the root
 /// land from the middle of the space before it, then ToothOutline.

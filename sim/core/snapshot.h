@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/gear_geometry.h"
+
 namespace gearsim {
 
 struct Rgb {
@@ -19,11 +21,11 @@ struct Rgb {
 struct ShapeGeometry {
   enum class Kind { kSpurGear, kBox, kCylinder, kSphere };
   Kind kind = Kind::kBox;
-  // Spur gear: involute teeth (20 deg pressure angle), axis along z, centred at the origin.
-  int teeth = 0;
-  double module_m = 0.0;
-  double face_width_m = 0.0;
-  double thinning_m = 0.0;  // removed from each tooth's thickness at the pitch circle (play)
+  // Spur gear: WheelOutline(wheel, flank_samples) extruded by the face width, axis along z,
+  // centred at the origin: the same involute (sim/core/gear_geometry.h) whose teeth collide in
+  // the teeth law, with its thinning; drawn with chords, collided exactly.
+  InvoluteWheel wheel;
+  int flank_samples = 8;
   // Box: full extents along x, y, z. Cylinder: radius, height along z. Sphere: radius.
   std::array<double, 3> size{};
   double radius_m = 0.0;

@@ -121,7 +121,7 @@ void ReadToothContact(YamlMap map, models::ToothContactSettings& t) {
   t.world_scale = map.Number("world_scale", t.world_scale, Closed(1.0, 1e4));
   t.margin_m = map.Length("margin", AboveUpTo(0.0, 1e-2)).value_or(t.margin_m);
   t.erp = map.Number("erp", t.erp, Closed(0.0, 1.0));
-  t.flank_samples = map.Integer("flank_samples", t.flank_samples, Closed(2, 256));
+  t.contact_band_m = map.Length("contact_band", AboveUpTo(0.0, 0.1)).value_or(t.contact_band_m);
   t.solver_iterations = map.Integer("solver_iterations", t.solver_iterations, Closed(1, 1000));
   map.Finish();
 }

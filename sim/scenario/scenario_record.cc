@@ -85,7 +85,7 @@ YAML::Node ServoSection(const models::ServoParams& s, double a_scale) {
     p["tooth_contact"]["world_scale"] = Number(t.world_scale);
     p["tooth_contact"]["margin_m"] = Number(t.margin_m);
     p["tooth_contact"]["erp"] = Number(t.erp);
-    p["tooth_contact"]["flank_samples"] = t.flank_samples;
+    p["tooth_contact"]["contact_band_m"] = Number(t.contact_band_m);
     p["tooth_contact"]["solver_iterations"] = t.solver_iterations;
   }
   p["sensor"]["gain_V_per_rad"] = Number(s.sensor.gain_V_per_rad);

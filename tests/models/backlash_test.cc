@@ -213,6 +213,48 @@ TEST(BacklashTest, GearheadPlayMatchesTheEventDrivenReference) {
   ExpectImpactsMatchReference(Mesh::kGearhead);
 }
 
+// The teeth law against the same reference, open loop from the middle of the play at 5 V: the
+// motor side crosses half the play and its teeth meet the load's. The motor gear's teeth are
+// thinned for 1 deg of computed play; the involutes are exact (GJK on their support function),
+// so the first flank contact agrees within a step, like the rows' (the lumped law, run beside).
+TEST(BacklashTest, FirstToothContactMatchesTheEventDrivenReference) {
+  const double dt = 1e-4;
+  double first[2] = {0.0, 0.0};
+  for (const ContactLaw law : {ContactLaw::kTeeth, ContactLaw::kDeadZone}) {
+    ServoParams params;
+    params.train.motor_load.law = law;
+    params.train.motor_load.backlash_rad = kBacklash_rad;
+    if (law == ContactLaw::kTeeth) {
+      params.train.motor_gear.thinning_m = ThinningForPlay(
+          params.train.motor_gear, params.train.load_gear, 0.0, kBacklash_rad, true);
+    }
+    ServoPlant plant(params);
+    const double volts = 5.0;
+    long k = 0;
+    while (plant.train().contact_state(Mesh::kMotorLoad) == ContactState::kFree && k < 10000) {
+      HoldCommand(plant, {&volts, 1}, k++, 1, dt);
+    }
+    first[law == ContactLaw::kTeeth ? 0 : 1] = k * dt;
+  }
+  // The reference: the motor side J1 from rest, the load side J2 at rest, half the play apart.
+  ServoParams params;
+  const auto j = ResolveInertias(params.train);
+  const auto ratio = RatiosToLoad(params.train);
+  const double j1 = j[0] * ratio[0] * ratio[0] + j[1] * ratio[1] * ratio[1];
+  const double nk = ratio[0] * params.motor.torque_constant_Nm_per_A;
+  const FirstOrder motor{
+      j1, nk / params.motor.resistance_ohm, nk * nk / params.motor.resistance_ohm, 5.0, 0.0, 0.0};
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (motor.Angle(mid) >= 0.5 * kBacklash_rad ? hi : lo) = mid;
+  }
+  EXPECT_GT(hi, 20 * dt);  // tens of steps of free flight: the test can tell them apart
+  EXPECT_NEAR(first[0], hi, dt + 1e-9);
+  EXPECT_NEAR(first[1], hi, dt + 1e-9);
+  EXPECT_NEAR(first[0], first[1], dt + 1e-9);
+}
+
 // The output stays still until the input has turned through the play: while free, the load's
 // speed does not change at all (no friction on it).
 TEST(BacklashTest, LoadCoastsAtConstantSpeedInsideThePlay) {

@@ -3,19 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 namespace gearsim::render {
 namespace {
 
-ShapeGeometry Gear(int teeth, double thinning = 0.0) {
+ShapeGeometry Gear(int teeth) {
   ShapeGeometry m;
   m.kind = ShapeGeometry::Kind::kSpurGear;
-  m.teeth = teeth;
-  m.module_m = 0.5e-3;
-  m.face_width_m = 4e-3;
-  m.thinning_m = thinning;
+  m.wheel.teeth = teeth;
+  m.wheel.module_m = 0.5e-3;
+  m.wheel.face_width_m = 4e-3;
   return m;
+}
+
+std::vector<std::array<double, 2>> Outline(const ShapeGeometry& gear) {
+  return WheelOutline(gear.wheel, gear.flank_samples);
 }
 
 double Radius(const std::array<double, 2>& p) { return std::hypot(p[0], p[1]); }
@@ -24,7 +26,7 @@ double Radius(const std::array<double, 2>& p) { return std::hypot(p[0], p[1]); }
 // exactly dedendum to addendum, r_p -+ (1.25 m, m).
 TEST(MeshesTest, GearOutlineHasTheTeethAndRadii) {
   for (int teeth : {12, 17, 40, 61}) {
-    const auto outline = GearOutline(Gear(teeth));
+    const auto outline = Outline(Gear(teeth));
     const double rp = 0.5 * 0.5e-3 * teeth, m = 0.5e-3;
     int tips = 0;
     double low = INFINITY, high = 0.0;
@@ -43,32 +45,6 @@ TEST(MeshesTest, GearOutlineHasTheTeethAndRadii) {
   }
 }
 
-// Thinning removes that arc from the tooth at the pitch circle: the tooth's angular width there
-// (found on the outline by bisection of the flank) shrinks by thinning / r_p.
-TEST(MeshesTest, ThinningNarrowsTheToothAtThePitchCircle) {
-  auto width_at_pitch = [](const ShapeGeometry& spec) {
-    const auto outline = GearOutline(spec);
-    const double rp = 0.5 * spec.module_m * spec.teeth;
-    // Tooth 0 is centred on angle 0: its flanks cross r_p at -w/2 and +w/2.
-    double angle = 0.0;
-    for (std::size_t i = 1; i < outline.size() / spec.teeth; ++i) {
-      const double r0 = Radius(outline[i - 1]), r1 = Radius(outline[i]);
-      if (r0 > rp && r1 <= rp) {  // the falling flank
-        const double f = (r0 - rp) / (r0 - r1);
-        const double a0 = std::atan2(outline[i - 1][1], outline[i - 1][0]);
-        const double a1 = std::atan2(outline[i][1], outline[i][0]);
-        angle = a0 + f * (a1 - a0);
-      }
-    }
-    return 2.0 * angle;
-  };
-  const double rp = 0.5 * 0.5e-3 * 40;
-  const double full = width_at_pitch(Gear(40));
-  EXPECT_NEAR(full, std::numbers::pi / 40, 2e-3 * full);  // half the pitch (interpolation)
-  const double thin = width_at_pitch(Gear(40, 1e-4));
-  EXPECT_NEAR(full - thin, 1e-4 / rp, 2e-3 * (1e-4 / rp));
-}
-
 TEST(MeshesTest, PrimitivesAreClosedWithUnitNormals) {
   ShapeGeometry box;
   box.kind = ShapeGeometry::Kind::kBox;
@@ -78,7 +54,7 @@ TEST(MeshesTest, PrimitivesAreClosedWithUnitNormals) {
   const Mesh mesh = BuildMesh(gear);
   // Closed: the area-weighted normals of all triangles sum to zero; the front fans (normal +z)
   // cover exactly the outline's area (shoelace).
-  const auto outline = GearOutline(gear);
+  const auto outline = Outline(gear);
   double shoelace = 0.0;
   for (std::size_t i = 0; i < outline.size(); ++i) {
     const auto& p = outline[i];

@@ -102,6 +102,32 @@ TEST(GearGeometryTest, ReferenceCircleHasThePressureAngleAndTheNominalThickness)
   }
 }
 
+// The exact tooth's support point in every direction is as far along it as the finely drawn
+// tooth reaches, and never short of any drawn point: the drawing lies inside the exact region
+// (chords of a convex curve), within FlankChordError of it.
+TEST(GearGeometryTest, ToothSupportIsTheOutlinesFarthestPoint) {
+  for (const InvoluteWheel& w : kWheels) {
+    for (double inset : {0.0, 1e-6}) {
+      const ToothProfile profile(w, inset);
+      const auto outline = ToothOutline(w, 4000, inset);
+      // The drawn tip land is three chords of the tip arc: r_a (1 - cos(psi_a / 3)) inside it.
+      const double psi_tip = w.HalfThicknessAngle(w.tip_radius_m());
+      const double slack =
+          std::max(FlankChordError(w, 4000), w.tip_radius_m() * (1.0 - std::cos(psi_tip / 3.0))) +
+          1e-15;
+      for (int k = 0; k < 720; ++k) {
+        const double a = 2.0 * kPi * k / 720 + 1e-3;
+        const double dx = std::cos(a), dy = std::sin(a);
+        const auto p = profile.Support(dx, dy);
+        double drawn = -1e9;
+        for (const auto& q : outline) drawn = std::max(drawn, q[0] * dx + q[1] * dy);
+        EXPECT_GE(p[0] * dx + p[1] * dy, drawn - 1e-15) << w.teeth << " teeth, " << a;
+        EXPECT_LE(p[0] * dx + p[1] * dy, drawn + slack) << w.teeth << " teeth, " << a;
+      }
+    }
+  }
+}
+
 // The polygon of two wheel outlines, in mesh, as a 2-D solid: a point of one inside the other.
 // Each outline is star-shaped about its centre, so "inside" is "nearer the centre than the
 // outline along the same ray".

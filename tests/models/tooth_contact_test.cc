@@ -1,0 +1,130 @@
+// The teeth law in Bullet against the involute geometry it is built from.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "models/play_probe.h"
+#include "models/servo_plant.h"
+#include "sim/core/units.h"
+
+namespace gearsim::models {
+namespace {
+
+constexpr double kDt_s = 1e-4;
+
+GearTrainParams TeethTrain() {
+  GearTrainParams p;
+  p.motor_load.law = ContactLaw::kTeeth;
+  return p;
+}
+
+// What the exact involutes leave between the probe's stops and the formula: GJK's distance,
+// accurate to about 1e-6 of a distance of micrometres, and the landing of the speculative contact
+// (observed at most 6.3e-10 rad over the cases below).
+constexpr double kPlayTolerance_rad = 2e-9;
+
+// The play probe (hold the driven wheel, turn the driver slowly both ways) finds the play that
+// MeshOf computes from the tolerances; the stops lie symmetrically about the centred phase of
+// TrainLayout.
+TEST(ToothContactTest, MeasuredPlayIsTheComputedPlay) {
+  struct Case {
+    const char* what;
+    GearTrainParams train;
+    Mesh mesh;
+  };
+  std::vector<Case> cases;
+  {
+    GearTrainParams p = TeethTrain();
+    p.motor_gear.thinning_m = 0.17e-3;
+    cases.push_back({"thinned motor gear", p, Mesh::kMotorLoad});
+  }
+  {
+    GearTrainParams p = TeethTrain();
+    p.motor_load.centre_distance_error_m = 0.03e-3;
+    cases.push_back({"centre distance error", p, Mesh::kMotorLoad});
+  }
+  {
+    GearTrainParams p = TeethTrain();
+    p.load_sensor.law = ContactLaw::kTeeth;
+    p.motor_gear.teeth = 30;
+    p.sensor_gear.teeth = 52;
+    p.motor_gear.profile_shift = 0.3;
+    p.load_gear.thinning_m = 0.02e-3;
+    p.sensor_gear.thinning_m = 0.05e-3;
+    p.load_sensor.centre_distance_error_m = 0.01e-3;
+    cases.push_back({"shifted 30:40, motor-load", p, Mesh::kMotorLoad});
+    cases.push_back({"shifted 40:52, load-sensor", p, Mesh::kLoadSensor});
+  }
+  for (Case& c : cases) {
+    const double computed = MeshGeometryOf(c.train, c.mesh).play_at_driven_rad;
+    (c.mesh == Mesh::kMotorLoad ? c.train.motor_load : c.train.load_sensor).backlash_rad = computed;
+    c.train.Validate(kDt_s);
+    const PlayMeasurement m = MeasurePlay(c.train, c.mesh, kDt_s);
+    EXPECT_GT(computed, DegToRad(0.1)) << c.what;
+    EXPECT_NEAR(m.play_rad(), computed, kPlayTolerance_rad) << c.what;
+    EXPECT_NEAR(m.upper_rad, -m.lower_rad, kPlayTolerance_rad) << c.what;
+  }
+}
+
+// The probe itself, on the dead-zone rows whose flanks are exact: it finds the backlash.
+TEST(ToothContactTest, ProbeFindsTheDeadZoneBacklash) {
+  GearTrainParams p;
+  p.motor_load.backlash_rad = DegToRad(0.7);
+  const PlayMeasurement m = MeasurePlay(p, Mesh::kMotorLoad, kDt_s);
+  // The rows land the flank to within 1e-10 of it (MeshConstraint's touching tolerance aside).
+  EXPECT_NEAR(m.play_rad(), DegToRad(0.7), 1e-9);
+  EXPECT_NEAR(m.upper_rad, DegToRad(0.35), 1e-9);
+}
+
+// Zero tolerances: the teeth touch on both flanks and hold the ideal ratio, within the contact's
+// penetration (what the rigid contact's ERP leaves: its only compliance). Driven back and forth
+// at full voltage with a braked load so that the mesh carries torque both ways.
+TEST(ToothContactTest, ZeroTolerancesKeepTheIdealRatio) {
+  ServoParams params;
+  params.train = TeethTrain();
+  params.train.load_friction_Nm_s_per_rad = 2e-3;
+  ServoPlant plant(params);
+  double worst = 0.0, deepest = 0.0;
+  for (long k = 0; k < 4000; ++k) {
+    const double volts = k < 2000 ? 5.0 : -5.0;
+    HoldCommand(plant, {&volts, 1}, k, 1, kDt_s);
+    worst = std::max(worst, std::abs(plant.train().gap_rad(Mesh::kMotorLoad)));
+    deepest = std::max(deepest, plant.train().penetration_m(Mesh::kMotorLoad));
+  }
+  EXPECT_LT(deepest, 1e-6);
+  EXPECT_LT(worst, deepest / params.train.load_gear.base_radius_m() + kPlayTolerance_rad);
+  EXPECT_GT(std::abs(plant.train().speed_rad_s(Body::kLoadGear)), 5.0);  // it turned
+}
+
+// Under load at steady speed, two pairs touch for the share (epsilon - 1) of a mesh period, the
+// involute contact ratio: 1.714 for two standard 40-tooth wheels at 20 deg. The count reads
+// high by the stretch in which the next pair's tip corner is within the contact band before it
+// engages (observed +0.016), never low.
+TEST(ToothContactTest, TwoPairsTouchForTheContactRatioShareOfTheTime) {
+  ServoParams params;
+  params.train = TeethTrain();
+  params.train.motor_gear.thinning_m = 0.05e-3;
+  params.train.load_friction_Nm_s_per_rad = 2e-3;
+  params.train.motor_load.backlash_rad =
+      MeshGeometryOf(params.train, Mesh::kMotorLoad).play_at_driven_rad;
+  ServoPlant plant(params);
+  const double epsilon = MeshGeometryOf(params.train, Mesh::kMotorLoad).contact_ratio;
+  long loaded = 0, two = 0;
+  for (long k = 0; k < 6000; ++k) {
+    const double volts = 5.0;
+    HoldCommand(plant, {&volts, 1}, k, 1, kDt_s);
+    if (k < 2000) continue;  // through the start and the first impact
+    const int pairs = plant.train().tooth_pairs_in_contact(Mesh::kMotorLoad);
+    loaded += pairs > 0;
+    two += pairs == 2;
+  }
+  ASSERT_GT(loaded, 3900);
+  // The load turns 20 mesh periods in the window: the share is sampled finely enough.
+  const double share = static_cast<double>(two) / loaded;
+  EXPECT_GE(share, epsilon - 1.0 - 0.005);
+  EXPECT_LE(share, epsilon - 1.0 + 0.03);
+}
+
+}  // namespace
+}  // namespace gearsim::models
