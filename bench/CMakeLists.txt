@@ -13,3 +13,8 @@ add_executable(batch_bench batch_bench.cc)
 gearsim_target_defaults(batch_bench)
 target_compile_definitions(batch_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(batch_bench PRIVATE gearsim_batch gearsim_run benchmark::benchmark)
+
+add_executable(tooth_contact_bench tooth_contact_bench.cc)
+gearsim_target_defaults(tooth_contact_bench)
+target_compile_definitions(tooth_contact_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tooth_contact_bench PRIVATE gearsim_run gearsim_scenario benchmark::benchmark)

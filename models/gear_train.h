@@ -45,10 +45,10 @@ struct MeshSpec {
 /// inertias and torques are unchanged by the scaling (the joints are revolute).
 struct ToothContactSettings {
   double world_scale = 100.0;
-  double margin_m = 1e-7;        // collision margin, real metres; the hulls are inset by it
-  double erp = 0.2;              // Bullet's contact ERP: share of a penetration removed per step
+  double margin_m = 1e-6;  // collision margin, real metres; the cores of the teeth are inset by it
+  double erp = 0.2;        // Bullet's contact ERP: share of a penetration removed per step
   double contact_band_m = 5e-6;  // flanks this close count as touching (contact state, pairs)
-  int solver_iterations = 20;
+  int solver_iterations = 10;
 };
 
 enum class InertiaMode {
