@@ -4,10 +4,10 @@
 // teeth run adds to its summary is not counted). Counter: us_per_step; the ratio of the two is
 // the figure (issue 13 aims at <= 10).
 //
-// For a repeatable ratio count instructions of one run of each ("/single"):
+// For a repeatable ratio count instructions of one run of each ("_single"):
 //   valgrind --tool=callgrind --toggle-collect='*BM_Servo*'
-//            build/bench/tooth_contact_bench --benchmark_filter='teeth/single'
-// and the same with dead_zone/single; callgrind_annotate says where the time goes.
+//            build/bench/tooth_contact_bench --benchmark_filter=teeth_single
+// and the same with dead_zone_single; callgrind_annotate says where the time goes.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -46,9 +46,7 @@ void BM_Servo(benchmark::State& state, bool teeth) {
 
 BENCHMARK_CAPTURE(BM_Servo, dead_zone, false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_Servo, teeth, true)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_Servo, dead_zone / single, false)
-    ->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Servo, teeth / single, true)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Servo, dead_zone_single, false)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Servo, teeth_single, true)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -478,6 +478,11 @@ void GearTrain::StepPhysics(double dt_s) {
   Impl& s = *impl_;
   s.last_dt_s = dt_s;
   const double rotor_speed = speed_rad_s(Body::kRotor);
+  if (s.teeth) {
+    std::array<double, kMeshes> gap_speed{};
+    for (int m = 0; m < kMeshes; ++m) gap_speed[m] = s.GapSpeed(m);
+    s.tooth_contact->LimitSpeculation(gap_speed, dt_s);
+  }
   s.bullet.StepOnce(dt_s);
   if (!s.teeth) return;
   // The rotor's own equation gives what the (merged, rigid) gearhead passed to the motor gear:

@@ -146,6 +146,26 @@ ToothContact::~ToothContact() {
   }
 }
 
+void ToothContact::LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s, double dt_s) {
+  btDispatcher* dispatcher = world_->getDispatcher();
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
+    for (int m = 1; m < 3; ++m) {
+      if (!tooth_mesh_[m]) continue;
+      const int driver = static_cast<int>(kMeshWheels[m][0]);
+      const int driven = static_cast<int>(kMeshWheels[m][1]);
+      const btCollisionObject* a = collider_[driver].get();
+      const btCollisionObject* b = collider_[driven].get();
+      if (!((manifold->getBody0() == a && manifold->getBody1() == b) ||
+            (manifold->getBody0() == b && manifold->getBody1() == a))) {
+        continue;
+      }
+      manifold->setContactProcessingThreshold(
+          touching_world_[m] + 4.0 * std::abs(gap_speed_rad_s[m]) * path_[m].tip_driven * dt_s);
+    }
+  }
+}
+
 void ToothContact::Read(double dt_s) {
   const auto before = reading_;
   reading_ = {};

@@ -183,6 +183,13 @@ ToothProfile::ToothProfile(const InvoluteWheel& w, double inset_m)
       tip_radius_(w.tip_radius_m() - inset_m),
       tip_half_angle_(w.HalfThicknessAngle(w.tip_radius_m() - inset_m) -
                       inset_m / w.base_radius_m()) {
+  // The normals at the flanks' ends, counter-clockwise: the upper flank's turn from its tip
+  // (psi_b - t_tip + pi/2) to its foot, the lower flank's mirror from its foot to its tip.
+  const double upper_tip = base_half_angle_ - roll_tip_ + 0.5 * kPi;
+  const double upper_foot = base_half_angle_ - roll_form_ + 0.5 * kPi;
+  normal_range_[0] = {Polar(1.0, upper_tip), Polar(1.0, upper_foot)};
+  normal_range_[1] = {Polar(1.0, -upper_foot), Polar(1.0, -upper_tip)};
+  cos_tip_half_angle_ = std::cos(tip_half_angle_);
   for (double side : {1.0, -1.0}) {
     corners_.push_back(Polar(tip_radius_, side * tip_half_angle_));
     const auto form = Flank(roll_form_, side);
@@ -205,7 +212,6 @@ std::array<double, 2> ToothProfile::Flank(double roll, double side) const {
 }
 
 std::array<double, 2> ToothProfile::Support(double dx, double dy) const {
-  const double direction = std::atan2(dy, dx);
   std::array<double, 2> best = corners_.front();
   double reach = best[0] * dx + best[1] * dy;
   auto consider = [&](const std::array<double, 2>& p) {
@@ -213,14 +219,25 @@ std::array<double, 2> ToothProfile::Support(double dx, double dy) const {
     if (r > reach) reach = r, best = p;
   };
   for (const auto& corner : corners_) consider(corner);
-  // The upper flank's outward normal at roll t points at psi_b - t + pi/2; the lower flank's at
-  // -(psi_b - t + pi/2). Wrapped into (-pi, pi] around the flank's own range.
-  for (double side : {1.0, -1.0}) {
-    double roll = base_half_angle_ + 0.5 * kPi - side * direction;
+  const double length = std::sqrt(dx * dx + dy * dy);  // GJK's directions are never huge
+  if (length == 0.0) return best;
+  const double ux = dx / length, uy = dy / length;
+  // The upper flank's outward normal at roll t points at psi_b - t + pi/2, so the flank point
+  // facing d has t = psi_b + pi/2 - angle(d) and, in Flank, cos(psi_b - t) = u_y and
+  // sin(psi_b - t) = -u_x. The lower flank mirrors it. A flank is tried only when d lies between
+  // the normals at its two ends (two cross products), so one atan2 at most.
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? 1.0 : -1.0;
+    const auto& from = normal_range_[k][0];
+    const auto& to = normal_range_[k][1];
+    if (from[0] * uy - from[1] * ux < 0.0 || ux * to[1] - uy * to[0] < 0.0) continue;
+    double roll = base_half_angle_ + 0.5 * kPi - side * std::atan2(uy, ux);
     roll -= 2.0 * kPi * std::round(roll / (2.0 * kPi));
-    if (roll >= roll_form_ && roll <= roll_tip_) consider(Flank(roll, side));
+    if (roll < roll_form_ || roll > roll_tip_) continue;
+    const double c = side * uy, s = -ux;  // cos and sin of psi_b - t for this side
+    consider({base_radius_ * (c - roll * s), side * base_radius_ * (s + roll * c)});
   }
-  if (std::abs(direction) <= tip_half_angle_) consider(Polar(tip_radius_, direction));
+  if (ux >= cos_tip_half_angle_) consider({tip_radius_ * ux, tip_radius_ * uy});
   return best;
 }
 

@@ -84,6 +84,8 @@ class ToothProfile {
  private:
   std::array<double, 2> Flank(double roll, double side) const;
   double base_radius_, base_half_angle_, roll_form_, roll_tip_, tip_radius_, tip_half_angle_;
+  double cos_tip_half_angle_ = 1.0;
+  std::array<std::array<std::array<double, 2>, 2>, 2> normal_range_{};  // per flank: from, to
   std::vector<std::array<double, 2>> corners_;
 };
 
