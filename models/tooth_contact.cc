@@ -63,7 +63,7 @@ class InvoluteToothShape final : public btConvexInternalAabbCachingShape {
 ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& layout,
                            btMultiBodyDynamicsWorld* world, btMultiBody* body,
                            const std::array<int, 4>& link_of)
-    : params_(params), world_(world), scale_(params.tooth_contact.world_scale) {
+    : world_(world), scale_(params.tooth_contact.world_scale) {
   std::array<int, 4> mask{};
   for (int m = 1; m < 3; ++m) {
     tooth_mesh_[m] = SpecOf(params, m).law == ContactLaw::kTeeth;

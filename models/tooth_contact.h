@@ -62,7 +62,6 @@ class ToothContact {
   int impacts(Mesh mesh) const { return impacts_[static_cast<int>(mesh)]; }
 
  private:
-  const GearTrainParams& params_;
   btMultiBodyDynamicsWorld* world_;
   double scale_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
