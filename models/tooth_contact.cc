@@ -146,23 +146,25 @@ ToothContact::~ToothContact() {
   }
 }
 
+ToothContact::Pairing ToothContact::PairingOf(const btPersistentManifold& manifold) const {
+  for (int m = 1; m < 3; ++m) {
+    if (!tooth_mesh_[m]) continue;
+    const btCollisionObject* driver = collider_[static_cast<int>(kMeshWheels[m][0])].get();
+    const btCollisionObject* driven = collider_[static_cast<int>(kMeshWheels[m][1])].get();
+    if (manifold.getBody0() == driven && manifold.getBody1() == driver) return {m, true};
+    if (manifold.getBody0() == driver && manifold.getBody1() == driven) return {m, false};
+  }
+  return {};
+}
+
 void ToothContact::LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s, double dt_s) {
   btDispatcher* dispatcher = world_->getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
-    for (int m = 1; m < 3; ++m) {
-      if (!tooth_mesh_[m]) continue;
-      const int driver = static_cast<int>(kMeshWheels[m][0]);
-      const int driven = static_cast<int>(kMeshWheels[m][1]);
-      const btCollisionObject* a = collider_[driver].get();
-      const btCollisionObject* b = collider_[driven].get();
-      if (!((manifold->getBody0() == a && manifold->getBody1() == b) ||
-            (manifold->getBody0() == b && manifold->getBody1() == a))) {
-        continue;
-      }
-      manifold->setContactProcessingThreshold(
-          touching_world_[m] + 4.0 * std::abs(gap_speed_rad_s[m]) * path_[m].tip_driven * dt_s);
-    }
+    const int m = PairingOf(*manifold).mesh;
+    if (m == 0) continue;
+    manifold->setContactProcessingThreshold(
+        touching_world_[m] + 4.0 * std::abs(gap_speed_rad_s[m]) * path_[m].tip_driven * dt_s);
   }
 }
 
@@ -173,38 +175,30 @@ void ToothContact::Read(double dt_s) {
   btDispatcher* dispatcher = world_->getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
-    for (int m = 1; m < 3; ++m) {
-      if (!tooth_mesh_[m]) continue;
-      const int driver = static_cast<int>(kMeshWheels[m][0]);
-      const int driven = static_cast<int>(kMeshWheels[m][1]);
-      const bool driven_is_a = manifold->getBody0() == collider_[driven].get() &&
-                               manifold->getBody1() == collider_[driver].get();
-      const bool driven_is_b = manifold->getBody1() == collider_[driven].get() &&
-                               manifold->getBody0() == collider_[driver].get();
-      if (!driven_is_a && !driven_is_b) continue;
-      bool on_path = false;
-      for (int j = 0; j < manifold->getNumContacts(); ++j) {
-        const btManifoldPoint& point = manifold->getContactPoint(j);
-        if (point.getDistance() <= touching_world_[m]) {
-          reading_[m].touching = true;
-          on_path = on_path ||
-                    OnPath(m, 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
-        }
-        reading_[m].penetration_m =
-            std::max(reading_[m].penetration_m, -point.getDistance() / scale_);
-        const double impulse = point.getAppliedImpulse();
-        if (!(impulse > 0.0)) continue;
-        // The normal on B points from B to A: the impulse pushes A along it and B against it.
-        const btVector3 push = point.m_normalWorldOnB * (driven_is_a ? impulse : -impulse);
-        const btVector3 at =
-            driven_is_a ? point.getPositionWorldOnA() : point.getPositionWorldOnB();
-        // Joint angles and inertias are not scaled: the generalized impulse, lever (world) x
-        // impulse (world), is the real angular impulse; the real force is impulse * scale / dt.
-        reading_[m].driven_torque_Nm += (at - centre_world_[driven]).cross(push).z() / dt_s;
-        reading_[m].normal_force_N += impulse * scale_ / dt_s;
+    const auto [m, driven_is_a] = PairingOf(*manifold);
+    if (m == 0) continue;
+    const int driven = static_cast<int>(kMeshWheels[m][1]);
+    bool on_path = false;
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      const btManifoldPoint& point = manifold->getContactPoint(j);
+      if (point.getDistance() <= touching_world_[m]) {
+        reading_[m].touching = true;
+        on_path =
+            on_path || OnPath(m, 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
       }
-      if (on_path) ++reading_[m].pairs_in_contact;
+      reading_[m].penetration_m =
+          std::max(reading_[m].penetration_m, -point.getDistance() / scale_);
+      const double impulse = point.getAppliedImpulse();
+      if (!(impulse > 0.0)) continue;
+      // The normal on B points from B to A: the impulse pushes A along it and B against it.
+      const btVector3 push = point.m_normalWorldOnB * (driven_is_a ? impulse : -impulse);
+      const btVector3 at = driven_is_a ? point.getPositionWorldOnA() : point.getPositionWorldOnB();
+      // Joint angles and inertias are not scaled: the generalized impulse, lever (world) x
+      // impulse (world), is the real angular impulse; the real force is impulse * scale / dt.
+      reading_[m].driven_torque_Nm += (at - centre_world_[driven]).cross(push).z() / dt_s;
+      reading_[m].normal_force_N += impulse * scale_ / dt_s;
     }
+    if (on_path) ++reading_[m].pairs_in_contact;
   }
   for (int m = 1; m < 3; ++m) {
     if (!before[m].touching && reading_[m].touching) ++impacts_[m];

@@ -76,6 +76,12 @@ class ToothContact {
   };
   std::array<Path, 3> path_{};
   bool OnPath(int mesh, const btVector3& point) const;
+  // Which tooth mesh a manifold belongs to (0: none) and whether its body A is the driven wheel.
+  struct Pairing {
+    int mesh = 0;
+    bool driven_is_a = false;
+  };
+  Pairing PairingOf(const btPersistentManifold& manifold) const;
   std::array<ToothMeshReading, 3> reading_{};
   std::array<int, 3> impacts_{};
 };
