@@ -15,6 +15,7 @@
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
 #include "sim/core/hash.h"
+#include "sim/core/units.h"
 #include "sim/core/version.h"
 #include "sim/run/run_outputs.h"
 #include "sim/scenario/scenario_loader.h"
@@ -36,6 +37,15 @@ const char* const kMetrics[] = {"rise_time_s",
                                 "control_energy_V2_s",
                                 "saturation_time_s",
                                 "peak_current_A"};
+
+// After the metrics: the play each servo mesh ran with, in deg at its driven wheel (backlash_deg
+// as given, or for law teeth the play computed from the teeth), so a sweep over tolerances shows
+// what they gave. Empty for the maglev.
+const models::Mesh kPlayMeshes[] = {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor};
+
+std::string PlayColumn(models::Mesh mesh) {
+  return fmt::format("{}.play_deg", models::kMeshNames[static_cast<int>(mesh)]);
+}
 
 std::string Text(const nlohmann::json& v) {
   if (v.is_null()) return "";
@@ -118,6 +128,7 @@ BatchCounts WriteSummary(const fs::path& out, const nlohmann::json& manifest) {
   for (const auto& k : manifest["axes"]) csv += fmt::format(",{}", k.get<std::string>());
   csv += ",status,reason";
   for (const char* m : kMetrics) csv += fmt::format(",{}", m);
+  for (const models::Mesh mesh : kPlayMeshes) csv += "," + PlayColumn(mesh);
   csv += "\n";
   for (const nlohmann::json& p : manifest["points"]) {
     const nlohmann::json r = ReadJson(ResultFile(out, p));
@@ -139,6 +150,11 @@ BatchCounts WriteSummary(const fs::path& out, const nlohmann::json& manifest) {
       row += fmt::format(
           ",{}", r.contains("metrics") && r["metrics"].contains(m) ? Text(r["metrics"][m]) : "");
     }
+    for (const models::Mesh mesh : kPlayMeshes) {
+      const std::string key = PlayColumn(mesh);
+      row += fmt::format(
+          ",{}", r.contains("plays") && r["plays"].contains(key) ? Text(r["plays"][key]) : "");
+    }
     csv += fmt::format("{}\n", row);
   }
   WriteFileAtomically(out / "summary.csv", csv);
@@ -158,6 +174,15 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
     const nlohmann::json m = MetricsJson(config, result);
     for (const char* key : kMetrics) {
       if (m.contains(key)) r["metrics"][key] = m[key];
+    }
+    if (config.plant == PlantKind::kServo) {
+      for (const models::Mesh mesh : kPlayMeshes) {
+        r["plays"][PlayColumn(mesh)] =
+            RadToDeg((mesh == models::Mesh::kMotorLoad ? config.servo.train.motor_load
+                                                       : config.servo.train.load_sensor)
+                         .backlash_rad);
+      }
+      if (m.contains("tooth_meshes")) r["tooth_meshes"] = m["tooth_meshes"];
     }
     r["status"] = result.metrics.passed ? "ok" : "spec_failed";
     std::string failed;
@@ -179,6 +204,8 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
     r["reason"] = e.what();
   } catch (const std::exception& e) {  // e.g. an output that could not be written
     r.erase("metrics");  // an error row has no numbers, whatever was measured before it
+    r.erase("plays");
+    r.erase("tooth_meshes");
     r.erase("extra");
     r["status"] = "error";
     r["reason"] = e.what();

@@ -211,7 +211,8 @@ int MergeCommand(const std::vector<std::string>& dirs, const std::string& out) {
 
 struct StudyArguments {
   std::vector<std::string> scenes, controllers, overrides;
-  std::string play = "0:2:0.1", mesh = "motor_load", out = "out/backlash_study";
+  std::string play = "0:2:0.1", centre_error, thinning, mesh = "motor_load";
+  std::string out = "out/backlash_study";
   double kick_deg_s = 20.0, window_s = 1.5;
   std::uint64_t seed = 1;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -238,7 +239,15 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
           }
           o.scenes.push_back(scene);
         }
-        o.play_deg = sim::ParsePlayRange(a.play);
+        if (!a.centre_error.empty()) {
+          o.quantity = sim::StudyQuantity::kCentreDistanceError;
+          o.values = sim::ParseSweepRange(a.centre_error, "--centre-error-mm", true);
+        } else if (!a.thinning.empty()) {
+          o.quantity = sim::StudyQuantity::kThinning;
+          o.values = sim::ParseSweepRange(a.thinning, "--thinning-mm", false);
+        } else {
+          o.values = sim::ParseSweepRange(a.play, "--play-deg", false);
+        }
         o.mesh = a.mesh;
         o.overrides = a.overrides;
         o.kick_deg_s = a.kick_deg_s;
@@ -249,8 +258,9 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
         o.video_worst = a.video_worst;
         o.command_line = command_line;
         const sim::StudyResult r = sim::RunBacklashStudy(o);
-        std::cout << fmt::format("{} controllers x {} plays x 2 runs\nworst case {}\n",
-                                 o.scenes.size(), o.play_deg.size(), r.worst_case);
+        std::cout << fmt::format("{} controllers x {} values of {} x 2 runs\nworst case {}\n",
+                                 o.scenes.size(), o.values.size(),
+                                 sim::SweptKeyOf(o.quantity, o.mesh).key, r.worst_case);
         std::cout << fmt::format("wrote      {0}/report.md, {0}/summary.csv, {0}/plots/\n", a.out);
         if (r.worst_video) std::cout << fmt::format("wrote      {}\n", r.worst_video->string());
         return 0;
@@ -498,8 +508,21 @@ int main(int argc, char** argv) {
                    "Shorthand for scenes/servo_<name>.yaml, e.g. pid,feedforward,integral (the "
                    "default when no scene is given)")
       ->delimiter(',');
-  backlash->add_option("--play-deg", st.play, "START:STOP:STEP, deg at the driven wheel")
-      ->capture_default_str();
+  CLI::Option* play_deg =
+      backlash->add_option("--play-deg", st.play, "START:STOP:STEP, deg at the driven wheel")
+          ->capture_default_str();
+  CLI::Option* centre_error =
+      backlash
+          ->add_option("--centre-error-mm", st.centre_error,
+                       "Sweep the mesh's centre-distance error instead (law teeth), "
+                       "START:STOP:STEP in mm, e.g. -0.02:0.06:0.01; the play is computed")
+          ->excludes(play_deg);
+  backlash
+      ->add_option("--thinning-mm", st.thinning,
+                   "Sweep the tooth thinning of the mesh's outer wheel instead (motor gear for "
+                   "motor_load, sensor gear for load_sensor; law teeth), START:STOP:STEP in mm")
+      ->excludes(play_deg)
+      ->excludes(centre_error);
   backlash->add_option("--mesh", st.mesh, "The mesh whose play is swept")
       ->check(CLI::IsMember({"motor_load", "load_sensor"}))
       ->capture_default_str();

@@ -9,6 +9,7 @@
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/batch/batch.h"
 #include "sim/core/errors.h"
+#include "sim/core/units.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
 #include "sim/study/limit_cycle.h"
@@ -68,6 +69,39 @@ struct ControllerPlan {
   std::vector<double> kicks;
 };
 
+// The outer wheel of a mesh, the one its thinning and an equivalent backlash_deg belong to.
+std::string OuterWheel(const std::string& mesh) {
+  return mesh == "load_sensor" ? "sensor" : "motor";
+}
+
+// What every point sets besides the value. A play swept in a teeth mesh becomes the outer wheel's
+// thinning (the scene's is dropped). A tolerance sweep leaves the play to the teeth (backlash_deg
+// 0) and, when the centre distance is swept, pins the outer wheel's thinning to the scene's own
+// (which backlash_deg may have given), so only the centre distance moves.
+std::vector<std::string> PinnedGeometry(const StudyOptions& o, const ScenarioConfig& base,
+                                        const std::string& scene) {
+  const models::MeshSpec& mesh = SweptMesh(base, o.mesh);
+  const bool teeth = mesh.law == models::ContactLaw::kTeeth;
+  if (o.quantity == StudyQuantity::kPlay) {  // a teeth mesh's play becomes the outer thinning
+    if (!teeth) return {};
+    return {fmt::format("plant.gears.{}.thinning_mm=0", OuterWheel(o.mesh))};
+  }
+  if (!teeth) {
+    throw ConfigError(scene, fmt::format("plant.meshes.{}.law", o.mesh),
+                      fmt::format("sweeping {} needs law: teeth in this mesh (the dead-zone and "
+                                  "elastic laws take backlash_deg: use --play-deg)",
+                                  SweptKeyOf(o.quantity, o.mesh).column));
+  }
+  std::vector<std::string> pinned = {fmt::format("plant.meshes.{}.backlash_deg=0", o.mesh)};
+  if (o.quantity == StudyQuantity::kCentreDistanceError) {
+    const models::GearSpec& outer =
+        o.mesh == "load_sensor" ? base.servo.train.sensor_gear : base.servo.train.motor_gear;
+    pinned.push_back(fmt::format("plant.gears.{}.thinning_mm={:.17g}", OuterWheel(o.mesh),
+                                 outer.thinning_m * 1e3));
+  }
+  return pinned;
+}
+
 ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_time_s) {
   ControllerPlan plan;
   plan.scene = o.scenes[index];
@@ -86,20 +120,22 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
   }
   // The kick lands after the step has settled, before the late window starts.
   *kick_time_s = window_start - std::min(0.5, 0.5 * (window_start - step));
-  const std::string key = fmt::format("plant.meshes.{}.backlash_deg", o.mesh);
+  const std::string key = SweptKeyOf(o.quantity, o.mesh).key;
+  const std::vector<std::string> pinned = PinnedGeometry(o, base, plan.scene);
   plan.sweep.file = "(gearsim study backlash)";
   plan.sweep.name = plan.name;
   plan.sweep.base_scene = plan.scene;
   plan.sweep.keys = {key, "plant.load_kick.speed_deg_s"};
-  for (std::size_t i = 0; i < o.play_deg.size(); ++i) {
+  for (std::size_t i = 0; i < o.values.size(); ++i) {
     plan.kicks.push_back(KickOf(o, index, i));
     for (const bool kicked : {false, true}) {
       SweepPoint p;
       p.index = plan.sweep.points.size();
       const double kick = kicked ? plan.kicks.back() : 0.0;
-      p.values = {{key, o.play_deg[i]}, {"plant.load_kick.speed_deg_s", kick}};
+      p.values = {{key, o.values[i]}, {"plant.load_kick.speed_deg_s", kick}};
       p.overrides = o.overrides;
-      p.overrides.push_back(fmt::format("{}={}", key, o.play_deg[i]));
+      p.overrides.insert(p.overrides.end(), pinned.begin(), pinned.end());
+      p.overrides.push_back(fmt::format("{}={}", key, o.values[i]));
       if (kicked) {
         p.overrides.push_back(fmt::format("plant.load_kick.time_s={}", *kick_time_s));
         p.overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", kick));
@@ -108,6 +144,13 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
     }
   }
   return plan;
+}
+
+// A point in the report's words: "1 deg of play", or the tolerance and the play it gave.
+std::string PointText(const StudyOptions& o, const StudyRow& row) {
+  if (o.quantity == StudyQuantity::kPlay) return fmt::format("{} deg of play", row.value);
+  const SweptKey k = SweptKeyOf(o.quantity, o.mesh);
+  return fmt::format("{} = {} mm ({:.4f} deg of play)", k.column, row.value, row.play_deg);
 }
 
 double CycleAmplitude(const StudyRun& run) {
@@ -159,17 +202,36 @@ StudyRun StudyRunFromResult(const nlohmann::json& r) {
   return run;
 }
 
-std::vector<double> ParsePlayRange(const std::string& text) {
+SweptKey SweptKeyOf(StudyQuantity quantity, const std::string& mesh) {
+  switch (quantity) {
+    case StudyQuantity::kCentreDistanceError:
+      return {fmt::format("plant.meshes.{}.centre_distance_error_mm", mesh),
+              "centre_distance_error_mm", "centre-distance error (mm)", "mm"};
+    case StudyQuantity::kThinning:
+      return {fmt::format("plant.gears.{}.thinning_mm", OuterWheel(mesh)), "thinning_mm",
+              fmt::format("tooth thinning of the {} gear (mm)", OuterWheel(mesh)), "mm"};
+    case StudyQuantity::kPlay:
+      break;
+  }
+  return {fmt::format("plant.meshes.{}.backlash_deg", mesh), "play_deg", "play (deg)", "deg"};
+}
+
+std::vector<double> ParseSweepRange(const std::string& text, const std::string& flag,
+                                    bool signed_values) {
   double start = 0.0, stop = 0.0, step = 0.0;
   char c1 = 0, c2 = 0;
   std::istringstream in(text);
   const bool parsed = static_cast<bool>(in >> start >> c1 >> stop >> c2 >> step) && in.eof() &&
                       c1 == ':' && c2 == ':';
-  if (!parsed || !(start >= 0.0) || !(stop >= start) || !(step > 0.0) ||
-      (stop - start) / step > 10000) {
-    throw ConfigError("--play-deg " + text, "play_deg",
-                      "expected START:STOP:STEP in deg with 0 <= START <= STOP, STEP > 0 and at "
-                      "most 10000 values, e.g. 0:2:0.1");
+  if (!parsed || !(signed_values || start >= 0.0) || !std::isfinite(start) || !(stop >= start) ||
+      !std::isfinite(stop) || !(step > 0.0) || (stop - start) / step > 10000) {
+    std::string key = flag.substr(flag.find_first_not_of('-'));
+    std::replace(key.begin(), key.end(), '-', '_');
+    throw ConfigError(
+        flag + " " + text, key,
+        fmt::format("expected START:STOP:STEP with {}START <= STOP, STEP > 0 and at "
+                    "most 10000 values, e.g. {}",
+                    signed_values ? "" : "0 <= ", signed_values ? "-0.02:0.04:0.01" : "0:2:0.1"));
   }
   std::vector<double> values;
   const long count = std::lround(std::floor((stop - start) / step + 1e-9)) + 1;
@@ -182,7 +244,7 @@ std::vector<double> ParsePlayRange(const std::string& text) {
 
 StudyResult RunBacklashStudy(const StudyOptions& o) {
   if (o.scenes.empty()) throw ConfigError("study backlash", "scenes", "expected a scene");
-  if (o.play_deg.empty()) throw ConfigError("--play-deg", "play_deg", "expected values");
+  if (o.values.empty()) throw ConfigError("study backlash", "values", "expected values to sweep");
   if (!(o.kick_deg_s > 0.0)) throw ConfigError("--kick-deg-s", "kick_deg_s", "expected > 0");
   if (!(o.window_s >= 0.1)) {
     throw ConfigError("--window-s", "window_s", "expected >= 0.1 s (a few periods of a cycle)");
@@ -205,17 +267,21 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     };
     RunBatch(plan.sweep, batch);
     const std::vector<nlohmann::json> runs = ReadBatchResults(batch.out);
-    for (std::size_t i = 0; i < o.play_deg.size(); ++i) {
+    for (std::size_t i = 0; i < o.values.size(); ++i) {
       StudyRow row;
       row.controller = plan.name;
       row.scene = plan.scene;
-      row.play_deg = o.play_deg[i];
+      row.value = o.values[i];
+      row.overrides = plan.sweep.points[2 * i].overrides;
       row.nominal = StudyRunFromResult(runs[2 * i]);
       row.perturbed = StudyRunFromResult(runs[2 * i + 1]);
       row.kick_deg_s = plan.kicks[i];
-      // The kick does not change the loop: one prediction per play, from the point as it ran.
-      const ScenarioConfig config = LoadScenario(plan.scene, plan.sweep.points[2 * i].overrides);
+      // The kick does not change the loop: one prediction per value, from the point as it ran.
+      const ScenarioConfig config = LoadScenario(plan.scene, row.overrides);
       row.mesh = SweptMesh(config, o.mesh);
+      // A tolerance's play is computed from the teeth; a swept play is the value as given.
+      row.play_deg =
+          o.quantity == StudyQuantity::kPlay ? row.value : RadToDeg(row.mesh.backlash_rad);
       row.prediction = PredictBacklashCycle(config);
       result.rows.push_back(row);
     }
@@ -236,19 +302,17 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
   }
   if (worst) {
     result.worst_case =
-        fmt::format("{} at {} deg of play{}: a limit cycle of {:.4g} deg", worst->controller,
-                    worst->play_deg, perturbed ? " after the kick" : "", worst_amplitude);
+        fmt::format("{} at {}{}: a limit cycle of {:.4g} deg", worst->controller,
+                    PointText(o, *worst), perturbed ? " after the kick" : "", worst_amplitude);
   } else {
     for (const StudyRow& row : result.rows) {
       if (!worst || SettlingOrWorst(row.nominal) > SettlingOrWorst(worst->nominal)) worst = &row;
     }
-    result.worst_case =
-        fmt::format("{} at {} deg of play: the slowest to settle (no limit cycle anywhere)",
-                    worst->controller, worst->play_deg);
+    result.worst_case = fmt::format("{} at {}: the slowest to settle (no limit cycle anywhere)",
+                                    worst->controller, PointText(o, *worst));
   }
   if (o.video_worst) {
-    std::vector<std::string> overrides = o.overrides;
-    overrides.push_back(fmt::format("plant.meshes.{}.backlash_deg={}", o.mesh, worst->play_deg));
+    std::vector<std::string> overrides = worst->overrides;
     if (perturbed) {
       overrides.push_back(fmt::format("plant.load_kick.time_s={}", kick_time_s));
       overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", worst->kick_deg_s));

@@ -1,8 +1,9 @@
 #pragma once
-// `gearsim study backlash`: the play of a mesh swept for one or more servo controllers, each point
-// run twice (as the scene is, and with a seeded load kick after it has settled, because a hunting
-// cycle can coexist with a rest state), limit cycles measured in the late window and set next to
-// the describing function's prediction. The report folder is written by WriteStudyReport.
+// `gearsim study backlash`: the play of a mesh swept for one or more servo controllers (directly,
+// or through a tolerance of the teeth law: the centre-distance error or a wheel's thinning), each
+// point run twice (as the scene is, and with a seeded load kick after it has settled, because a
+// hunting cycle can coexist with a rest state), limit cycles measured in the late window and set
+// next to the describing function's prediction. The report folder is written by WriteStudyReport.
 
 #include <array>
 #include <filesystem>
@@ -20,9 +21,25 @@ namespace gearsim::sim {
 /// Half peak-to-peak below this (deg of load angle) is rest, not a limit cycle.
 inline constexpr double kRestAmplitude_deg = 1e-4;
 
+/// What the study sweeps: the play itself, or a tolerance the teeth law turns into play.
+enum class StudyQuantity { kPlay, kCentreDistanceError, kThinning };
+
+/// The swept quantity as the scenario, the tables and the plots name it.
+struct SweptKey {
+  std::string key;  // the scenario key each point sets, e.g. plant.meshes.motor_load.backlash_deg
+  std::string column;  // summary.csv's column, e.g. centre_distance_error_mm
+  std::string label;   // the axis label, e.g. "centre-distance error (mm)"
+  std::string unit;    // deg or mm
+};
+
+/// The key of `quantity` for `mesh`. Thinning is that of the mesh's outer wheel: the motor gear
+/// for motor_load, the sensor gear for load_sensor (the load gear is in both meshes).
+SweptKey SweptKeyOf(StudyQuantity quantity, const std::string& mesh);
+
 struct StudyOptions {
   std::vector<std::string> scenes;  // one per controller
-  std::vector<double> play_deg;     // the swept play, deg at the driven wheel
+  StudyQuantity quantity = StudyQuantity::kPlay;
+  std::vector<double> values;       // the swept values, in the quantity's unit (deg or mm)
   std::string mesh = "motor_load";  // plant.meshes.<mesh>
   std::vector<std::string> overrides;
   double kick_deg_s = 20.0;  // the kick's size: uniform in [0.5, 1] of this, random sign
@@ -34,8 +51,10 @@ struct StudyOptions {
   std::string command_line;  // for the report
 };
 
-/// "start:stop:step" (inclusive, e.g. 0:2:0.1) as values start + i step; throws ConfigError.
-std::vector<double> ParsePlayRange(const std::string& text);
+/// "start:stop:step" (inclusive, e.g. 0:2:0.1) as values start + i step; throws ConfigError naming
+/// `flag` (e.g. --play-deg). Negative values only where `signed_values` (a centre-distance error).
+std::vector<double> ParseSweepRange(const std::string& text, const std::string& flag,
+                                    bool signed_values);
 
 /// What the study measures in each finished run, besides its metrics (computed in the batch
 /// worker, stored under "extra" in the point's result file). Load angles in deg.
@@ -57,12 +76,14 @@ struct StudyRun {
   bool hunts() const { return measured && measured->cycle.found; }
 };
 
-/// One play value of one controller: the two runs and the prediction.
+/// One swept value of one controller: the two runs and the prediction.
 struct StudyRow {
   std::string controller;  // the scene's name
   std::string scene;
-  double play_deg = 0.0;
-  models::MeshSpec mesh;  // the swept mesh as it ran (law, restitution, stiffness)
+  double value = 0.0;                  // the swept value, in its unit
+  double play_deg = 0.0;               // the mesh's play as it ran (computed from the teeth)
+  std::vector<std::string> overrides;  // the point as it ran, without the kick
+  models::MeshSpec mesh;               // the swept mesh as it ran (law, restitution, stiffness)
   StudyRun nominal, perturbed;
   double kick_deg_s = 0.0;
   BacklashPrediction prediction;
@@ -73,7 +94,7 @@ nlohmann::json ToJson(const StudyMeasurement& measurement);
 StudyRun StudyRunFromResult(const nlohmann::json& result_file);
 
 struct StudyResult {
-  std::vector<StudyRow> rows;  // controller by controller, play ascending
+  std::vector<StudyRow> rows;  // controller by controller, in the order of the values
   std::optional<std::filesystem::path> worst_video;
   std::string worst_case;  // which point, and why it is the worst
 };

@@ -74,10 +74,13 @@ std::string Quoted(const fs::path& p) {
   return q + "'";
 }
 
-// summary.csv: one row per controller and play.
-std::string SummaryCsv(const StudyResult& result) {
+// summary.csv: one row per controller and swept value; a tolerance sweep has the tolerance's
+// column before the play it gave.
+std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
+  const bool tolerance = swept.column != "play_deg";
   std::string csv =
-      "controller,play_deg,status,reason,settling_time_s,overshoot_pct,steady_state_error_deg,"
+      "controller," + (tolerance ? swept.column + "," : std::string()) +
+      "play_deg,status,reason,settling_time_s,overshoot_pct,steady_state_error_deg,"
       "iae,cycle,cycle_amplitude_deg,cycle_first_harmonic_deg,cycle_frequency_Hz,"
       "kick_deg_s,kicked_status,kicked_cycle,kicked_cycle_amplitude_deg,"
       "kicked_cycle_first_harmonic_deg,kicked_cycle_frequency_Hz,df_frequency_Hz,"
@@ -91,8 +94,9 @@ std::string SummaryCsv(const StudyResult& result) {
   };
   for (const StudyRow& row : result.rows) {
     const StudyRun& n = row.nominal;
-    csv += fmt::format("{},{},{},{},{},{},{},{}", row.controller, row.play_deg, n.status,
-                       CsvField(n.reason), Num(n.settling_time_s, ""), Num(n.overshoot_pct, ""),
+    csv += row.controller + (tolerance ? fmt::format(",{}", row.value) : std::string());
+    csv += fmt::format(",{},{},{},{},{},{},{}", row.play_deg, n.status, CsvField(n.reason),
+                       Num(n.settling_time_s, ""), Num(n.overshoot_pct, ""),
                        Num(n.steady_state_error_deg, ""), Num(n.iae, ""));
     csv += cycle_columns(n);
     csv += fmt::format(",{:.6g},{}", row.kick_deg_s, row.perturbed.status);
@@ -111,13 +115,15 @@ std::string SummaryCsv(const StudyResult& result) {
 }
 
 // A gnuplot script: one terminal, then the same plot again as SVG.
+// `axes`: settings before the plot (a second x axis).
 std::string Plot(const std::string& name, const std::string& title, const std::string& xlabel,
-                 const std::string& ylabel, const std::string& plot, bool log_y = false) {
+                 const std::string& ylabel, const std::string& plot, const std::string& axes,
+                 bool log_y = false) {
   return fmt::format(
       "# gearsim study backlash: {title}. Edit and rerun with `gnuplot {name}.gp`.\n"
       "set datafile missing '?'\n"
       "set title '{title}'\nset xlabel '{xlabel}'\nset ylabel '{ylabel}'\n"
-      "set grid\nset key outside right top\n{log}"
+      "set grid\nset key outside right top\n{axes}{log}"
       "set terminal pngcairo noenhanced size 960,560 font 'DejaVu Sans,10'\nset output "
       "'{name}.png'\n"
       "{plot}\n"
@@ -125,20 +131,44 @@ std::string Plot(const std::string& name, const std::string& title, const std::s
       "'{name}.svg'\n"
       "replot\n",
       fmt::arg("name", name), fmt::arg("title", title), fmt::arg("xlabel", xlabel),
-      fmt::arg("ylabel", ylabel), fmt::arg("plot", plot),
+      fmt::arg("ylabel", ylabel), fmt::arg("plot", plot), fmt::arg("axes", axes),
       fmt::arg("log", log_y ? "set logscale y\n" : ""));
 }
 
-// The files of plots/: per controller a .dat with one line per play, step traces, and the .gp
-// scripts that draw them (file name -> content; scripts are the entries ending in .gp).
-std::map<std::string, std::string> PlotFiles(const ByController& g) {
+// A tolerance sweep's second x axis: the computed play at (at most 8 of) the swept values, when
+// every controller's scene gives the same play there; otherwise none (the tables have each play).
+std::string PlayAxis(const SweptKey& swept, const ByController& g) {
+  if (swept.column == "play_deg") return "";
+  const std::vector<const StudyRow*>& first = g.rows.at(g.names.front());
+  for (const std::string& name : g.names) {
+    const std::vector<const StudyRow*>& rows = g.rows.at(name);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (std::abs(rows[i]->play_deg - first[i]->play_deg) > 1e-9) return "";
+    }
+  }
+  std::string tics;
+  const std::size_t stride = (first.size() + 7) / 8;
+  for (std::size_t i = 0; i < first.size(); i += stride) {
+    tics +=
+        fmt::format("{}'{:.3f}' {}", tics.empty() ? "" : ", ", first[i]->play_deg, first[i]->value);
+  }
+  return fmt::format(
+      "set link x2\nset x2tics ({})\nset xtics nomirror\n"
+      "set x2label 'computed play at the driven wheel (deg)'\n",
+      tics);
+}
+
+// The files of plots/: per controller a .dat with one line per swept value, step traces, and the
+// .gp scripts that draw them (file name -> content; scripts are the entries ending in .gp).
+std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByController& g) {
   std::map<std::string, std::string> files;
   std::string settling, overshoot, error, amplitude, frequency;
   int color = 1;
   for (const std::string& name : g.names) {
-    std::string dat =
-        "# play_deg settling_s overshoot_pct sse_deg cycle_fh_deg kicked_fh_deg df_fh_deg "
-        "cycle_Hz kicked_Hz df_Hz\n";
+    std::string dat = fmt::format(
+        "# {} settling_s overshoot_pct sse_deg cycle_fh_deg kicked_fh_deg df_fh_deg cycle_Hz "
+        "kicked_Hz df_Hz play_deg\n",
+        swept.column);
     for (const StudyRow* row : g.rows.at(name)) {
       const DfComparison d = CompareWithPrediction(*row);
       auto fh = [](const StudyRun& run) {
@@ -151,12 +181,12 @@ std::map<std::string, std::string> PlotFiles(const ByController& g) {
       };
       const std::optional<double> sse = row->nominal.steady_state_error_deg;
       dat += fmt::format(
-          "{} {} {} {} {} {} {} {} {} {}\n", row->play_deg, Num(row->nominal.settling_time_s, "?"),
+          "{} {} {} {} {} {} {} {} {} {} {}\n", row->value, Num(row->nominal.settling_time_s, "?"),
           Num(row->nominal.overshoot_pct, "?"),
           sse ? fmt::format("{:.6g}", std::abs(*sse)) : std::string("?"), fh(row->nominal),
           fh(row->perturbed), d.predicted ? fmt::format("{:.6g}", d.df_first_harmonic_deg) : "0",
           hz(row->nominal), hz(row->perturbed),
-          d.predicted ? fmt::format("{:.6g}", d.df_frequency_Hz) : "?");
+          d.predicted ? fmt::format("{:.6g}", d.df_frequency_Hz) : "?", row->play_deg);
     }
     files[name + ".dat"] = dat;
     const std::string sep = settling.empty() ? "plot " : ", \\\n     ";
@@ -175,20 +205,23 @@ std::map<std::string, std::string> PlotFiles(const ByController& g) {
                  line(10, name + " (DF)", "lines dt 3 lw 2");
     ++color;
   }
-  const std::string play = "play (deg)";
+  const std::string& x = swept.label;
+  const std::string axes = PlayAxis(swept, g);
+  const std::string vs = swept.label.substr(0, swept.label.find(" ("));  // "play", ...
   files["settling_time.gp"] =
-      Plot("settling_time", "Settling time vs play", play, "t_s (s)", settling);
-  files["overshoot.gp"] = Plot("overshoot", "Overshoot vs play", play, "overshoot (%)", overshoot);
+      Plot("settling_time", "Settling time vs " + vs, x, "t_s (s)", settling, axes);
+  files["overshoot.gp"] =
+      Plot("overshoot", "Overshoot vs " + vs, x, "overshoot (%)", overshoot, axes);
   files["steady_state_error.gp"] =
-      Plot("steady_state_error", "Steady-state error vs play", play, "|e_ss| (deg)", error);
+      Plot("steady_state_error", "Steady-state error vs " + vs, x, "|e_ss| (deg)", error, axes);
   files["limit_cycle_amplitude.gp"] =
       Plot("limit_cycle_amplitude",
-           "Limit cycle: first harmonic of the load angle (0 = none), simulated and DF", play,
-           "amplitude (deg)", amplitude);
+           "Limit cycle: first harmonic of the load angle (0 = none), simulated and DF", x,
+           "amplitude (deg)", amplitude, axes);
   files["limit_cycle_frequency.gp"] =
-      Plot("limit_cycle_frequency", "Limit cycle frequency, simulated and DF", play,
-           "frequency (Hz)", frequency, true);
-  // Step overlays: a handful of plays per controller.
+      Plot("limit_cycle_frequency", "Limit cycle frequency, simulated and DF", x, "frequency (Hz)",
+           frequency, axes, true);
+  // Step overlays: a handful of swept values per controller.
   for (const std::string& name : g.names) {
     const auto& rows = g.rows.at(name);
     std::vector<std::size_t> picks;
@@ -204,15 +237,15 @@ std::map<std::string, std::string> PlotFiles(const ByController& g) {
       for (const auto& [t, y] : row.nominal.measured->step_trace) {
         trace += fmt::format("{:.6g} {:.9g}\n", t, y);
       }
-      const std::string file = fmt::format("step_{}_{}.dat", name, row.play_deg);
+      const std::string file = fmt::format("step_{}_{}.dat", name, row.value);
       files[file] = trace;
-      plot += fmt::format("{}'{}' using 1:2 with lines lw 1.5 title '{} deg'",
-                          plot.empty() ? "plot " : ", \\\n     ", file, row.play_deg);
+      plot += fmt::format("{}'{}' using 1:2 with lines lw 1.5 title '{} {}'",
+                          plot.empty() ? "plot " : ", \\\n     ", file, row.value, swept.unit);
     }
     if (plot.empty()) continue;
     files["step_" + name + ".gp"] =
-        Plot("step_" + name, "Step response of " + name + " for several plays",
-             "time after the step (s)", "load angle (deg)", plot);
+        Plot("step_" + name, fmt::format("Step response of {} for several values of {}", name, vs),
+             "time after the step (s)", "load angle (deg)", plot, "");
   }
   return files;
 }
@@ -248,12 +281,15 @@ std::string PredictionText(const StudyRow& row, const DfComparison& d) {
 }
 
 // One controller's table and the verdict on its describing function, from its rows alone.
-std::string ControllerSection(const std::string& name, const std::vector<const StudyRow*>& rows) {
+// A tolerance sweep has the tolerance's column before the play it gave.
+std::string ControllerSection(const SweptKey& swept, const std::string& name,
+                              const std::vector<const StudyRow*>& rows) {
+  const bool tolerance = swept.column != "play_deg";
   std::string md = fmt::format(
-      "## {}\n\n`{}`\n\n| play (deg) | t_s (s) | overshoot (%) | e_ss (deg) | cycle as run | "
+      "## {}\n\n`{}`\n\n| {}play (deg) | t_s (s) | overshoot (%) | e_ss (deg) | cycle as run | "
       "cycle after the kick | DF prediction | DF error (f, A) "
-      "|\n|---|---|---|---|---|---|---|---|\n",
-      name, rows.front()->scene);
+      "|\n|{}---|---|---|---|---|---|---|---|\n",
+      name, rows.front()->scene, tolerance ? swept.label + " | " : "", tolerance ? "---|" : "");
   int agree = 0, total = 0;
   double ratio_lo = 1e300, ratio_hi = 0.0, error_lo = 1e300, error_hi = -1e300;
   for (const StudyRow* row : rows) {
@@ -262,12 +298,14 @@ std::string ControllerSection(const std::string& name, const std::vector<const S
         d.simulated && d.predicted
             ? fmt::format("{:+.0f} %, {:+.0f} %", 100 * d.frequency_error, 100 * d.amplitude_error)
             : (d.agrees ? "both none" : "one side none");
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", row->play_deg,
-                      Num(row->nominal.settling_time_s, "never", "{:.4f}"),
-                      Num(row->nominal.overshoot_pct, "-", "{:.3f}"),
-                      Num(row->nominal.steady_state_error_deg, "-", "{:.3g}"),
-                      CycleText(row->nominal), CycleText(row->perturbed), PredictionText(*row, d),
-                      errors);
+    if (tolerance) md += fmt::format("| {} ", row->value);
+    md += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+        tolerance ? fmt::format("{:.4f}", row->play_deg) : fmt::format("{}", row->play_deg),
+        Num(row->nominal.settling_time_s, "never", "{:.4f}"),
+        Num(row->nominal.overshoot_pct, "-", "{:.3f}"),
+        Num(row->nominal.steady_state_error_deg, "-", "{:.3g}"), CycleText(row->nominal),
+        CycleText(row->perturbed), PredictionText(*row, d), errors);
     if (row->play_deg > 0.0) {
       ++total;
       agree += d.agrees;
@@ -300,13 +338,16 @@ std::string ControllerSection(const std::string& name, const std::vector<const S
 // is off, and what the contact law of the rows that disagree is.
 std::string DisagreementExplanation(const StudyResult& result) {
   int both = 0, amplitude_close = 0, frequency_off = 0;
-  bool rigid = false, elastic = false;
+  bool dead_zone = false, teeth = false, elastic = false;
   std::vector<double> restitutions;
   for (const StudyRow& row : result.rows) {
     const DfComparison d = CompareWithPrediction(row);
     if (row.play_deg <= 0.0 || d.agrees) continue;
-    (row.mesh.law == models::ContactLaw::kDeadZone ? rigid : elastic) = true;
-    if (row.mesh.law == models::ContactLaw::kDeadZone &&
+    const models::ContactLaw law = row.mesh.law;
+    (law == models::ContactLaw::kDeadZone ? dead_zone
+     : law == models::ContactLaw::kTeeth  ? teeth
+                                          : elastic) = true;
+    if (law != models::ContactLaw::kElastic &&
         std::find(restitutions.begin(), restitutions.end(), row.mesh.restitution) ==
             restitutions.end()) {
       restitutions.push_back(row.mesh.restitution);
@@ -316,6 +357,8 @@ std::string DisagreementExplanation(const StudyResult& result) {
     amplitude_close += std::abs(d.amplitude_error) <= kRelativeAgreement;
     frequency_off += std::abs(d.frequency_error) > kRelativeAgreement;
   }
+  // Tooth contact is rigid too: stiff, impulsive, the restitution its only loss.
+  const bool rigid = dead_zone || teeth;
   if (!rigid && !elastic) return "";
   std::string md = "Where they disagree: ";
   if (both > 0 && amplitude_close == both && frequency_off == both) {
@@ -333,9 +376,12 @@ std::string DisagreementExplanation(const StudyResult& result) {
     std::string es;
     for (double e : restitutions) es += fmt::format("{}{}", es.empty() ? "" : ", ", e);
     md += fmt::format(
-        "These meshes are rigid (dead zone, restitution e = {}). The describing function assumes "
+        "These meshes are rigid ({}, restitution e = {}). The describing function assumes "
         "the gap swings sinusoidally and just touches the flanks (A -> b/2 for rigid contact), and "
         "its rigid limit is the same for any restitution",
+        dead_zone && teeth ? "dead zone and tooth contact"
+        : teeth            ? "tooth contact"
+                           : "dead zone",
         es);
     const bool plastic = restitutions.size() == 1 && restitutions.front() == 0.0;
     md += plastic ? "; with e = 0 the impacts are plastic: the load crosses the gap and stops "
@@ -355,16 +401,26 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
                            const ByController& g, const std::string& plot_problem) {
   std::string md = "# Backlash study\n\n";
   if (!o.command_line.empty()) md += fmt::format("Made by `{}`.\n\n", o.command_line);
+  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
+  md += fmt::format("{} swept in `{}` from {} to {} {} ({} values) for {} controller{}",
+                    o.quantity == StudyQuantity::kPlay ? "Play" : "The tolerance", swept.key,
+                    o.values.front(), o.values.back(), swept.unit, o.values.size(), g.names.size(),
+                    g.names.size() == 1 ? "" : "s");
+  if (o.quantity != StudyQuantity::kPlay) {
+    md += fmt::format(
+        "; the mesh has law teeth, and its play at the driven wheel is computed from the teeth at "
+        "every point (the play column and the plots' upper axis){}",
+        o.quantity == StudyQuantity::kCentreDistanceError
+            ? ", with the thinnings as the scene gives them"
+            : ", with the scene's centre distance and the other wheels' thinnings");
+  }
   md += fmt::format(
-      "Play swept in `plant.meshes.{}.backlash_deg` from {} to {} deg ({} values) for {} "
-      "controller{}. Every point runs twice: as the scene is, and with a load kick at t = {} s "
+      ". Every point runs twice: as the scene is, and with a load kick at t = {} s "
       "(an angular impulse on the load side, {} to {} deg/s with a random sign, seed {}), because "
       "a hunting cycle can coexist with a rest state. Limit cycles are looked for in the last {} s "
       "of each run (half peak-to-peak at least {:g} deg, regular periods, not decaying); the "
       "amplitudes below are the first harmonic of the load angle.\n\n",
-      o.mesh, o.play_deg.front(), o.play_deg.back(), o.play_deg.size(), g.names.size(),
-      g.names.size() == 1 ? "" : "s", kick_time_s, 0.5 * o.kick_deg_s, o.kick_deg_s, o.seed,
-      o.window_s, kRestAmplitude_deg);
+      kick_time_s, 0.5 * o.kick_deg_s, o.kick_deg_s, o.seed, o.window_s, kRestAmplitude_deg);
   if (!result.rows.empty()) {
     md += fmt::format("Describing function: {}.\n\n", result.rows.back().prediction.note);
   }
@@ -382,7 +438,7 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
     md += fmt::format("Plots not drawn: {}. The gnuplot scripts and data are in plots/.\n\n",
                       plot_problem);
   }
-  for (const std::string& name : g.names) md += ControllerSection(name, g.rows.at(name));
+  for (const std::string& name : g.names) md += ControllerSection(swept, name, g.rows.at(name));
   md += DisagreementExplanation(result);
   md += fmt::format("Worst case: {}.{}\n", result.worst_case,
                     result.worst_video ? " Video: [worst.mp4](worst.mp4)." : "");
@@ -418,8 +474,9 @@ DfComparison CompareWithPrediction(const StudyRow& row) {
 
 void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double kick_time_s) {
   const ByController g = GroupByController(result);
-  WriteFileAtomically(o.out / "summary.csv", SummaryCsv(result));
-  const std::string plot_problem = WriteAndDrawPlots(o.out / "plots", PlotFiles(g));
+  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
+  WriteFileAtomically(o.out / "summary.csv", SummaryCsv(swept, result));
+  const std::string plot_problem = WriteAndDrawPlots(o.out / "plots", PlotFiles(swept, g));
   WriteFileAtomically(o.out / "report.md", ReportMarkdown(o, result, kick_time_s, g, plot_problem));
 }
 

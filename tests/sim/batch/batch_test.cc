@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -58,6 +59,36 @@ TEST(BatchTest, SummaryIsTheSameForAnyJobCountAndAfterAResume) {
   const BatchCounts c = RunBatch(sweep, Options(two, 2));
   EXPECT_EQ(c.skipped, 4u);
   EXPECT_EQ(testing::ReadFile(two / "summary.csv"), summary);
+}
+
+// A sweep may vary any geometry key of the teeth law; each row has the play its mesh ran with.
+// With the standard centre distance a thinning t opens the mesh by exactly t on the reference
+// circle (zero without it), t / r at the load gear of pitch radius r = m z / 2.
+TEST(BatchTest, GeometryKeysSweepAndTheSummaryHasThePlayTheyGave) {
+  const testing::ScratchDir scratch;
+  const Sweep sweep = Load(R"(
+base: servo_pid_teeth.yaml
+axes:
+  - {key: simulation.duration_s, values: [1.6]}
+  - {key: plant.gears.motor.thinning_mm, values: [0.05, 0.2]}
+  - {key: plant.gears.load.module_mm, values: [0.5]}
+)");
+  ASSERT_EQ(RunBatch(sweep, Options(scratch / "b", 2)).ok, 2u);
+  std::istringstream summary(testing::ReadFile(scratch / "b" / "summary.csv"));
+  std::string header, row;
+  std::getline(summary, header);
+  const std::string plays = ",motor_load.play_deg,load_sensor.play_deg";
+  ASSERT_GT(header.size(), plays.size());
+  EXPECT_EQ(header.substr(header.size() - plays.size()), plays);
+  const double load_radius_m = 0.5e-3 * 40 / 2;  // servo_pid.yaml: load gear z = 40, m = 0.5 mm
+  for (const double thinning_mm : {0.05, 0.2}) {
+    ASSERT_TRUE(std::getline(summary, row));
+    const std::size_t last = row.rfind(','), before = row.rfind(',', last - 1);
+    EXPECT_EQ(row.substr(last + 1), "0");  // load_sensor: the scene's ideal dead-zone mesh
+    EXPECT_NEAR(std::stod(row.substr(before + 1, last - before - 1)),
+                thinning_mm * 1e-3 / load_radius_m * 180 / M_PI, 1e-12)
+        << row;
+  }
 }
 
 // A real kill: the CLI batch's parent is SIGKILLed part-way; the rerun of the same

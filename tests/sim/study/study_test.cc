@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "sim/core/errors.h"
+#include "sim/scenario/scenario_loader.h"
 #include "tests/support/files.h"
 
 namespace gearsim::sim {
@@ -16,13 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(StudyTest, PlayRangesAreInclusiveAndExact) {
-  const std::vector<double> v = ParsePlayRange("0:2:0.1");
+  const std::vector<double> v = ParseSweepRange("0:2:0.1", "--play-deg", false);
   ASSERT_EQ(v.size(), 21u);
   EXPECT_EQ(v[3], 0.3);
   EXPECT_EQ(v.back(), 2.0);
-  EXPECT_EQ(ParsePlayRange("1:1:0.5"), std::vector<double>{1.0});
+  EXPECT_EQ(ParseSweepRange("1:1:0.5", "--play-deg", false), std::vector<double>{1.0});
   for (const char* bad : {"0:2", "2:0:0.1", "0:2:0", "-1:2:0.5", "0:2:0.1x", "a:b:c"}) {
-    EXPECT_THROW(ParsePlayRange(bad), ConfigError) << bad;
+    EXPECT_THROW(ParseSweepRange(bad, "--play-deg", false), ConfigError) << bad;
   }
 }
 
@@ -99,6 +102,108 @@ TEST(StudyTest, ConclusionsComeFromTheSweepThatRan) {
   EXPECT_NE(report.find("restitution e = 0.5"), std::string::npos) << report;
   EXPECT_EQ(report.find("plastic"), std::string::npos) << report;
   EXPECT_EQ(report.find("e = 0)"), std::string::npos) << report;
+}
+
+// summary.csv as rows of named fields.
+std::vector<std::map<std::string, std::string>> CsvRows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::istringstream cells(line);
+    for (std::string f; std::getline(cells, f, ',');) fields.push_back(f);
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    std::map<std::string, std::string>& row = rows.emplace_back();
+    for (std::size_t i = 0; i < fields.size() && i < header.size(); ++i) row[header[i]] = fields[i];
+  }
+  return rows;
+}
+
+double Inv(double alpha) { return std::tan(alpha) - alpha; }
+
+// The play at the load gear of two standard spur gears (no profile shift) at centre distance
+// a0 + da, the motor gear thinned by t1 at its reference circle, written out from the textbook
+// (ISO 21771): cos aw = a0 cos a / a, thicknesses carried to the operating pitch circles by the
+// involute function, and the circumferential backlash j = 2 pi rw1 / z1 - sw1 - sw2 over rw2.
+double TextbookPlay_rad(const models::GearTrainParams& t, double da, double t1) {
+  const double m = t.motor_gear.module_m, alpha = t.motor_gear.pressure_angle_rad;
+  const double z1 = t.motor_gear.teeth, z2 = t.load_gear.teeth;
+  const double a0 = m * (z1 + z2) / 2, aw = std::acos(a0 * std::cos(alpha) / (a0 + da));
+  const double r1 = m * z1 / 2, r2 = m * z2 / 2;
+  const double rw1 = r1 * std::cos(alpha) / std::cos(aw), rw2 = r2 * std::cos(alpha) / std::cos(aw);
+  const double s1 = M_PI * m / 2 - t1, s2 = M_PI * m / 2;
+  const double sw1 = 2 * rw1 * (s1 / (2 * r1) - (Inv(aw) - Inv(alpha)));
+  const double sw2 = 2 * rw2 * (s2 / (2 * r2) - (Inv(aw) - Inv(alpha)));
+  return (2 * M_PI * rw1 / z1 - sw1 - sw2) / rw2;
+}
+
+// The study sweeps the teeth law's tolerances: each row is the tolerance, the play its teeth give
+// (against the textbook, to 1e-9 deg) and the runs at it; the plots have the play as a second axis.
+TEST(StudyTest, SweepsTolerancesAndReportsThePlayTheyGive) {
+  const testing::ScratchDir scratch;
+  const models::GearTrainParams train =
+      LoadScenario(std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid_teeth.yaml").servo.train;
+  ASSERT_EQ(train.motor_gear.profile_shift, 0.0);
+  ASSERT_EQ(train.load_gear.profile_shift, 0.0);
+  ASSERT_EQ(train.load_gear.thinning_m, 0.0);
+  const double scene_thinning_m = train.motor_gear.thinning_m;
+  struct Case {
+    const char* option;
+    const char* column;
+    std::vector<double> values;
+  };
+  for (const Case& c :
+       {Case{"--centre-error-mm -0.02:0.04:0.06", "centre_distance_error_mm", {-0.02, 0.04}},
+        Case{"--thinning-mm 0.1:0.2:0.1", "thinning_mm", {0.1, 0.2}}}) {
+    const fs::path out = scratch / c.column;
+    const std::string command = fmt::format(
+        "cd {} && {} study backlash scenes/servo_pid_teeth.yaml {} -j 2 "
+        "--set simulation.duration_s=2.5 --window-s 1 --out {} > /dev/null 2>&1",
+        GEARSIM_SOURCE_DIR, GEARSIM_CLI, c.option, out.string());
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    const auto rows = CsvRows(testing::ReadFile(out / "summary.csv"));
+    ASSERT_EQ(rows.size(), c.values.size()) << c.column;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const double value = c.values[i];
+      const bool centre = std::string(c.column) == "centre_distance_error_mm";
+      EXPECT_EQ(std::stod(rows[i].at(c.column)), value);
+      const double expected = TextbookPlay_rad(train, centre ? value * 1e-3 : 0.0,
+                                               centre ? scene_thinning_m : value * 1e-3);
+      EXPECT_NEAR(std::stod(rows[i].at("play_deg")), expected * 180 / M_PI, 1e-9)
+          << c.column << " = " << value;
+      EXPECT_EQ(rows[i].at("status"), "ok") << c.column << " = " << value;
+      EXPECT_FALSE(rows[i].at("settling_time_s").empty());
+    }
+    const std::string gp = testing::ReadFile(out / "plots" / "settling_time.gp");
+    EXPECT_NE(gp.find("set x2label 'computed play at the driven wheel (deg)'"), std::string::npos)
+        << gp;
+    EXPECT_NE(gp.find(fmt::format("'{:.3f}' {}", std::stod(rows[0].at("play_deg")), c.values[0])),
+              std::string::npos)
+        << gp;
+    EXPECT_EQ(testing::ReadFile(out / "plots" / "settling_time.png").substr(1, 3), "PNG");
+    const std::string report = testing::ReadFile(out / "report.md");
+    EXPECT_NE(report.find(" (mm) | play (deg) | t_s (s)"), std::string::npos) << report;
+  }
+}
+
+// A tolerance exists only for the teeth law: a dead-zone scene is refused, naming its law.
+TEST(StudyTest, ToleranceSweepsNeedTheTeethLaw) {
+  const testing::ScratchDir scratch;
+  const std::string command = fmt::format(
+      "cd {} && {} study backlash --controllers pid --thinning-mm 0:0.1:0.1 --out {} > {} 2>&1",
+      GEARSIM_SOURCE_DIR, GEARSIM_CLI, (scratch / "study").string(),
+      (scratch / "output.txt").string());
+  EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 2);
+  EXPECT_NE(testing::ReadFile(scratch / "output.txt")
+                .find("scenes/servo_pid.yaml: plant.meshes.motor_load.law: sweeping thinning_mm "
+                      "needs law: teeth"),
+            std::string::npos)
+      << testing::ReadFile(scratch / "output.txt");
+  EXPECT_FALSE(fs::exists(scratch / "study"));
 }
 
 TEST(StudyTest, BadOptionsFailCleanly) {
