@@ -18,3 +18,8 @@ add_executable(tooth_contact_bench tooth_contact_bench.cc)
 gearsim_target_defaults(tooth_contact_bench)
 target_compile_definitions(tooth_contact_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tooth_contact_bench PRIVATE gearsim_run gearsim_scenario benchmark::benchmark)
+
+add_executable(tooth_bodies_bench tooth_bodies_bench.cc)
+gearsim_target_defaults(tooth_bodies_bench)
+target_compile_definitions(tooth_bodies_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tooth_bodies_bench PRIVATE gearsim_models gearsim_scenario benchmark::benchmark)

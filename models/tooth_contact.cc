@@ -47,7 +47,8 @@ class InvoluteToothShape final : public btConvexInternalAabbCachingShape {
                                                          int count) const override {
     for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(vectors[i]);
   }
-  // Never asked for: a multibody link's inertia is its joint's, set in GearTrain.
+  // Never asked for: a multibody link's inertia is its joint's, set in GearTrain (and a rigid
+  // body's is given to it).
   void calculateLocalInertia(btScalar, btVector3& inertia) const override {
     inertia.setValue(0, 0, 0);
   }
@@ -59,6 +60,22 @@ class InvoluteToothShape final : public btConvexInternalAabbCachingShape {
 };
 
 }  // namespace
+
+btCompoundShape* MakeWheelShape(const InvoluteWheel& wheel, double phase_rad,
+                                const ToothContactSettings& settings,
+                                std::vector<std::unique_ptr<btCollisionShape>>& owned) {
+  owned.push_back(std::make_unique<InvoluteToothShape>(wheel, settings));
+  btCollisionShape* tooth = owned.back().get();
+  auto compound = std::make_unique<btCompoundShape>(true, wheel.teeth);
+  for (int k = 0; k < wheel.teeth; ++k) {
+    btTransform t = btTransform::getIdentity();
+    t.setRotation(btQuaternion(btVector3(0, 0, 1), phase_rad + k * wheel.angular_pitch_rad()));
+    compound->addChildShape(t, tooth);
+  }
+  btCompoundShape* shape = compound.get();
+  owned.push_back(std::move(compound));
+  return shape;
+}
 
 ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& layout,
                            btMultiBodyDynamicsWorld* world, btMultiBody* body,
@@ -84,17 +101,8 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
     const GearSpec& gear = GearOf(params, wheel);
     if (mask[i] != 0) {
-      shapes_.push_back(std::make_unique<InvoluteToothShape>(gear, params.tooth_contact));
-      btCollisionShape* tooth = shapes_.back().get();
-      auto compound = std::make_unique<btCompoundShape>(true, gear.teeth);
-      for (int k = 0; k < gear.teeth; ++k) {
-        btTransform t = btTransform::getIdentity();
-        t.setRotation(
-            btQuaternion(btVector3(0, 0, 1), layout.phase_rad[i] + k * gear.angular_pitch_rad()));
-        compound->addChildShape(t, tooth);
-      }
-      collider->setCollisionShape(compound.get());
-      shapes_.push_back(std::move(compound));
+      collider->setCollisionShape(
+          MakeWheelShape(gear, layout.phase_rad[i], params.tooth_contact, shapes_));
     } else {
       const double r = gear.reference_radius_m() * scale_;
       shapes_.push_back(std::make_unique<btCylinderShapeZ>(btVector3(r, r, 0.002 * scale_)));

@@ -37,6 +37,12 @@ struct ToothMeshReading {
   double penetration_m = 0.0;  // the deepest overlap of the hulls (real metres, >= 0)
 };
 
+/// A wheel's teeth as one Bullet compound in world units: tooth k at phase_rad + k 2 pi / z, each
+/// the exact involute tooth (ToothProfile) inset by the margin. The shapes are appended to `owned`.
+btCompoundShape* MakeWheelShape(const InvoluteWheel& wheel, double phase_rad,
+                                const ToothContactSettings& settings,
+                                std::vector<std::unique_ptr<btCollisionShape>>& owned);
+
 class ToothContact {
  public:
   /// Makes the colliders of the three wheel links (link_of[body] for motor, load and sensor
