@@ -84,12 +84,13 @@ void ValidateToothContact(const GearTrainParams& p) {
   require(t.world_scale >= 1.0 && t.world_scale <= 1e4,
           fmt::format("world_scale: must be in [1, 1e4], got {:g}", t.world_scale));
   require(t.margin_m > 0.0 && t.margin_m <= 0.01 * module,
-          fmt::format("margin_m: must be in (0, {:g}] (a hundredth of the module), got {:g}",
-                      0.01 * module, t.margin_m));
+          fmt::format("margin_m: must be in (0, {:g}] mm (a hundredth of the module), got {:g} mm",
+                      MToMm(0.01 * module), MToMm(t.margin_m)));
   require(t.erp >= 0.0 && t.erp <= 1.0, fmt::format("erp: must be in [0, 1], got {:g}", t.erp));
-  require(t.contact_band_m > 0.0 && t.contact_band_m <= 0.1 * module,
-          fmt::format("contact_band_m: must be in (0, {:g}] (a tenth of the module), got {:g}",
-                      0.1 * module, t.contact_band_m));
+  require(
+      t.contact_band_m > 0.0 && t.contact_band_m <= 0.1 * module,
+      fmt::format("contact_band_m: must be in (0, {:g}] mm (a tenth of the module), got {:g} mm",
+                  MToMm(0.1 * module), MToMm(t.contact_band_m)));
   require(t.solver_iterations >= 1 && t.solver_iterations <= 1000,
           fmt::format("solver_iterations: must be in [1, 1000], got {}", t.solver_iterations));
 }

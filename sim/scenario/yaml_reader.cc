@@ -149,12 +149,25 @@ T YamlMap::Parse(const std::string& key, std::optional<T> fallback, const char* 
 }
 
 std::string YamlMap::GivenAs(const std::string& key) const {
-  if (Has(key)) return key;
+  // A dotted key ("gears.motor.thinning_m") names its last part in the mapping above it.
+  // Looked up through const nodes: a non-const operator[] may add the key it is asked for.
+  const auto child = [](const YAML::Node& node, const std::string& part) { return node[part]; };
+  YAML::Node parent = node_;
+  std::size_t begin = 0;
+  for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', begin)) {
+    const YAML::Node next =
+        parent.IsMap() ? child(parent, key.substr(begin, dot - begin)) : YAML::Node();
+    if (!next) return key;
+    parent.reset(next);  // reset: `=` would write through to the node it refers to
+    begin = dot + 1;
+  }
+  const std::string leaf = key.substr(begin), prefix = key.substr(0, begin);
+  if (!parent.IsMap() || child(parent, leaf)) return key;
   for (const auto& [si, edge] : {std::pair{"_m", "_mm"}, std::pair{"_rad", "_deg"}}) {
     const std::string suffix = si;
-    if (key.size() > suffix.size() && key.ends_with(suffix)) {
-      const std::string variant = key.substr(0, key.size() - suffix.size()) + edge;
-      if (Has(variant)) return variant;
+    if (leaf.size() > suffix.size() && leaf.ends_with(suffix)) {
+      const std::string variant = leaf.substr(0, leaf.size() - suffix.size()) + edge;
+      if (child(parent, variant)) return prefix + variant;
     }
   }
   return key;
