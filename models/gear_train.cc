@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "models/bullet_world.h"
@@ -35,19 +36,6 @@ constexpr std::array<MeshEnds, kMeshes> kMeshEnds = {{{Body::kRotor, Body::kMoto
                                                       {Body::kMotorGear, Body::kLoadGear},
                                                       {Body::kLoadGear, Body::kSensorGear}}};
 
-const MeshSpec& SpecOf(const GearTrainParams& p, Mesh m) {
-  switch (m) {
-    case Mesh::kGearhead:
-      return p.gearhead;
-    case Mesh::kMotorLoad:
-      return p.motor_load;
-    case Mesh::kLoadSensor:
-      return p.load_sensor;
-  }
-  GEARSIM_DEMAND(false);
-  return p.gearhead;
-}
-
 void ValidateGear(const char* name, const GearSpec& g) {
   g.Validate(name);
   if (!(g.mass_kg > 0.0))
@@ -73,7 +61,7 @@ void ValidateToothContact(const GearTrainParams& p) {
         RadToDeg(p.gearhead.backlash_rad)));
   }
   for (Mesh mesh : {Mesh::kMotorLoad, Mesh::kLoadSensor}) {
-    if (SpecOf(p, mesh).law == ContactLaw::kTeeth) MeshGeometryOf(p, mesh);  // throws
+    if (p.mesh(mesh).law == ContactLaw::kTeeth) MeshGeometryOf(p, mesh);  // throws
   }
   const ToothContactSettings& t = p.tooth_contact;
   const double module =
@@ -97,6 +85,22 @@ void ValidateToothContact(const GearTrainParams& p) {
 
 }  // namespace
 
+const MeshSpec& GearTrainParams::mesh(Mesh m) const {
+  return m == Mesh::kMotorLoad ? motor_load : m == Mesh::kLoadSensor ? load_sensor : gearhead;
+}
+MeshSpec& GearTrainParams::mesh(Mesh m) {
+  return const_cast<MeshSpec&>(std::as_const(*this).mesh(m));
+}
+const GearSpec& GearTrainParams::gear(Body wheel) const {
+  GEARSIM_DEMAND(wheel != Body::kRotor);
+  return wheel == Body::kMotorGear  ? motor_gear
+         : wheel == Body::kLoadGear ? load_gear
+                                    : sensor_gear;
+}
+GearSpec& GearTrainParams::gear(Body wheel) {
+  return const_cast<GearSpec&>(std::as_const(*this).gear(wheel));
+}
+
 double GearSpec::inertia() const {
   if (inertia_kg_m2) return *inertia_kg_m2;
   const double r = pitch_radius_m();
@@ -119,14 +123,14 @@ MeshGeometry MeshGeometryOf(const GearTrainParams& p, Mesh mesh) {
   GEARSIM_DEMAND(mesh != Mesh::kGearhead);
   const bool motor_load = mesh == Mesh::kMotorLoad;
   return MeshOf(motor_load ? p.motor_gear : p.load_gear, motor_load ? p.load_gear : p.sensor_gear,
-                (motor_load ? p.motor_load : p.load_sensor).centre_distance_error_m,
+                p.mesh(mesh).centre_distance_error_m,
                 std::string("meshes.") + kMeshNames[Index(mesh)]);
 }
 
 TrainLayout LayoutOf(const GearTrainParams& p) {
   // A lumped mesh stands at the reference centre distance r_1 + r_2, a tooth mesh at a_0 + error.
   auto distance = [&](Mesh mesh, const GearSpec& a, const GearSpec& b) {
-    const MeshSpec& spec = SpecOf(p, mesh);
+    const MeshSpec& spec = p.mesh(mesh);
     return spec.law == ContactLaw::kTeeth ? MeshGeometryOf(p, mesh).centre_distance_m
                                           : a.reference_radius_m() + b.reference_radius_m();
   };
@@ -202,7 +206,7 @@ void GearTrainParams::Validate(double physics_step_s) const {
   ValidateToothContact(*this);
   const auto ratio = RatiosToLoad(*this);
   for (int m = 0; m < kMeshes; ++m) {
-    const MeshSpec& s = SpecOf(*this, static_cast<Mesh>(m));
+    const MeshSpec& s = mesh(static_cast<Mesh>(m));
     // Named as in the scenario file, so the loader can point at the key.
     const std::string name =
         m == 0 ? std::string("gearhead") : std::string("meshes.") + kMeshNames[m];
@@ -232,11 +236,11 @@ void GearTrainParams::Validate(double physics_step_s) const {
     double j_driver = 0.0, j_driven = 0.0;
     for (int i = a; i >= 0; --i) {
       j_driver += reflected(i);
-      if (i == 0 || SpecOf(*this, static_cast<Mesh>(i - 1)).backlash_rad > 0.0) break;
+      if (i == 0 || mesh(static_cast<Mesh>(i - 1)).backlash_rad > 0.0) break;
     }
     for (int i = b; i < kBodies; ++i) {
       j_driven += reflected(i);
-      if (i == kBodies - 1 || SpecOf(*this, static_cast<Mesh>(i)).backlash_rad > 0.0) break;
+      if (i == kBodies - 1 || mesh(static_cast<Mesh>(i)).backlash_rad > 0.0) break;
     }
     const double j_reduced = j_driver * j_driven / (j_driver + j_driven);
     const double wn_dt = std::sqrt(s.stiffness_Nm_per_rad / j_reduced) * physics_step_s;
@@ -261,11 +265,10 @@ void GearTrainParams::Validate(double physics_step_s) const {
     const double friction = brake.second;
     double j_group = j[body];
     auto add = [&](int i) { j_group += j[i] * std::pow(ratio[i] / ratio[body], 2); };
-    for (int i = body - 1; i >= 0 && SpecOf(*this, static_cast<Mesh>(i)).backlash_rad == 0.0; --i) {
+    for (int i = body - 1; i >= 0 && mesh(static_cast<Mesh>(i)).backlash_rad == 0.0; --i) {
       add(i);
     }
-    for (int i = body + 1;
-         i < kBodies && SpecOf(*this, static_cast<Mesh>(i - 1)).backlash_rad == 0.0; ++i) {
+    for (int i = body + 1; i < kBodies && mesh(static_cast<Mesh>(i - 1)).backlash_rad == 0.0; ++i) {
       add(i);
     }
     if (friction * physics_step_s / j_group > kMaxElasticStepProduct) {
@@ -353,22 +356,14 @@ GearTrain::GearTrain(const GearTrainParams& params)
   }
   const int links = s.link.back() + 1;
 
-  // Lumped laws: only the renderer cares where the wheels are (load gear right of the motor
-  // gear, sensor gear above it, the rotor behind the motor gear). Teeth: the layout the contact
-  // shapes need, scaled to Bullet's world.
+  // The wheels stand where the renderer draws them (LayoutOf), in Bullet's world: scaled for the
+  // teeth law's contact shapes; the lumped laws' joints do not depend on it (every axis is z,
+  // every centre of mass on its axis), and the rotor sits behind the motor gear.
   std::array<btVector3, 4> centre;
-  if (s.teeth) {
-    const TrainLayout layout = LayoutOf(params_);
-    const double scale = params_.tooth_contact.world_scale;
-    for (int i = 0; i < kBodies; ++i) {
-      centre[i] = btVector3(layout.centre_m[i][0] * scale, layout.centre_m[i][1] * scale, 0);
-    }
-  } else {
-    const double r_motor = params_.motor_gear.pitch_radius_m();
-    const double r_load = params_.load_gear.pitch_radius_m();
-    const double r_sensor = params_.sensor_gear.pitch_radius_m();
-    centre = {btVector3(0, 0, -0.03), btVector3(0, 0, 0), btVector3(r_motor + r_load, 0, 0),
-              btVector3(r_motor + r_load, r_load + r_sensor, 0)};
+  const TrainLayout layout = LayoutOf(params_);
+  const double scale = s.teeth ? params_.tooth_contact.world_scale : 1.0;
+  for (int i = 0; i < kBodies; ++i) {
+    centre[i] = btVector3(layout.centre_m[i][0], layout.centre_m[i][1], i == 0 ? -0.03 : 0) * scale;
   }
 
   s.body = new btMultiBody(links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
@@ -424,7 +419,7 @@ GearTrain::GearTrain(const GearTrainParams& params)
     // delta = theta_b - (r_b / r_a) theta_a in signal angles, theta = sense * q.
     s.coefficient_driven[m] = s.sense[b];
     s.coefficient_driver[m] = -(s.ratio[b] / s.ratio[a]) * s.sense[a];
-    const MeshSpec& spec = SpecOf(params_, static_cast<Mesh>(m));
+    const MeshSpec& spec = params_.mesh(static_cast<Mesh>(m));
     if (spec.law == ContactLaw::kElastic && spec.backlash_rad > 0.0) continue;
     if (spec.law == ContactLaw::kTeeth || s.link[a] == s.link[b]) continue;
     // The row acts on the links: d(delta)/d(q_link) = coefficient * factor.
@@ -454,7 +449,7 @@ void GearTrain::PreStep() {
   for (int m = 0; m < kMeshes; ++m) {
     s.elastic_torque_Nm[m] = 0.0;
     if (s.rigid_mesh[m]) continue;
-    const MeshSpec& spec = SpecOf(params_, static_cast<Mesh>(m));
+    const MeshSpec& spec = params_.mesh(static_cast<Mesh>(m));
     const double gap = s.Gap(m);
     const double half = 0.5 * spec.backlash_rad;
     if (std::abs(gap) <= half) continue;

@@ -11,6 +11,14 @@
 
 namespace gearsim::models {
 
+/// The bodies of the train, in the order of the kinematic chain.
+enum class Body { kRotor = 0, kMotorGear, kLoadGear, kSensorGear };
+inline constexpr std::array<const char*, 4> kBodyNames = {"rotor", "motor_gear", "load_gear",
+                                                          "sensor_gear"};
+/// The couplings, each from driver to driven.
+enum class Mesh { kGearhead = 0, kMotorLoad, kLoadSensor };
+inline constexpr std::array<const char*, 3> kMeshNames = {"gearhead", "motor_load", "load_sensor"};
+
 /// A spur wheel: its involute cutting data (sim/core/gear_geometry.h) and its mass. Its inertia
 /// is either given or that of a solid disc of the reference radius, m r^2 / 2.
 struct GearSpec : InvoluteWheel {
@@ -69,6 +77,12 @@ struct GearTrainParams {
   int solver_iterations = 10;
   ToothContactSettings tooth_contact;
 
+  /// A mesh's spec, and a wheel's (the rotor is not a wheel: asking for it is a bug).
+  const MeshSpec& mesh(Mesh m) const;
+  MeshSpec& mesh(Mesh m);
+  const GearSpec& gear(Body wheel) const;
+  GearSpec& gear(Body wheel);
+
   /// True when a mesh uses the teeth law: Bullet then detects contacts and solves them with its
   /// sequential-impulse solver, and the rotor rides on the motor gear's link (a rigid gearhead
   /// is a ratio: one link of inertia J_mg + N^2 J_m).
@@ -81,14 +95,6 @@ struct GearTrainParams {
 /// Bullet clamps every joint speed to this (its default, 100 rad/s, would silently cap the rotor,
 /// which reaches 5 V / k_phi = 650 rad/s). Reaching it is reported as a failed run.
 inline constexpr double kMaxJointSpeed_rad_s = 1e5;
-
-/// The bodies of the train, in the order of the kinematic chain.
-enum class Body { kRotor = 0, kMotorGear, kLoadGear, kSensorGear };
-inline constexpr std::array<const char*, 4> kBodyNames = {"rotor", "motor_gear", "load_gear",
-                                                          "sensor_gear"};
-/// The couplings, each from driver to driven.
-enum class Mesh { kGearhead = 0, kMotorLoad, kLoadSensor };
-inline constexpr std::array<const char*, 3> kMeshNames = {"gearhead", "motor_load", "load_sensor"};
 
 /// Contact state of a mesh, as recorded: the transmitted torque accelerates the driven wheel in
 /// its direction of travel (driving), opposes it (braking), or the teeth float in the play.

@@ -11,10 +11,6 @@ namespace {
 constexpr double kHeavier = 1e6;
 constexpr int kContactSteps = 3;
 
-GearSpec& GearOf(GearTrainParams& p, int body) {
-  return body == 1 ? p.motor_gear : body == 2 ? p.load_gear : p.sensor_gear;
-}
-
 }  // namespace
 
 PlayMeasurement MeasurePlay(const GearTrainParams& params, Mesh mesh, double physics_step_s) {
@@ -24,14 +20,15 @@ PlayMeasurement MeasurePlay(const GearTrainParams& params, Mesh mesh, double phy
   GearTrainParams p = params;
   const auto inertia = ResolveInertias(params);
   p.inertia_mode = InertiaMode::kPerWheel;
-  for (int body = 1; body < 4; ++body) GearOf(p, body).inertia_kg_m2 = inertia[body];
-  GearOf(p, driven).inertia_kg_m2 = inertia[driven] * kHeavier;
+  for (int body = 1; body < 4; ++body)
+    p.gear(static_cast<Body>(body)).inertia_kg_m2 = inertia[body];
+  p.gear(static_cast<Body>(driven)).inertia_kg_m2 = inertia[driven] * kHeavier;
   p.rotor_friction_Nm_s_per_rad = p.load_friction_Nm_s_per_rad = 0.0;
-  (mesh == Mesh::kMotorLoad ? p.motor_load : p.load_sensor).restitution = 0.0;
+  p.mesh(mesh).restitution = 0.0;
   GearTrain train(p);
 
   const auto ratio = RatiosToLoad(params);
-  const MeshSpec& spec = mesh == Mesh::kMotorLoad ? params.motor_load : params.load_sensor;
+  const MeshSpec& spec = params.mesh(mesh);
   // delta = theta_driven - (r_driven / r_driver) theta_driver: with the driven side held, the
   // driver turns at -delta_rate r_driver / r_driven.
   const double expected_half = std::max(0.5 * spec.backlash_rad, 1e-4);

@@ -18,14 +18,6 @@ constexpr std::array<std::array<Body, 2>, 3> kMeshWheels = {{{Body::kRotor, Body
 
 int Bit(Body b) { return 1 << static_cast<int>(b); }
 
-const MeshSpec& SpecOf(const GearTrainParams& p, int mesh) {
-  return mesh == 1 ? p.motor_load : mesh == 2 ? p.load_sensor : p.gearhead;
-}
-
-const GearSpec& GearOf(const GearTrainParams& p, Body b) {
-  return b == Body::kLoadGear ? p.load_gear : b == Body::kSensorGear ? p.sensor_gear : p.motor_gear;
-}
-
 // One tooth as Bullet sees it: the exact involute region of ToothProfile, extruded along z by
 // the face width, in world units. Its core is inset by the margin, which Bullet adds back.
 class InvoluteToothShape final : public btConvexInternalAabbCachingShape {
@@ -83,7 +75,7 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     : world_(world), scale_(params.tooth_contact.world_scale) {
   std::array<int, 4> mask{};
   for (int m = 1; m < 3; ++m) {
-    tooth_mesh_[m] = SpecOf(params, m).law == ContactLaw::kTeeth;
+    tooth_mesh_[m] = params.mesh(static_cast<Mesh>(m)).law == ContactLaw::kTeeth;
     if (!tooth_mesh_[m]) continue;
     const auto [a, b] = kMeshWheels[m];
     mask[static_cast<int>(a)] |= Bit(b);
@@ -99,7 +91,7 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     const int link = link_of[i];
     centre_world_[i] = btVector3(layout.centre_m[i][0] * scale_, layout.centre_m[i][1] * scale_, 0);
     auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
-    const GearSpec& gear = GearOf(params, wheel);
+    const GearSpec& gear = params.gear(wheel);
     if (mask[i] != 0) {
       collider->setCollisionShape(
           MakeWheelShape(gear, layout.phase_rad[i], params.tooth_contact, shapes_));
@@ -129,8 +121,8 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     path.pitch_point = c1 + e * (g.operating_radius_m[0] * scale_);
     path.along_upper = n * std::cos(a) + e * std::sin(a);
     path.along_lower = n * std::cos(a) - e * std::sin(a);
-    path.tip_driver = GearOf(params, kMeshWheels[m][0]).tip_radius_m() * scale_;
-    path.tip_driven = GearOf(params, kMeshWheels[m][1]).tip_radius_m() * scale_;
+    path.tip_driver = params.gear(kMeshWheels[m][0]).tip_radius_m() * scale_;
+    path.tip_driven = params.gear(kMeshWheels[m][1]).tip_radius_m() * scale_;
     // Exact involutes touch on the line of action; the band allows for a pair about to engage.
     path.width = params.tooth_contact.contact_band_m * scale_;
   }

@@ -177,10 +177,7 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
     }
     if (config.plant == PlantKind::kServo) {
       for (const models::Mesh mesh : kPlayMeshes) {
-        r["plays"][PlayColumn(mesh)] =
-            RadToDeg((mesh == models::Mesh::kMotorLoad ? config.servo.train.motor_load
-                                                       : config.servo.train.load_sensor)
-                         .backlash_rad);
+        r["plays"][PlayColumn(mesh)] = RadToDeg(config.servo.train.mesh(mesh).backlash_rad);
       }
       if (m.contains("tooth_meshes")) r["tooth_meshes"] = m["tooth_meshes"];
     }

@@ -46,8 +46,7 @@ std::vector<ToothMeshReport> ReportToothMeshes(const ScenarioConfig& config) {
   if (config.plant != PlantKind::kServo) return reports;
   const models::GearTrainParams& train = config.servo.train;
   for (models::Mesh mesh : {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor}) {
-    const auto& spec = mesh == models::Mesh::kMotorLoad ? train.motor_load : train.load_sensor;
-    if (spec.law != models::ContactLaw::kTeeth) continue;
+    if (train.mesh(mesh).law != models::ContactLaw::kTeeth) continue;
     reports.push_back({mesh, models::MeshGeometryOf(train, mesh),
                        models::MeasurePlay(train, mesh, config.time.physics_step_s)});
   }

@@ -55,7 +55,8 @@ StudyMeasurement Measure(const ScenarioConfig& config, const RunResult& result, 
 }
 
 const models::MeshSpec& SweptMesh(const ScenarioConfig& config, const std::string& mesh) {
-  return mesh == "load_sensor" ? config.servo.train.load_sensor : config.servo.train.motor_load;
+  return config.servo.train.mesh(mesh == "load_sensor" ? models::Mesh::kLoadSensor
+                                                       : models::Mesh::kMotorLoad);
 }
 
 std::optional<double> OptionalNumber(const nlohmann::json& object, const char* key) {
@@ -94,8 +95,8 @@ std::vector<std::string> PinnedGeometry(const StudyOptions& o, const ScenarioCon
   }
   std::vector<std::string> pinned = {fmt::format("plant.meshes.{}.backlash_deg=0", o.mesh)};
   if (o.quantity == StudyQuantity::kCentreDistanceError) {
-    const models::GearSpec& outer =
-        o.mesh == "load_sensor" ? base.servo.train.sensor_gear : base.servo.train.motor_gear;
+    const models::GearSpec& outer = base.servo.train.gear(
+        o.mesh == "load_sensor" ? models::Body::kSensorGear : models::Body::kMotorGear);
     pinned.push_back(fmt::format("plant.gears.{}.thinning_mm={:.17g}", OuterWheel(o.mesh),
                                  outer.thinning_m * 1e3));
   }
