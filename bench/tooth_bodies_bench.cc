@@ -1,8 +1,9 @@
 // Multibody links or rigid bodies on hinges for the teeth law (issue 13 asks to measure which)?
 // The same two wheels of scenes/servo_pid_teeth.yaml (the motor gear carrying the rotor,
 // J_mg + N^2 J_m, and the load gear with the sensor gear reflected onto it), the same tooth
-// compounds (MakeWheelShape), the same world, solver and settings, the same speculation limit
-// as the teeth law's; only the bodies differ:
+// compounds (MakeWheelShape), the same world, solver and settings, the teeth law's speculation
+// limit on distance (not its rule for engaging tip corners: both kinds of body get the same
+// rows); only the bodies differ:
 //   multibody              one Featherstone multibody, a revolute link per wheel (GearTrain's way);
 //   hinged_rigid_bodies    a btRigidBody per wheel held on its axis by a btHingeConstraint to the
 //                          world (mass m / s^2 in the world scaled by s: translation is the real

@@ -163,8 +163,22 @@ void ToothContact::LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s
     btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
     const int m = PairingOf(*manifold).mesh;
     if (m == 0) continue;
+    // A pair whose closest points lie off the lines of action (a tip corner coming up to the
+    // other flank before the path of contact) closes along a curve, tangentially, to zero at the
+    // start of the path: a speculative row would extrapolate it linearly, see a crossing a step
+    // early and brake an approach that was never going to hit, kicking the driven wheel off the
+    // flank. Such a pair is solved only if it overlaps; on the path the gap is linear in the
+    // angles (the involutes' base pitches are equal), and the speculative row is exact.
+    bool corner = manifold->getNumContacts() > 0;
+    for (int j = 0; j < manifold->getNumContacts() && corner; ++j) {
+      const btManifoldPoint& point = manifold->getContactPoint(j);
+      corner = point.getDistance() > 0.0 &&
+               !OnPath(m, 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
+    }
     manifold->setContactProcessingThreshold(
-        touching_world_[m] + 4.0 * std::abs(gap_speed_rad_s[m]) * path_[m].tip_driven * dt_s);
+        corner
+            ? 0.0
+            : touching_world_[m] + 4.0 * std::abs(gap_speed_rad_s[m]) * path_[m].tip_driven * dt_s);
   }
 }
 

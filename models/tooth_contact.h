@@ -58,7 +58,9 @@ class ToothContact {
   /// Before a step: a tooth pair is handed to the solver only if its flanks are within what this
   /// step can close, `band + 4 |gap speed| r_tip dt` (the speculative row of a pair farther away
   /// could not act in this step; Bullet would otherwise solve a row for every pair within its
-  /// contact breaking threshold, 0.2 mm here). `gap_speed_rad_s[m]` per mesh, driven-wheel rad/s.
+  /// contact breaking threshold, 0.2 mm here), and a pair closest off the lines of action (a tip
+  /// corner before the path of contact) only if it overlaps. `gap_speed_rad_s[m]` per mesh,
+  /// driven-wheel rad/s.
   void LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s, double dt_s);
   /// Reads the contact manifolds after a step of dt_s.
   void Read(double dt_s);

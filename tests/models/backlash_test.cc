@@ -43,6 +43,7 @@ struct FirstOrder {  // J w' = p v - c w, closed form from (theta0, w0)
 struct ReferenceResult {
   std::vector<double> impact_times_s;
   std::vector<double> separation_times_s;
+  std::vector<double> separation_gap_acceleration;  // rad/s^2, |d^2 delta / dt^2| as they part
   double final_load_angle_rad = 0.0;
 };
 
@@ -65,6 +66,9 @@ ReferenceResult EventDrivenReference(double j1, double j2, double p, double c, d
       if (flank * together.Acceleration(0.0) > 0.0) {  // pulls: separate now
         flank = 0;
         out.separation_times_s.push_back(t);
+        // The driven side coasts (no torque on it): the gap opens at the driver's acceleration.
+        const FirstOrder driver{j1, p, c, v, theta1, w1};
+        out.separation_gap_acceleration.push_back(std::abs(driver.Acceleration(0.0)));
         continue;
       }
       const double dt = segment_end - t;
@@ -253,6 +257,35 @@ TEST(BacklashTest, FirstToothContactMatchesTheEventDrivenReference) {
   EXPECT_NEAR(first[0], hi, dt + 1e-9);
   EXPECT_NEAR(first[1], hi, dt + 1e-9);
   EXPECT_NEAR(first[0], first[1], dt + 1e-9);
+}
+
+// The teeth law through the whole reference run (5 V, reversals at 0.2, 0.4 and 0.6 s): one
+// impact after each reversal and no other, as in the reference: a pair engaging on the path of
+// contact hands the load over without a kick. Tolerances, stated before the run: an impact is
+// recorded at the end of the step whose flanks come within the contact band, within one step of
+// the exact time (the band, 5 um, closes in far less than a step at these speeds); a separation
+// only once the flanks are the band apart, which the gap, opening from rest at the driver's
+// acceleration a, reaches after sqrt(2 band / (r_b a)) (r_b the load's base radius), within two
+// steps.
+TEST(BacklashTest, ToothImpactsAndSeparationsMatchTheEventDrivenReference) {
+  ServoParams params;
+  params.train.motor_load.law = ContactLaw::kTeeth;
+  params.train.motor_gear.thinning_m =
+      ThinningForPlay(params.train.motor_gear, params.train.load_gear, 0.0, kBacklash_rad, true);
+  const ReferenceResult reference = Reference(params);
+  ASSERT_EQ(reference.impact_times_s.size(), 3u);
+  const double dt = 1e-4;
+  const BulletRun run = RunBullet(params, dt);
+  ASSERT_EQ(run.impact_times_s.size(), reference.impact_times_s.size());
+  ASSERT_EQ(run.separation_times_s.size(), reference.separation_times_s.size());
+  const double band_rad =
+      params.train.tooth_contact.contact_band_m / params.train.load_gear.base_radius_m();
+  for (std::size_t i = 0; i < reference.impact_times_s.size(); ++i) {
+    EXPECT_NEAR(run.impact_times_s[i], reference.impact_times_s[i], dt) << "impact " << i;
+    const double opening = std::sqrt(2.0 * band_rad / reference.separation_gap_acceleration[i]);
+    EXPECT_NEAR(run.separation_times_s[i], reference.separation_times_s[i] + opening, 2 * dt)
+        << "separation " << i << " (band opens in " << opening << " s)";
+  }
 }
 
 // The output stays still until the input has turned through the play: while free, the load's
