@@ -2,8 +2,7 @@
 // The same two wheels of scenes/servo_pid_teeth.yaml (the motor gear carrying the rotor,
 // J_mg + N^2 J_m, and the load gear with the sensor gear reflected onto it), the same tooth
 // compounds (MakeWheelShape), the same world, solver and settings, the teeth law's speculation
-// limit on distance (not its rule for engaging tip corners: both kinds of body get the same
-// rows); only the bodies differ:
+// limit (SpeculationThreshold); only the bodies differ:
 //   multibody              one Featherstone multibody, a revolute link per wheel (GearTrain's way);
 //   hinged_rigid_bodies    a btRigidBody per wheel held on its axis by a btHingeConstraint to the
 //                          world (mass m / s^2 in the world scaled by s: translation is the real
@@ -58,7 +57,8 @@ struct Wheels {
   std::array<const GearSpec*, 2> gear;
   std::array<btVector3, 2> centre;  // world units
   std::array<double, 2> phase, axial_inertia, transverse_inertia, restitution;
-  double scale = 0.0, ratio = 0.0, driven_radius_m = 0.0, tip_radius_world = 0.0;
+  double scale = 0.0, ratio = 0.0, driven_radius_m = 0.0;
+  gearsim::models::ContactPath path;
 };
 
 Wheels WheelsOf(const gearsim::models::GearTrainParams& p) {
@@ -78,9 +78,11 @@ Wheels WheelsOf(const gearsim::models::GearTrainParams& p) {
   // InertiasAcrossMotorLoad reflects to the load axis; the motor gear turns 1 / ratio as fast.
   w.axial_inertia = {sides.driver_kg_m2 * w.ratio * w.ratio, sides.driven_kg_m2};
   w.restitution = {p.motor_load.restitution, 1.0};  // combined: the product
-  w.driven_radius_m =
-      gearsim::models::MeshGeometryOf(p, gearsim::models::Mesh::kMotorLoad).operating_radius_m[1];
-  w.tip_radius_world = p.load_gear.tip_radius_m() * w.scale;
+  const gearsim::MeshGeometry mesh =
+      gearsim::models::MeshGeometryOf(p, gearsim::models::Mesh::kMotorLoad);
+  w.driven_radius_m = mesh.operating_radius_m[1];
+  w.path = gearsim::models::ContactPath(mesh, p.motor_gear, p.load_gear, w.centre, w.scale,
+                                        p.tooth_contact.contact_band_m);
   return w;
 }
 
@@ -91,14 +93,13 @@ void ConfigureSolver(gearsim::models::BulletWorld& bullet, int iterations) {
   solver.m_restitutionVelocityThreshold = 0.0;
 }
 
-// The teeth law's speculation limit (ToothContact::LimitSpeculation): pairs farther apart than
-// this step can close are not handed to the solver.
+// The teeth law's speculation limit on every tooth pair (ToothContact::LimitSpeculation).
 void LimitSpeculation(gearsim::models::BulletWorld& bullet, const Wheels& w, double gap_speed) {
-  const double band = Params().tooth_contact.contact_band_m * w.scale;
   btDispatcher* dispatcher = bullet.world->getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
-    dispatcher->getManifoldByIndexInternal(i)->setContactProcessingThreshold(
-        band + 4.0 * std::abs(gap_speed) * w.tip_radius_world * kDt);
+    btPersistentManifold* pair = dispatcher->getManifoldByIndexInternal(i);
+    pair->setContactProcessingThreshold(
+        gearsim::models::SpeculationThreshold(*pair, w.path, gap_speed, kDt));
   }
 }
 

@@ -5,7 +5,7 @@
 // the figure (issue 13 aims at <= 10).
 //
 // For a repeatable ratio count instructions of one run of each ("_single"):
-//   valgrind --tool=callgrind --toggle-collect='*BM_Servo*'
+//   valgrind --tool=callgrind --toggle-collect='*RunScene*'
 //            build/bench/tooth_contact_bench --benchmark_filter=teeth_single
 // and the same with dead_zone_single; callgrind_annotate says where the time goes.
 
@@ -30,13 +30,18 @@ const gearsim::sim::ScenarioConfig& Scene(bool teeth) {
   return teeth ? with_teeth : dead_zone;
 }
 
+// Not inlined: callgrind --toggle-collect='*RunScene*' counts exactly the runs. Returns the
+// physics steps taken.
+[[gnu::noinline]] long RunScene(bool teeth) {
+  gearsim::sim::Simulator simulator(Scene(teeth));
+  simulator.Run();
+  return simulator.physics_steps();
+}
+
 void BM_Servo(benchmark::State& state, bool teeth) {
+  Scene(teeth);  // loaded once, outside what is counted
   long steps = 0;
-  for (auto _ : state) {
-    gearsim::sim::Simulator simulator(Scene(teeth));
-    simulator.Run();
-    steps = simulator.physics_steps();
-  }
+  for (auto _ : state) steps = RunScene(teeth);
   state.counters["us_per_step"] =
       benchmark::Counter(static_cast<double>(steps) * state.iterations() * 1e-6,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -80,7 +80,6 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
     const auto [a, b] = kMeshWheels[m];
     mask[static_cast<int>(a)] |= Bit(b);
     mask[static_cast<int>(b)] |= Bit(a);
-    touching_world_[m] = params.tooth_contact.contact_band_m * scale_;
   }
   // Combined restitution is the product of the two colliders': the load gear takes 1 and each
   // outer wheel its mesh's e.
@@ -112,32 +111,54 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
   }
   for (int m = 1; m < 3; ++m) {
     if (!tooth_mesh_[m]) continue;
-    const MeshGeometry g = MeshGeometryOf(params, static_cast<Mesh>(m));
-    const btVector3& c1 = centre_world_[static_cast<int>(kMeshWheels[m][0])];
-    const btVector3& c2 = centre_world_[static_cast<int>(kMeshWheels[m][1])];
-    const btVector3 e = (c2 - c1).normalized(), n(-e.y(), e.x(), 0.0);
-    const double a = g.operating_pressure_angle_rad;
-    Path& path = path_[m];
-    path.pitch_point = c1 + e * (g.operating_radius_m[0] * scale_);
-    path.along_upper = n * std::cos(a) + e * std::sin(a);
-    path.along_lower = n * std::cos(a) - e * std::sin(a);
-    path.tip_driver = params.gear(kMeshWheels[m][0]).tip_radius_m() * scale_;
-    path.tip_driven = params.gear(kMeshWheels[m][1]).tip_radius_m() * scale_;
-    // Exact involutes touch on the line of action; the band allows for a pair about to engage.
-    path.width = params.tooth_contact.contact_band_m * scale_;
+    const auto [driver, driven] = kMeshWheels[m];
+    path_[m] = ContactPath(
+        MeshGeometryOf(params, static_cast<Mesh>(m)), params.gear(driver), params.gear(driven),
+        {centre_world_[static_cast<int>(driver)], centre_world_[static_cast<int>(driven)]}, scale_,
+        params.tooth_contact.contact_band_m);
   }
 }
 
-bool ToothContact::OnPath(int m, const btVector3& x) const {
-  const Path& p = path_[m];
-  const btVector3 r = x - p.pitch_point;
+ContactPath::ContactPath(const MeshGeometry& mesh, const InvoluteWheel& driver,
+                         const InvoluteWheel& driven, const std::array<btVector3, 2>& centre_world,
+                         double world_scale, double band_m)
+    : centre_(centre_world),
+      tip_driver_(driver.tip_radius_m() * world_scale),
+      tip_driven_(driven.tip_radius_m() * world_scale),
+      // Exact involutes touch on the line of action; the band allows for a pair about to engage.
+      width_(band_m * world_scale) {
+  const btVector3 e = (centre_[1] - centre_[0]).normalized(), n(-e.y(), e.x(), 0.0);
+  const double a = mesh.operating_pressure_angle_rad;
+  pitch_point_ = centre_[0] + e * (mesh.operating_radius_m[0] * world_scale);
+  along_upper_ = n * std::cos(a) + e * std::sin(a);
+  along_lower_ = n * std::cos(a) - e * std::sin(a);
+}
+
+bool ContactPath::Contains(const btVector3& x) const {
+  const btVector3 r = x - pitch_point_;
   const double off =
-      std::min(std::abs(r.cross(p.along_upper).z()), std::abs(r.cross(p.along_lower).z()));
-  const btVector3& c1 = centre_world_[static_cast<int>(kMeshWheels[m][0])];
-  const btVector3& c2 = centre_world_[static_cast<int>(kMeshWheels[m][1])];
+      std::min(std::abs(r.cross(along_upper_).z()), std::abs(r.cross(along_lower_).z()));
   const btVector3 flat(x.x(), x.y(), 0.0);
-  return off <= p.width && (flat - c1).length() <= p.tip_driver + p.width &&
-         (flat - c2).length() <= p.tip_driven + p.width;
+  return off <= width_ && (flat - centre_[0]).length() <= tip_driver_ + width_ &&
+         (flat - centre_[1]).length() <= tip_driven_ + width_;
+}
+
+double SpeculationThreshold(const btPersistentManifold& pair, const ContactPath& path,
+                            double gap_speed_rad_s, double dt_s) {
+  // A pair whose closest points lie off the lines of action (a tip corner coming up to the
+  // other flank before the path of contact) closes along a curve, tangentially, to zero at the
+  // start of the path: a speculative row would extrapolate it linearly, see a crossing a step
+  // early and brake an approach that was never going to hit, kicking the driven wheel off the
+  // flank. Such a pair is solved only if it overlaps; on the path the gap is linear in the
+  // angles (the involutes' base pitches are equal), and the speculative row is exact.
+  bool corner = pair.getNumContacts() > 0;
+  for (int j = 0; j < pair.getNumContacts() && corner; ++j) {
+    const btManifoldPoint& point = pair.getContactPoint(j);
+    corner = point.getDistance() > 0.0 &&
+             !path.Contains(0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
+  }
+  if (corner) return 0.0;
+  return path.band() + 4.0 * std::abs(gap_speed_rad_s) * path.driven_tip_radius() * dt_s;
 }
 
 ToothContact::~ToothContact() {
@@ -163,22 +184,8 @@ void ToothContact::LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s
     btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
     const int m = PairingOf(*manifold).mesh;
     if (m == 0) continue;
-    // A pair whose closest points lie off the lines of action (a tip corner coming up to the
-    // other flank before the path of contact) closes along a curve, tangentially, to zero at the
-    // start of the path: a speculative row would extrapolate it linearly, see a crossing a step
-    // early and brake an approach that was never going to hit, kicking the driven wheel off the
-    // flank. Such a pair is solved only if it overlaps; on the path the gap is linear in the
-    // angles (the involutes' base pitches are equal), and the speculative row is exact.
-    bool corner = manifold->getNumContacts() > 0;
-    for (int j = 0; j < manifold->getNumContacts() && corner; ++j) {
-      const btManifoldPoint& point = manifold->getContactPoint(j);
-      corner = point.getDistance() > 0.0 &&
-               !OnPath(m, 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
-    }
     manifold->setContactProcessingThreshold(
-        corner
-            ? 0.0
-            : touching_world_[m] + 4.0 * std::abs(gap_speed_rad_s[m]) * path_[m].tip_driven * dt_s);
+        SpeculationThreshold(*manifold, path_[m], gap_speed_rad_s[m], dt_s));
   }
 }
 
@@ -195,10 +202,10 @@ void ToothContact::Read(double dt_s) {
     bool on_path = false;
     for (int j = 0; j < manifold->getNumContacts(); ++j) {
       const btManifoldPoint& point = manifold->getContactPoint(j);
-      if (point.getDistance() <= touching_world_[m]) {
+      if (point.getDistance() <= path_[m].band()) {
         reading_[m].touching = true;
-        on_path =
-            on_path || OnPath(m, 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
+        on_path = on_path || path_[m].Contains(
+                                 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
       }
       reading_[m].penetration_m =
           std::max(reading_[m].penetration_m, -point.getDistance() / scale_);

@@ -43,6 +43,33 @@ btCompoundShape* MakeWheelShape(const InvoluteWheel& wheel, double phase_rad,
                                 const ToothContactSettings& settings,
                                 std::vector<std::unique_ptr<btCollisionShape>>& owned);
 
+/// Where the teeth of a mesh touch, in world units: the two lines of action through the pitch
+/// point, between the tip circles, widened by the contact band.
+class ContactPath {
+ public:
+  ContactPath() = default;
+  /// `centre_world`: the driver's and the driven wheel's centres; `band_m` real metres.
+  ContactPath(const MeshGeometry& mesh, const InvoluteWheel& driver, const InvoluteWheel& driven,
+              const std::array<btVector3, 2>& centre_world, double world_scale, double band_m);
+  bool Contains(const btVector3& point) const;
+  double band() const { return width_; }                    // world units
+  double driven_tip_radius() const { return tip_driven_; }  // world units
+
+ private:
+  std::array<btVector3, 2> centre_;
+  btVector3 pitch_point_, along_upper_, along_lower_;
+  double tip_driver_ = 0.0, tip_driven_ = 0.0, width_ = 0.0;
+};
+
+/// The contact processing threshold of one tooth pair (its manifold) for a step of dt_s: what
+/// the step can close, `band + 4 |gap speed| r_tip dt` (the speculative row of a pair farther away
+/// could not act in this step; Bullet would otherwise solve a row for every pair within its
+/// contact breaking threshold, 0.2 mm here), but 0 (overlap only) for a pair whose closest points
+/// lie off the lines of action: a tip corner before the path of contact. `gap_speed_rad_s` of the
+/// mesh at the driven wheel.
+double SpeculationThreshold(const btPersistentManifold& pair, const ContactPath& path,
+                            double gap_speed_rad_s, double dt_s);
+
 class ToothContact {
  public:
   /// Makes the colliders of the three wheel links (link_of[body] for motor, load and sensor
@@ -55,11 +82,7 @@ class ToothContact {
   ToothContact(const ToothContact&) = delete;
   ToothContact& operator=(const ToothContact&) = delete;
 
-  /// Before a step: a tooth pair is handed to the solver only if its flanks are within what this
-  /// step can close, `band + 4 |gap speed| r_tip dt` (the speculative row of a pair farther away
-  /// could not act in this step; Bullet would otherwise solve a row for every pair within its
-  /// contact breaking threshold, 0.2 mm here), and a pair closest off the lines of action (a tip
-  /// corner before the path of contact) only if it overlaps. `gap_speed_rad_s[m]` per mesh,
+  /// Before a step: sets every tooth pair's SpeculationThreshold. `gap_speed_rad_s[m]` per mesh,
   /// driven-wheel rad/s.
   void LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s, double dt_s);
   /// Reads the contact manifolds after a step of dt_s.
@@ -76,14 +99,7 @@ class ToothContact {
   std::array<std::unique_ptr<btMultiBodyLinkCollider>, 4> collider_;  // per body; rotor none
   std::array<btVector3, 4> centre_world_;
   std::array<bool, 3> tooth_mesh_{};
-  std::array<double, 3> touching_world_{};  // per mesh, world units
-  // Per mesh, world units: the pitch point, the two lines of action, the tip radii.
-  struct Path {
-    btVector3 pitch_point, along_upper, along_lower;
-    double tip_driver = 0.0, tip_driven = 0.0, width = 0.0;
-  };
-  std::array<Path, 3> path_{};
-  bool OnPath(int mesh, const btVector3& point) const;
+  std::array<ContactPath, 3> path_{};  // per tooth mesh
   // Which tooth mesh a manifold belongs to (0: none) and whether its body A is the driven wheel.
   struct Pairing {
     int mesh = 0;
