@@ -47,7 +47,7 @@ else()
 endif()
 
 gearsim_add_test(render_test
-  SOURCES render/meshes_test.cc render/render_test.cc
+  SOURCES render/meshes_test.cc render/render_test.cc render/drawn_teeth_test.cc
   DEPS gearsim_run gearsim_render)
 if(GEARSIM_BUILD_TESTS)
   target_compile_definitions(render_test PRIVATE
