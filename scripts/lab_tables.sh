@@ -3,11 +3,14 @@
 # deg and d = +-0.5 V (PID) or +-0.2 V (state feedback), as batches of scenes/lab_tables/, then
 # one Markdown table of t_s, overshoot and steady-state error per case.
 #   scripts/lab_tables.sh [OUT.md]     (default docs/lab_tables.md; needs build/gearsim)
+# The batch folders go beside the table, in OUT.runs/ (resumable: a rerun runs only what is
+# missing; *.runs/ is ignored by git).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 gearsim=${GEARSIM:-$root/build/gearsim}
 out_md=${1:-$root/docs/lab_tables.md}
-work="$root/out/lab_tables"
+work="${out_md%.md}.runs"
+mkdir -p "$(dirname "$out_md")"
 {
   echo "# The lab's results tables"
   echo

@@ -18,7 +18,7 @@ double HalfSpan(std::vector<double>::const_iterator begin,
 }  // namespace
 
 LimitCycle DetectLimitCycle(const std::vector<double>& t, const std::vector<double>& y,
-                            double window_start_s, double min_amplitude) {
+                            double window_start_s, double min_half_peak_to_peak) {
   LimitCycle c;
   const std::size_t first =
       static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), window_start_s) - t.begin());
@@ -29,8 +29,8 @@ LimitCycle DetectLimitCycle(const std::vector<double>& t, const std::vector<doub
   const std::vector<double> w(y.begin() + first, y.end());
   const std::vector<double> tw(t.begin() + first, t.end());
   c.mean = std::accumulate(w.begin(), w.end(), 0.0) / w.size();
-  c.amplitude = HalfSpan(w.begin(), w.end());
-  if (c.amplitude < min_amplitude) {
+  c.peak_to_peak = 2.0 * HalfSpan(w.begin(), w.end());
+  if (0.5 * c.peak_to_peak < min_half_peak_to_peak) {
     c.verdict = "at rest";
     return c;
   }
@@ -41,7 +41,7 @@ LimitCycle DetectLimitCycle(const std::vector<double>& t, const std::vector<doub
   }
   // Upward crossings of the mean, counted once the signal has gone below mean - h and then above
   // mean + h; the crossing time is interpolated where it last passed the mean.
-  const double h = 0.5 * c.amplitude;
+  const double h = 0.25 * c.peak_to_peak;
   std::vector<double> crossings;
   bool low = false;
   double last_up = 0.0;

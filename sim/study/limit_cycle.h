@@ -10,7 +10,7 @@ namespace gearsim::sim {
 struct LimitCycle {
   bool found = false;
   std::string verdict;          // "limit cycle", or why not: "at rest", "decaying", ...
-  double amplitude = 0.0;       // half the peak-to-peak over the window
+  double peak_to_peak = 0.0;    // max - min over the window
   double first_harmonic = 0.0;  // amplitude of the component at 1 / period (0 if not found)
   double period_s = 0.0;        // mean time between upward crossings of the mean
   double mean = 0.0;            // the window's mean
@@ -18,10 +18,10 @@ struct LimitCycle {
 };
 
 /// Looks at y(t) for t >= window_start_s. An oscillation counts when its half peak-to-peak is at
-/// least min_amplitude, it crosses its mean upward (with hysteresis of half the amplitude) at
-/// least three times at regular intervals (spread of the periods <= 25 % of their mean), and
-/// the last third of the window swings at least 70 % as far as the first third.
+/// least min_half_peak_to_peak, it crosses its mean upward (with hysteresis of half the amplitude)
+/// at least three times at regular intervals (spread of the periods <= 25 % of their mean), and the
+/// last third of the window swings at least 70 % as far as the first third.
 LimitCycle DetectLimitCycle(const std::vector<double>& t, const std::vector<double>& y,
-                            double window_start_s, double min_amplitude);
+                            double window_start_s, double min_half_peak_to_peak);
 
 }  // namespace gearsim::sim

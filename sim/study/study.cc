@@ -154,8 +154,8 @@ std::string PointText(const StudyOptions& o, const StudyRow& row) {
   return fmt::format("{} = {} mm ({:.4f} deg of play)", k.column, row.value, row.play_deg);
 }
 
-double CycleAmplitude(const StudyRun& run) {
-  return run.hunts() ? run.measured->cycle.amplitude : 0.0;
+double CyclePeakToPeak(const StudyRun& run) {
+  return run.hunts() ? run.measured->cycle.peak_to_peak : 0.0;
 }
 
 double SettlingOrWorst(const StudyRun& run) { return run.settling_time_s.value_or(1e300); }
@@ -167,7 +167,7 @@ nlohmann::json ToJson(const StudyMeasurement& m) {
   return {{"limit_cycle",
            {{"found", c.found},
             {"verdict", c.verdict},
-            {"amplitude_deg", c.amplitude},
+            {"pp_deg", c.peak_to_peak},
             {"first_harmonic_deg", c.first_harmonic},
             {"period_s", c.period_s},
             {"cycles", c.cycles}}},
@@ -192,7 +192,7 @@ StudyRun StudyRunFromResult(const nlohmann::json& r) {
     StudyMeasurement m;
     m.cycle.found = c.at("found");
     m.cycle.verdict = c.at("verdict");
-    m.cycle.amplitude = c.at("amplitude_deg");
+    m.cycle.peak_to_peak = c.at("pp_deg");
     m.cycle.first_harmonic = c.at("first_harmonic_deg");
     m.cycle.period_s = c.at("period_s");
     m.cycle.cycles = c.at("cycles");
@@ -287,15 +287,15 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
       result.rows.push_back(row);
     }
   }
-  // The worst case: the largest hunting cycle, or without one the slowest to settle.
+  // The worst case: the largest hunting cycle (peak to peak), or without one the slowest to settle.
   const StudyRow* worst = nullptr;
   bool perturbed = false;
-  double worst_amplitude = 0.0;
+  double worst_pp = 0.0;
   for (const StudyRow& row : result.rows) {
     for (const bool kicked : {false, true}) {
-      const double a = CycleAmplitude(kicked ? row.perturbed : row.nominal);
-      if (a > worst_amplitude) {
-        worst_amplitude = a;
+      const double pp = CyclePeakToPeak(kicked ? row.perturbed : row.nominal);
+      if (pp > worst_pp) {
+        worst_pp = pp;
         worst = &row;
         perturbed = kicked;
       }
@@ -303,8 +303,8 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
   }
   if (worst) {
     result.worst_case =
-        fmt::format("{} at {}{}: a limit cycle of {:.4g} deg", worst->controller,
-                    PointText(o, *worst), perturbed ? " after the kick" : "", worst_amplitude);
+        fmt::format("{} at {}{}: a limit cycle of {:.4g} deg peak to peak", worst->controller,
+                    PointText(o, *worst), perturbed ? " after the kick" : "", worst_pp);
   } else {
     for (const StudyRow& row : result.rows) {
       if (!worst || SettlingOrWorst(row.nominal) > SettlingOrWorst(worst->nominal)) worst = &row;

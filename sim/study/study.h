@@ -59,7 +59,7 @@ std::vector<double> ParseSweepRange(const std::string& text, const std::string& 
 /// What the study measures in each finished run, besides its metrics (computed in the batch
 /// worker, stored under "extra" in the point's result file). Load angles in deg.
 struct StudyMeasurement {
-  LimitCycle cycle;         // in the late window; amplitude and first harmonic in deg
+  LimitCycle cycle;         // in the late window; peak to peak and first harmonic in deg
   double late_impacts = 0;  // motor-load (or swept mesh) impacts in the late window
   /// The step response every 2 ms from 50 ms before the step to 600 ms after: (t - t_step in s,
   /// load angle in deg).

@@ -81,16 +81,17 @@ std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
   std::string csv =
       "controller," + (tolerance ? swept.column + "," : std::string()) +
       "play_deg,status,reason,settling_time_s,overshoot_pct,steady_state_error_deg,"
-      "iae,cycle,cycle_amplitude_deg,cycle_first_harmonic_deg,cycle_frequency_Hz,"
-      "kick_deg_s,kicked_status,kicked_cycle,kicked_cycle_amplitude_deg,"
-      "kicked_cycle_first_harmonic_deg,kicked_cycle_frequency_Hz,df_frequency_Hz,"
-      "df_first_harmonic_deg,df_stable,df_frequency_error,df_amplitude_error,df_agrees\n";
+      "iae,cycle,cycle_pp_deg,cycle_first_harmonic_deg,cycle_period_s,cycle_frequency_Hz,"
+      "kick_deg_s,kicked_status,kicked_cycle,kicked_cycle_pp_deg,"
+      "kicked_cycle_first_harmonic_deg,kicked_cycle_period_s,kicked_cycle_frequency_Hz,"
+      "df_frequency_Hz,df_first_harmonic_deg,df_stable,df_frequency_error,"
+      "df_first_harmonic_error,df_agrees\n";
   auto cycle_columns = [](const StudyRun& run) {
-    if (!run.measured) return std::string(",,,");
+    if (!run.measured) return std::string(",,,,,");
     const LimitCycle& c = run.measured->cycle;
-    if (!c.found) return fmt::format(",{},,,", c.verdict);
-    return fmt::format(",{},{:.6g},{:.6g},{:.6g}", c.verdict, c.amplitude, c.first_harmonic,
-                       FrequencyOf(c));
+    if (!c.found) return fmt::format(",{},,,,", c.verdict);
+    return fmt::format(",{},{:.6g},{:.6g},{:.6g},{:.6g}", c.verdict, c.peak_to_peak,
+                       c.first_harmonic, c.period_s, FrequencyOf(c));
   };
   for (const StudyRow& row : result.rows) {
     const StudyRun& n = row.nominal;
@@ -107,7 +108,7 @@ std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
                                      d.df_first_harmonic_deg, p->stable ? "yes" : "no")
                        : ",,,";
     csv += d.simulated && d.predicted
-               ? fmt::format(",{:.4g},{:.4g}", d.frequency_error, d.amplitude_error)
+               ? fmt::format(",{:.4g},{:.4g}", d.frequency_error, d.first_harmonic_error)
                : ",,";
     csv += fmt::format(",{}\n", d.agrees ? "yes" : "no");
   }
@@ -214,10 +215,10 @@ std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByCont
       Plot("overshoot", "Overshoot vs " + vs, x, "overshoot (%)", overshoot, axes);
   files["steady_state_error.gp"] =
       Plot("steady_state_error", "Steady-state error vs " + vs, x, "|e_ss| (deg)", error, axes);
-  files["limit_cycle_amplitude.gp"] =
-      Plot("limit_cycle_amplitude",
+  files["limit_cycle_first_harmonic.gp"] =
+      Plot("limit_cycle_first_harmonic",
            "Limit cycle: first harmonic of the load angle (0 = none), simulated and DF", x,
-           "amplitude (deg)", amplitude, axes);
+           "first harmonic (deg)", amplitude, axes);
   files["limit_cycle_frequency.gp"] =
       Plot("limit_cycle_frequency", "Limit cycle frequency, simulated and DF", x, "frequency (Hz)",
            frequency, axes, true);
@@ -286,18 +287,18 @@ std::string ControllerSection(const SweptKey& swept, const std::string& name,
                               const std::vector<const StudyRow*>& rows) {
   const bool tolerance = swept.column != "play_deg";
   std::string md = fmt::format(
-      "## {}\n\n`{}`\n\n| {}play (deg) | t_s (s) | overshoot (%) | e_ss (deg) | cycle as run | "
-      "cycle after the kick | DF prediction | DF error (f, A) "
+      "## {}\n\n`{}`\n\n| {}play (deg) | t_s (s) | overshoot (%) | e_ss (deg) | cycle as run "
+      "(first harmonic @ f) | cycle after the kick | DF prediction | DF error (f, first harmonic) "
       "|\n|{}---|---|---|---|---|---|---|---|\n",
       name, rows.front()->scene, tolerance ? swept.label + " | " : "", tolerance ? "---|" : "");
   int agree = 0, total = 0;
   double ratio_lo = 1e300, ratio_hi = 0.0, error_lo = 1e300, error_hi = -1e300;
   for (const StudyRow* row : rows) {
     const DfComparison d = CompareWithPrediction(*row);
-    const std::string errors =
-        d.simulated && d.predicted
-            ? fmt::format("{:+.0f} %, {:+.0f} %", 100 * d.frequency_error, 100 * d.amplitude_error)
-            : (d.agrees ? "both none" : "one side none");
+    const std::string errors = d.simulated && d.predicted
+                                   ? fmt::format("{:+.0f} %, {:+.0f} %", 100 * d.frequency_error,
+                                                 100 * d.first_harmonic_error)
+                                   : (d.agrees ? "both none" : "one side none");
     if (tolerance) md += fmt::format("| {} ", row->value);
     md += fmt::format(
         "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
@@ -313,14 +314,14 @@ std::string ControllerSection(const SweptKey& swept, const std::string& name,
     if (d.simulated && d.predicted) {
       ratio_lo = std::min(ratio_lo, d.df_frequency_Hz / d.sim_frequency_Hz);
       ratio_hi = std::max(ratio_hi, d.df_frequency_Hz / d.sim_frequency_Hz);
-      error_lo = std::min(error_lo, 100 * d.amplitude_error);
-      error_hi = std::max(error_hi, 100 * d.amplitude_error);
+      error_lo = std::min(error_lo, 100 * d.first_harmonic_error);
+      error_hi = std::max(error_hi, 100 * d.first_harmonic_error);
     }
   }
   if (ratio_hi > 0.0) {
     md += fmt::format(
-        "\nWhere both have a cycle: predicted / simulated frequency {:.3g} to {:.3g}, amplitude "
-        "error {:+.1f} % to {:+.1f} %.",
+        "\nWhere both have a cycle: predicted / simulated frequency {:.3g} to {:.3g}, first "
+        "harmonic error {:+.1f} % to {:+.1f} %.",
         ratio_lo, ratio_hi, error_lo, error_hi);
   }
   const double pct = 100 * kRelativeAgreement;
@@ -328,7 +329,7 @@ std::string ControllerSection(const SweptKey& swept, const std::string& name,
       "\nDescribing function against the simulation ({} values with play): {}.\n\n", total,
       agree == total ? fmt::format("they agree (within {:.0f} %) at all of them", pct)
       : agree == 0   ? fmt::format("**they disagree at every one** (more than {:.0f} % off in "
-                                     "frequency or amplitude, or only one side has a cycle)",
+                                     "frequency or first harmonic, or only one side has a cycle)",
                                    pct)
                      : fmt::format("**they disagree at {} of them**", total - agree));
   return md;
@@ -337,7 +338,7 @@ std::string ControllerSection(const SweptKey& swept, const std::string& name,
 // Why the prediction missed, said only as far as this study's own rows show it: which quantity
 // is off, and what the contact law of the rows that disagree is.
 std::string DisagreementExplanation(const StudyResult& result) {
-  int both = 0, amplitude_close = 0, frequency_off = 0;
+  int both = 0, first_harmonic_close = 0, frequency_off = 0;
   bool dead_zone = false, teeth = false, elastic = false;
   std::vector<double> restitutions;
   for (const StudyRow& row : result.rows) {
@@ -354,23 +355,25 @@ std::string DisagreementExplanation(const StudyResult& result) {
     }
     if (!d.simulated || !d.predicted) continue;
     ++both;
-    amplitude_close += std::abs(d.amplitude_error) <= kRelativeAgreement;
+    first_harmonic_close += std::abs(d.first_harmonic_error) <= kRelativeAgreement;
     frequency_off += std::abs(d.frequency_error) > kRelativeAgreement;
   }
   // Tooth contact is rigid too: stiff, impulsive, the restitution its only loss.
   const bool rigid = dead_zone || teeth;
   if (!rigid && !elastic) return "";
   std::string md = "Where they disagree: ";
-  if (both > 0 && amplitude_close == both && frequency_off == both) {
+  if (both > 0 && first_harmonic_close == both && frequency_off == both) {
     md += fmt::format(
-        "at all {} values where both have a cycle the amplitude is within {:.0f} % and the "
+        "at all {} values where both have a cycle the first harmonic is within {:.0f} % and the "
         "frequency is not. ",
         both, 100 * kRelativeAgreement);
   } else if (both > 0) {
     md += fmt::format(
-        "of the {} values where both have a cycle, {} have the amplitude within {:.0f} % and {} "
+        "of the {} values where both have a cycle, {} have the first harmonic within {:.0f} % and "
+        "{} "
         "the frequency more than {:.0f} % off. ",
-        both, amplitude_close, 100 * kRelativeAgreement, frequency_off, 100 * kRelativeAgreement);
+        both, first_harmonic_close, 100 * kRelativeAgreement, frequency_off,
+        100 * kRelativeAgreement);
   }
   if (rigid) {
     std::string es;
@@ -418,8 +421,9 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
       ". Every point runs twice: as the scene is, and with a load kick at t = {} s "
       "(an angular impulse on the load side, {} to {} deg/s with a random sign, seed {}), because "
       "a hunting cycle can coexist with a rest state. Limit cycles are looked for in the last {} s "
-      "of each run (half peak-to-peak at least {:g} deg, regular periods, not decaying); the "
-      "amplitudes below are the first harmonic of the load angle.\n\n",
+      "of each run (half the peak-to-peak at least {:g} deg, regular periods, not decaying); the "
+      "tables give each cycle's first harmonic (of the load angle), summary.csv also its peak to "
+      "peak.\n\n",
       kick_time_s, 0.5 * o.kick_deg_s, o.kick_deg_s, o.seed, o.window_s, kRestAmplitude_deg);
   if (!result.rows.empty()) {
     md += fmt::format("Describing function: {}.\n\n", result.rows.back().prediction.note);
@@ -428,7 +432,7 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
     md +=
         "![settling time](plots/settling_time.png)\n![overshoot](plots/overshoot.png)\n"
         "![steady-state error](plots/steady_state_error.png)\n"
-        "![limit cycle amplitude](plots/limit_cycle_amplitude.png)\n"
+        "![limit cycle first harmonic](plots/limit_cycle_first_harmonic.png)\n"
         "![limit cycle frequency](plots/limit_cycle_frequency.png)\n";
     for (const std::string& name : g.names) {
       md += fmt::format("![step responses of {0}](plots/step_{0}.png)\n", name);
@@ -462,10 +466,10 @@ DfComparison CompareWithPrediction(const StudyRow& row) {
   }
   if (c.simulated && c.predicted) {
     c.frequency_error = (c.df_frequency_Hz - c.sim_frequency_Hz) / c.sim_frequency_Hz;
-    c.amplitude_error =
+    c.first_harmonic_error =
         (c.df_first_harmonic_deg - c.sim_first_harmonic_deg) / c.sim_first_harmonic_deg;
     c.agrees = std::abs(c.frequency_error) <= kRelativeAgreement &&
-               std::abs(c.amplitude_error) <= kRelativeAgreement;
+               std::abs(c.first_harmonic_error) <= kRelativeAgreement;
   } else {
     c.agrees = c.simulated == c.predicted;
   }

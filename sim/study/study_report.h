@@ -16,8 +16,8 @@ struct DfComparison {
   bool simulated = false, predicted = false;
   double sim_frequency_Hz = 0.0, sim_first_harmonic_deg = 0.0;
   double df_frequency_Hz = 0.0, df_first_harmonic_deg = 0.0;
-  double frequency_error = 0.0, amplitude_error = 0.0;  // (DF - sim) / sim
-  bool agrees = false;                                  // both none, or both within 20 %
+  double frequency_error = 0.0, first_harmonic_error = 0.0;  // (DF - sim) / sim
+  bool agrees = false;                                       // both none, or both within 20 %
 };
 DfComparison CompareWithPrediction(const StudyRow& row);
 

@@ -1,6 +1,6 @@
-# gearsim study backlash: Step response of servo_feedforward for several plays. Edit and rerun with `gnuplot step_servo_feedforward.gp`.
+# gearsim study backlash: Step response of servo_feedforward for several values of play. Edit and rerun with `gnuplot step_servo_feedforward.gp`.
 set datafile missing '?'
-set title 'Step response of servo_feedforward for several plays'
+set title 'Step response of servo_feedforward for several values of play'
 set xlabel 'time after the step (s)'
 set ylabel 'load angle (deg)'
 set grid

@@ -72,7 +72,7 @@ TEST(TeethCrossValidationTest, KickedHuntingCycleAgreesWithTheDeadZone) {
   }
   ASSERT_TRUE(cycle[0].found) << cycle[0].verdict;
   ASSERT_TRUE(cycle[1].found) << cycle[1].verdict;
-  EXPECT_NEAR(cycle[0].amplitude / cycle[1].amplitude, 1.0, 0.01);
+  EXPECT_NEAR(cycle[0].peak_to_peak / cycle[1].peak_to_peak, 1.0, 0.01);
   EXPECT_NEAR(cycle[0].period_s / cycle[1].period_s, 1.0, 0.01);
   EXPECT_GT(cycle[1].cycles, 20);
 }

@@ -36,8 +36,8 @@ TEST(LimitCycleTest, FindsASineInNoise) {
   ASSERT_TRUE(c.found) << c.verdict;
   EXPECT_NEAR(c.period_s, 1.0 / f, 0.005 / f);
   EXPECT_NEAR(c.first_harmonic, a, 0.02 * a);
-  EXPECT_GT(c.amplitude, a);  // the peaks carry the noise too
-  EXPECT_LT(c.amplitude, 1.5 * a);
+  EXPECT_GT(c.peak_to_peak, 2 * a);  // the peaks carry the noise too
+  EXPECT_LT(c.peak_to_peak, 3 * a);
   EXPECT_NEAR(c.mean, 0.87, 1e-3);
   EXPECT_GE(c.cycles, 9);
 }

@@ -46,8 +46,9 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
                            "Describing function", "![settling time](plots/settling_time.png)"}) {
     EXPECT_NE(report.find(part), std::string::npos) << part;
   }
-  for (const char* plot : {"settling_time", "overshoot", "steady_state_error",
-                           "limit_cycle_amplitude", "limit_cycle_frequency", "step_servo_pid"}) {
+  for (const char* plot :
+       {"settling_time", "overshoot", "steady_state_error", "limit_cycle_first_harmonic",
+        "limit_cycle_frequency", "step_servo_pid"}) {
     EXPECT_TRUE(fs::exists(out / "plots" / (std::string(plot) + ".gp"))) << plot;
     EXPECT_EQ(testing::ReadFile(out / "plots" / (std::string(plot) + ".png")).substr(1, 3), "PNG")
         << plot;
@@ -55,8 +56,13 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
               std::string::npos)
         << plot;
   }
-  // The integral controller hunts at 1 deg of play; the table shows the cycle and the DF.
+  // The integral controller hunts at 1 deg of play; the table shows the cycle and the DF. Each
+  // column names its quantity: peak to peak and first harmonic are different numbers.
   EXPECT_NE(summary.find("servo_integral,1,ok,,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(",cycle,cycle_pp_deg,cycle_first_harmonic_deg,cycle_period_s,"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(report.find("cycle as run (first harmonic @ f)"), std::string::npos) << report;
   const auto results = fs::directory_iterator(out / "runs" / "servo_pid" / "runs");
   const fs::path one = results->path();
   const auto written = fs::last_write_time(one);
@@ -78,9 +84,10 @@ TEST(StudyTest, ExportsTheWorstCaseVideo) {
   const std::string video = testing::ReadFile(out / "worst.mp4");
   ASSERT_GT(video.size(), 1000u);
   EXPECT_EQ(video.substr(4, 4), "ftyp");
-  EXPECT_NE(
-      testing::ReadFile(out / "report.md").find("Worst case: servo_integral at 1 deg of play"),
-      std::string::npos);
+  const std::string report = testing::ReadFile(out / "report.md");
+  EXPECT_NE(report.find("Worst case: servo_integral at 1 deg of play"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find(" deg peak to peak."), std::string::npos) << report;
 }
 
 // Every conclusion of a report comes from its own sweep: with elastic impacts (e = 0.5) the report
