@@ -30,6 +30,39 @@ void PidParams::Validate() const {
   }
 }
 
+void PidParams::Validate(double period_s) const {
+  Validate();
+  if (kd == 0.0) return;
+  if (derivative == DifferenceRule::kForwardEuler && !(derivative_filter_s > 0.5 * period_s)) {
+    throw std::invalid_argument(fmt::format(
+        "derivative_discretization: forward_euler needs derivative_filter_s > T / 2 = {:g} s (its "
+        "pole 1 - T / tau_L inside the unit circle), got {:g} s",
+        0.5 * period_s, derivative_filter_s));
+  }
+  if (derivative == DifferenceRule::kTustin && !(derivative_filter_s > 0.0)) {
+    throw std::invalid_argument(
+        "derivative_discretization: tustin needs derivative_filter_s > 0 (without a filter its "
+        "pole is -1: the D term would ring at the Nyquist frequency)");
+  }
+}
+
+DerivativeRecursion DerivativeRecursionOf(const PidParams& p, double period_s) {
+  const double tau = p.derivative_filter_s, t = period_s;
+  switch (p.derivative) {
+    case DifferenceRule::kForwardEuler:
+      return {1.0 - t / tau, p.kd / tau};
+    case DifferenceRule::kTustin:
+      return {(2.0 * tau - t) / (2.0 * tau + t), 2.0 * p.kd / (2.0 * tau + t)};
+    case DifferenceRule::kBackwardEuler:
+      break;
+  }
+  return {tau / (tau + t), p.kd / (tau + t)};
+}
+
+double IntegratorFeedthrough(DifferenceRule rule) {
+  return rule == DifferenceRule::kBackwardEuler ? 1.0 : rule == DifferenceRule::kTustin ? 0.5 : 0.0;
+}
+
 Pid::Pid(const PidParams& params) : params_(params) { params_.Validate(); }
 
 void Pid::Update(double /*time_s*/, double dt_s, std::span<const double> reference,
@@ -39,15 +72,23 @@ void Pid::Update(double /*time_s*/, double dt_s, std::span<const double> referen
     previous_error_ = error;
     has_previous_error_ = true;
   }
-  const double tau = params_.derivative_filter_s;
-  derivative_ = (tau * derivative_ + params_.kd * (error - previous_error_)) / (tau + dt_s);
+  if (params_.derivative == DifferenceRule::kBackwardEuler) {  // as the recursion, one rounding
+    const double tau = params_.derivative_filter_s;
+    derivative_ = (tau * derivative_ + params_.kd * (error - previous_error_)) / (tau + dt_s);
+  } else {
+    const DerivativeRecursion d = DerivativeRecursionOf(params_, dt_s);
+    derivative_ = d.a * derivative_ + d.c * (error - previous_error_);
+  }
   previous_error_ = error;
 
-  unsaturated_ = params_.kp * error + integral_ + derivative_;
-  saturated_ = std::clamp(unsaturated_, params_.command_min, params_.command_max);
-  command[0] = saturated_;
-
-  const double excess = unsaturated_ - saturated_;
+  // The command with the integrator's input v = e; with feedthrough g > 0 it judges the excess.
+  const double step = dt_s * params_.ki;
+  const double feedthrough = IntegratorFeedthrough(params_.integrator) * step;
+  unsaturated_ = feedthrough == 0.0
+                     ? params_.kp * error + integral_ + derivative_
+                     : params_.kp * error + integral_ + feedthrough * error + derivative_;
+  const double excess =
+      unsaturated_ - std::clamp(unsaturated_, params_.command_min, params_.command_max);
   double integrator_input = error;
   switch (params_.anti_windup) {
     case AntiWindup::kNone:
@@ -60,7 +101,12 @@ void Pid::Update(double /*time_s*/, double dt_s, std::span<const double> referen
       if (excess * error > 0.0) integrator_input = 0.0;
       break;
   }
-  integral_ += dt_s * params_.ki * integrator_input;
+  if (feedthrough != 0.0) {
+    unsaturated_ = params_.kp * error + integral_ + feedthrough * integrator_input + derivative_;
+  }
+  saturated_ = std::clamp(unsaturated_, params_.command_min, params_.command_max);
+  command[0] = saturated_;
+  integral_ += step * integrator_input;
 }
 
 void Pid::Reset() {
@@ -86,10 +132,10 @@ TransferFunction PidTransferFunction(const PidParams& p) {
 }
 
 StateSpace DiscretePidModel(const PidParams& params, double period_s) {
-  // d_k = a d_{k-1} + c (e_k - e_{k-1}), a = tau / (tau + T), c = kd / (tau + T);
-  // u_k = kp e_k + I_k + d_k;  I_{k+1} = I_k + T ki e_k.
-  const double tau = params.derivative_filter_s;
-  const double a = tau / (tau + period_s), c = params.kd / (tau + period_s);
+  // d_k = a d_{k-1} + c (e_k - e_{k-1});  u_k = kp e_k + S_k + g T ki e_k + d_k;
+  // S_{k+1} = S_k + T ki e_k.
+  const auto [a, c] = DerivativeRecursionOf(params, period_s);
+  const double feedthrough = IntegratorFeedthrough(params.integrator) * period_s * params.ki;
   StateSpace m;
   m.a = Eigen::MatrixXd(3, 3);
   m.a << 1.0, 0.0, 0.0, 0.0, a, -c, 0.0, 0.0, 0.0;
@@ -97,7 +143,7 @@ StateSpace DiscretePidModel(const PidParams& params, double period_s) {
   m.b << period_s * params.ki, c, 1.0;
   m.c = Eigen::MatrixXd(1, 3);
   m.c << 1.0, a, -c;
-  m.d = Eigen::MatrixXd::Constant(1, 1, params.kp + c);
+  m.d = Eigen::MatrixXd::Constant(1, 1, params.kp + c + feedthrough);
   return m;
 }
 

@@ -177,6 +177,19 @@ void ReadStateFeedback(YamlMap& map, bool integral, const controllers::StateSpac
 
 }  // namespace
 
+namespace {
+
+// The PID's difference rules by their scenario names (the record writes them back).
+const std::vector<std::string> kDifferenceRules = {"forward_euler", "backward_euler", "tustin"};
+
+controllers::DifferenceRule DifferenceRuleOf(const std::string& name) {
+  return name == "forward_euler"    ? controllers::DifferenceRule::kForwardEuler
+         : name == "backward_euler" ? controllers::DifferenceRule::kBackwardEuler
+                                    : controllers::DifferenceRule::kTustin;
+}
+
+}  // namespace
+
 ControllerConfig ReadController(YamlMap map, double command_min, double command_max,
                                 const controllers::StateSpace& design_model,
                                 double control_period_s) {
@@ -198,9 +211,13 @@ ControllerConfig ReadController(YamlMap map, double command_min, double command_
                                       : controllers::AntiWindup::kBackCalculation;
     pid.back_calculation_gain =
         map.Number("back_calculation_gain", 0.0, Closed(0.0, kMaxControllerGain));
+    pid.integrator = DifferenceRuleOf(
+        map.Choice("integrator_discretization", kDifferenceRules, "forward_euler"));
+    pid.derivative = DifferenceRuleOf(
+        map.Choice("derivative_discretization", kDifferenceRules, "backward_euler"));
     pid.command_min = command_min;
     pid.command_max = command_max;
-    ValidateAt(map, [&] { pid.Validate(); });
+    ValidateAt(map, [&] { pid.Validate(control_period_s); });
     map.Finish();
     return c;
   }

@@ -104,8 +104,13 @@ TEST(BatchTest, AKilledBatchRerunGivesTheUninterruptedSummary) {
   ASSERT_EQ(RunBatch(LoadSweep(sweep_file.string()), Options(whole, 2)).total, 12u);
   const std::string batch = fmt::format("{} batch {} -j 2 --out {} > /dev/null 2>&1", GEARSIM_CLI,
                                         sweep_file.string(), killed.string());
-  // 12 runs of 5 s take well over a second on 2 cores; the kill lands part-way.
-  std::system(fmt::format("timeout -s KILL 0.6 {}", batch).c_str());
+  // The kill lands part-way: as soon as the first result file is written (12 runs of 5 s take
+  // well over a second on 2 cores), whatever the machine's load; a fixed delay was not enough.
+  std::system(fmt::format("{} & parent=$!; "
+                          "until ls {}/runs/*.json > /dev/null 2>&1 || ! kill -0 $parent; do "
+                          "sleep 0.01; done; kill -KILL $parent; wait $parent",
+                          batch, killed.string())
+                  .c_str());
   EXPECT_FALSE(fs::exists(killed / "summary.csv"));
   EXPECT_LT(std::distance(fs::directory_iterator(killed / "runs"), fs::directory_iterator()), 12);
   // Orphaned workers finish the run in flight (writing its result file, atomically) and exit on
