@@ -1,25 +1,16 @@
 find_package(benchmark REQUIRED)
-add_executable(servo_bench servo_bench.cc)
-gearsim_target_defaults(servo_bench)
-target_compile_definitions(servo_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(servo_bench PRIVATE gearsim_run gearsim_scenario benchmark::benchmark)
 
-add_executable(render_bench render_bench.cc)
-gearsim_target_defaults(render_bench)
-target_compile_definitions(render_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(render_bench PRIVATE gearsim_run gearsim_render benchmark::benchmark)
+# One Google Benchmark program: bench/NAME.cc linked to the given gearsim libraries; it finds the
+# shipped scenes through GEARSIM_SOURCE_DIR.
+function(gearsim_add_bench name)
+  add_executable(${name} ${name}.cc)
+  gearsim_target_defaults(${name})
+  target_compile_definitions(${name} PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark)
+endfunction()
 
-add_executable(batch_bench batch_bench.cc)
-gearsim_target_defaults(batch_bench)
-target_compile_definitions(batch_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(batch_bench PRIVATE gearsim_batch gearsim_run benchmark::benchmark)
-
-add_executable(tooth_contact_bench tooth_contact_bench.cc)
-gearsim_target_defaults(tooth_contact_bench)
-target_compile_definitions(tooth_contact_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(tooth_contact_bench PRIVATE gearsim_run gearsim_scenario benchmark::benchmark)
-
-add_executable(tooth_bodies_bench tooth_bodies_bench.cc)
-gearsim_target_defaults(tooth_bodies_bench)
-target_compile_definitions(tooth_bodies_bench PRIVATE GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(tooth_bodies_bench PRIVATE gearsim_models gearsim_scenario benchmark::benchmark)
+gearsim_add_bench(servo_bench gearsim_run gearsim_scenario)
+gearsim_add_bench(render_bench gearsim_run gearsim_render)
+gearsim_add_bench(batch_bench gearsim_batch gearsim_run)
+gearsim_add_bench(tooth_contact_bench gearsim_run gearsim_scenario)
+gearsim_add_bench(tooth_bodies_bench gearsim_models gearsim_scenario)
