@@ -45,6 +45,10 @@ controller:
   ki: 127.35525129458557
   kd: 0.23185726967737746
   derivative_filter_s: 1.0e-3
+  # The lab ran this PID from Simulink's Discrete PID block, whose default difference rule is
+  # forward Euler for both the filter and the integrator (docs/model.md, section 3).
+  derivative_discretization: forward_euler
+  integrator_discretization: forward_euler
   anti_windup: back_calculation
   back_calculation_gain: 0.18695360864586552
 metrics:

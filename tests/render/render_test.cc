@@ -86,8 +86,11 @@ RenderOptions Small() {
 
 TEST(RenderTest, ServoGolden) {
   ExpectLikeGolden(
+      // The picture this golden was drawn from: the PID's D term by backward Euler (the scene's
+      // rule before it took the lab's forward Euler); the golden guards the drawing, not the loop.
       DrawAtEnd(Scene("servo_pid_backlash.yaml",
-                      {"simulation.duration_s=1.1", "metrics.steady_state_window_s=0.1"}),
+                      {"simulation.duration_s=1.1", "metrics.steady_state_window_s=0.1",
+                       "controller.derivative_discretization=backward_euler"}),
                 Small(), CameraPreset::kIso),
       "servo_pid_backlash_1.1s");
 }

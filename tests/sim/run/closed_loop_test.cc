@@ -21,9 +21,10 @@ using testing::LoadScene;
 //
 // Plant ZOH at Ts = 1 ms, in closed form for A = [[0, 1], [0, a]]:
 //   Phi = [[1, (e^(aT) - 1)/a], [0, e^(aT)]],  Gamma = b [(e^(aT) - 1 - aT)/a^2, (e^(aT) - 1)/a].
-// PID as documented in controllers/pid.h (written out again here, not called):
-//   d_k = (tau d_{k-1} + kd (e_k - e_{k-1})) / (tau + Ts),  u_k = kp e_k + x_k + d_k,
-//   x_{k+1} = x_k + Ts ki e_k.
+// PID as the scene runs it, forward Euler for both parts, in the filter-state form of Simulink's
+// Discrete PID block (not pid.h's recursion, so the two are checked against each other):
+//   D_k = kd (e_k - f_k) / tau,  f_{k+1} = f_k + Ts (e_k - f_k) / tau  (f_0 = e_0),
+//   u_k = kp e_k + x_k + D_k,  x_{k+1} = x_k + Ts ki e_k.
 // Bullet integrates each period with symplectic Euler substeps, first order in dt: its angle
 // leads the exact solution by about dt/2 of travel. Returns the worst angle and command errors.
 struct LoopError {
@@ -47,15 +48,14 @@ LoopError CompareWithSampledDataLoop(const std::string& physics_step) {
   const double phi01 = (ea - 1.0) / a, phi11 = ea;
   const double gamma0 = b * (ea - 1.0 - a * ts) / (a * a), gamma1 = b * (ea - 1.0) / a;
   const auto& pid = config.controller.pid;
-  double theta = 0.0, w = 0.0, integral = 0.0, derivative = 0.0, previous_error = 0.0;
+  double theta = 0.0, w = 0.0, integral = 0.0, filter = 0.0;
   double largest_command = 0.0;
   LoopError error;
   for (std::size_t k = 0; k < y.size(); ++k) {
     const double e = config.reference.At(k * ts) - theta;
-    if (k == 0) previous_error = e;
-    derivative = (pid.derivative_filter_s * derivative + pid.kd * (e - previous_error)) /
-                 (pid.derivative_filter_s + ts);
-    previous_error = e;
+    if (k == 0) filter = e;
+    const double derivative = pid.kd * (e - filter) / pid.derivative_filter_s;
+    filter += ts * (e - filter) / pid.derivative_filter_s;
     const double command = pid.kp * e + integral + derivative;
     integral += ts * pid.ki * e;
     error.angle_rad = std::max(error.angle_rad, std::abs(y[k] - theta));
@@ -69,16 +69,16 @@ LoopError CompareWithSampledDataLoop(const std::string& physics_step) {
   return error;
 }
 
-// At dt = 1e-4 the worst angle error is 7.2e-5 rad on a 1 deg (1.75e-2 rad) step, 0.4 %, and it
+// At dt = 1e-4 the worst angle error is 8.1e-5 rad on a 1 deg (1.75e-2 rad) step, 0.5 %, and it
 // halves with dt (first order): the Bullet loop converges to the sampled-data linear loop.
 TEST(ClosedLoopTest, MatchesTheSampledDataLinearLoop) {
   const LoopError coarse = CompareWithSampledDataLoop("1.0e-4");
   const LoopError fine = CompareWithSampledDataLoop("5.0e-5");
-  constexpr double kAngleTol_rad = 1.5e-4;  // 2x the observed 7.2e-5 (a first-order residual)
+  constexpr double kAngleTol_rad = 1.5e-4;  // about 2x the observed 8.1e-5 (a first-order residual)
   EXPECT_LT(coarse.angle_rad, kAngleTol_rad);
   EXPECT_NEAR(fine.angle_rad / coarse.angle_rad, 0.5, 0.05);
-  // The command sees the angle through kp + kd / (tau + Ts) = 131 V/rad.
-  EXPECT_LT(coarse.command_V, 131.0 * kAngleTol_rad);
+  // The command sees the angle through kp + kd / tau = 246 V/rad.
+  EXPECT_LT(coarse.command_V, 246.0 * kAngleTol_rad);
   EXPECT_NEAR(fine.command_V / coarse.command_V, 0.5, 0.05);
 }
 

@@ -35,6 +35,7 @@ TEST(ScenarioRecordTest, ARecordLoadsBackToTheSameRecord) {
         "plant.inertia_mode=per_wheel", "plant.gears.load.inertia_kg_m2=3e-5",
         "plant.load_kick={time_s: 1.2, speed_deg_s: 30}", "plant.sensor.adc_bits=10",
         "plant.sensor.noise_std_V=0.001", "controller.derivative_filter_s=0",
+        "controller.derivative_discretization=backward_euler",
         "reference={type: steps, steps: [{time_s: 0.5, value_deg: 10}, {time_s: 1, value_deg: "
         "-5}]}",
         "metrics={settling_band_deg: 0.5, specs: {settling_time_s: 1, steady_state_error_deg: "
