@@ -228,6 +228,7 @@ Analysis AnalyzeScenario(const ScenarioConfig& config) {
   }
   if (config.plant == PlantKind::kServo && config.servo.train.motor_load.backlash_rad > 0.0) {
     a.backlash = PredictBacklashCycle(config);
+    a.hunting = PredictHuntingCycles(config);
   }
   return a;
 }

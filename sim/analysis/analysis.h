@@ -14,6 +14,7 @@
 #include "controllers/transfer_function.h"
 #include "models/maglev_ball.h"
 #include "sim/analysis/backlash_prediction.h"
+#include "sim/analysis/hunting_cycles.h"
 #include "sim/analysis/linear_specs.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/analysis/numeric_linearization.h"
@@ -119,6 +120,7 @@ struct Analysis {
   LinearSpecVerdict specs;
   std::optional<StateFeedbackAnalysis> state_feedback;
   std::optional<BacklashPrediction> backlash;  // servo scenes with motor-load play
+  std::optional<HuntingPrediction> hunting;    // the same scenes: the exact map
 };
 
 /// Plant (state space and transfer function), open-loop poles, reachability and observability

@@ -184,6 +184,13 @@ nlohmann::json ToJson(const Analysis& a) {
   j["specs"] = SpecVerdict(a.specs, a.units);
   if (a.state_feedback) j["state_feedback"] = StateFeedback(*a.state_feedback);
   if (a.backlash) j["backlash_limit_cycle"] = ToJson(*a.backlash);
+  if (a.hunting) {
+    const nlohmann::json h = ToJson(*a.hunting);
+    j["hunting_cycles"] = h["hunting_cycles"];
+    j["hunting_map"] = {{"available", h["available"]},
+                        {"formulation", h["formulation"]},
+                        {"kick_scan", h["kick_scan"]}};
+  }
   return j;
 }
 

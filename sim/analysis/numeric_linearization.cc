@@ -67,6 +67,10 @@ NumericLinearization Servo(const ScenarioConfig& config) {
   params.disturbance = {};
   params.sensor.noise_std_V = 0.0;
   params.load_kick = {};
+  // The rigid chain is measured with every play closed: plastic flanks close it in the warm-up
+  // (bouncing ones, e > 0, could still rattle at its end), and in contact e plays no part.
+  for (Mesh mesh : {Mesh::kGearhead, Mesh::kMotorLoad, Mesh::kLoadSensor})
+    params.train.mesh(mesh).restitution = 0.0;
   constexpr double kBias_V = 1.0, kWarmUp_s = 0.03;
   const auto ratios = models::RatiosToLoad(params.train);
   const TimeConfig& time = config.time;
@@ -95,7 +99,8 @@ NumericLinearization Servo(const ScenarioConfig& config) {
   NumericLinearization m =
       Differentiate(make, Eigen::Vector2d(1e-3, 1e-2), kBias_V, 0.05, warm_steps, time, engaged);
   m.operating_point = fmt::format(
-      "after {} s at +{} V from rest (every play closed on its driving flank), perturbed by "
+      "after {} s at +{} V from rest (every play closed on its driving flank, plastic), perturbed "
+      "by "
       "1e-3 rad, 1e-2 rad/s along the rigid chain and +-0.05 V",
       kWarmUp_s, kBias_V);
   return m;

@@ -7,12 +7,12 @@
 #include <sstream>
 
 #include "sim/analysis/backlash_prediction.h"
+#include "sim/analysis/limit_cycle.h"
 #include "sim/batch/batch.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
-#include "sim/study/limit_cycle.h"
 #include "sim/study/study_report.h"
 
 namespace gearsim::sim {
@@ -284,6 +284,10 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
       row.play_deg =
           o.quantity == StudyQuantity::kPlay ? row.value : RadToDeg(row.mesh.backlash_rad);
       row.prediction = PredictBacklashCycle(config);
+      HuntingSearch search;
+      search.kicks_rad_s = DefaultKicks_rad_s();
+      search.kicks_rad_s.insert(search.kicks_rad_s.begin(), DegToRad(row.kick_deg_s));
+      row.hunting = PredictHuntingCycles(config, search);
       result.rows.push_back(row);
     }
   }

@@ -14,7 +14,8 @@
 
 #include "models/gear_train.h"
 #include "sim/analysis/backlash_prediction.h"
-#include "sim/study/limit_cycle.h"
+#include "sim/analysis/hunting_cycles.h"
+#include "sim/analysis/limit_cycle.h"
 
 namespace gearsim::sim {
 
@@ -87,6 +88,11 @@ struct StudyRow {
   StudyRun nominal, perturbed;
   double kick_deg_s = 0.0;
   BacklashPrediction prediction;
+  /// The exact map's kick scan from rest; its first kick is the study's own (kick_deg_s).
+  HuntingPrediction hunting;
+
+  /// The run the predictions are judged against: the kicked one if it hunts, else the other.
+  const StudyRun& judged() const { return perturbed.hunts() ? perturbed : nominal; }
 };
 
 /// The batch result file's JSON and back, the edge of the typed study rows.

@@ -10,8 +10,29 @@
 
 #include "sim/core/files.h"
 #include "sim/core/units.h"
+#include "sim/study/map_comparison.h"
 
 namespace gearsim::sim {
+
+std::string GnuplotScript(const std::string& name, const std::string& title,
+                          const std::string& xlabel, const std::string& ylabel,
+                          const std::string& plot, const std::string& axes, bool log_y) {
+  return fmt::format(
+      "# gearsim study backlash: {title}. Edit and rerun with `gnuplot {name}.gp`.\n"
+      "set datafile missing '?'\n"
+      "set title '{title}'\nset xlabel '{xlabel}'\nset ylabel '{ylabel}'\n"
+      "set grid\nset key outside right top\n{axes}{log}"
+      "set terminal pngcairo noenhanced size 960,560 font 'DejaVu Sans,10'\nset output "
+      "'{name}.png'\n"
+      "{plot}\n"
+      "set terminal svg noenhanced size 960,560 dynamic font 'DejaVu Sans,10'\nset output "
+      "'{name}.svg'\n"
+      "replot\n",
+      fmt::arg("name", name), fmt::arg("title", title), fmt::arg("xlabel", xlabel),
+      fmt::arg("ylabel", ylabel), fmt::arg("plot", plot), fmt::arg("axes", axes),
+      fmt::arg("log", log_y ? "set logscale y\n" : ""));
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -83,8 +104,9 @@ std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
       "play_deg,status,reason,settling_time_s,overshoot_pct,steady_state_error_deg,"
       "iae,cycle,cycle_pp_deg,cycle_first_harmonic_deg,cycle_period_s,cycle_frequency_Hz,"
       "kick_deg_s,kicked_status,kicked_cycle,kicked_cycle_pp_deg,"
-      "kicked_cycle_first_harmonic_deg,kicked_cycle_period_s,kicked_cycle_frequency_Hz,"
-      "df_frequency_Hz,df_first_harmonic_deg,df_stable,df_frequency_error,"
+      "kicked_cycle_first_harmonic_deg,kicked_cycle_period_s,kicked_cycle_frequency_Hz," +
+      std::string(kMapCsvHeader) +
+      ",df_frequency_Hz,df_first_harmonic_deg,df_stable,df_frequency_error,"
       "df_first_harmonic_error,df_agrees\n";
   auto cycle_columns = [](const StudyRun& run) {
     if (!run.measured) return std::string(",,,,,");
@@ -102,6 +124,7 @@ std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
     csv += cycle_columns(n);
     csv += fmt::format(",{:.6g},{}", row.kick_deg_s, row.perturbed.status);
     csv += cycle_columns(row.perturbed);
+    csv += MapCsvColumns(row);
     const DfComparison d = CompareWithPrediction(row);
     const PredictedCycle* p = ShownCycle(row.prediction);
     csv += d.predicted ? fmt::format(",{:.6g},{:.6g},{}", d.df_frequency_Hz,
@@ -113,27 +136,6 @@ std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
     csv += fmt::format(",{}\n", d.agrees ? "yes" : "no");
   }
   return csv;
-}
-
-// A gnuplot script: one terminal, then the same plot again as SVG.
-// `axes`: settings before the plot (a second x axis).
-std::string Plot(const std::string& name, const std::string& title, const std::string& xlabel,
-                 const std::string& ylabel, const std::string& plot, const std::string& axes,
-                 bool log_y = false) {
-  return fmt::format(
-      "# gearsim study backlash: {title}. Edit and rerun with `gnuplot {name}.gp`.\n"
-      "set datafile missing '?'\n"
-      "set title '{title}'\nset xlabel '{xlabel}'\nset ylabel '{ylabel}'\n"
-      "set grid\nset key outside right top\n{axes}{log}"
-      "set terminal pngcairo noenhanced size 960,560 font 'DejaVu Sans,10'\nset output "
-      "'{name}.png'\n"
-      "{plot}\n"
-      "set terminal svg noenhanced size 960,560 dynamic font 'DejaVu Sans,10'\nset output "
-      "'{name}.svg'\n"
-      "replot\n",
-      fmt::arg("name", name), fmt::arg("title", title), fmt::arg("xlabel", xlabel),
-      fmt::arg("ylabel", ylabel), fmt::arg("plot", plot), fmt::arg("axes", axes),
-      fmt::arg("log", log_y ? "set logscale y\n" : ""));
 }
 
 // A tolerance sweep's second x axis: the computed play at (at most 8 of) the swept values, when
@@ -210,18 +212,19 @@ std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByCont
   const std::string axes = PlayAxis(swept, g);
   const std::string vs = swept.label.substr(0, swept.label.find(" ("));  // "play", ...
   files["settling_time.gp"] =
-      Plot("settling_time", "Settling time vs " + vs, x, "t_s (s)", settling, axes);
+      GnuplotScript("settling_time", "Settling time vs " + vs, x, "t_s (s)", settling, axes);
   files["overshoot.gp"] =
-      Plot("overshoot", "Overshoot vs " + vs, x, "overshoot (%)", overshoot, axes);
-  files["steady_state_error.gp"] =
-      Plot("steady_state_error", "Steady-state error vs " + vs, x, "|e_ss| (deg)", error, axes);
+      GnuplotScript("overshoot", "Overshoot vs " + vs, x, "overshoot (%)", overshoot, axes);
+  files["steady_state_error.gp"] = GnuplotScript(
+      "steady_state_error", "Steady-state error vs " + vs, x, "|e_ss| (deg)", error, axes);
   files["limit_cycle_first_harmonic.gp"] =
-      Plot("limit_cycle_first_harmonic",
-           "Limit cycle: first harmonic of the load angle (0 = none), simulated and DF", x,
-           "first harmonic (deg)", amplitude, axes);
+      GnuplotScript("limit_cycle_first_harmonic",
+                    "Limit cycle: first harmonic of the load angle (0 = none), simulated and DF", x,
+                    "first harmonic (deg)", amplitude, axes);
   files["limit_cycle_frequency.gp"] =
-      Plot("limit_cycle_frequency", "Limit cycle frequency, simulated and DF", x, "frequency (Hz)",
-           frequency, axes, true);
+      GnuplotScript("limit_cycle_frequency", "Limit cycle frequency, simulated and DF", x,
+                    "frequency (Hz)", frequency, axes, true);
+  AddKickScanPlots(g.names, g.rows, files);
   // Step overlays: a handful of swept values per controller.
   for (const std::string& name : g.names) {
     const auto& rows = g.rows.at(name);
@@ -244,9 +247,9 @@ std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByCont
                           plot.empty() ? "plot " : ", \\\n     ", file, row.value, swept.unit);
     }
     if (plot.empty()) continue;
-    files["step_" + name + ".gp"] =
-        Plot("step_" + name, fmt::format("Step response of {} for several values of {}", name, vs),
-             "time after the step (s)", "load angle (deg)", plot, "");
+    files["step_" + name + ".gp"] = GnuplotScript(
+        "step_" + name, fmt::format("Step response of {} for several values of {}", name, vs),
+        "time after the step (s)", "load angle (deg)", plot, "");
   }
   return files;
 }
@@ -433,7 +436,8 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
         "![settling time](plots/settling_time.png)\n![overshoot](plots/overshoot.png)\n"
         "![steady-state error](plots/steady_state_error.png)\n"
         "![limit cycle first harmonic](plots/limit_cycle_first_harmonic.png)\n"
-        "![limit cycle frequency](plots/limit_cycle_frequency.png)\n";
+        "![limit cycle frequency](plots/limit_cycle_frequency.png)\n"
+        "![kick scan](plots/kick_scan.png)\n";
     for (const std::string& name : g.names) {
       md += fmt::format("![step responses of {0}](plots/step_{0}.png)\n", name);
     }
@@ -442,7 +446,10 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
     md += fmt::format("Plots not drawn: {}. The gnuplot scripts and data are in plots/.\n\n",
                       plot_problem);
   }
-  for (const std::string& name : g.names) md += ControllerSection(swept, name, g.rows.at(name));
+  for (const std::string& name : g.names) {
+    md += ControllerSection(swept, name, g.rows.at(name));
+    md += MapSection(name, g.rows.at(name));
+  }
   md += DisagreementExplanation(result);
   md += fmt::format("Worst case: {}.{}\n", result.worst_case,
                     result.worst_video ? " Video: [worst.mp4](worst.mp4)." : "");
@@ -453,7 +460,7 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
 
 DfComparison CompareWithPrediction(const StudyRow& row) {
   DfComparison c;
-  const StudyRun& run = row.perturbed.hunts() ? row.perturbed : row.nominal;
+  const StudyRun& run = row.judged();
   if (run.hunts()) {
     c.simulated = true;
     c.sim_frequency_Hz = FrequencyOf(run.measured->cycle);

@@ -2,6 +2,8 @@
 // The backlash study's report folder: summary.csv, plots/ (gnuplot scripts, their PNG and SVG),
 // report.md with the tables and the describing function next to the simulation.
 
+#include <string>
+
 #include "sim/study/study.h"
 
 namespace gearsim::sim {
@@ -20,5 +22,11 @@ struct DfComparison {
   bool agrees = false;                                       // both none, or both within 20 %
 };
 DfComparison CompareWithPrediction(const StudyRow& row);
+
+/// A gnuplot script for plots/NAME.{png,svg}: the plot drawn on one terminal, then again as SVG.
+/// `axes`: settings before the plot (a second x axis, log scales).
+std::string GnuplotScript(const std::string& name, const std::string& title,
+                          const std::string& xlabel, const std::string& ylabel,
+                          const std::string& plot, const std::string& axes, bool log_y = false);
 
 }  // namespace gearsim::sim

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/analysis/limit_cycle.h"
 #include "sim/run/run_outputs.h"
 #include "sim/scenario/scenario_loader.h"
-#include "sim/study/limit_cycle.h"
 
 namespace gearsim::sim {
 namespace {

@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
+#include "sim/analysis/limit_cycle.h"
 #include "sim/core/units.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
-#include "sim/study/limit_cycle.h"
 #include "tests/support/scenes.h"
 
 namespace gearsim::sim {

@@ -1,4 +1,4 @@
-#include "sim/study/limit_cycle.h"
+#include "sim/analysis/limit_cycle.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,70 @@
+#pragma once
+// Hunting cycles of the servo loop with play, from the exact one-period map (hunting_map.h):
+// a kick scan from the rest state finds where each load kick ends (at rest or on a cycle); a
+// cycle that locks to the control period is a fixed point of the n-period map, refined by
+// Newton's method with its multipliers (the eigenvalues of the map's Jacobian along the orbit);
+// one that does not lock lies on an invariant curve, and is described by iterating the map
+// (mean period, envelope), not forced to a fixed point. docs/model.md, section 4b.
+
+#include <complex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/scenario/scenario.h"
+
+namespace gearsim::sim {
+
+struct HuntingCycle {
+  bool locked = false;
+  int period_control_steps = 0;  // locked: n; not locked: 0
+  double period_s = 0.0;         // locked: n T; not locked: mean time between upward mean crossings
+  double pp_rad = 0.0;           // the load angle at the control instants (as sampled): max - min
+  double first_harmonic_rad = 0.0;                // amplitude of its component at 1 / period_s
+  double impacts_per_period = 0.0;                // flank arrivals per period (both flanks)
+  std::vector<std::complex<double>> multipliers;  // locked: largest modulus first
+  bool stable = false;                            // all multipliers inside the unit circle
+  bool saturates = false;  // the command reaches its limits on it: the prediction is then not exact
+  bool newton_converged = false;  // locked: the fixed point was refined to rounding
+};
+
+/// Where one load kick from rest ends.
+struct KickOutcome {
+  static constexpr int kRest = -1, kUndecided = -2;
+  double kick_rad_s = 0.0;  // the load's speed change, as plant.load_kick gives it
+  int cycle = kRest;        // index into cycles, kRest, or kUndecided (still changing at the end)
+};
+
+struct HuntingPrediction {
+  bool available = false;
+  std::string note;  // why there is none, or how it was found
+  std::vector<HuntingCycle> cycles;
+  std::vector<KickOutcome> kicks;
+
+  /// The attracting cycle of largest peak-to-peak, or nullptr.
+  const HuntingCycle* largest_attracting() const;
+};
+
+struct HuntingSearch {
+  /// Load kicks from rest, rad/s; empty: +- log-spaced 0.1 .. 1000 deg/s, three per decade.
+  std::vector<double> kicks_rad_s;
+  /// The rest the kicks start from: the gap on this flank (+-1) or centred (0); unset: the flank
+  /// the reference step ends on (+1 for a rise, -1 for a fall: the motor side pushes the load
+  /// there).
+  std::optional<int> rest_flank;
+  double settle_s = 5.0;   // iterated before the outcome is judged
+  double observe_s = 3.0;  // then watched (up to four times, while undecided)
+};
+
+std::vector<double> DefaultKicks_rad_s();
+
+HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config,
+                                       const HuntingSearch& search = {});
+
+/// {available, formulation, hunting_cycles: [{locked, period_s, period_control_steps, pp_deg,
+/// first_harmonic_deg, impacts_per_period, multipliers: [[re, im]...], stable, saturates}],
+/// kick_scan: [{kick_deg_s, ends}]}.
+nlohmann::json ToJson(const HuntingPrediction& prediction);
+
+}  // namespace gearsim::sim
