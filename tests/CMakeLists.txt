@@ -21,6 +21,7 @@ gearsim_add_test(sim_test
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
           sim/analysis/design_test.cc
           sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
+          sim/analysis/hunting_cycles_test.cc
           sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
           sim/analysis/limit_cycle_test.cc sim/study/study_test.cc
           sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/hostile/hostile_corpus_test.cc

@@ -178,6 +178,7 @@ HuntingCycle LockedCycle(const HuntingMap& map, const Orbit& window, int n) {
   HuntingCycle c;
   c.locked = true;
   c.newton_converged = f.converged;
+  c.state = f.state;
   c.period_control_steps = n;
   c.period_s = n * map.period_s();
   std::vector<double> y;
@@ -217,6 +218,7 @@ HuntingCycle UnlockedCycle(const HuntingMap& map, const Orbit& window) {
     c.impacts_per_period = impacts * measured.period_s / (t.back() + map.period_s());
   c.saturates = window.saturated;
   c.stable = true;  // reached by iterating the map: it attracts
+  c.state = window.states.back();
   return c;
 }
 

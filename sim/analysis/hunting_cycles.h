@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/analysis/hunting_map.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -25,8 +26,11 @@ struct HuntingCycle {
   double impacts_per_period = 0.0;                // flank arrivals per period (both flanks)
   std::vector<std::complex<double>> multipliers;  // locked: largest modulus first
   bool stable = false;                            // all multipliers inside the unit circle
-  bool saturates = false;  // the command reaches its limits on it: the prediction is then not exact
+  /// The command reaches its limits on it: exact for a PID (the map runs its anti-windup), not
+  /// for state feedback (whose anti-windup the map does not model).
+  bool saturates = false;
   bool newton_converged = false;  // locked: the fixed point was refined to rounding
+  LoopState state;  // a state on it at a control instant (locked: the refined fixed point)
 };
 
 /// Where one load kick from rest ends.

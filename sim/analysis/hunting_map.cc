@@ -118,6 +118,9 @@ HuntingMap::HuntingMap(const ScenarioConfig& config) {
   const ControllerConfig& c = config.controller;
   controllers::StateSpace k;
   if (c.kind == ControllerConfig::Kind::kPid) {
+    pid_ = c.pid;
+    pid_low_V_ = c.pid.command_min - rest;
+    pid_high_V_ = c.pid.command_max - rest;
     k = controllers::DiscretePidModel(c.pid, period_);
     k.b = -k.b;  // e = r - y, at rest r = 0
     k.d = -k.d;
@@ -144,6 +147,7 @@ LoopState HuntingMap::Step(const LoopState& state, PeriodEvents* events) const {
   double u = (cc_ * state.controller)(0) + dc_(0, 0) * y;
   LoopState next;
   next.controller = ac_ * state.controller + bc_.col(0) * y;
+  if (pid_) AntiWindup(state, y, u, next);
   if (u < low_V_ || u > high_V_) {
     ev.saturated = true;
     u = std::clamp(u, low_V_, high_V_);
@@ -167,6 +171,26 @@ LoopState HuntingMap::Step(const LoopState& state, PeriodEvents* events) const {
   next.flank = Propagate(z, flank, period_, ev);
   next.plant = z.head(n);
   return next;
+}
+
+// The PID's anti-windup as controllers/pid.cc runs it, on the linear model's command: the
+// integrator's input v = e - Ka (u - clamp(u)) (back-calculation) or 0 while the error pushes
+// further out (clamp), its feedthrough g T Ki v in the command, then the PID's own clamp.
+void HuntingMap::AntiWindup(const LoopState& state, double y, double& u, LoopState& next) const {
+  const controllers::PidParams& pid = *pid_;
+  const double e = -y;
+  const double excess = u - std::clamp(u, pid_low_V_, pid_high_V_);
+  if (excess == 0.0) return;
+  double input = e;
+  if (pid.anti_windup == controllers::AntiWindup::kBackCalculation) {
+    input -= pid.back_calculation_gain * excess;
+  } else if (pid.anti_windup == controllers::AntiWindup::kClamp && excess * e > 0.0) {
+    input = 0.0;
+  }
+  const double step = period_ * pid.ki;
+  next.controller(0) = state.controller(0) + step * input;  // the integral, state 0 of the model
+  u += controllers::IntegratorFeedthrough(pid.integrator) * step * (input - e);
+  u = std::clamp(u, pid_low_V_, pid_high_V_);
 }
 
 int HuntingMap::Propagate(Eigen::VectorXd& z, int flank, double duration,

@@ -18,8 +18,10 @@
 // limits.
 
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 
+#include "controllers/pid.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -33,8 +35,10 @@ struct LoopState {
 
 /// What one period did.
 struct PeriodEvents {
-  int impacts = 0;         // flank arrivals; a chatter sequence's summed tail counts one
-  bool saturated = false;  // the command was clipped: the controller's linear model then differs
+  int impacts = 0;  // flank arrivals; a chatter sequence's summed tail counts one
+  /// The command was clipped. A PID's anti-windup is run as the controller runs it; a
+  /// state-feedback controller's is not (its linear model then differs from it).
+  bool saturated = false;
 };
 
 /// A chatter sequence is summed when what remains of it, 2 e v / (a (1 - e)) for a bounce at
@@ -75,10 +79,13 @@ class HuntingMap {
                        const Eigen::VectorXd& z, const Eigen::RowVectorXd& w, double level,
                        double h) const;
   int Arrive(Eigen::VectorXd& z, int flank, PeriodEvents& events) const;
+  void AntiWindup(const LoopState& state, double y, double& u, LoopState& next) const;
   bool Holds(const Eigen::VectorXd& z, int flank) const { return flank * torque_.dot(z) >= 0.0; }
 
   double period_ = 0.0, half_play_ = 0.0, restitution_ = 0.0;
   double low_V_ = 0.0, high_V_ = 0.0;  // the command's range, in deviations
+  std::optional<controllers::PidParams> pid_;
+  double pid_low_V_ = 0.0, pid_high_V_ = 0.0;  // the PID's own limits, in deviations
   double substep_ = 0.0;
   Eigen::MatrixXd free_, engaged_;            // augmented generators over z = [x; u]
   Eigen::MatrixXd free_step_, engaged_step_;  // their exponentials over one substep
