@@ -7,6 +7,18 @@
 #include <stdexcept>
 
 namespace gearsim::controllers {
+
+const char* DifferenceRuleName(DifferenceRule rule) {
+  switch (rule) {
+    case DifferenceRule::kForwardEuler:
+      return "forward_euler";
+    case DifferenceRule::kBackwardEuler:
+      return "backward_euler";
+    case DifferenceRule::kTustin:
+      return "tustin";
+  }
+  return "";
+}
 namespace {
 
 void DemandFiniteNonNegative(const char* field, double value) {

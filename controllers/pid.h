@@ -14,6 +14,8 @@ enum class AntiWindup { kNone, kClamp, kBackCalculation };
 /// (z - 1) / T (forward Euler), (z - 1) / (T z) (backward Euler) or (2 / T) (z - 1) / (z + 1)
 /// (Tustin, the trapezoidal rule).
 enum class DifferenceRule { kForwardEuler, kBackwardEuler, kTustin };
+/// The scenario's name of a rule: forward_euler, backward_euler, tustin.
+const char* DifferenceRuleName(DifferenceRule rule);
 
 /// Named fields instead of a positional list of doubles, so values cannot be swapped. The units
 /// are those of the loop: for the servo, error in rad of load angle and command in V.

@@ -121,6 +121,28 @@ std::string AnalysisReport(const Analysis& a) {
                          RadToDeg(c.gap_amplitude_rad), c.stable ? "attracting" : "repelling");
     }
   }
+  if (a.hunting) {
+    out += fmt::format("hunting cycles (exact one-period map): {}\n", a.hunting->note);
+    if (a.hunting->available && a.hunting->cycles.empty())
+      out += "  every kick of the scan ends at rest\n";
+    for (std::size_t i = 0; i < a.hunting->cycles.size(); ++i) {
+      const HuntingCycle& c = a.hunting->cycles[i];
+      int kicks = 0;
+      for (const KickOutcome& k : a.hunting->kicks) kicks += k.cycle == static_cast<int>(i);
+      out += fmt::format(
+          "  {}: period {:.6g} s{}, {:.5g} deg peak to peak (first harmonic {:.4g} deg), {:.3g} "
+          "impacts a period, {}{}; {} of {} kicks end on it\n",
+          i, c.period_s,
+          c.locked ? fmt::format(" ({} control periods)", c.period_control_steps)
+                   : std::string(" (not locked: an invariant curve)"),
+          RadToDeg(c.pp_rad), RadToDeg(c.first_harmonic_rad), c.impacts_per_period,
+          c.stable ? "stable" : "unstable",
+          c.multipliers.empty()
+              ? std::string()
+              : fmt::format(", largest multiplier {:.4g}", std::abs(c.multipliers.front())),
+          kicks, a.hunting->kicks.size());
+    }
+  }
   if (a.cascade) {
     out += fmt::format("cascade closed loop: {}, poles {}\n",
                        a.cascade->closed_loop_stable ? "stable" : "UNSTABLE",

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "controllers/linear_analysis.h"
+#include "controllers/pid.h"
 #include "controllers/pid_design.h"
 #include "controllers/pole_placement.h"
 #include "controllers/state_feedback.h"
@@ -137,6 +138,14 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
   c["derivative_filter_s"] = Exact(tau);
   c["anti_windup"] = "back_calculation";
   c["back_calculation_gain"] = Exact(ka);
+  // The base scene's difference rules, when it runs a PID: the design is its gains, not a
+  // change of how the lab's tool discretizes them.
+  if (base.controller.kind == ControllerConfig::Kind::kPid) {
+    c["derivative_discretization"] =
+        controllers::DifferenceRuleName(base.controller.pid.derivative);
+    c["integrator_discretization"] =
+        controllers::DifferenceRuleName(base.controller.pid.integrator);
+  }
   const double band = r.settling_band_pct > 0.0 ? r.settling_band_pct : 1.0;
   return {t, SceneWith(base, "designed_pid", c, band, r,
                        "# Written by `gearsim design pid`.\n" + Commented(t))};

@@ -19,18 +19,6 @@ YAML::Node List(const std::vector<double>& values) {
   return list;
 }
 
-const char* DifferenceRuleName(controllers::DifferenceRule r) {
-  switch (r) {
-    case controllers::DifferenceRule::kForwardEuler:
-      return "forward_euler";
-    case controllers::DifferenceRule::kBackwardEuler:
-      return "backward_euler";
-    case controllers::DifferenceRule::kTustin:
-      return "tustin";
-  }
-  return "";
-}
-
 const char* AntiWindupName(controllers::AntiWindup a) {
   switch (a) {
     case controllers::AntiWindup::kNone:
@@ -232,8 +220,8 @@ YAML::Node ControllerSection(const ControllerConfig& c) {
       n["derivative_filter_s"] = Number(c.pid.derivative_filter_s);
       n["anti_windup"] = AntiWindupName(c.pid.anti_windup);
       n["back_calculation_gain"] = Number(c.pid.back_calculation_gain);
-      n["integrator_discretization"] = DifferenceRuleName(c.pid.integrator);
-      n["derivative_discretization"] = DifferenceRuleName(c.pid.derivative);
+      n["integrator_discretization"] = controllers::DifferenceRuleName(c.pid.integrator);
+      n["derivative_discretization"] = controllers::DifferenceRuleName(c.pid.derivative);
       return n;
     case ControllerConfig::Kind::kStateFeedback:
       return StateFeedbackSection(c.state_feedback);

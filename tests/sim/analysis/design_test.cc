@@ -37,6 +37,10 @@ TEST(DesignTest, PidWithTheLabChoicesWritesTheLabScene) {
   EXPECT_NEAR(a.kd, b.kd, 1e-13 * b.kd);
   EXPECT_NEAR(a.back_calculation_gain, b.back_calculation_gain, 1e-13);
   EXPECT_EQ(a.derivative_filter_s, b.derivative_filter_s);
+  // The lab's difference rules (forward Euler, Simulink's default) are the base scene's, kept.
+  EXPECT_EQ(a.derivative, b.derivative);
+  EXPECT_EQ(a.integrator, b.integrator);
+  EXPECT_EQ(b.derivative, controllers::DifferenceRule::kForwardEuler);
   // Everything else is the base scene's; the specs are the request's.
   EXPECT_EQ(designed.servo.disturbance.volts, lab.servo.disturbance.volts);
   EXPECT_EQ(*designed.metrics.specs.settling_time_s, 0.3);

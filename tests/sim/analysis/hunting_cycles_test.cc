@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,7 @@ HuntingCycle OnlyCycleOfKick(const ScenarioConfig& config, double kick_deg_s) {
 // dt = 1e-5 s. A locked predicted cycle has the simulated period in control periods; an unlocked
 // one agrees within 0.5 %; the peak to peak (of the sampled load angle) within 1 %. Measured: the
 // plastic cycles lock at 54 periods of 1 ms in both, peak to peak +0.06 %; with e = 0.5 neither
-// locks, period 0.02348 s against 0.02343 s (+0.2 %), peak to peak +0.1 %.
+// locks, period 0.023481 s against 0.023434 s (+0.20 %), peak to peak within 0.04 %.
 class HuntingAgreement : public ::testing::TestWithParam<std::tuple<double, double>> {};
 
 TEST_P(HuntingAgreement, TheExactMapPredictsTheBulletCycle) {
@@ -66,6 +67,11 @@ TEST_P(HuntingAgreement, TheExactMapPredictsTheBulletCycle) {
     EXPECT_NEAR(predicted.period_s / simulated.period_s, 1.0, 0.005);
   }
   EXPECT_NEAR(RadToDeg(predicted.pp_rad) / simulated.peak_to_peak, 1.0, 0.01);
+  // The figures docs/model.md (4b) quotes.
+  std::printf(
+      "play %.1f deg, e = %.1f: map %s period %.7f s, pp %.6f deg; Bullet %.7f s, %.6f deg\n",
+      play_deg, restitution, predicted.locked ? "locked" : "unlocked", predicted.period_s,
+      RadToDeg(predicted.pp_rad), simulated.period_s, simulated.peak_to_peak);
   EXPECT_FALSE(predicted.saturates);
   EXPECT_TRUE(predicted.stable);
   // Each half period the load crosses the play once and meets a flank: two impacts a period.
