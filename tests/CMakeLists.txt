@@ -23,7 +23,7 @@ gearsim_add_test(sim_test
           sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
           sim/analysis/hunting_cycles_test.cc
           sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
-          sim/analysis/limit_cycle_test.cc sim/study/study_test.cc
+          sim/analysis/limit_cycle_test.cc sim/study/study_test.cc sim/study/cycle_maps_test.cc
           sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/hostile/hostile_corpus_test.cc
   DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli)
 if(GEARSIM_BUILD_TESTS)

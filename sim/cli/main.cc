@@ -25,6 +25,7 @@
 #include "sim/run/video_export.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
+#include "sim/study/cycle_map_report.h"
 #include "sim/study/study.h"
 
 namespace {
@@ -213,6 +214,9 @@ struct StudyArguments {
   std::vector<std::string> scenes, controllers, overrides;
   std::string play = "0:2:0.1", centre_error, thinning, mesh = "motor_load";
   std::string out = "out/backlash_study";
+  std::string map_gain_scale, map_restitution;
+  double max_cycle_deg = 0.0;
+  bool max_cycle_given = false;
   double kick_deg_s = 20.0, window_s = 1.5;
   std::uint64_t seed = 1;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -257,12 +261,22 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
         o.out = a.out;
         o.video_worst = a.video_worst;
         o.command_line = command_line;
+        if (!a.map_gain_scale.empty()) {
+          o.map_gain_scales = sim::ParseSweepRange(a.map_gain_scale, "--map-gain-scale", false);
+        }
+        if (!a.map_restitution.empty()) {
+          o.map_restitutions = sim::ParseSweepRange(a.map_restitution, "--map-restitution", false);
+        }
+        if (a.max_cycle_given) o.max_cycle_deg = a.max_cycle_deg;
         const sim::StudyResult r = sim::RunBacklashStudy(o);
         std::cout << fmt::format("{} controllers x {} values of {} x 2 runs\nworst case {}\n",
                                  o.scenes.size(), o.values.size(),
                                  sim::SweptKeyOf(o.quantity, o.mesh).key, r.worst_case);
         std::cout << fmt::format("wrote      {0}/report.md, {0}/summary.csv, {0}/plots/\n", a.out);
         if (r.worst_video) std::cout << fmt::format("wrote      {}\n", r.worst_video->string());
+        for (const sim::ToleranceAnswer& t : r.tolerances) {
+          std::cout << fmt::format("tolerance  {}\n", sim::ToleranceText(o, t));
+        }
         return 0;
       },
       std::cerr);
@@ -540,6 +554,19 @@ int main(int argc, char** argv) {
       ->check(kJobs);
   backlash->add_option("--out", st.out, "Report folder")->capture_default_str()->check(kOutputPath);
   backlash->add_flag("--video-worst", st.video_worst, "Export DIR/worst.mp4 of the worst case");
+  backlash->add_option(
+      "--map-gain-scale", st.map_gain_scale,
+      "Also map the predicted cycle (exact map) over the swept values and these "
+      "controller gain scales, START:STOP:STEP, e.g. 0.5:2:0.1 (plots/map_gain_*)");
+  backlash->add_option(
+      "--map-restitution", st.map_restitution,
+      "Also map it over the swept values and these restitutions of the swept mesh, "
+      "START:STOP:STEP, e.g. 0:0.9:0.1 (plots/map_restitution_*)");
+  CLI::Option* max_cycle =
+      backlash->add_option("--max-cycle-deg", st.max_cycle_deg,
+                           "The tolerance answer: per controller, the largest swept value whose "
+                           "predicted cycle stays below this peak to peak (deg of load angle), by "
+                           "bisection on the exact map, confirmed by a Bullet run (tolerance.csv)");
   backlash->add_option("--set", st.overrides, "Override a key of every scene (repeatable)")
       ->expected(1)
       ->allow_extra_args(false)
@@ -551,6 +578,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : gearsim::cli::kExitConfigError;
   }
+  st.max_cycle_given = max_cycle->count() > 0;
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures);
   if (batch->parsed()) return BatchCommand(b);
   if (merge->parsed()) return MergeCommand(merge_dirs, merge_out);

@@ -108,7 +108,7 @@ std::string MapSection(const std::string& name, const std::vector<const StudyRow
       worst_period = std::max(worst_period, std::abs(m.period_error));
       worst_pp = std::max(worst_pp, std::abs(m.pp_error));
     }
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", row->play_deg, sim,
+    md += fmt::format("| {:.6g} | {} | {} | {} | {} | {} | {} |\n", row->play_deg, sim,
                       Verdict(*row, m.predicted), map, compared ? Percent(m.period_error) : "-",
                       compared ? Percent(m.pp_error) : "-", mu);
   }
@@ -121,7 +121,8 @@ std::string MapSection(const std::string& name, const std::vector<const StudyRow
   const StudyRow& last = *rows.back();
   if (last.hunting.available) {
     md += fmt::format(
-        "Kick scan at {} deg of play (load speed kicks from rest, deg/s; where each ends): {}.\n\n",
+        "Kick scan at {:.6g} deg of play (load speed kicks from rest, deg/s; where each ends): "
+        "{}.\n\n",
         last.play_deg, ScanText(last.hunting));
   }
   return md;

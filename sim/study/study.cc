@@ -36,9 +36,10 @@ double KickOf(const StudyOptions& o, std::size_t controller, std::size_t play) {
   return Unit(Mix(base + 1)) < 0.5 ? -size : size;
 }
 
-// What the study keeps of each run besides its metrics.
-StudyMeasurement Measure(const ScenarioConfig& config, const RunResult& result, double window_s,
-                         const std::string& mesh) {
+}  // namespace
+
+StudyMeasurement MeasureStudyRun(const ScenarioConfig& config, const RunResult& result,
+                                 double window_s, const std::string& mesh) {
   const std::vector<double>& t = result.recorder.times();
   const std::vector<double> y = result.recorder.Column("y_deg");
   const double window_start = config.time.duration_s - window_s;
@@ -53,6 +54,17 @@ StudyMeasurement Measure(const ScenarioConfig& config, const RunResult& result, 
   }
   return m;
 }
+
+std::vector<std::string> OverridesAtValue(const StudyOptions& o, const StudyRow& row,
+                                          double value) {
+  const std::string key = SweptKeyOf(o.quantity, o.mesh).key;
+  std::vector<std::string> overrides = row.overrides;
+  for (std::string& entry : overrides)
+    if (entry.rfind(key + "=", 0) == 0) entry = fmt::format("{}={:.17g}", key, value);
+  return overrides;
+}
+
+namespace {
 
 const models::MeshSpec& SweptMesh(const ScenarioConfig& config, const std::string& mesh) {
   return config.servo.train.mesh(mesh == "load_sensor" ? models::Mesh::kLoadSensor
@@ -250,6 +262,18 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
   if (!(o.window_s >= 0.1)) {
     throw ConfigError("--window-s", "window_s", "expected >= 0.1 s (a few periods of a cycle)");
   }
+  for (double g : o.map_gain_scales) {
+    if (!(g > 0.0)) throw ConfigError("--map-gain-scale", "map_gain_scale", "expected scales > 0");
+  }
+  for (double e : o.map_restitutions) {
+    if (!(e >= 0.0 && e <= 1.0)) {
+      throw ConfigError("--map-restitution", "map_restitution", "expected values in [0, 1]");
+    }
+  }
+  if (o.max_cycle_deg && !(*o.max_cycle_deg > 0.0 && std::isfinite(*o.max_cycle_deg))) {
+    throw ConfigError("--max-cycle-deg", "max_cycle_deg",
+                      "expected a peak to peak > 0 deg (of load angle)");
+  }
   std::vector<ControllerPlan> plans;
   double kick_time_s = 0.0;
   for (std::size_t i = 0; i < o.scenes.size(); ++i) plans.push_back(PlanFor(o, i, &kick_time_s));
@@ -264,7 +288,7 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     batch.out = o.out / "runs" / plan.name;
     batch.jobs = o.jobs;
     batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
-      return ToJson(Measure(config, run, o.window_s, o.mesh));
+      return ToJson(MeasureStudyRun(config, run, o.window_s, o.mesh));
     };
     RunBatch(plan.sweep, batch);
     const std::vector<nlohmann::json> runs = ReadBatchResults(batch.out);
@@ -329,6 +353,8 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     RunScenarioWithPictures(config, video);
     result.worst_video = *video.video;
   }
+  result.maps = ComputeCycleMaps(o, result.rows);
+  result.tolerances = AnswerTolerance(o, result.rows, kick_time_s);
   WriteStudyReport(o, result, kick_time_s);
   return result;
 }

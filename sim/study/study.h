@@ -16,8 +16,11 @@
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/analysis/hunting_cycles.h"
 #include "sim/analysis/limit_cycle.h"
+#include "sim/study/cycle_maps.h"
 
 namespace gearsim::sim {
+
+struct RunResult;
 
 /// Half peak-to-peak below this (deg of load angle) is rest, not a limit cycle.
 inline constexpr double kRestAmplitude_deg = 1e-4;
@@ -50,6 +53,11 @@ struct StudyOptions {
   std::filesystem::path out;
   bool video_worst = false;
   std::string command_line;  // for the report
+  /// 2-D maps of the predicted cycle (cycle_maps.h): the swept values against these gain scales
+  /// (--map-gain-scale) and restitutions (--map-restitution); empty: no map.
+  std::vector<double> map_gain_scales, map_restitutions;
+  /// --max-cycle-deg: the largest swept value whose predicted cycle stays below this.
+  std::optional<double> max_cycle_deg;
 };
 
 /// "start:stop:step" (inclusive, e.g. 0:2:0.1) as values start + i step; throws ConfigError naming
@@ -95,6 +103,13 @@ struct StudyRow {
   const StudyRun& judged() const { return perturbed.hunts() ? perturbed : nominal; }
 };
 
+/// What the study measures in a finished run (`mesh`'s impacts), the late window its last window_s.
+StudyMeasurement MeasureStudyRun(const ScenarioConfig& config, const RunResult& result,
+                                 double window_s, const std::string& mesh);
+/// A row's overrides with the swept value replaced by `value`.
+std::vector<std::string> OverridesAtValue(const StudyOptions& options, const StudyRow& row,
+                                          double value);
+
 /// The batch result file's JSON and back, the edge of the typed study rows.
 nlohmann::json ToJson(const StudyMeasurement& measurement);
 StudyRun StudyRunFromResult(const nlohmann::json& result_file);
@@ -102,7 +117,9 @@ StudyRun StudyRunFromResult(const nlohmann::json& result_file);
 struct StudyResult {
   std::vector<StudyRow> rows;  // controller by controller, in the order of the values
   std::optional<std::filesystem::path> worst_video;
-  std::string worst_case;  // which point, and why it is the worst
+  std::string worst_case;                   // which point, and why it is the worst
+  std::vector<CycleMap> maps;               // options.map_gain_scales, map_restitutions
+  std::vector<ToleranceAnswer> tolerances;  // options.max_cycle_deg
 };
 
 /// Runs every point (resumable: DIR/runs/<controller>/ is a batch folder of each controller),

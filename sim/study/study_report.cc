@@ -10,6 +10,7 @@
 
 #include "sim/core/files.h"
 #include "sim/core/units.h"
+#include "sim/study/cycle_map_report.h"
 #include "sim/study/map_comparison.h"
 
 namespace gearsim::sim {
@@ -450,6 +451,7 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
     md += ControllerSection(swept, name, g.rows.at(name));
     md += MapSection(name, g.rows.at(name));
   }
+  md += CycleMapSection(o, result, plot_problem.empty());
   md += DisagreementExplanation(result);
   md += fmt::format("Worst case: {}.{}\n", result.worst_case,
                     result.worst_video ? " Video: [worst.mp4](worst.mp4)." : "");
@@ -487,7 +489,12 @@ void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double k
   const ByController g = GroupByController(result);
   const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
   WriteFileAtomically(o.out / "summary.csv", SummaryCsv(swept, result));
-  const std::string plot_problem = WriteAndDrawPlots(o.out / "plots", PlotFiles(swept, g));
+  std::map<std::string, std::string> plots = PlotFiles(swept, g);
+  AddCycleMapPlots(o, result.maps, plots);
+  if (!result.tolerances.empty()) {
+    WriteFileAtomically(o.out / "tolerance.csv", ToleranceCsv(o, result.tolerances));
+  }
+  const std::string plot_problem = WriteAndDrawPlots(o.out / "plots", plots);
   WriteFileAtomically(o.out / "report.md", ReportMarkdown(o, result, kick_time_s, g, plot_problem));
 }
 

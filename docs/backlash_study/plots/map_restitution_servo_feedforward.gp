@@ -1,0 +1,18 @@
+# gearsim study backlash: servo_feedforward: largest hunting cycle (exact map), peak to peak (deg), 0 at rest. Edit and rerun with `gnuplot map_restitution_servo_feedforward.gp`.
+set datafile missing '?'
+set title 'servo_feedforward: largest hunting cycle (exact map), peak to peak (deg), 0 at rest'
+set xlabel 'play (deg)'
+set ylabel 'restitution e'
+set grid
+set key outside right top
+set cblabel 'peak to peak (deg)'
+set palette defined (0 '#ffffff', 1 '#fdd49e', 2 '#fc8d59', 3 '#d7301f', 4 '#7f0000')
+set cbrange [0:2.84376]
+set autoscale fix
+unset grid
+set terminal pngcairo noenhanced size 960,560 font 'DejaVu Sans,10'
+set output 'map_restitution_servo_feedforward.png'
+plot 'map_restitution_servo_feedforward.dat' using 1:2:3 with image title ''
+set terminal svg noenhanced size 960,560 dynamic font 'DejaVu Sans,10'
+set output 'map_restitution_servo_feedforward.svg'
+replot

@@ -1,0 +1,18 @@
+# gearsim study backlash: servo_integral: largest hunting cycle (exact map), peak to peak (deg), 0 at rest. Edit and rerun with `gnuplot map_restitution_servo_integral.gp`.
+set datafile missing '?'
+set title 'servo_integral: largest hunting cycle (exact map), peak to peak (deg), 0 at rest'
+set xlabel 'play (deg)'
+set ylabel 'restitution e'
+set grid
+set key outside right top
+set cblabel 'peak to peak (deg)'
+set palette defined (0 '#ffffff', 1 '#fdd49e', 2 '#fc8d59', 3 '#d7301f', 4 '#7f0000')
+set cbrange [0:2.63513]
+set autoscale fix
+unset grid
+set terminal pngcairo noenhanced size 960,560 font 'DejaVu Sans,10'
+set output 'map_restitution_servo_integral.png'
+plot 'map_restitution_servo_integral.dat' using 1:2:3 with image title ''
+set terminal svg noenhanced size 960,560 dynamic font 'DejaVu Sans,10'
+set output 'map_restitution_servo_integral.svg'
+replot

@@ -1,0 +1,83 @@
+#pragma once
+// What the exact one-period map (hunting_cycles.h) answers over many points, too many to run in
+// Bullet: 2-D maps of the largest hunting cycle (the swept play or tolerance against a controller
+// gain scale, or against the restitution), and the tolerance answer (the largest value of the swept
+// quantity whose cycle stays below a bound, found by bisection on the prediction and confirmed by
+// one Bullet run). docs/model.md, section 4b.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/analysis/hunting_cycles.h"
+#include "sim/scenario/scenario.h"
+
+namespace gearsim::sim {
+
+struct StudyOptions;
+struct StudyRow;
+
+/// The loop gain times g: every gain from the measurement or the reference to the command. PID:
+/// kp, ki, kd (filter, limits and back-calculation gain kept). State feedback: K, Nbar and K_I
+/// (observer kept). A transfer function's numerator; a cascade's inner numerator (it acts on
+/// both paths).
+void ScaleControllerGains(ControllerConfig& controller, double g);
+
+/// The kicks of a map's cell: +- 0.1, 1, 10, 100, 1000 deg/s (one per decade of the study's scan).
+std::vector<double> MapKicks_rad_s();
+
+/// The largest attracting cycle's peak to peak (rad) that `search`'s kicks reach; 0 when every kick
+/// ends at rest; nullopt when the scene has no exact map.
+std::optional<double> LargestCyclePp_rad(const ScenarioConfig& config, const HuntingSearch& search);
+
+enum class MapAxis { kGainScale, kRestitution };
+
+/// One controller's map: rows y (gain scales or restitutions), columns x (the swept values).
+struct CycleMap {
+  std::string controller;
+  MapAxis axis = MapAxis::kGainScale;
+  std::vector<double> x, y;
+  std::vector<std::vector<std::optional<double>>> pp_deg;  // [iy][ix]; nullopt: no map there
+  int cycles = 0, rests = 0, unavailable = 0;              // cells of each kind
+};
+
+/// The study's maps (options.map_gain_scales, options.map_restitutions), each controller's cells
+/// computed on options.jobs threads from the points as the study ran them.
+std::vector<CycleMap> ComputeCycleMaps(const StudyOptions& options,
+                                       const std::vector<StudyRow>& rows);
+
+/// One controller's answer to --max-cycle-deg.
+struct ToleranceAnswer {
+  std::string controller;
+  double bound_deg = 0.0;  // the cycle's peak to peak must stay below this
+  /// below: the largest value with every swept value up to it below the bound; nullopt when the
+  /// first swept value is already above it. above_all: no swept value reaches the bound.
+  std::optional<double> largest_value;
+  bool above_all = false;
+  double play_deg = 0.0;           // the play at largest_value (computed, for a tolerance)
+  double predicted_pp_deg = 0.0;   // the map's largest cycle there
+  double first_over_value = 0.0;   // the bracket's upper end (not above_all)
+  double first_over_pp_deg = 0.0;  // the map's cycle there
+  int bisections = 0;
+  /// The Bullet run at largest_value with a kick the map's largest cycle comes from (of those, the
+  /// nearest in size to the study's kick).
+  double confirm_kick_deg_s = 0.0;
+  std::string confirm_status;    // the run's status (ok, error: ...)
+  double confirmed_pp_deg = 0;   // its late-window cycle's peak to peak (0: at rest)
+  bool confirmed_below = false;  // the run's cycle is below the bound too
+  /// The run agrees with the prediction: both at rest, or peak to peak within
+  /// kToleranceAgreement (the finite physics step moves Bullet's cycle by a fraction of a percent,
+  /// so a run at the bisected answer may land on either side of the bound).
+  bool confirmed = false;
+};
+
+/// How near the confirming run's peak to peak must be to the prediction's (relative).
+inline constexpr double kToleranceAgreement = 0.01;
+
+/// For each controller: scans its rows (the study's values, in order) for the first whose
+/// predicted cycle reaches options.max_cycle_deg, bisects between it and the value before it,
+/// and runs the answer in Bullet.
+std::vector<ToleranceAnswer> AnswerTolerance(const StudyOptions& options,
+                                             const std::vector<StudyRow>& rows, double kick_time_s);
+
+}  // namespace gearsim::sim
