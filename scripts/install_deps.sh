@@ -12,6 +12,7 @@ packages=(
   gnuplot-nox  # the backlash study's plots (PNG and SVG)
   slurm-wlm munge  # the job-array scripts' test on a one-node cluster (tests/slurm)
   clang libclang-rt-14-dev  # libFuzzer for the input parsers' fuzz targets (scripts/fuzz.sh)
+  libmujoco-dev valgrind  # the benchmark's yardstick and its instruction counts (bench/mujoco_*)
 )
 missing=()
 for p in "${packages[@]}"; do
