@@ -8,3 +8,15 @@ gearsim_add_library(gearsim_render
   SOURCES glyph_atlas.cc image.cc meshes.cc osmesa_context.cc renderer.cc video_encoder.cc
   DEPS gearsim_core Eigen3::Eigen PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::LIBPNG
        Threads::Threads)
+
+# libgearsim_pictures.so: the renderer, PNG writer and video encoder behind sim/core/pictures.h,
+# opened by a run only when it draws (sim/run/picture_module.cc): gearsim itself links neither
+# OSMesa, LLVM nor libav, and starts without loading them. Next to the gearsim executable.
+set_target_properties(gearsim_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(gearsim_pictures MODULE picture_module.cc)
+gearsim_target_defaults(gearsim_pictures)
+target_link_libraries(gearsim_pictures PRIVATE gearsim_render)
+set_target_properties(gearsim_pictures PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)

@@ -8,15 +8,11 @@
 #include <string>
 
 #include "render/image.h"
+#include "sim/core/pictures.h"
 
 namespace gearsim::render {
 
-struct VideoSettings {
-  int width = 1280, height = 720;  // even, as yuv420p needs
-  int fps = 30;
-  int crf = 23;                     // libx264 constant rate factor, 0..51 (lower: better)
-  std::string preset = "veryfast";  // libx264 speed preset
-};
+using gearsim::VideoSettings;  // sim/core/pictures.h: the run asks for it without this library
 
 class VideoEncoder {
  public:

@@ -6,8 +6,8 @@
 #include <chrono>
 #include <memory>
 
-#include "render/image.h"
 #include "sim/core/errors.h"
+#include "sim/run/picture_module.h"
 #include "sim/run/simulator.h"
 #include "sim/scenario/plant_descriptor.h"
 
@@ -63,7 +63,7 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
                                   ExportStats* stats) {
   ExportStats local;
   ExportStats& s = stats ? *stats : local;
-  const render::VideoSettings& v = options.video_settings;
+  const VideoSettings& v = options.video_settings;
   // Frame i is shown over [i, i + 1) / fps of video: the run's last instant starts no frame.
   // Counted before anything is drawn or written, so an absurd request costs nothing.
   const double wanted = config.time.duration_s * v.fps * options.slow_motion;
@@ -81,18 +81,16 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
                                   options.max_frames));
   }
   const long frames = std::lround(wanted);
-  render::RenderOptions ro;
-  ro.width = v.width;
-  ro.height = v.height;
-  ro.samples = options.samples;
-  render::Renderer renderer(ro);
-  s.renderer = renderer.Description();
-  std::unique_ptr<render::VideoEncoder> encoder;
+  PictureRequest request;
+  request.video_settings = v;
+  request.samples = options.samples;
   if (options.video) {
     const std::filesystem::path folder = options.video->parent_path();
     if (!folder.empty()) std::filesystem::create_directories(folder);
-    encoder = std::make_unique<render::VideoEncoder>(*options.video, v);
+    request.video = *options.video;
   }
+  const std::unique_ptr<PictureBackend> pictures = OpenPictureBackend(request);
+  s.renderer = pictures->Description();
   // PNG frames go to a temporary folder renamed into place at the end.
   std::filesystem::path frames_partial;
   if (options.frames) {
@@ -104,17 +102,11 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
   simulator.SetFrameHook(1.0 / (v.fps * options.slow_motion), [&](double t) {
     if (s.frames >= frames) return;
     const auto start = Clock::now();
-    render::Image image =
-        renderer.Draw(SnapshotOf(config, simulator, t, options.slow_motion), options.camera);
-    const auto drawn = Clock::now();
-    s.render_s += Seconds(drawn - start);
-    if (options.frames) {
-      render::WritePng(frames_partial / fmt::format("frame_{:06d}.png", s.frames), image);
-    }
-    if (encoder) {
-      encoder->Push(std::move(image));
-      s.wait_s += Seconds(Clock::now() - drawn);
-    }
+    const std::filesystem::path png = frames_partial / fmt::format("frame_{:06d}.png", s.frames);
+    const double waited = pictures->Frame(SnapshotOf(config, simulator, t, options.slow_motion),
+                                          options.camera, options.frames ? &png : nullptr);
+    s.wait_s += waited;
+    s.render_s += Seconds(Clock::now() - start) - waited;
     ++s.frames;
   });
   try {
@@ -124,7 +116,7 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
     throw;
   }
   RunResult result = ResultOf(config, simulator);
-  if (encoder) encoder->Finish();
+  pictures->Finish();
   if (options.frames) {
     std::filesystem::remove_all(*options.frames);
     std::filesystem::rename(frames_partial, *options.frames);

@@ -4,8 +4,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "render/renderer.h"
-#include "render/video_encoder.h"
+#include "sim/core/pictures.h"
 #include "sim/run/run_scenario.h"
 
 namespace gearsim::sim {
@@ -13,7 +12,7 @@ namespace gearsim::sim {
 struct ExportOptions {
   std::optional<std::filesystem::path> video;   // MP4
   std::optional<std::filesystem::path> frames;  // folder for frame_000000.png, ...
-  render::VideoSettings video_settings;         // size, fps, crf, preset (also for PNG frames)
+  VideoSettings video_settings;                 // size, fps, crf, preset (also for PNG frames)
   /// Simulated seconds per video second = 1 / slow_motion: 10 spreads 0.1 s over 1 s of video.
   double slow_motion = 1.0;
   Camera camera;
@@ -24,7 +23,7 @@ struct ExportOptions {
 
 struct ExportStats {
   long frames = 0;
-  double render_s = 0.0;  // drawing and reading back
+  double render_s = 0.0;  // drawing, reading back and writing PNG frames
   double wait_s = 0.0;    // waiting for the encoder's queue
   std::string renderer;   // the GL context's description
 };
@@ -37,7 +36,8 @@ Snapshot SnapshotOf(const ScenarioConfig& config, const Simulator& simulator, do
 
 /// Runs the scenario and draws a frame every 1 / (fps slow_motion) simulated seconds: the plant's
 /// shapes, and a HUD with time, reference, output, command and current and a strip chart of r
-/// and y. Everything is written through temporary names; on an error nothing is left half.
+/// and y. Everything is written through temporary names; on an error nothing is left half. The
+/// drawing is done by the picture module (picture_module.h), opened here on first use.
 RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOptions& options,
                                   ExportStats* stats = nullptr);
 

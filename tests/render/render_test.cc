@@ -17,6 +17,7 @@ extern "C" {
 
 #include "render/image.h"
 #include "render/renderer.h"
+#include "render/video_encoder.h"
 #include "sim/run/simulator.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"

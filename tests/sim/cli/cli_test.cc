@@ -179,6 +179,31 @@ TEST(CliTest, RunWritesAVideoOrNothing) {
   EXPECT_FALSE(fs::exists(bad));
 }
 
+// The renderer is a module opened only by a run that draws: the dynamic loader's own account
+// (LD_DEBUG=libs) of a run without pictures has none of OSMesa, LLVM and libav, and that of a run
+// with a video has them.
+TEST(CliTest, OnlyARunThatDrawsLoadsTheRenderer) {
+  const gearsim::testing::ScratchDir scratch;
+  const std::string run =
+      "run scenes/servo_pid.yaml --set simulation.duration_s=0.1 "
+      "--set reference.time_s=0.05 --set metrics.steady_state_window_s=0.05 "
+      "--quiet --out ";
+  const Result plain = RunCli("--version > /dev/null; LD_DEBUG=libs " + std::string(GEARSIM_CLI) +
+                              " " + run + (scratch / "plain").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  ASSERT_NE(plain.output.find("libyaml-cpp"), std::string::npos) << plain.output;  // it reports
+  for (const char* library : {"libOSMesa", "libLLVM", "libavcodec", "libgearsim_pictures"}) {
+    EXPECT_EQ(plain.output.find(library), std::string::npos) << library;
+  }
+  const Result drawn = RunCli("--version > /dev/null; LD_DEBUG=libs " + std::string(GEARSIM_CLI) +
+                              " " + run + (scratch / "drawn").string() +
+                              " --size 160x120 --video " + (scratch / "drawn" / "v.mp4").string());
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.output;
+  for (const char* library : {"libOSMesa", "libavcodec", "libgearsim_pictures"}) {
+    EXPECT_NE(drawn.output.find(library), std::string::npos) << library;
+  }
+}
+
 TEST(CliTest, HelpTeachesTheUsage) {
   const Result top = RunCli("--help");
   EXPECT_EQ(top.exit_code, 0);
