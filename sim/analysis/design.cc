@@ -42,7 +42,7 @@ std::string Poles(const std::vector<std::complex<double>>& poles) {
 std::string SceneWith(const ScenarioConfig& base, const std::string& name,
                       const YAML::Node& controller, double band_pct, const DesignRequest& r,
                       const std::string& header) {
-  YAML::Node root = YAML::Load(base.resolved_yaml);
+  YAML::Node root = YAML::Clone(*base.resolved_tree);
   root["name"] = name;
   root["controller"] = controller;
   YAML::Node metrics = root["metrics"] ? root["metrics"] : YAML::Node(YAML::NodeType::Map);

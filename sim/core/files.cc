@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -21,9 +22,14 @@ std::string ReadInputFile(const std::filesystem::path& path, std::uintmax_t max_
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputFileError("cannot be opened");
-  std::string text(max_bytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  // In chunks, up to one byte past the limit: a buffer of the limit's size would be cleared in
+  // full for a scene of a few hundred bytes (4 M instructions of a 1 ms run's start-up).
+  std::string text;
+  std::array<char, 1 << 16> chunk;
+  while (in && text.size() <= max_bytes) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw InputFileError("cannot be read");
   if (text.size() > max_bytes) {
     throw InputFileError(

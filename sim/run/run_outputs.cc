@@ -47,14 +47,17 @@ nlohmann::json Optional(const std::optional<double>& value) {
   return value ? Value(*value) : nlohmann::json(nullptr);
 }
 
-// The input hash of a recorded scenario (RecordScenario's text).
-std::string HashOfRecord(const std::string& record) {
-  return HashText(record + "\ngearsim " + Version());
+// The input hash of a recorded scenario, from its tree as JSON: the same record the YAML text
+// says, a tenth of the cost of emitting that text (a batch's parent hashes every point it plans).
+std::string HashOfRecord(const nlohmann::json& record) {
+  return HashText(record.dump() + "\ngearsim " + Version());
 }
 
 }  // namespace
 
-std::string InputHash(const ScenarioConfig& config) { return HashOfRecord(RecordScenario(config)); }
+std::string InputHash(const ScenarioConfig& config) {
+  return HashOfRecord(ToJson(RecordScenarioTree(config)));
+}
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
   const Metrics& m = result.metrics;
@@ -116,10 +119,9 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   }
   j["scenario_file"] = config.source_file;
   // Emitted once: the recorded scenario and its hash.
-  const std::string record = RecordScenario(config);
-  j["scenario"] = ToJson(YAML::Load(record));
+  j["scenario"] = ToJson(RecordScenarioTree(config));
   j["gearsim_version"] = Version();
-  j["input_hash"] = HashOfRecord(record);
+  j["input_hash"] = HashOfRecord(j["scenario"]);
   return j;
 }
 

@@ -10,8 +10,9 @@
 
 namespace gearsim::sim {
 
-/// FNV-1a 64 of the recorded scenario (RecordScenario: what runs) and the gearsim version, as 16
-/// hex digits: two texts that load to the same configuration have the same hash.
+/// FNV-1a 64 of the recorded scenario (RecordScenarioTree: what runs, as metrics.json's
+/// `scenario` writes it) and the gearsim version, as 16 hex digits: two texts that load to the
+/// same configuration have the same hash.
 std::string InputHash(const ScenarioConfig& config);
 
 /// metrics.json: every metric, pass/fail per spec, the resolved scenario, version and hash.

@@ -2,6 +2,7 @@
 // A scenario after loading: plain structs, SI only, immutable once loaded.
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,10 @@
 #include "models/maglev_ball.h"
 #include "models/servo_plant.h"
 #include "sim/core/snapshot.h"
+
+namespace YAML {
+class Node;
+}
 
 namespace gearsim::sim {
 
@@ -109,7 +114,10 @@ struct MetricsConfig {
 struct ScenarioConfig {
   std::string name;
   std::string source_file;
-  std::string resolved_yaml;  // the scenario tree after --set overrides, as YAML text
+  // The scene's tree after extends and --set, as the loader read it (shared by copies of the
+  // configuration: YAML::Clone it to change it). Kept as a tree: writing it out as text took a
+  // tenth of a short run's start-up, and only `design` reads it.
+  std::shared_ptr<const YAML::Node> resolved_tree;
   PlantKind plant = PlantKind::kServo;
   models::ServoParams servo;          // plant == kServo: as simulated (with the model error)
   models::ServoParams servo_nominal;  // plant == kServo: as the scene gives it (the record's)

@@ -714,9 +714,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
 
   ScenarioConfig config;
   config.source_file = file;
-  YAML::Emitter emitter;
-  emitter << root;
-  config.resolved_yaml = emitter.c_str();
+  config.resolved_tree = std::make_shared<const YAML::Node>(YAML::Clone(root));
 
   YamlMap top(root, "", source);
   config.name = top.Text("name", "");

@@ -278,7 +278,7 @@ YAML::Node RenderSection(const Camera& c) {
 
 }  // namespace
 
-std::string RecordScenario(const ScenarioConfig& config) {
+YAML::Node RecordScenarioTree(const ScenarioConfig& config) {
   const std::string si = UnitsOf(config.plant).si;
   const bool servo = config.plant == PlantKind::kServo;
   YAML::Node root;
@@ -295,8 +295,12 @@ std::string RecordScenario(const ScenarioConfig& config) {
   root["controller"] = ControllerSection(config.controller);
   root["metrics"] = MetricsSection(config.metrics, si);
   root["render"] = RenderSection(config.camera);
+  return root;
+}
+
+std::string RecordScenario(const ScenarioConfig& config) {
   YAML::Emitter out;
-  out << root;
+  out << RecordScenarioTree(config);
   return std::string(out.c_str()) + "\n";
 }
 

@@ -3,6 +3,8 @@
 // loaded from, so that it is what ran (every default filled in, every derived gain explicit),
 // and it loads back into the same configuration, bit for bit.
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 
 #include "sim/scenario/scenario.h"
@@ -15,5 +17,8 @@ namespace gearsim::sim {
 /// the scene gave it with its model error, the maglev's parameters with their offsets added in.
 /// LoadScenarioText of it gives a configuration whose record is the same text.
 std::string RecordScenario(const ScenarioConfig& config);
+
+/// The tree RecordScenario writes out, for a reader that would otherwise parse that text again.
+YAML::Node RecordScenarioTree(const ScenarioConfig& config);
 
 }  // namespace gearsim::sim

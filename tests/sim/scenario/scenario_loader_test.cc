@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <yaml-cpp/yaml.h>
 
 #include <complex>
 #include <filesystem>
@@ -71,7 +72,7 @@ TEST(ScenarioLoaderTest, ExtendsMergesOverTheBaseScene) {
             base.controller.pid.back_calculation_gain);
   EXPECT_EQ(derived.servo.train.load_sensor.backlash_rad, 0.0);  // merged, not replaced
   EXPECT_EQ(derived.servo.disturbance.volts, 0.5);
-  EXPECT_EQ(derived.resolved_yaml.find("extends"), std::string::npos);
+  EXPECT_FALSE((*derived.resolved_tree)["extends"]);
 }
 
 // A list of blocks is their series connection: C2 written as integrator, double lead, double lag
