@@ -4,8 +4,8 @@
 //
 //   build/bench/render_bench
 //   GEARSIM_BENCH_DEFAULT_MALLOC=1 build/bench/render_bench   # without the mmap-threshold fix
-//   GEARSIM_BENCH_SAMPLES=0 build/bench/render_bench          # MSAA samples (default 4)
-// Counter fps = frames per wall second.
+// The last argument of each is the anti-aliasing: 0 none, 1 4x MSAA, 2 the edge filter, so one
+// run gives their ratios. Counter fps = frames per wall second.
 
 #include <benchmark/benchmark.h>
 
@@ -15,6 +15,7 @@
 
 #include "render/renderer.h"
 #include "render/video_encoder.h"
+#include "sim/run/run_scenario.h"
 #include "sim/run/simulator.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
@@ -25,9 +26,24 @@ using namespace gearsim;
 
 bool MallocFix() { return std::getenv("GEARSIM_BENCH_DEFAULT_MALLOC") == nullptr; }
 
+enum Antialias { kNone = 0, kMsaa = 1, kEdgeFilter = 2 };
+
+void SetAntialias(long mode, int* samples, bool* edge_filter) {
+  *samples = mode == kMsaa ? 4 : 0;
+  *edge_filter = mode == kEdgeFilter;
+}
+
+void ModeArgs(benchmark::internal::Benchmark* b) {
+  for (const long size : {640L, 1280L}) {
+    for (const long mode : {kNone, kMsaa, kEdgeFilter}) b->Args({size, size * 9 / 16, mode});
+  }
+}
+
+// The scene for `duration_s`, its steady-state window shortened to fit a short run.
 sim::ScenarioConfig Scene(double duration_s) {
-  return sim::LoadScenario(std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid_backlash.yaml",
-                           {"simulation.duration_s=" + std::to_string(duration_s)});
+  return sim::LoadScenario(
+      std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid_backlash.yaml",
+      {"simulation.duration_s=" + std::to_string(duration_s), "metrics.steady_state_window_s=0.1"});
 }
 
 // The servo 0.1 s into its step and a renderer of the benchmark's size.
@@ -45,8 +61,7 @@ struct Fixture {
     options.width = static_cast<int>(state.range(0));
     options.height = static_cast<int>(state.range(1));
     options.malloc_fix = MallocFix();
-    if (const char* samples = std::getenv("GEARSIM_BENCH_SAMPLES"))
-      options.samples = std::atoi(samples);
+    SetAntialias(state.range(2), &options.samples, &options.edge_filter);
     renderer = std::make_unique<render::Renderer>(options);
   }
   // The next frame: the gears turned a little.
@@ -66,11 +81,7 @@ void BM_DrawReadback(benchmark::State& state) {
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_DrawReadback)
-    ->Args({640, 480})
-    ->Args({1280, 720})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_DrawReadback)->Apply(ModeArgs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_DrawEncode(benchmark::State& state) {
   Fixture f(state);
@@ -86,22 +97,33 @@ void BM_DrawEncode(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DrawEncode)
-    ->Args({640, 480})
-    ->Args({1280, 720})
+    ->Apply(ModeArgs)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);
 
-// The target: a 5 s servo run exported at 30 fps, 1280x720, in under 5 s of wall time.
+// The default export: a 5 s servo run at 30 fps, 1280x720 (target: 3 s, anti-aliased), and the
+// simulation alone, the yardstick it is measured against.
 void BM_ExportServoRun(benchmark::State& state) {
   const auto config = Scene(5.0);
   sim::ExportOptions options;
   options.video = std::filesystem::temp_directory_path() / "gearsim_bench_run.mp4";
-  if (const char* samples = std::getenv("GEARSIM_BENCH_SAMPLES"))
-    options.samples = std::atoi(samples);
+  SetAntialias(state.range(0), &options.samples, &options.edge_filter);
   for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenarioWithPictures(config, options));
 }
-BENCHMARK(BM_ExportServoRun)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_ExportServoRun)
+    ->Arg(kNone)
+    ->Arg(kMsaa)
+    ->Arg(kEdgeFilter)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+void BM_SimulationOnly(benchmark::State& state) {
+  const auto config = Scene(5.0);
+  for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenario(config).metrics.iae);
+}
+BENCHMARK(BM_SimulationOnly)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 

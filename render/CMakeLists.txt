@@ -5,7 +5,8 @@ pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 find_package(Threads REQUIRED)
 
 gearsim_add_library(gearsim_render
-  SOURCES glyph_atlas.cc image.cc meshes.cc osmesa_context.cc renderer.cc video_encoder.cc
+  SOURCES edge_filter.cc glyph_atlas.cc image.cc meshes.cc osmesa_context.cc renderer.cc
+          video_encoder.cc
   DEPS gearsim_core Eigen3::Eigen PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PkgConfig::LIBPNG
        Threads::Threads)
 

@@ -46,13 +46,14 @@ struct VideoEncoder::Impl {
   bool closing = false;
   std::string worker_error;
   std::thread worker;
+  std::function<void(Image&)> prepare;
 
   [[noreturn]] void Fail(const std::string& what, int code) const {
     throw std::runtime_error(path.string() + ": " + what + (code ? ": " + AvError(code) : ""));
   }
 
-  Impl(const std::filesystem::path& p, const VideoSettings& s)
-      : path(p), partial(p.string() + ".partial"), settings(s) {
+  Impl(const std::filesystem::path& p, const VideoSettings& s, std::function<void(Image&)> f)
+      : path(p), partial(p.string() + ".partial"), settings(s), prepare(std::move(f)) {
     if (s.width % 2 || s.height % 2 || s.width < 16 || s.height < 16) {
       Fail("video size must be even and at least 16x16", 0);
     }
@@ -149,6 +150,7 @@ struct VideoEncoder::Impl {
       }
       changed.notify_all();
       try {
+        if (prepare) prepare(image);
         Convert(image);
         Encode(frame);
       } catch (const std::exception& e) {
@@ -191,8 +193,9 @@ struct VideoEncoder::Impl {
   }
 };
 
-VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSettings& settings)
-    : impl_(std::make_unique<Impl>(path, settings)) {}
+VideoEncoder::VideoEncoder(const std::filesystem::path& path, const VideoSettings& settings,
+                           std::function<void(Image&)> prepare)
+    : impl_(std::make_unique<Impl>(path, settings, std::move(prepare))) {}
 VideoEncoder::~VideoEncoder() = default;
 void VideoEncoder::Push(Image frame) { impl_->Push(std::move(frame)); }
 void VideoEncoder::Finish() { impl_->Finish(); }

@@ -4,6 +4,7 @@
 // by more than a few frames.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -18,7 +19,10 @@ class VideoEncoder {
  public:
   /// Opens `path` (written as path + ".partial" and renamed by Finish). Throws std::runtime_error
   /// naming the file and the libav error.
-  VideoEncoder(const std::filesystem::path& path, const VideoSettings& settings);
+  /// `prepare`, when given, changes each frame on the encoder's thread before it is converted
+  /// (the edge filter, so that it overlaps the drawing of the next frame).
+  VideoEncoder(const std::filesystem::path& path, const VideoSettings& settings,
+               std::function<void(Image&)> prepare = {});
   ~VideoEncoder();  // without Finish the partial file is removed
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;

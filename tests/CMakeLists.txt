@@ -49,6 +49,7 @@ endif()
 
 gearsim_add_test(render_test
   SOURCES render/meshes_test.cc render/render_test.cc render/drawn_teeth_test.cc
+          render/antialias_test.cc
   DEPS gearsim_run gearsim_render)
 if(GEARSIM_BUILD_TESTS)
   target_compile_definitions(render_test PRIVATE

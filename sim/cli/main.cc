@@ -32,7 +32,7 @@ namespace {
 
 // What `run` draws, when it draws: --video, --frames and their settings.
 struct PictureOptions {
-  std::string video, frames, size = "1280x720", camera;
+  std::string video, frames, size = "1280x720", camera, antialias = "edge";
   int fps = 30, crf = 23, samples = 4;
   std::string preset = "veryfast";
   double slow_motion = 1.0;
@@ -63,7 +63,8 @@ gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
   if (p.max_frames < 1) throw ConfigError("--max-frames", "max_frames", "expected >= 1");
   e.max_frames = p.max_frames;
   if (p.samples < 0 || p.samples > 16) throw ConfigError("--samples", "samples", "expected 0..16");
-  e.samples = p.samples;
+  e.samples = p.antialias == "msaa" ? p.samples : 0;
+  e.edge_filter = p.antialias == "edge";
   e.camera = config.camera;
   if (p.camera == "front") e.camera.preset = gearsim::CameraPreset::kFront;
   if (p.camera == "top") e.camera.preset = gearsim::CameraPreset::kTop;
@@ -431,8 +432,13 @@ int main(int argc, char** argv) {
   run->add_option("--slow-motion", pictures.slow_motion,
                   "Video seconds per simulated second (10: 0.1 s of run fills 1 s of video)")
       ->capture_default_str();
-  run->add_option("--samples", pictures.samples,
-                  "MSAA samples per pixel (0: none; on llvmpipe 4x costs about 3x the frame time)")
+  run->add_option("--antialias", pictures.antialias,
+                  "edge: one sample per pixel and a post-process edge filter (on llvmpipe 1.4x "
+                  "the frame time); msaa: --samples per pixel (4x: 2.5x the frame time, the "
+                  "truest edges); none")
+      ->check(CLI::IsMember({"edge", "msaa", "none"}))
+      ->capture_default_str();
+  run->add_option("--samples", pictures.samples, "MSAA samples per pixel, with --antialias msaa")
       ->capture_default_str();
   run->add_option("--crf", pictures.crf, "libx264 quality, 0..51 (lower: better, larger)")
       ->capture_default_str();

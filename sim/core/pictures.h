@@ -22,6 +22,7 @@ struct VideoSettings {
 struct PictureRequest {
   VideoSettings video_settings;  // the frame size (also of PNG frames), and the video's settings
   int samples = 4;               // MSAA samples
+  bool edge_filter = false;      // instead of MSAA, the post-process edge filter
   std::optional<std::filesystem::path> video;  // an MP4 to encode, or none
 };
 

@@ -84,6 +84,7 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
   PictureRequest request;
   request.video_settings = v;
   request.samples = options.samples;
+  request.edge_filter = options.edge_filter;
   if (options.video) {
     const std::filesystem::path folder = options.video->parent_path();
     if (!folder.empty()) std::filesystem::create_directories(folder);
