@@ -428,7 +428,7 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
   return p;
 }
 
-TimeConfig ReadTime(YamlMap map) {
+TimeConfig ReadTime(YamlMap map, PlantKind plant) {
   TimeConfig time;
   time.duration_s = map.Number("duration_s", time.duration_s, AboveUpTo(0.0, kMaxDuration_s));
   time.physics_step_s = map.Number("physics_step_s", time.physics_step_s, Closed(1e-7, 1e-2));
@@ -456,6 +456,15 @@ TimeConfig ReadTime(YamlMap map) {
   }
   time.max_physics_steps =
       map.Number("max_physics_steps", time.max_physics_steps, Closed(1.0, kPhysicsStepsCeiling));
+  const std::string scheme =
+      map.Choice("step_scheme", {"symplectic_euler", "leapfrog"}, "symplectic_euler");
+  if (scheme == "leapfrog" && plant == PlantKind::kMaglev) {
+    map.Fail("step_scheme",
+             "leapfrog is the servo's (its motor torque depends on the speed); the maglev runs "
+             "symplectic_euler");
+  }
+  time.step_scheme =
+      scheme == "leapfrog" ? models::StepScheme::kLeapfrog : models::StepScheme::kSymplecticEuler;
   const double physics_steps = static_cast<double>(periods) * time.substeps;
   if (physics_steps > time.max_physics_steps) {
     map.Fail("duration_s",
@@ -718,10 +727,10 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
 
   YamlMap top(root, "", source);
   config.name = top.Text("name", "");
-  config.time = ReadTime(top.Map("simulation"));
   YamlMap plant = top.Map("plant");
   const std::string plant_type = plant.Choice("type", {"servo", "maglev"}, std::nullopt);
   config.plant = plant_type == "maglev" ? PlantKind::kMaglev : PlantKind::kServo;
+  config.time = ReadTime(top.Map("simulation"), config.plant);
   config.metrics = ReadMetrics(top.Map("metrics"), config.plant, config.time);
   config.reference = ReadReference(top.Map("reference"), config.plant, config.time,
                                    config.metrics.steady_state_window_s);
@@ -736,6 +745,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     config.servo = WithModelError(servo.nominal, servo.a_scale);
     config.servo_a_scale = servo.a_scale;
     config.servo.disturbance = disturbance;
+    config.servo.step_scheme = config.time.step_scheme;
     command_min = -config.servo.amplifier_limit_V;
     command_max = config.servo.amplifier_limit_V;
   } else {

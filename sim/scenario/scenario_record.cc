@@ -289,6 +289,8 @@ YAML::Node RecordScenarioTree(const ScenarioConfig& config) {
   root["simulation"]["physics_step_s"] = Number(config.time.physics_step_s);
   root["simulation"]["control_period_s"] = Number(config.time.control_period_s);
   root["simulation"]["max_physics_steps"] = Number(config.time.max_physics_steps);
+  root["simulation"]["step_scheme"] =
+      config.time.step_scheme == models::StepScheme::kLeapfrog ? "leapfrog" : "symplectic_euler";
   root["reference"] = ReferenceSection(config.reference, si);
   root["disturbance"] =
       DisturbanceSection(servo ? config.servo.disturbance : config.maglev.disturbance);

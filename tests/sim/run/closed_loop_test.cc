@@ -26,16 +26,20 @@ using testing::LoadScene;
 //   D_k = kd (e_k - f_k) / tau,  f_{k+1} = f_k + Ts (e_k - f_k) / tau  (f_0 = e_0),
 //   u_k = kp e_k + x_k + D_k,  x_{k+1} = x_k + Ts ki e_k.
 // Bullet integrates each period with symplectic Euler substeps, first order in dt: its angle
-// leads the exact solution by about dt/2 of travel. Returns the worst angle and command errors.
+// leads the exact solution by about dt/2 of travel; with simulation.step_scheme = leapfrog the
+// motor's torque is taken at the step's middle and the error is second order. Returns the worst
+// angle and command errors.
 struct LoopError {
   double angle_rad = 0.0;
   double command_V = 0.0;
 };
 
-LoopError CompareWithSampledDataLoop(const std::string& physics_step) {
+LoopError CompareWithSampledDataLoop(const std::string& physics_step,
+                                     const std::string& scheme = "symplectic_euler") {
   const ScenarioConfig config =
-      LoadScene("servo_pid.yaml", {"reference.amplitude_deg=1", "disturbance.type=none",
-                                   "simulation.physics_step_s=" + physics_step});
+      LoadScene("servo_pid.yaml",
+                {"reference.amplitude_deg=1", "disturbance.type=none",
+                 "simulation.physics_step_s=" + physics_step, "simulation.step_scheme=" + scheme});
   Simulator simulator(config);
   simulator.Run();
   const auto y = simulator.recorder().Column("y_rad");
@@ -80,6 +84,18 @@ TEST(ClosedLoopTest, MatchesTheSampledDataLinearLoop) {
   // The command sees the angle through kp + kd / tau = 246 V/rad.
   EXPECT_LT(coarse.command_V, 246.0 * kAngleTol_rad);
   EXPECT_NEAR(fine.command_V / coarse.command_V, 0.5, 0.05);
+}
+
+// The leapfrog scheme: at dt = 1e-4 the worst angle error is 2.45e-7 rad (330 times less than
+// symplectic Euler's, at the same cost), and it falls by 4 each time dt halves (second order).
+TEST(ClosedLoopTest, LeapfrogMatchesTheSampledDataLoopToSecondOrder) {
+  const LoopError coarse = CompareWithSampledDataLoop("1.0e-4", "leapfrog");
+  const LoopError fine = CompareWithSampledDataLoop("5.0e-5", "leapfrog");
+  const LoopError finer = CompareWithSampledDataLoop("2.5e-5", "leapfrog");
+  EXPECT_LT(coarse.angle_rad, 5e-7);  // about 2x the observed 2.45e-7
+  EXPECT_NEAR(fine.angle_rad / coarse.angle_rad, 0.25, 0.03);
+  EXPECT_NEAR(finer.angle_rad / fine.angle_rad, 0.25, 0.03);
+  EXPECT_NEAR(fine.command_V / coarse.command_V, 0.25, 0.03);
 }
 
 double Overshoot(const ScenarioConfig& config) { return RunScenario(config).metrics.overshoot_pct; }
