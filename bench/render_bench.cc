@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "render/edge_filter.h"
 #include "render/renderer.h"
 #include "render/video_encoder.h"
 #include "sim/run/run_scenario.h"
@@ -54,6 +55,8 @@ struct Fixture {
   render::RenderOptions options;
   std::unique_ptr<render::Renderer> renderer;
   Camera camera;
+  bool edge_filter = false;
+  render::EdgeFilter filter;
 
   explicit Fixture(const benchmark::State& state) {
     simulator.Run();
@@ -61,13 +64,15 @@ struct Fixture {
     options.width = static_cast<int>(state.range(0));
     options.height = static_cast<int>(state.range(1));
     options.malloc_fix = MallocFix();
-    SetAntialias(state.range(2), &options.samples, &options.edge_filter);
+    SetAntialias(state.range(2), &options.samples, &edge_filter);
     renderer = std::make_unique<render::Renderer>(options);
   }
-  // The next frame: the gears turned a little.
+  // The next frame: the gears turned a little; the edge filter on this thread, as for a PNG.
   render::Image Next() {
     for (auto& shape : snapshot.shapes) shape.angle_rad += 0.01;
-    return renderer->Draw(snapshot, camera);
+    render::Image image = renderer->Draw(snapshot, camera);
+    if (edge_filter) filter.Apply(image);
+    return image;
   }
 };
 

@@ -7,7 +7,6 @@
 #include <utility>
 #include <vector>
 
-#include "render/edge_filter.h"
 #include "render/gl.h"
 #include "render/gl_context.h"
 #include "render/glyph_atlas.h"
@@ -176,7 +175,6 @@ struct Renderer::Impl {
   GLuint atlas_texture = 0;
   GLuint overlay_vao = 0, overlay_vbo = 0;
   std::vector<std::uint8_t> readback;  // RGBA, bottom row first
-  EdgeFilter edge_filter;
 
   explicit Impl(const RenderOptions& o)
       : options(o),
@@ -184,7 +182,7 @@ struct Renderer::Impl {
         atlas(o.font.empty() ? kDefaultFont : o.font, std::max(10, o.height / 36)) {
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-    samples = o.edge_filter ? 0 : std::clamp(o.samples, 0, static_cast<int>(max_samples));
+    samples = std::clamp(o.samples, 0, static_cast<int>(max_samples));
     multisampled = MakeFramebuffer(o.width, o.height, samples);
     resolved = MakeFramebuffer(o.width, o.height, 0);
     mesh_program = Program(kMeshVertex, kMeshFragment);
@@ -401,7 +399,6 @@ struct Renderer::Impl {
       }
     }
     if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL: error while drawing");
-    if (options.edge_filter) edge_filter.Apply(image);
     return image;
   }
 };

@@ -16,9 +16,6 @@ struct RenderOptions {
   int width = 640;
   int height = 480;
   int samples = 4;  // MSAA samples (clamped to what the context offers)
-  /// Instead of MSAA: one sample per pixel, then FilterEdges (render/edge_filter.h) on the
-  /// read-back image.
-  bool edge_filter = false;
   bool hud = true;
   std::string font = "";  // empty: kDefaultFont
   /// KeepLargeAllocationsOnTheHeap (sim/core/memory.h): llvmpipe's large per-frame buffers would

@@ -24,12 +24,11 @@ namespace {
 
 constexpr int kWidth = 640, kHeight = 480, kScale = 4;
 
-Image Draw(const Snapshot& snapshot, int width, int height, int samples, bool edge_filter) {
+Image Draw(const Snapshot& snapshot, int width, int height, int samples) {
   RenderOptions options;
   options.width = width;
   options.height = height;
   options.samples = samples;
-  options.edge_filter = edge_filter;
   options.hud = false;  // the HUD's font size follows the frame height: not the same picture
   Renderer renderer(options);
   Camera camera;
@@ -88,10 +87,10 @@ TEST(AntialiasTest, TheEdgeFilterComesCloseToCoverage) {
   sim::Simulator simulator(config);
   simulator.Run();
   const Snapshot snapshot = sim::SnapshotOf(config, simulator, config.time.duration_s);
-  const Image reference = BoxDown(Draw(snapshot, kScale * kWidth, kScale * kHeight, 0, false));
-  const Image aliased = Draw(snapshot, kWidth, kHeight, 0, false);
-  const Image msaa = Draw(snapshot, kWidth, kHeight, 4, false);
-  const Image filtered = Draw(snapshot, kWidth, kHeight, 0, true);
+  const Image reference = BoxDown(Draw(snapshot, kScale * kWidth, kScale * kHeight, 0));
+  const Image aliased = Draw(snapshot, kWidth, kHeight, 0);
+  const Image msaa = Draw(snapshot, kWidth, kHeight, 4);
+  const Image filtered = FilterEdges(aliased);
   const double none = EdgeError(aliased, reference, aliased);
   const double multisampled = EdgeError(msaa, reference, aliased);
   const double edge = EdgeError(filtered, reference, aliased);
