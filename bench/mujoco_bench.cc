@@ -17,6 +17,15 @@
 // angle from gearsim's at the control instants. After the table the program prints the ratios of
 // us_per_step to MuJoCo Euler's, the figure issue 15 steers by.
 //
+// Accuracy per cost (issue 15, item 6): Accuracy/<engine>/<dt> runs the lab scene linear (zero
+// play, a 1 deg step, no disturbance: no saturation) for 2 s against its exact solution, the
+// sampled-data loop in closed form (tests/support/sampled_pid_loop.h), and reports the largest
+// load-angle error at the control instants (err_deg) and the CPU time per simulated second
+// (us_per_sim_s); engines: gearsim with each step scheme, MuJoCo Euler and RK4 with the train as
+// one hinge at the load axis (without play it is one rigid body) whose damping carries the
+// back-EMF, so that RK4's stages see it (applied once per step, it makes RK4 first order). The
+// program then prints the curve as a table.
+//
 // Instructions (noise-free; wall time on this shared machine moves by up to 50 %): one run each,
 //   valgrind --tool=callgrind --toggle-collect='*BM_Gearsim*' build/bench/mujoco_bench
 //            --benchmark_filter=Gearsim/single
@@ -41,6 +50,7 @@
 #include "sim/core/units.h"
 #include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"
+#include "tests/support/sampled_pid_loop.h"
 
 namespace {
 
@@ -64,7 +74,7 @@ double RotorToLoad(const gearsim::models::GearTrainParams& train) {
 // How the train is written for MuJoCo: the two sides of the motor-load mesh (all inertias
 // reflected to the load axis), or the four bodies of the Bullet plant, the rigid gearhead and
 // load-sensor mesh as joint equalities.
-enum Layout { kReduced = 0, kFourBodies = 1 };
+enum Layout { kReduced = 0, kFourBodies = 1, kRigid = 2 };
 
 std::string Hinge(const std::string& name, double inertia, double damping) {
   return fmt::format(
@@ -81,7 +91,13 @@ std::string Mjcf(const ScenarioConfig& c, int integrator, Layout layout) {
   const double dt = c.time.physics_step_s, half_play = 0.5 * train.motor_load.backlash_rad;
   const std::string stiff = fmt::format("{:.17g} 1", 2.0 * dt);
   std::string bodies, equality, gap;
-  if (layout == kReduced) {
+  if (layout == kRigid) {
+    // The back-EMF is the joint's damping (N k_phi)^2 / R, so every integrator stage sees it.
+    const double nk = RotorToLoad(train) * c.servo.motor.torque_constant_Nm_per_A;
+    bodies = Hinge(
+        "train", gearsim::models::ReflectedInertiaAtLoad(train),
+        gearsim::models::ReflectedFrictionAtLoad(train) + nk * nk / c.servo.motor.resistance_ohm);
+  } else if (layout == kReduced) {
     const gearsim::models::SidesOfMotorLoad j = gearsim::models::InertiasAcrossMotorLoad(train);
     const double n = RotorToLoad(train);
     bodies = Hinge("driver", j.driver_kg_m2, train.rotor_friction_Nm_s_per_rad * n * n) +
@@ -107,6 +123,11 @@ std::string Mjcf(const ScenarioConfig& c, int integrator, Layout layout) {
         "coef=\"-1\"/>\n",
         static_cast<double>(train.motor_gear.teeth) / train.load_gear.teeth);
   }
+  const std::string header = fmt::format(
+      "<mujoco model=\"gearsim servo\">\n  <option timestep=\"{:.17g}\" integrator=\"{}\" "
+      "gravity=\"0 0 0\"/>\n  <worldbody>\n{}  </worldbody>\n",
+      dt, integrator == mjINT_RK4 ? "RK4" : "Euler", bodies);
+  if (layout == kRigid) return header + "</mujoco>\n";
   return fmt::format(
       "<mujoco model=\"gearsim servo\">\n  <option timestep=\"{:.17g}\" integrator=\"{}\" "
       "gravity=\"0 0 0\"/>\n  <worldbody>\n{}  </worldbody>\n{}  <tendon>\n    <fixed "
@@ -145,8 +166,8 @@ struct MujocoModel {
   mj_resetData(model.m, model.d);
   gearsim::controllers::Pid pid(c.controller.pid);
   // The joint the motor drives, its angle per that joint's, and the load's joint.
-  const int motor = 0, load = layout == kReduced ? 1 : 2;
-  const double n = layout == kReduced ? RotorToLoad(c.servo.train) : 1.0;
+  const int motor = 0, load = layout == kReduced ? 1 : layout == kRigid ? 0 : 2;
+  const double n = layout == kFourBodies ? 1.0 : RotorToLoad(c.servo.train);
   const double k = c.servo.motor.torque_constant_Nm_per_A, r = c.servo.motor.resistance_ohm;
   const double limit = c.servo.amplifier_limit_V, dt = c.time.physics_step_s;
   const long per_control = std::lround(c.time.control_period_s / dt), steps = Steps(c);
@@ -163,7 +184,8 @@ struct MujocoModel {
       y.push_back(model.d->qpos[load]);
     }
     // The quasi-static armature (L = 0): the current for the held voltage and the present speed.
-    const double w_motor = n * model.d->qvel[motor];
+    // (kRigid: the back-EMF is in the joint's damping.)
+    const double w_motor = layout == kRigid ? 0.0 : n * model.d->qvel[motor];
     model.d->qfrc_applied[motor] = n * k * (volts - k * w_motor) / r;
     mj_step(model.m, model.d);
   }
@@ -251,12 +273,62 @@ BENCHMARK(BM_Mujoco)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
+// The linear lab scene at a physics step, with a step scheme for gearsim.
+ScenarioConfig AccuracyScene(double dt, const std::string& scheme) {
+  return gearsim::sim::LoadScenario(
+      std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid.yaml",
+      {"reference.amplitude_deg=1", "disturbance.type=none", "simulation.duration_s=2",
+       fmt::format("simulation.physics_step_s={:.17g}", dt), "simulation.step_scheme=" + scheme});
+}
+
+constexpr std::array<const char*, 4> kEngines = {"gearsim_symplectic_euler", "gearsim_leapfrog",
+                                                 "mujoco_euler", "mujoco_rk4"};
+constexpr std::array<double, 4> kAccuracySteps = {2e-4, 1e-4, 5e-5, 2.5e-5};
+
+void BM_Accuracy(benchmark::State& state) {
+  const int engine = static_cast<int>(state.range(0));
+  const double dt = kAccuracySteps[state.range(1)];
+  const ScenarioConfig c = AccuracyScene(dt, engine == 0 ? "symplectic_euler" : "leapfrog");
+  std::vector<double> y;
+  if (engine < 2) {
+    for (auto _ : state) y = GearsimLoadAngle(gearsim::sim::RunScenario(c), c);
+  } else {
+    MujocoModel model(Mjcf(c, engine == 2 ? mjINT_EULER : mjINT_RK4, kRigid));
+    for (auto _ : state) y = RunMujoco(c, model, kRigid);
+  }
+  const gearsim::testing::SampledPidLoop exact = gearsim::testing::ExactSampledPidLoop(c);
+  const double largest =
+      *std::max_element(exact.command_V.begin(), exact.command_V.end(),
+                        [](double a, double b) { return std::abs(a) < std::abs(b); });
+  if (std::abs(largest) >= c.servo.amplifier_limit_V || y.size() + 1 < exact.angle_rad.size()) {
+    state.SkipWithError(
+        "the accuracy scene saturates or its samples do not line up");  // RunMujoco: all but the
+                                                                        // last instant
+    return;
+  }
+  state.counters["err_deg"] = MaxDifference_deg(y, exact.angle_rad);
+  state.counters["us_per_sim_s"] =
+      benchmark::Counter(c.time.duration_s * state.iterations() * 1e-6,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(fmt::format("{} dt={:g}", kEngines[state.range(0)], dt));
+}
+BENCHMARK(BM_Accuracy)
+    ->Name("Accuracy")
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1, 2, 3}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5);
+
 // The console table, then each benchmark's us_per_step against MuJoCo Euler's.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
+      const auto err = run.counters.find("err_deg");
+      if (err != run.counters.end() && run.run_type == Run::RT_Iteration) {
+        curve_.push_back(fmt::format("{:<40} {:>12.1f} {:>12.3g}", run.report_label,
+                                     run.counters.at("us_per_sim_s").value, err->second.value));
+      }
       const auto it = run.counters.find("us_per_step");
       if (it != run.counters.end() && run.run_type == Run::RT_Iteration) {
         us_per_step_[run.benchmark_name()] = it->second.value;
@@ -265,6 +337,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
+    if (!curve_.empty()) {
+      std::printf("%-40s %12s %12s\n", "accuracy per cost", "us/sim s", "err deg");
+      for (const std::string& line : curve_) std::printf("%s\n", line.c_str());
+    }
     const auto yardstick = us_per_step_.find("MujocoEuler/manual_time");
     const auto euler = yardstick != us_per_step_.end() ? yardstick : FindPrefix("MujocoEuler/");
     if (euler == us_per_step_.end()) return;
@@ -282,6 +358,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     return us_per_step_.end();
   }
   std::map<std::string, double> us_per_step_;
+  std::vector<std::string> curve_;
 };
 
 }  // namespace

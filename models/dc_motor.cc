@@ -33,4 +33,10 @@ double DcMotor::Step(double voltage_V, double rotor_speed_rad_s, double dt_s) {
   return k * step.mean_A;
 }
 
+double DcMotor::StepAcross(double before_V, double after_V, double rotor_speed_rad_s, double dt_s) {
+  if (params_.inductance_H == 0.0) return Step(0.5 * (before_V + after_V), rotor_speed_rad_s, dt_s);
+  const double first = Step(before_V, rotor_speed_rad_s, 0.5 * dt_s);
+  return 0.5 * (first + Step(after_V, rotor_speed_rad_s, 0.5 * dt_s));
+}
+
 }  // namespace gearsim::models

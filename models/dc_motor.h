@@ -23,6 +23,11 @@ class DcMotor {
 
   /// Advances the current over dt_s; returns the mean rotor torque over the step (N m).
   double Step(double voltage_V, double rotor_speed_rad_s, double dt_s);
+  /// kLeapfrog (step_scheme.h): the mean torque over the step [t - dt/2, t + dt/2] around an
+  /// instant t, the voltage `before_V` on its first half and `after_V` on its second, the speed
+  /// that at t; the current is then the one at t + dt/2. With L = 0 the torque is that of the
+  /// mean voltage.
+  double StepAcross(double before_V, double after_V, double rotor_speed_rad_s, double dt_s);
 
   double current_A() const { return current_A_; }
   const DcMotorParams& params() const { return params_; }

@@ -309,6 +309,17 @@ struct GearTrain::Impl {
   double load_torque_Nm = 0.0;
   double last_dt_s = 1.0;
   double gearhead_torque_Nm = 0.0;  // merged rotor: what the gearhead passed on (signal sense)
+  // kLeapfrog (docs/model.md, section 7a). Bullet's speeds before the last step beside qd, and
+  // the weight that extrapolates the speed now from the two: 1/2 for qd = w(t - dt/2) and
+  // previous_qd = w(t - 3 dt/2); 1 after the starting half kick (previous_qd = w(t - dt)); 0
+  // where none is known or the last step's contact changed the speeds by a jump. `starting`:
+  // the speeds are the state's own (at construction, after SetState), so the next step is
+  // leapfrog's starting half kick, every torque applied at half (the impulse of
+  // SetLoadTorque excepted).
+  bool leapfrog = false;
+  bool starting = true;
+  std::array<double, 4> previous_qd{};
+  double extrapolation = 0.0;
 
   ~Impl() {
     for (auto& c : constraints) bullet.world->removeMultiBodyConstraint(c.get());
@@ -331,21 +342,36 @@ struct GearTrain::Impl {
 
   double q(int i) const { return factor[i] * body->getJointPos(link[i]); }
   double qd(int i) const { return factor[i] * body->getJointVel(link[i]); }
+  // The speed at the state's instant (step_scheme.h): Bullet's own under kSymplecticEuler.
+  double SpeedNow(int i) const { return qd(i) + extrapolation * (qd(i) - previous_qd[i]); }
+  double KickScale() const { return leapfrog && starting ? 0.5 : 1.0; }
   // A generalized torque on body i (physical sense) as the torque on its link.
   void AddTorque(int i, double torque) { body->addJointTorque(link[i], factor[i] * torque); }
   double Gap(int m) const {
     return coefficient_driver[m] * q(Index(kMeshEnds[m].driver)) +
            coefficient_driven[m] * q(Index(kMeshEnds[m].driven));
   }
+  // Bullet's gap speed, the one its position update will use.
   double GapSpeed(int m) const {
     return coefficient_driver[m] * qd(Index(kMeshEnds[m].driver)) +
            coefficient_driven[m] * qd(Index(kMeshEnds[m].driven));
+  }
+  double GapSpeedNow(int m) const {
+    return coefficient_driver[m] * SpeedNow(Index(kMeshEnds[m].driver)) +
+           coefficient_driven[m] * SpeedNow(Index(kMeshEnds[m].driven));
+  }
+  bool SpeedsJumped() const {
+    for (int m = 0; m < kMeshes; ++m) {
+      if (rigid_mesh[m] && rigid_mesh[m]->jumped_in_last_solve(last_dt_s)) return true;
+    }
+    return false;
   }
 };
 
 GearTrain::GearTrain(const GearTrainParams& params)
     : params_(params), impl_(std::make_unique<Impl>(params.has_tooth_contact())) {
   Impl& s = *impl_;
+  s.leapfrog = params_.step_scheme == StepScheme::kLeapfrog;
   s.ratio = RatiosToLoad(params_);
   const auto inertia = ResolveInertias(params_);
   const std::array<const GearSpec*, 4> gear = {&params_.motor_gear, &params_.motor_gear,
@@ -436,15 +462,17 @@ GearTrain::~GearTrain() = default;
 
 void GearTrain::SetMotorTorque(double torque_Nm) { impl_->motor_torque_Nm = torque_Nm; }
 void GearTrain::SetLoadTorque(double torque_Nm) { impl_->load_torque_Nm = torque_Nm; }
+bool GearTrain::starting() const { return impl_->leapfrog && impl_->starting; }
 
 void GearTrain::PreStep() {
   Impl& s = *impl_;
   const int rotor = Index(Body::kRotor);
   const int load = Index(Body::kLoadGear);
-  s.AddTorque(rotor, s.sense[rotor] * s.motor_torque_Nm -
-                         params_.rotor_friction_Nm_s_per_rad * s.qd(rotor));
-  s.AddTorque(load,
-              s.sense[load] * s.load_torque_Nm - params_.load_friction_Nm_s_per_rad * s.qd(load));
+  const double kick = s.KickScale();
+  s.AddTorque(rotor, kick * (s.sense[rotor] * s.motor_torque_Nm -
+                             params_.rotor_friction_Nm_s_per_rad * s.SpeedNow(rotor)));
+  s.AddTorque(load, s.sense[load] * s.load_torque_Nm -
+                        kick * params_.load_friction_Nm_s_per_rad * s.SpeedNow(load));
 
   for (int m = 0; m < kMeshes; ++m) {
     s.elastic_torque_Nm[m] = 0.0;
@@ -456,7 +484,7 @@ void GearTrain::PreStep() {
     // Penetration p >= 0 past the flank the gap is at; flank = +1 upper, -1 lower.
     const double flank = gap > 0.0 ? 1.0 : -1.0;
     const double penetration = std::abs(gap) - half;
-    const double penetration_speed = flank * s.GapSpeed(m);
+    const double penetration_speed = flank * s.GapSpeedNow(m);
     // ElastoBacklash: damping limited by the spring torque (no jump at first contact) and the
     // total never pulls the teeth together.
     const double spring = spec.stiffness_Nm_per_rad * penetration;
@@ -465,28 +493,41 @@ void GearTrain::PreStep() {
     const double torque_along_delta = -flank * push;  // on the driven wheel, along +delta
     s.elastic_torque_Nm[m] = torque_along_delta;
     // Generalized forces -dV/dq = torque_along_delta * d(delta)/dq for both wheels.
-    s.AddTorque(Index(kMeshEnds[m].driven), torque_along_delta * s.coefficient_driven[m]);
-    s.AddTorque(Index(kMeshEnds[m].driver), torque_along_delta * s.coefficient_driver[m]);
+    s.AddTorque(Index(kMeshEnds[m].driven), kick * torque_along_delta * s.coefficient_driven[m]);
+    s.AddTorque(Index(kMeshEnds[m].driver), kick * torque_along_delta * s.coefficient_driver[m]);
   }
 }
 
 void GearTrain::StepPhysics(double dt_s) {
   Impl& s = *impl_;
   s.last_dt_s = dt_s;
-  const double rotor_speed = speed_rad_s(Body::kRotor);
+  const int rotor = Index(Body::kRotor);
+  const double rotor_speed = s.sense[rotor] * s.SpeedNow(rotor);  // as PreStep's friction saw it
+  const double rotor_qd = s.qd(rotor);
+  const double kick = s.KickScale();
+  for (int i = 0; i < kBodies; ++i) s.previous_qd[i] = s.qd(i);
   if (s.teeth) {
     std::array<double, kMeshes> gap_speed{};
     for (int m = 0; m < kMeshes; ++m) gap_speed[m] = s.GapSpeed(m);
     s.tooth_contact->LimitSpeculation(gap_speed, dt_s);
   }
+  std::array<int, kMeshes> impacts_before{};
+  for (int m = 0; m < kMeshes; ++m) impacts_before[m] = impacts(static_cast<Mesh>(m));
   s.bullet.StepOnce(dt_s);
+  bool jumped = s.SpeedsJumped();
+  for (int m = 0; m < kMeshes; ++m) {
+    if (s.teeth && impacts(static_cast<Mesh>(m)) != impacts_before[m]) jumped = true;
+  }
+  s.extrapolation = !s.leapfrog || jumped ? 0.0 : s.starting ? 1.0 : 0.5;
+  s.starting = false;
   if (!s.teeth) return;
   // The rotor's own equation gives what the (merged, rigid) gearhead passed to the motor gear:
-  // J_m dw/dt = tau_m - b_m w - tau_gearhead / N, with the friction as PreStep applied it.
+  // J_m dw/dt = tau_m - b_m w - tau_gearhead / N, with the friction as PreStep applied it; the
+  // acceleration is the step's change of Bullet's speed.
   const double n = params_.gearhead_ratio;
-  const double acceleration = (speed_rad_s(Body::kRotor) - rotor_speed) / dt_s;
+  const double acceleration = s.sense[rotor] * (s.qd(rotor) - rotor_qd) / dt_s;
   s.gearhead_torque_Nm =
-      n * (s.motor_torque_Nm - params_.rotor_friction_Nm_s_per_rad * rotor_speed -
+      n * (kick * (s.motor_torque_Nm - params_.rotor_friction_Nm_s_per_rad * rotor_speed) -
            params_.rotor_inertia_kg_m2 * acceleration);
   s.tooth_contact->Read(dt_s);
 }
@@ -496,7 +537,7 @@ double GearTrain::angle_rad(Body body) const {
 }
 
 double GearTrain::speed_rad_s(Body body) const {
-  return impl_->sense[Index(body)] * impl_->qd(Index(body));
+  return impl_->sense[Index(body)] * impl_->SpeedNow(Index(body));
 }
 
 double GearTrain::gap_rad(Mesh mesh) const { return impl_->Gap(Index(mesh)); }
@@ -569,6 +610,8 @@ void GearTrain::SetState(Body body, double angle_rad, double speed_rad_s) {
   impl_->body->setJointPos(impl_->link[i], impl_->sense[i] * angle_rad / impl_->factor[i]);
   impl_->body->setJointVel(impl_->link[i], impl_->sense[i] * speed_rad_s / impl_->factor[i]);
   if (impl_->teeth) impl_->SyncColliders();
+  impl_->extrapolation = 0.0;  // the speed set is the speed now: leapfrog starts again
+  impl_->starting = true;
 }
 
 }  // namespace gearsim::models

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "models/step_scheme.h"
 #include "sim/core/gear_geometry.h"
 
 namespace gearsim::models {
@@ -76,6 +77,10 @@ struct GearTrainParams {
   MeshSpec motor_load, load_sensor;
   int solver_iterations = 10;
   ToothContactSettings tooth_contact;
+  /// What Bullet's speeds stand for (step_scheme.h): under kLeapfrog speed_rad_s and the friction
+  /// and mesh damping torques use the speed extrapolated to the step's start, and the first step
+  /// from a state set (construction, SetState) is a half kick (starting()).
+  StepScheme step_scheme = StepScheme::kSymplecticEuler;
 
   /// A mesh's spec, and a wheel's (the rotor is not a wheel: asking for it is a bug).
   const MeshSpec& mesh(Mesh m) const;
@@ -152,6 +157,9 @@ class GearTrain {
   void SetLoadTorque(double torque_Nm);
   void PreStep();
   void StepPhysics(double dt_s);
+  /// kLeapfrog: the next step starts from a state set, so it kicks over [t, t + dt/2] only
+  /// (docs/model.md, section 7a): every torque is applied at half, the load torque excepted.
+  bool starting() const;
 
   double angle_rad(Body body) const;
   double speed_rad_s(Body body) const;

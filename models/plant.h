@@ -8,14 +8,6 @@
 
 namespace gearsim::models {
 
-/// How a plant's own torques meet the engine's step (docs/model.md, section 7a). Bullet's
-/// multibody step is symplectic Euler: the speed first, then the angle from the new speed.
-///   kSymplecticEuler: the torque from the state and input at the step's start; first order.
-///   kLeapfrog: Bullet's speeds read as half-step values, so the torque is taken at the step's
-///     start from the speed extrapolated there and the input averaged over the half steps on
-///     either side; second order, at the same cost.
-enum class StepScheme { kSymplecticEuler, kLeapfrog };
-
 class Plant {
  public:
   virtual ~Plant() = default;

@@ -24,22 +24,23 @@ void ServoPlant::ApplyCommand(std::span<const double> command) {
 
 void ServoPlant::PreStep(double time_s, double dt_s) {
   applied_V_ = saturated_V_ + params_.disturbance.At(time_s);
-  double rotor_speed = train_.speed_rad_s(Body::kRotor);
-  double voltage = applied_V_;
-  if (params_.step_scheme == StepScheme::kLeapfrog) {
-    // Bullet's speed after step k - 1 is the speed at t - dt/2; the torque of step k is its
-    // kick over [t - dt/2, t + dt/2]: the speed extrapolated to t, the voltage averaged over
-    // the two halves (a command that changed at t counts half; before the run it was 0).
-    const double half_step_speed = rotor_speed;
-    if (!first_step_) rotor_speed = 1.5 * half_step_speed - 0.5 * previous_rotor_speed_;
-    const double before = first_step_ ? 0.0 : previous_command_V_;
-    voltage = 0.5 * (before + saturated_V_) + 0.5 * (params_.disturbance.At(time_s - 0.5 * dt_s) +
-                                                     params_.disturbance.At(time_s + 0.5 * dt_s));
-    previous_rotor_speed_ = half_step_speed;
+  // Under kLeapfrog the train's speed is the one extrapolated to time_s (gear_train.h).
+  const double rotor_speed = train_.speed_rad_s(Body::kRotor);
+  if (train_.starting()) {
+    // Leapfrog's starting half kick, over [t, t + dt/2]: the train applies it at half.
+    train_.SetMotorTorque(motor_.Step(saturated_V_ + params_.disturbance.At(time_s + 0.25 * dt_s),
+                                      rotor_speed, 0.5 * dt_s));
     previous_command_V_ = saturated_V_;
-    first_step_ = false;
+  } else if (params_.train.step_scheme == StepScheme::kLeapfrog) {
+    // The torque of step k is its kick over [t - dt/2, t + dt/2]: a command that changed at t
+    // counts half.
+    train_.SetMotorTorque(motor_.StepAcross(
+        previous_command_V_ + params_.disturbance.At(time_s - 0.5 * dt_s),
+        saturated_V_ + params_.disturbance.At(time_s + 0.5 * dt_s), rotor_speed, dt_s));
+    previous_command_V_ = saturated_V_;
+  } else {
+    train_.SetMotorTorque(motor_.Step(applied_V_, rotor_speed, dt_s));
   }
-  train_.SetMotorTorque(motor_.Step(voltage, rotor_speed, dt_s));
   const LoadKick& kick = params_.load_kick;
   const bool kicked =
       kick.speed_rad_s != 0.0 && time_s <= kick.time_s && kick.time_s < time_s + dt_s;

@@ -23,7 +23,6 @@ struct ServoParams {
   double amplifier_limit_V = 5.0;  // linear amplifier saturated to +-limit
   Disturbance disturbance;
   LoadKick load_kick;
-  StepScheme step_scheme = StepScheme::kSymplecticEuler;
 };
 
 /// The DC servo: amplifier -> (+ disturbance) -> armature circuit -> rotor torque -> gear train
@@ -56,10 +55,8 @@ class ServoPlant final : public Plant {
   double saturated_V_ = 0.0;
   double applied_V_ = 0.0;
   double sensor_V_ = 0.0;
-  // kLeapfrog: the command of the previous physics step, and the rotor speed Bullet gave then.
+  // kLeapfrog: the command of the previous physics step.
   double previous_command_V_ = 0.0;
-  double previous_rotor_speed_ = 0.0;
-  bool first_step_ = true;
 };
 
 }  // namespace gearsim::models

@@ -38,7 +38,8 @@ struct TimeConfig {
   /// A run refuses to start beyond this many physics steps (a typo in a duration or a step would
   /// otherwise run for days); a scene raises it on purpose.
   double max_physics_steps = 1e8;
-  /// simulation.step_scheme (docs/model.md, section 7a); the servo only.
+  /// simulation.step_scheme (docs/model.md, section 7a); the loader's default is kLeapfrog for
+  /// the servo, and the maglev has only kSymplecticEuler.
   models::StepScheme step_scheme = models::StepScheme::kSymplecticEuler;
 };
 

@@ -456,8 +456,10 @@ TimeConfig ReadTime(YamlMap map, PlantKind plant) {
   }
   time.max_physics_steps =
       map.Number("max_physics_steps", time.max_physics_steps, Closed(1.0, kPhysicsStepsCeiling));
+  // The servo's default is second order; the maglev has only Bullet's own scheme.
   const std::string scheme =
-      map.Choice("step_scheme", {"symplectic_euler", "leapfrog"}, "symplectic_euler");
+      map.Choice("step_scheme", {"symplectic_euler", "leapfrog"},
+                 plant == PlantKind::kMaglev ? "symplectic_euler" : "leapfrog");
   if (scheme == "leapfrog" && plant == PlantKind::kMaglev) {
     map.Fail("step_scheme",
              "leapfrog is the servo's (its motor torque depends on the speed); the maglev runs "
@@ -745,7 +747,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     config.servo = WithModelError(servo.nominal, servo.a_scale);
     config.servo_a_scale = servo.a_scale;
     config.servo.disturbance = disturbance;
-    config.servo.step_scheme = config.time.step_scheme;
+    config.servo.train.step_scheme = config.time.step_scheme;
     command_min = -config.servo.amplifier_limit_V;
     command_max = config.servo.amplifier_limit_V;
   } else {

@@ -44,7 +44,8 @@ Eigen::MatrixXd ExpectedSemiImplicitA(const controllers::StateSpace& analytic, d
 TEST(NumericLinearizationTest, ServoIsTheEnginesSemiImplicitMap) {
   for (const char* dt : {"1.0e-4", "5.0e-5"}) {
     const ScenarioConfig config =
-        LoadScene("servo_pid.yaml", {"simulation.physics_step_s=" + std::string(dt)});
+        LoadScene("servo_pid.yaml", {"simulation.physics_step_s=" + std::string(dt),
+                                     "simulation.step_scheme=symplectic_euler"});
     const NumericLinearization numeric = LinearizeNumerically(config);
     const controllers::StateSpace analytic = ServoLoopModel(config.servo);
     Eigen::MatrixXd bd;
@@ -55,6 +56,26 @@ TEST(NumericLinearizationTest, ServoIsTheEnginesSemiImplicitMap) {
     const double expected = std::abs(analytic.a(1, 1)) * config.time.physics_step_s / 2.0;
     EXPECT_NEAR(MaxRelative(numeric.a, analytic.a), expected, 0.02 * expected) << dt;
   }
+}
+
+// The default step scheme, leapfrog (docs/model.md, section 7a), is second order: the measured
+// model's continuous reading differs from the analytic one by O(h^2): a tenth of symplectic
+// Euler's a h / 2 at h = 1e-4 (2.0e-4 relative measured), and a quarter as much at half the step.
+TEST(NumericLinearizationTest, ServoUnderLeapfrogIsTheAnalyticModelToSecondOrder) {
+  std::vector<double> errors;
+  for (const char* dt : {"1.0e-4", "5.0e-5"}) {
+    const ScenarioConfig config =
+        LoadScene("servo_pid.yaml", {"simulation.physics_step_s=" + std::string(dt)});
+    const NumericLinearization numeric = LinearizeNumerically(config);
+    const controllers::StateSpace analytic = ServoLoopModel(config.servo);
+    errors.push_back(
+        std::max(MaxRelative(numeric.a, analytic.a), MaxRelative(numeric.b, analytic.b)));
+    const double first_order = std::abs(analytic.a(1, 1)) * config.time.physics_step_s / 2.0;
+    std::printf("dt %s: leapfrog %.3g relative, symplectic Euler's a h / 2 = %.3g\n", dt,
+                errors.back(), first_order);
+    EXPECT_LT(errors.back(), 0.1 * first_order) << dt;
+  }
+  EXPECT_NEAR(errors[0] / errors[1], 4.0, 0.4);
 }
 
 // With 1 deg of play in the motor-load mesh, held engaged on its driving flank, the train is

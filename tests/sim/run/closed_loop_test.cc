@@ -1,12 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "models/servo_linear_model.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/run/simulator.h"
+#include "tests/support/sampled_pid_loop.h"
 #include "tests/support/scenes.h"
 
 namespace gearsim::sim {
@@ -19,12 +21,7 @@ using testing::LoadScene;
 //   r --(+)--> PID (as discretized) --u--> ZOH --> plant x' = A x + B u --> y = theta
 //        ^-------------------------------------------------------------|
 //
-// Plant ZOH at Ts = 1 ms, in closed form for A = [[0, 1], [0, a]]:
-//   Phi = [[1, (e^(aT) - 1)/a], [0, e^(aT)]],  Gamma = b [(e^(aT) - 1 - aT)/a^2, (e^(aT) - 1)/a].
-// PID as the scene runs it, forward Euler for both parts, in the filter-state form of Simulink's
-// Discrete PID block (not pid.h's recursion, so the two are checked against each other):
-//   D_k = kd (e_k - f_k) / tau,  f_{k+1} = f_k + Ts (e_k - f_k) / tau  (f_0 = e_0),
-//   u_k = kp e_k + x_k + D_k,  x_{k+1} = x_k + Ts ki e_k.
+// The exact solution: tests/support/sampled_pid_loop.h.
 // Bullet integrates each period with symplectic Euler substeps, first order in dt: its angle
 // leads the exact solution by about dt/2 of travel; with simulation.step_scheme = leapfrog the
 // motor's torque is taken at the step's middle and the error is second order. Returns the worst
@@ -45,29 +42,14 @@ LoopError CompareWithSampledDataLoop(const std::string& physics_step,
   const auto y = simulator.recorder().Column("y_rad");
   const auto u = simulator.recorder().Column("controller.u_V");
 
-  const models::ServoLinearModel m = models::LinearizeServo(config.servo);
-  const double ts = config.time.control_period_s;
-  const double a = m.a_per_s, b = m.b_rad_per_V_s2;
-  const double ea = std::exp(a * ts);
-  const double phi01 = (ea - 1.0) / a, phi11 = ea;
-  const double gamma0 = b * (ea - 1.0 - a * ts) / (a * a), gamma1 = b * (ea - 1.0) / a;
-  const auto& pid = config.controller.pid;
-  double theta = 0.0, w = 0.0, integral = 0.0, filter = 0.0;
+  const testing::SampledPidLoop exact = testing::ExactSampledPidLoop(config);
+  EXPECT_EQ(exact.angle_rad.size(), y.size());
   double largest_command = 0.0;
   LoopError error;
-  for (std::size_t k = 0; k < y.size(); ++k) {
-    const double e = config.reference.At(k * ts) - theta;
-    if (k == 0) filter = e;
-    const double derivative = pid.kd * (e - filter) / pid.derivative_filter_s;
-    filter += ts * (e - filter) / pid.derivative_filter_s;
-    const double command = pid.kp * e + integral + derivative;
-    integral += ts * pid.ki * e;
-    error.angle_rad = std::max(error.angle_rad, std::abs(y[k] - theta));
-    error.command_V = std::max(error.command_V, std::abs(u[k] - command));
+  for (std::size_t k = 0; k < std::min(y.size(), exact.angle_rad.size()); ++k) {
+    error.angle_rad = std::max(error.angle_rad, std::abs(y[k] - exact.angle_rad[k]));
+    error.command_V = std::max(error.command_V, std::abs(u[k] - exact.command_V[k]));
     largest_command = std::max(largest_command, std::abs(u[k]));
-    const double next_theta = theta + phi01 * w + gamma0 * command;
-    w = phi11 * w + gamma1 * command;
-    theta = next_theta;
   }
   EXPECT_LT(largest_command, config.servo.amplifier_limit_V);  // the loop stayed linear
   return error;
@@ -92,6 +74,8 @@ TEST(ClosedLoopTest, LeapfrogMatchesTheSampledDataLoopToSecondOrder) {
   const LoopError coarse = CompareWithSampledDataLoop("1.0e-4", "leapfrog");
   const LoopError fine = CompareWithSampledDataLoop("5.0e-5", "leapfrog");
   const LoopError finer = CompareWithSampledDataLoop("2.5e-5", "leapfrog");
+  std::printf("worst angle error, rad: %.3g (1e-4), %.3g (5e-5), %.3g (2.5e-5)\n", coarse.angle_rad,
+              fine.angle_rad, finer.angle_rad);
   EXPECT_LT(coarse.angle_rad, 5e-7);  // about 2x the observed 2.45e-7
   EXPECT_NEAR(fine.angle_rad / coarse.angle_rad, 0.25, 0.03);
   EXPECT_NEAR(finer.angle_rad / fine.angle_rad, 0.25, 0.03);
