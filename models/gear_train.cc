@@ -308,7 +308,12 @@ struct GearTrain::Impl {
   double motor_torque_Nm = 0.0;
   double load_torque_Nm = 0.0;
   double last_dt_s = 1.0;
-  double gearhead_torque_Nm = 0.0;  // merged rotor: what the gearhead passed on (signal sense)
+  // A mesh whose two wheels share a link: what it passed on to its driven wheel (signal sense).
+  std::array<double, kMeshes> merged_torque_Nm{};
+  double sensor_inertia_kg_m2 = 0.0;
+  bool Merged(int m) const {
+    return link[Index(kMeshEnds[m].driver)] == link[Index(kMeshEnds[m].driven)];
+  }
   // kLeapfrog (docs/model.md, section 7a). Bullet's speeds before the last step beside qd, and
   // the weight that extrapolates the speed now from the two: 1/2 for qd = w(t - dt/2) and
   // previous_qd = w(t - 3 dt/2); 1 after the starting half kick (previous_qd = w(t - dt)); 0
@@ -376,11 +381,30 @@ GearTrain::GearTrain(const GearTrainParams& params)
   const auto inertia = ResolveInertias(params_);
   const std::array<const GearSpec*, 4> gear = {&params_.motor_gear, &params_.motor_gear,
                                                &params_.load_gear, &params_.sensor_gear};
-  if (s.teeth) {
-    s.link = {0, 0, 1, 2};
-    s.factor = {params_.gearhead_ratio, 1.0, 1.0, 1.0};
-  }
+  // The rotor rides on the motor gear's link (turned N times as far) when the gearhead is a rigid
+  // ratio, the sensor gear on the load gear's (turned by their physical ratio) when the
+  // load-sensor mesh is; the teeth law keeps the sensor gear's own link for its colliders.
+  auto rigid = [](const MeshSpec& spec) {
+    return spec.backlash_rad == 0.0 && spec.law != ContactLaw::kTeeth;
+  };
+  const bool merge = params_.merge_rigid_ratios;
+  const bool rotor_rides = s.teeth || (merge && rigid(params_.gearhead));
+  const bool sensor_rides = !s.teeth && merge && rigid(params_.load_sensor);
+  const int motor_link = rotor_rides ? 0 : 1;
+  s.link = {0, motor_link, motor_link + 1, sensor_rides ? motor_link + 1 : motor_link + 2};
+  const int sensor = Index(Body::kSensorGear), load = Index(Body::kLoadGear);
+  s.factor = {
+      rotor_rides ? params_.gearhead_ratio : 1.0, 1.0, 1.0,
+      sensor_rides ? s.ratio[sensor] / s.ratio[load] * s.sense[load] / s.sense[sensor] : 1.0};
+  s.sensor_inertia_kg_m2 = inertia[sensor];
   const int links = s.link.back() + 1;
+  // Each link's own body, whose angle is the joint's (factor 1) and whose pose it takes: the motor
+  // gear for a merged rotor, the load gear for a merged sensor gear.
+  std::array<int, 4> own = {-1, -1, -1, -1};
+  for (int i = 1; i < kBodies; ++i) {
+    if (s.factor[i] == 1.0 && own[s.link[i]] < 0) own[s.link[i]] = i;
+  }
+  if (own[0] < 0) own[0] = 0;
 
   // The wheels stand where the renderer draws them (LayoutOf), in Bullet's world: scaled for the
   // teeth law's contact shapes; the lumped laws' joints do not depend on it (every axis is z,
@@ -394,15 +418,17 @@ GearTrain::GearTrain(const GearTrainParams& params)
 
   s.body = new btMultiBody(links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
                            /*canSleep=*/false);
-  for (int i = s.teeth ? 1 : 0; i < kBodies; ++i) {
+  for (int l = 0; l < links; ++l) {
+    const int i = own[l];
     const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
     const double mass = i == 0 ? 0.05 : gear[i]->mass_kg;
     const double transverse = 0.25 * mass * radius * radius;
-    // A merged rotor adds its inertia reflected through the gearhead: J_mg + N^2 J_m.
-    const double axial = s.teeth && i == Index(Body::kMotorGear)
-                             ? inertia[i] + std::pow(s.factor[0], 2) * inertia[0]
-                             : inertia[i];
-    s.body->setupRevolute(s.link[i], mass, btVector3(transverse, transverse, axial), -1,
+    // A link's inertia about its joint: every body on it reflected, e.g. J_mg + N^2 J_m.
+    double axial = 0.0;
+    for (int b = 0; b < kBodies; ++b) {
+      if (s.link[b] == l) axial += s.factor[b] * s.factor[b] * inertia[b];
+    }
+    s.body->setupRevolute(l, mass, btVector3(transverse, transverse, axial), -1,
                           btQuaternion::getIdentity(), btVector3(0, 0, 1), centre[i],
                           btVector3(0, 0, 0), true);
   }
@@ -426,15 +452,16 @@ GearTrain::GearTrain(const GearTrainParams& params)
   } else {
     // Bullet solves multibody constraint rows only on links that have a collider; group and
     // mask 0 keep them out of collision detection.
-    for (int i = 0; i < kBodies; ++i) {
+    for (int l = 0; l < links; ++l) {
+      const int i = own[l];
       const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
       s.shapes.push_back(std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, 0.002)));
-      auto collider = std::make_unique<btMultiBodyLinkCollider>(s.body, i);
+      auto collider = std::make_unique<btMultiBodyLinkCollider>(s.body, l);
       collider->setCollisionShape(s.shapes.back().get());
-      collider->setWorldTransform(s.body->getLink(i).m_cachedWorldTransform);
+      collider->setWorldTransform(s.body->getLink(l).m_cachedWorldTransform);
       collider->setActivationState(DISABLE_DEACTIVATION);
       s.bullet.world->addCollisionObject(collider.get(), 0, 0);
-      s.body->getLink(i).m_collider = collider.get();
+      s.body->getLink(l).m_collider = collider.get();
       s.colliders.push_back(std::move(collider));
     }
   }
@@ -520,16 +547,24 @@ void GearTrain::StepPhysics(double dt_s) {
   }
   s.extrapolation = !s.leapfrog || jumped ? 0.0 : s.starting ? 1.0 : 0.5;
   s.starting = false;
-  if (!s.teeth) return;
-  // The rotor's own equation gives what the (merged, rigid) gearhead passed to the motor gear:
-  // J_m dw/dt = tau_m - b_m w - tau_gearhead / N, with the friction as PreStep applied it; the
-  // acceleration is the step's change of Bullet's speed.
-  const double n = params_.gearhead_ratio;
-  const double acceleration = s.sense[rotor] * (s.qd(rotor) - rotor_qd) / dt_s;
-  s.gearhead_torque_Nm =
-      n * (kick * (s.motor_torque_Nm - params_.rotor_friction_Nm_s_per_rad * rotor_speed) -
-           params_.rotor_inertia_kg_m2 * acceleration);
-  s.tooth_contact->Read(dt_s);
+  // What a merged mesh passed on, from the equation of the chain's end it joins (the rotor's:
+  // J_m dw/dt = tau_m - b_m w - tau_gearhead / N with the friction as PreStep applied it; the
+  // sensor gear's: J_s dw/dt = tau_load_sensor); the acceleration is the step's change of
+  // Bullet's speed.
+  const int gearhead = Index(Mesh::kGearhead), load_sensor = Index(Mesh::kLoadSensor);
+  if (s.Merged(gearhead)) {
+    const double acceleration = s.sense[rotor] * (s.qd(rotor) - rotor_qd) / dt_s;
+    s.merged_torque_Nm[gearhead] =
+        params_.gearhead_ratio *
+        (kick * (s.motor_torque_Nm - params_.rotor_friction_Nm_s_per_rad * rotor_speed) -
+         params_.rotor_inertia_kg_m2 * acceleration);
+  }
+  if (s.Merged(load_sensor)) {
+    const int sensor = Index(Body::kSensorGear);
+    s.merged_torque_Nm[load_sensor] =
+        s.sensor_inertia_kg_m2 * s.sense[sensor] * (s.qd(sensor) - s.previous_qd[sensor]) / dt_s;
+  }
+  if (s.teeth) s.tooth_contact->Read(dt_s);
 }
 
 double GearTrain::angle_rad(Body body) const {
@@ -544,7 +579,7 @@ double GearTrain::gap_rad(Mesh mesh) const { return impl_->Gap(Index(mesh)); }
 
 double GearTrain::mesh_torque_Nm(Mesh mesh) const {
   const int m = Index(mesh);
-  if (impl_->teeth && mesh == Mesh::kGearhead) return impl_->gearhead_torque_Nm;
+  if (impl_->Merged(m)) return impl_->merged_torque_Nm[m];
   if (impl_->tooth_contact && impl_->tooth_contact->is_tooth_mesh(mesh)) {
     // Along +delta on the driven wheel: its signal sense times the physical (+z) torque.
     return impl_->sense[Index(kMeshEnds[m].driven)] *
@@ -569,7 +604,7 @@ ContactState GearTrain::contact_state(Mesh mesh) const {
       return -gap_rad(mesh) * (speed != 0.0 ? speed : 1.0) >= 0.0 ? ContactState::kDriving
                                                                   : ContactState::kBraking;
     }
-  } else if (impl_->teeth && mesh == Mesh::kGearhead) {
+  } else if (impl_->Merged(m)) {
     touching = std::abs(torque) > MeshConstraint::kMinContactTorque_Nm;  // a rigid ratio
   }
   if (!touching) return ContactState::kFree;

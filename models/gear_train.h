@@ -81,6 +81,10 @@ struct GearTrainParams {
   /// and mesh damping torques use the speed extrapolated to the step's start, and the first step
   /// from a state set (construction, SetState) is a half kick (starting()).
   StepScheme step_scheme = StepScheme::kSymplecticEuler;
+  /// A rigid gearhead or load-sensor mesh (no play, a lumped law) as one link for the two wheels
+  /// (the exact reduction of the ratio, docs/model.md section 7b), or as a bilateral row between
+  /// two links. The teeth law always merges the rotor into the motor gear's link.
+  bool merge_rigid_ratios = true;
 
   /// A mesh's spec, and a wheel's (the rotor is not a wheel: asking for it is a bug).
   const MeshSpec& mesh(Mesh m) const;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -78,11 +79,16 @@ NumericLinearization Servo(const ScenarioConfig& config) {
   auto make = [&](const Eigen::VectorXd& dx) {
     auto plant = std::make_unique<models::ServoPlant>(params);
     Propagate(*plant, kBias_V, 0, time.physics_step_s, warm_steps, 2);
-    // Along the rigid chain: every wheel moves by its ratio, so no gap changes.
+    // Along the rigid chain: every wheel moves by its ratio, so no gap changes. Read before any
+    // is set: wheels on one link (gear_train.h) move together.
+    std::array<std::array<double, 2>, 4> state{};
     for (std::size_t i = 0; i < ratios.size(); ++i) {
       const Body body = static_cast<Body>(i);
-      plant->train().SetState(body, plant->train().angle_rad(body) + ratios[i] * dx[0],
-                              plant->train().speed_rad_s(body) + ratios[i] * dx[1]);
+      state[i] = {plant->train().angle_rad(body), plant->train().speed_rad_s(body)};
+    }
+    for (std::size_t i = 0; i < ratios.size(); ++i) {
+      plant->train().SetState(static_cast<Body>(i), state[i][0] + ratios[i] * dx[0],
+                              state[i][1] + ratios[i] * dx[1]);
     }
     return plant;
   };

@@ -41,6 +41,8 @@ struct TimeConfig {
   /// simulation.step_scheme (docs/model.md, section 7a); the loader's default is kLeapfrog for
   /// the servo, and the maglev has only kSymplecticEuler.
   models::StepScheme step_scheme = models::StepScheme::kSymplecticEuler;
+  /// simulation.rigid_ratios (docs/model.md, section 7b); the servo only.
+  bool merge_rigid_ratios = true;
 };
 
 enum class PlantKind { kServo, kMaglev };

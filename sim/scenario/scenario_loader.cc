@@ -467,6 +467,9 @@ TimeConfig ReadTime(YamlMap map, PlantKind plant) {
   }
   time.step_scheme =
       scheme == "leapfrog" ? models::StepScheme::kLeapfrog : models::StepScheme::kSymplecticEuler;
+  if (plant == PlantKind::kServo) {
+    time.merge_rigid_ratios = map.Choice("rigid_ratios", {"merged", "rows"}, "merged") == "merged";
+  }
   const double physics_steps = static_cast<double>(periods) * time.substeps;
   if (physics_steps > time.max_physics_steps) {
     map.Fail("duration_s",
@@ -748,6 +751,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
     config.servo_a_scale = servo.a_scale;
     config.servo.disturbance = disturbance;
     config.servo.train.step_scheme = config.time.step_scheme;
+    config.servo.train.merge_rigid_ratios = config.time.merge_rigid_ratios;
     command_min = -config.servo.amplifier_limit_V;
     command_max = config.servo.amplifier_limit_V;
   } else {

@@ -291,6 +291,9 @@ YAML::Node RecordScenarioTree(const ScenarioConfig& config) {
   root["simulation"]["max_physics_steps"] = Number(config.time.max_physics_steps);
   root["simulation"]["step_scheme"] =
       config.time.step_scheme == models::StepScheme::kLeapfrog ? "leapfrog" : "symplectic_euler";
+  if (servo) {
+    root["simulation"]["rigid_ratios"] = config.servo.train.merge_rigid_ratios ? "merged" : "rows";
+  }
   root["reference"] = ReferenceSection(config.reference, si);
   root["disturbance"] =
       DisturbanceSection(servo ? config.servo.disturbance : config.maglev.disturbance);

@@ -149,6 +149,39 @@ TEST(ClosedLoopTest, BacklashRunRecordsEveryContactState) {
   for (double g : gap) ASSERT_LE(std::abs(g), DegToRad(0.5) + 1e-12);
 }
 
+// simulation.rigid_ratios: merged (the rotor on the motor gear's link, the sensor gear on the load
+// gear's) is the exact reduction of the bilateral rows it replaces: on the backlash scene (its
+// impacts included) the load angle agrees to 3.2e-12 rad and the transmitted torques to 5e-13 N m
+// (round-off and the rows' own drift correction), the impacts are the same, and the merged
+// ratios hold exactly where the rows hold them to the solver's tolerance.
+TEST(ClosedLoopTest, MergedRigidRatiosAreTheirRows) {
+  const RunResult merged = RunScenario(LoadScene("servo_pid_backlash.yaml"));
+  const RunResult rows =
+      RunScenario(LoadScene("servo_pid_backlash.yaml", {"simulation.rigid_ratios=rows"}));
+  auto largest_difference = [&](const char* column) {
+    const auto a = merged.recorder.Column(column), b = rows.recorder.Column(column);
+    EXPECT_EQ(a.size(), b.size());
+    double largest = 0.0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+      largest = std::max(largest, std::abs(a[i] - b[i]));
+    }
+    return largest;
+  };
+  EXPECT_LT(largest_difference("load_gear.angle_rad"), 1e-10);
+  EXPECT_LT(largest_difference("load_gear.speed_rad_s"), 1e-9);
+  EXPECT_LT(largest_difference("sensor_gear.angle_rad"), 1e-10);
+  for (const char* torque :
+       {"gearhead.torque_Nm", "motor_load.torque_Nm", "load_sensor.torque_Nm"}) {
+    EXPECT_LT(largest_difference(torque), 1e-10) << torque;  // the motor's torque is ~0.06 N m
+  }
+  EXPECT_EQ(largest_difference("motor_load.impacts"), 0.0);
+  EXPECT_GT(merged.recorder.Column("motor_load.impacts").back(), 0.0);
+  const auto rotor = merged.recorder.Column("rotor.angle_rad");
+  const auto motor_gear = merged.recorder.Column("motor_gear.angle_rad");
+  const double n = LoadScene("servo_pid_backlash.yaml").servo.train.gearhead_ratio;
+  for (std::size_t i = 0; i < rotor.size(); ++i) ASSERT_EQ(rotor[i], n * motor_gear[i]) << i;
+}
+
 // Positive feedback (a negative proportional gain) with a strong amplifier and a weak motor
 // constant (no-load rotor speed 1000 V / 1e-3 V s/rad = 1e6 rad/s) runs away: the run stops
 // with a SimulationError naming the time and the first bad signal, instead of writing nonsense.
