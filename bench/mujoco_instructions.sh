@@ -20,7 +20,7 @@ four=$(count four '*RunMujoco*' '^MujocoEulerFourBodies/single')
 python3 - "$steps" "$gearsim" "$reduced" "$four" <<'PY'
 import sys
 steps, gearsim, reduced, four = (int(v) for v in sys.argv[1:])
-rows = [("gearsim run (Bullet, 4 bodies)", gearsim),
+rows = [("gearsim run (Bullet: 4 bodies on 2 links, 1 row)", gearsim),
         ("MuJoCo Euler, 4 bodies (equalities + tendon range)", four),
         ("MuJoCo Euler, 2 sides of the mesh (tendon range)", reduced)]
 print(f"{'':52s} {'instructions/step':>18s} {'gearsim / this':>15s}")

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "sim/core/errors.h"
 
@@ -91,27 +92,42 @@ void ServoPlant::Record(SignalSink& sink) const {
   sink.Add("motor.voltage_V", applied_V_);
   sink.Add("motor.current_A", motor_.current_A());
   sink.Add("sensor.voltage_V", sensor_V_);
+  // The column names are made once (a row is recorded every control period).
+  static const std::vector<std::string> kColumns = [] {
+    std::vector<std::string> columns;
+    for (const char* body : kBodyNames) {
+      for (const char* quantity : {".angle_rad", ".speed_rad_s"}) {
+        columns.push_back(std::string(body) + quantity);
+      }
+    }
+    for (const char* mesh : kMeshNames) {
+      for (const char* quantity : {".gap_rad", ".torque_Nm", ".contact", ".impacts",
+                                   ".transmission_error_rad", ".tooth_pairs", ".normal_force_N"}) {
+        columns.push_back(std::string(mesh) + quantity);
+      }
+    }
+    return columns;
+  }();
+  auto column = kColumns.begin();
   for (std::size_t i = 0; i < kBodyNames.size(); ++i) {
-    const std::string name = kBodyNames[i];
-    sink.Add(name + ".angle_rad", train_.angle_rad(static_cast<Body>(i)));
-    sink.Add(name + ".speed_rad_s", train_.speed_rad_s(static_cast<Body>(i)));
+    sink.Add(*column++, train_.angle_rad(static_cast<Body>(i)));
+    sink.Add(*column++, train_.speed_rad_s(static_cast<Body>(i)));
   }
-  for (std::size_t m = 0; m < kMeshNames.size(); ++m) {
-    const std::string name = kMeshNames[m];
+  for (std::size_t m = 0; m < kMeshNames.size(); ++m, column += 7) {
     const Mesh mesh = static_cast<Mesh>(m);
-    sink.Add(name + ".gap_rad", train_.gap_rad(mesh));
-    sink.Add(name + ".torque_Nm", train_.mesh_torque_Nm(mesh));
-    sink.Add(name + ".contact", static_cast<double>(train_.contact_state(mesh)));
-    sink.Add(name + ".impacts", train_.impacts(mesh));
+    sink.Add(column[0], train_.gap_rad(mesh));
+    sink.Add(column[1], train_.mesh_torque_Nm(mesh));
+    sink.Add(column[2], static_cast<double>(train_.contact_state(mesh)));
+    sink.Add(column[3], train_.impacts(mesh));
     const MeshSpec& spec = mesh == Mesh::kMotorLoad    ? params_.train.motor_load
                            : mesh == Mesh::kLoadSensor ? params_.train.load_sensor
                                                        : params_.train.gearhead;
     if (spec.law != ContactLaw::kTeeth) continue;
     // The gear engineer's name for the gap coordinate: driven angle minus the ratio times the
     // driver angle. With teeth it carries the mesh-period ripple of the contact.
-    sink.Add(name + ".transmission_error_rad", train_.gap_rad(mesh));
-    sink.Add(name + ".tooth_pairs", train_.tooth_pairs_in_contact(mesh));
-    sink.Add(name + ".normal_force_N", train_.normal_force_N(mesh));
+    sink.Add(column[4], train_.gap_rad(mesh));
+    sink.Add(column[5], train_.tooth_pairs_in_contact(mesh));
+    sink.Add(column[6], train_.normal_force_N(mesh));
   }
 }
 
