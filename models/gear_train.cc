@@ -316,8 +316,8 @@ struct GearTrain::Impl {
   }
   // kLeapfrog (docs/model.md, section 7a). Bullet's speeds before the last step beside qd, and
   // the weight that extrapolates the speed now from the two: 1/2 for qd = w(t - dt/2) and
-  // previous_qd = w(t - 3 dt/2); 1 after the starting half kick (previous_qd = w(t - dt)); 0
-  // where none is known or the last step's contact changed the speeds by a jump. `starting`:
+  // previous_qd = w(t - 3 dt/2), across an impact too (docs/model.md 7a measures why); 1 after
+  // the starting half kick (previous_qd = w(t - dt)); 0 before any step. `starting`:
   // the speeds are the state's own (at construction, after SetState), so the next step is
   // leapfrog's starting half kick, every torque applied at half (the impulse of
   // SetLoadTorque excepted).
@@ -364,12 +364,6 @@ struct GearTrain::Impl {
   double GapSpeedNow(int m) const {
     return coefficient_driver[m] * SpeedNow(Index(kMeshEnds[m].driver)) +
            coefficient_driven[m] * SpeedNow(Index(kMeshEnds[m].driven));
-  }
-  bool SpeedsJumped() const {
-    for (int m = 0; m < kMeshes; ++m) {
-      if (rigid_mesh[m] && rigid_mesh[m]->jumped_in_last_solve(last_dt_s)) return true;
-    }
-    return false;
   }
 };
 
@@ -538,14 +532,8 @@ void GearTrain::StepPhysics(double dt_s) {
     for (int m = 0; m < kMeshes; ++m) gap_speed[m] = s.GapSpeed(m);
     s.tooth_contact->LimitSpeculation(gap_speed, dt_s);
   }
-  std::array<int, kMeshes> impacts_before{};
-  for (int m = 0; m < kMeshes; ++m) impacts_before[m] = impacts(static_cast<Mesh>(m));
   s.bullet.StepOnce(dt_s);
-  bool jumped = s.SpeedsJumped();
-  for (int m = 0; m < kMeshes; ++m) {
-    if (s.teeth && impacts(static_cast<Mesh>(m)) != impacts_before[m]) jumped = true;
-  }
-  s.extrapolation = !s.leapfrog || jumped ? 0.0 : s.starting ? 1.0 : 0.5;
+  s.extrapolation = !s.leapfrog ? 0.0 : s.starting ? 1.0 : 0.5;
   s.starting = false;
   // What a merged mesh passed on, from the equation of the chain's end it joins (the rotor's:
   // J_m dw/dt = tau_m - b_m w - tau_gearhead / N with the friction as PreStep applied it; the

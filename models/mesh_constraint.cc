@@ -81,7 +81,6 @@ void MeshConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
   const double dt = info.m_timeStep;
   const double gap = gap_rad();
   if (half_backlash_rad_ == 0.0) {
-    was_separated_ = false;  // an exact ratio: always engaged, never a jump
     AddRow(1.0, -info.m_erp * gap / dt, rows, data, info, -kMaxImpulse);
     return;
   }
@@ -93,7 +92,6 @@ void MeshConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
   // A separated row on this flank that took impulse last step caught an impact: bounce now.
   const bool impacted = flank == flank_ && was_separated_ && in_contact(dt);
   double target = distance > 0.0 ? -distance / dt : -info.m_erp * distance / dt;
-  bounced_ = impacted && restitution_ > 0.0;
   if (impacted) {
     target = std::max(target, restitution_ * approach_speed_);
     ++impacts_;

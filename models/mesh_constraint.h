@@ -37,11 +37,6 @@ class MeshConstraint final : public btMultiBodyConstraint {
   /// Impacts so far (a separated flank that caught an approach), and the last approach speed.
   int impacts() const { return impacts_; }
   double last_impact_speed_rad_s() const { return last_impact_speed_rad_s_; }
-  /// True when the last solve changed the speeds by a jump: a separated row that caught an
-  /// approach, or the restitution row of the step after one.
-  bool jumped_in_last_solve(double dt_s) const {
-    return (was_separated_ && in_contact(dt_s)) || bounced_;
-  }
 
   /// Below this the row's torque is solver round-off (motor torques are 1e-4..1e-1 N m).
   static constexpr double kMinContactTorque_Nm = 1e-12;
@@ -69,7 +64,6 @@ class MeshConstraint final : public btMultiBodyConstraint {
   double flank_ = 0.0;
   bool was_separated_ = true;
   double approach_speed_ = 0.0;
-  bool bounced_ = false;  // the row of the previous solve asked for a restitution speed
   int impacts_ = 0;
   double last_impact_speed_rad_s_ = 0.0;
 };
