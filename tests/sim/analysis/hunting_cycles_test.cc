@@ -40,8 +40,8 @@ HuntingCycle OnlyCycleOfKick(const ScenarioConfig& config, double kick_deg_s) {
 // 0.5, 1 and 2 deg of dead-zone play, plastic and e = 0.5, kicked at rest, simulated in Bullet at
 // dt = 1e-5 s. A locked predicted cycle has the simulated period in control periods; an unlocked
 // one agrees within 0.5 %; the peak to peak (of the sampled load angle) within 1 %. Measured: the
-// plastic cycles lock at 54 periods of 1 ms in both, peak to peak within 0.05 %; with e = 0.5
-// neither locks, period 0.0234806 s against 0.0234658 s (+0.06 %), peak to peak within 0.04 %.
+// plastic cycles lock at 54 periods of 1 ms in both, peak to peak within 0.04 %; with e = 0.5
+// neither locks, period 0.0234806 s against 0.0234534 s (+0.12 %), peak to peak within 0.07 %.
 class HuntingAgreement : public ::testing::TestWithParam<std::tuple<double, double>> {};
 
 TEST_P(HuntingAgreement, TheExactMapPredictsTheBulletCycle) {
