@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -48,47 +51,67 @@ const std::vector<std::vector<std::string>> kVariants = {
     {"disturbance={type: sine, volts: 0.2, frequency_Hz: 50}"},
 };
 
-TEST(AnalyzeVariantsTest, EveryShippedSceneAndItsCommonVariants) {
+std::vector<fs::path> ShippedScenes() {
+  std::vector<fs::path> scenes;
+  for (const auto& entry : fs::directory_iterator(std::string(GEARSIM_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() == ".yaml") scenes.push_back(entry.path());
+  }
+  std::sort(scenes.begin(), scenes.end());
+  return scenes;
+}
+
+// One test per scene, so that the grid runs in parallel and each part stays well inside the
+// sanitizer job's time limit.
+class AnalyzeVariantsTest : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(AnalyzeVariantsTest, TheSceneAndItsCommonVariants) {
   const testing::ScratchDir scratch;
   int analysed = 0, refused = 0, unlinearizable = 0;
-  for (const auto& entry : fs::directory_iterator(std::string(GEARSIM_SOURCE_DIR) + "/scenes")) {
-    if (entry.path().extension() != ".yaml") continue;
-    for (const std::vector<std::string>& sets : kVariants) {
-      std::string label = entry.path().filename().string();
-      for (const std::string& s : sets) label += " --set " + s;
-      ScenarioConfig config;
-      try {
-        config = LoadScenario(entry.path().string(), sets);
-      } catch (const ConfigError&) {
-        ++refused;  // a variant of the other plant or controller kind
-        continue;
-      }
-      try {
-        const Analysis a = AnalyzeScenario(config);
-        EXPECT_FALSE(AnalysisReport(a).empty()) << label;
-        EXPECT_FALSE(ToJson(a).dump().empty()) << label;
-        EXPECT_TRUE(std::isfinite(a.sampled.largest_z_pole_magnitude)) << label;
-        WriteBode(scratch / "bode.csv", LoopOf(config),
-                  10.0 * DescriptorOf(config).lowest_frequency_rad_s());
-        ++analysed;
-      } catch (const SimulationError& e) {
-        // The numeric linearization needs the meshes in contact; a soft elastic mesh can open
-        // its play while it settles: a clean refusal (exit 3) naming the time and the mesh.
-        ++unlinearizable;
-        EXPECT_NE(std::string(e.what()).find("the play opened during the numeric linearization"),
-                  std::string::npos)
-            << label << ": " << e.what();
-      } catch (const std::exception& e) {
-        ADD_FAILURE() << label << ": " << e.what();
-      }
+  for (const std::vector<std::string>& sets : kVariants) {
+    std::string label = GetParam().filename().string();
+    for (const std::string& s : sets) label += " --set " + s;
+    ScenarioConfig config;
+    try {
+      config = LoadScenario(GetParam().string(), sets);
+    } catch (const ConfigError&) {
+      EXPECT_FALSE(sets.empty()) << label << ": a shipped scene must load";
+      ++refused;  // a variant of the other plant or controller kind
+      continue;
+    }
+    try {
+      const Analysis a = AnalyzeScenario(config);
+      EXPECT_FALSE(AnalysisReport(a).empty()) << label;
+      EXPECT_FALSE(ToJson(a).dump().empty()) << label;
+      EXPECT_TRUE(std::isfinite(a.sampled.largest_z_pole_magnitude)) << label;
+      WriteBode(scratch / "bode.csv", LoopOf(config),
+                10.0 * DescriptorOf(config).lowest_frequency_rad_s());
+      ++analysed;
+    } catch (const SimulationError& e) {
+      // The numeric linearization needs the meshes in contact; a soft elastic mesh can open
+      // its play while it settles: a clean refusal (exit 3) naming the time and the mesh.
+      ++unlinearizable;
+      EXPECT_NE(std::string(e.what()).find("the play opened during the numeric linearization"),
+                std::string::npos)
+          << label << ": " << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << label << ": " << e.what();
     }
   }
   std::printf(
-      "analysed %d scene variants (%d do not apply to their scene, %d open their play "
-      "while linearized)\n",
-      analysed, refused, unlinearizable);
-  EXPECT_GE(analysed, 80);
+      "%s: analysed %d variants (%d do not apply to it, %d open their play while linearized)\n",
+      GetParam().filename().string().c_str(), analysed, refused, unlinearizable);
+  // Every scene takes the variants of its plant: the scene itself and at least four more.
+  EXPECT_GE(analysed, 5);
 }
+
+INSTANTIATE_TEST_SUITE_P(Shipped, AnalyzeVariantsTest, ::testing::ValuesIn(ShippedScenes()),
+                         [](const ::testing::TestParamInfo<fs::path>& param) {
+                           std::string name = param.param.stem().string();
+                           for (char& c : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace gearsim::sim
