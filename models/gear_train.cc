@@ -392,13 +392,11 @@ GearTrain::GearTrain(const GearTrainParams& params)
       sensor_rides ? s.ratio[sensor] / s.ratio[load] * s.sense[load] / s.sense[sensor] : 1.0};
   s.sensor_inertia_kg_m2 = inertia[sensor];
   const int links = s.link.back() + 1;
-  // Each link's own body, whose angle is the joint's (factor 1) and whose pose it takes: the motor
-  // gear for a merged rotor, the load gear for a merged sensor gear.
-  std::array<int, 4> own = {-1, -1, -1, -1};
-  for (int i = 1; i < kBodies; ++i) {
-    if (s.factor[i] == 1.0 && own[s.link[i]] < 0) own[s.link[i]] = i;
-  }
-  if (own[0] < 0) own[0] = 0;
+  // Each link's own body, whose angle is the joint's (factor 1) and whose pose it takes: its first
+  // wheel (the motor gear for a merged rotor, the load gear for a merged sensor gear), else the
+  // rotor.
+  std::array<int, 4> own = {0, -1, -1, -1};
+  for (int i = kBodies - 1; i >= 1; --i) own[s.link[i]] = i;
 
   // The wheels stand where the renderer draws them (LayoutOf), in Bullet's world: scaled for the
   // teeth law's contact shapes; the lumped laws' joints do not depend on it (every axis is z,
