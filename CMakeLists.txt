@@ -21,6 +21,35 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
+
+# The Python module (sim/python/): pybind11 and numpy from Debian. Debian's python3-numpy and
+# python3-pytest serve Debian's interpreter, so that one is used unless Python3_EXECUTABLE says
+# otherwise (an interpreter earlier in PATH, a pyenv or venv one, would lack them).
+option(GEARSIM_PYTHON "Build the Python module (pybind11)" ON)
+option(GEARSIM_REQUIRE_PYTHON "Fail to configure without pybind11, numpy and pytest (CI)" OFF)
+if(GEARSIM_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    # The module links the same static libraries as the executable, so they are built as
+    # position-independent code.
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    set(GEARSIM_PYTHON_INSTALL_DIR
+        "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+        CACHE STRING "Where cmake --install puts the gearsim package (relative: to the prefix)")
+  elseif(GEARSIM_REQUIRE_PYTHON)
+    message(FATAL_ERROR "pybind11 or the Python 3 headers not found: install pybind11-dev "
+                        "python3-dev (scripts/install_deps.sh)")
+  else()
+    message(STATUS "pybind11 not found: the Python module is not part of this build")
+    set(GEARSIM_PYTHON OFF)
+  endif()
+endif()
 
 set(GEARSIM_WARNINGS
     -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Woverloaded-virtual
@@ -92,13 +121,16 @@ set(GEARSIM_LAYERS
     "sim/run"
     "sim/analysis sim/batch"
     "sim/study"
-    "sim/cli")
+    "sim/cli sim/python")
 
 add_subdirectory(sim/core)
 add_subdirectory(controllers)
 add_subdirectory(render)
 add_subdirectory(models)
 add_subdirectory(sim)
+if(GEARSIM_PYTHON)
+  add_subdirectory(sim/python)
+endif()
 add_subdirectory(tests)
 if(GEARSIM_BUILD_BENCH)
   add_subdirectory(bench)

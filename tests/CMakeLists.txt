@@ -87,3 +87,36 @@ if(GEARSIM_BUILD_TESTS)
   set_tests_properties(LayeringCheckFindsViolations PROPERTIES PASS_REGULAR_EXPRESSION
     "sim/core/a\\.h:3: includes \"sim/run/b\\.h\" of stage sim/run \\(level 3\\) from stage sim/core \\(level 0\\).*sim/stray\\.h:1: is in no stage.*sim/run/b\\.h:3: includes stage sim/core but sim/run/CMakeLists\\.txt does not link gearsim_core.*3 layering violation\\(s\\)")
 endif()
+
+# The Python module against the command line (tests/sim/python/, pytest): Debian's interpreter
+# with numpy and pytest; in a sanitized build the sanitizers' runtimes are loaded first, as an
+# instrumented module needs them in an uninstrumented python (whose own leaks are not ours).
+if(GEARSIM_BUILD_TESTS AND GEARSIM_PYTHON)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
+                  RESULT_VARIABLE GEARSIM_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(GEARSIM_PYTEST_MISSING AND GEARSIM_REQUIRE_PYTHON)
+    message(FATAL_ERROR "${Python3_EXECUTABLE} lacks numpy or pytest: install python3-numpy "
+                        "python3-pytest (scripts/install_deps.sh)")
+  elseif(GEARSIM_PYTEST_MISSING)
+    message(STATUS "numpy or pytest missing: the Python module's tests are not part of this build")
+  else()
+    set(GEARSIM_PYTEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
+                           "GEARSIM_CLI=$<TARGET_FILE:gearsim>")
+    if(GEARSIM_SANITIZE)
+      set(GEARSIM_PRELOAD "")
+      foreach(runtime asan ubsan)
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+                        OUTPUT_VARIABLE library OUTPUT_STRIP_TRAILING_WHITESPACE)
+        string(APPEND GEARSIM_PRELOAD "${library}:")
+      endforeach()
+      list(APPEND GEARSIM_PYTEST_ENV "LD_PRELOAD=${GEARSIM_PRELOAD}"
+                                     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    endif()
+    add_test(NAME PythonApi
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${PROJECT_SOURCE_DIR}/tests/sim/python
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(PythonApi PROPERTIES ENVIRONMENT "${GEARSIM_PYTEST_ENV}")
+    add_dependencies(_gearsim gearsim)
+  endif()
+endif()

@@ -6,3 +6,4 @@ target_link_libraries(gearsim PRIVATE gearsim_cli gearsim_core gearsim_scenario
                                       gearsim_run gearsim_analysis gearsim_batch gearsim_study
                                       CLI11::CLI11 fmt::fmt)
 set_target_properties(gearsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS gearsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,6 +14,12 @@ class ConfigError : public std::runtime_error {
  public:
   /// `location` is "file:line:col" (or "--set key=value"), `key` the dotted path of the entry.
   ConfigError(const std::string& location, const std::string& key, const std::string& problem);
+  const std::string& location() const { return location_; }
+  const std::string& key() const { return key_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string location_, key_, problem_;
 };
 
 /// A run that failed numerically (NaN, Inf, a state out of the model's validity).
@@ -21,9 +27,12 @@ class SimulationError : public std::runtime_error {
  public:
   SimulationError(double time_s, const std::string& signal, const std::string& problem);
   double time_s() const { return time_s_; }
+  const std::string& signal() const { return signal_; }
+  const std::string& problem() const { return problem_; }
 
  private:
   double time_s_;
+  std::string signal_, problem_;
 };
 
 /// One of our own invariants broke: a bug in gearsim, never the user's input. Thrown (not an

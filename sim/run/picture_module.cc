@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -20,9 +21,13 @@ std::vector<fs::path> Candidates() {
   std::vector<fs::path> paths;
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
-  if (!error) paths.push_back(exe.parent_path() / kModuleName);
+  if (!error) {
+    paths.push_back(exe.parent_path() / kModuleName);
+    // Installed: PREFIX/bin/gearsim and PREFIX/<libdir>/gearsim/libgearsim_pictures.so.
+    paths.push_back(exe.parent_path() / GEARSIM_PICTURES_FROM_BIN / kModuleName);
+  }
   const fs::path built = GEARSIM_PICTURES_MODULE;
-  if (paths.empty() || built != paths.front()) paths.push_back(built);
+  if (std::find(paths.begin(), paths.end(), built) == paths.end()) paths.push_back(built);
   return paths;
 }
 

@@ -8,9 +8,10 @@
 
 namespace gearsim::sim {
 
-/// The module next to the running executable, else the one this build made (for programs that
-/// live elsewhere in the build tree, such as the tests). Throws std::runtime_error naming every
-/// path tried and why it failed.
+/// The module next to the running executable, else where `cmake --install` puts it beside an
+/// installed executable (PREFIX/<libdir>/gearsim/), else the one this build made (for programs
+/// that live elsewhere in the build tree, such as the tests). Throws std::runtime_error naming
+/// every path tried and why it failed.
 std::unique_ptr<PictureBackend> OpenPictureBackend(const PictureRequest& request);
 
 }  // namespace gearsim::sim

@@ -55,9 +55,11 @@ std::string HashOfRecord(const nlohmann::json& record) {
 
 }  // namespace
 
-std::string InputHash(const ScenarioConfig& config) {
-  return HashOfRecord(ToJson(RecordScenarioTree(config)));
+nlohmann::json ScenarioJson(const ScenarioConfig& config) {
+  return ToJson(RecordScenarioTree(config));
 }
+
+std::string InputHash(const ScenarioConfig& config) { return HashOfRecord(ScenarioJson(config)); }
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {
   const Metrics& m = result.metrics;
@@ -119,7 +121,7 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   }
   j["scenario_file"] = config.source_file;
   // Emitted once: the recorded scenario and its hash.
-  j["scenario"] = ToJson(RecordScenarioTree(config));
+  j["scenario"] = ScenarioJson(config);
   j["gearsim_version"] = Version();
   j["input_hash"] = HashOfRecord(j["scenario"]);
   return j;

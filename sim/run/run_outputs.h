@@ -15,6 +15,10 @@ namespace gearsim::sim {
 /// same configuration have the same hash.
 std::string InputHash(const ScenarioConfig& config);
 
+/// The recorded scenario (RecordScenarioTree) as JSON: metrics.json's `scenario`, numbers as
+/// numbers.
+nlohmann::json ScenarioJson(const ScenarioConfig& config);
+
 /// metrics.json: every metric, pass/fail per spec, the resolved scenario, version and hash.
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result);
 
