@@ -17,6 +17,7 @@ gearsim_add_test(sim_test
   SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
           sim/scenario/scenario_record_test.cc
           sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
+          sim/run/run_plot_test.cc
           sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
           sim/analysis/design_test.cc
@@ -25,7 +26,8 @@ gearsim_add_test(sim_test
           sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
           sim/analysis/limit_cycle_test.cc sim/study/study_test.cc sim/study/cycle_maps_test.cc
           sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/hostile/hostile_corpus_test.cc
-  DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli)
+  DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli
+       gearsim_render)
 if(GEARSIM_BUILD_TESTS)
   add_dependencies(sim_test gearsim)
 endif()

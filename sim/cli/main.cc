@@ -22,6 +22,7 @@
 #include "sim/core/text.h"
 #include "sim/core/version.h"
 #include "sim/run/run_outputs.h"
+#include "sim/run/run_plot.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
@@ -72,9 +73,23 @@ gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
   return e;
 }
 
+// Draws the runs' plots and says where they are, or why gnuplot could not draw them (the
+// script and the data stay, and the command still succeeds: the results are written).
+void DrawPlots(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+               bool quiet, const gearsim::sim::TimeWindow& window = {}) {
+  const gearsim::sim::RunPlot plot = gearsim::sim::PlotRuns(dirs, out, window);
+  if (!plot.problem.empty()) {
+    std::cerr << fmt::format("warning: no plot drawn: {}; the script is {}\n", plot.problem,
+                             plot.script.string());
+  } else if (!quiet) {
+    std::cout << fmt::format("wrote      {}, {} ({} panels), {}\n", plot.png.string(),
+                             plot.svg.string(), plot.panels.size(), plot.script.string());
+  }
+}
+
 int RunCommand(const std::string& scene, const std::string& out_dir,
                const std::vector<std::string>& overrides, bool quiet,
-               const PictureOptions& pictures) {
+               const PictureOptions& pictures, bool plot) {
   using namespace gearsim;
   return gearsim::cli::RunGuarded(
       [&] {
@@ -98,6 +113,20 @@ int RunCommand(const std::string& scene, const std::string& out_dir,
                                      stats.frames / std::max(stats.render_s, 1e-9), stats.renderer);
           }
         }
+        if (plot) DrawPlots({out_dir}, out_dir, quiet);
+        return 0;
+      },
+      std::cerr);
+}
+
+int PlotCommand(const std::vector<std::string>& dirs, const std::string& out,
+                const std::string& time) {
+  return gearsim::cli::RunGuarded(
+      [&] {
+        const gearsim::sim::TimeWindow window = time.empty()
+                                                    ? gearsim::sim::TimeWindow{}
+                                                    : gearsim::sim::ParseTimeWindow(time, "--time");
+        DrawPlots({dirs.begin(), dirs.end()}, out.empty() ? dirs.front() : out, false, window);
         return 0;
       },
       std::cerr);
@@ -419,6 +448,10 @@ int main(int argc, char** argv) {
   AddSceneOptions(run, scene, overrides);
   run->add_option("--out", out_dir, "Output folder")->capture_default_str()->check(kOutputPath);
   run->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  bool plot = false;
+  run->add_flag("--plot", plot,
+                "Also draw DIR/plot.png and DIR/plot.svg with gnuplot (the script DIR/plot.gp "
+                "stays): see `gearsim plot`");
   PictureOptions pictures;
   run->add_option("--video", pictures.video, "Write an H.264 MP4 of the run (yuv420p)")
       ->check(kOutputPath);
@@ -446,6 +479,25 @@ int main(int argc, char** argv) {
   run->add_option("--camera", pictures.camera,
                   "Camera preset, overriding the scene's render.camera")
       ->check(CLI::IsMember({"front", "top", "iso"}));
+
+  std::vector<std::string> plot_dirs;
+  std::string plot_out;
+  CLI::App* plot_command = app.add_subcommand(
+      "plot",
+      "Draw run folders (gearsim run --out) as a scope would, one panel per quantity: the servo's "
+      "reference and output with the settling band and the specs, the command before and after "
+      "saturation, the current, and per mesh with play its gap and contact; the maglev's gap, "
+      "command, coil current and force. Several folders overlay (runs with different play, "
+      "say). Writes OUT/plot.png, OUT/plot.svg and the gnuplot script OUT/plot.gp.");
+  plot_command->add_option("dirs", plot_dirs, "Run folders")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  plot_command
+      ->add_option("--out", plot_out, "Output folder (default: the run folder, when one is given)")
+      ->check(kOutputPath);
+  std::string plot_time;
+  plot_command->add_option("--time", plot_time,
+                           "The time axis, START:END in s, e.g. 0.9:1.6 (default: the whole run)");
 
   CLI::App* analyze = app.add_subcommand(
       "analyze",
@@ -585,7 +637,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : gearsim::cli::kExitConfigError;
   }
   st.max_cycle_given = max_cycle->count() > 0;
-  if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures);
+  if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures, plot);
+  if (plot_command->parsed()) {
+    if (plot_dirs.size() > 1 && plot_out.empty()) {
+      std::cerr << "error: plot: give --out DIR for several run folders\n";
+      return gearsim::cli::kExitConfigError;
+    }
+    return PlotCommand(plot_dirs, plot_out, plot_time);
+  }
   if (batch->parsed()) return BatchCommand(b);
   if (merge->parsed()) return MergeCommand(merge_dirs, merge_out);
   if (backlash->parsed()) {

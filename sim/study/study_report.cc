@@ -1,15 +1,14 @@
 #include "sim/study/study_report.h"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <map>
 
 #include "sim/core/files.h"
 #include "sim/core/units.h"
+#include "sim/run/gnuplot.h"
 #include "sim/study/cycle_map_report.h"
 #include "sim/study/map_comparison.h"
 
@@ -88,12 +87,6 @@ std::string CsvField(std::string text) {
     if (c == ',' || c == '\n' || c == '"') c = ';';
   }
   return text;
-}
-
-std::string Quoted(const fs::path& p) {
-  std::string q = "'";
-  for (char c : p.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 // summary.csv: one row per controller and swept value; a tolerance sweep has the tolerance's
@@ -255,24 +248,12 @@ std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByCont
   return files;
 }
 
-// Writes the plot files and runs gnuplot on every script; returns what went wrong, if anything.
+// Writes the plot files and draws them; says what went wrong, if anything, on stderr too.
 std::string WriteAndDrawPlots(const fs::path& plots,
                               const std::map<std::string, std::string>& files) {
-  fs::create_directories(plots);
-  for (const auto& [name, content] : files) WriteFileAtomically(plots / name, content);
-  std::string problem;
-  fs::remove(plots / "gnuplot.log");  // gnuplot's notes (e.g. a series with no points)
-  for (const auto& [name, content] : files) {
-    if (fs::path(name).extension() != ".gp") continue;
-    const std::string command =
-        fmt::format("cd {} && gnuplot {} >> gnuplot.log 2>&1", Quoted(plots), Quoted(name));
-    const int status = std::system(command.c_str());
-    if (status != 0 && problem.empty()) {
-      problem = WIFEXITED(status) && WEXITSTATUS(status) == 127
-                    ? "gnuplot was not found on PATH (apt-get install gnuplot-nox)"
-                    : fmt::format("gnuplot failed on {}", name);
-      std::cerr << "warning: " << problem << "; the scripts and data are in " << plots << "\n";
-    }
+  const std::string problem = DrawWithGnuplot(plots, files);
+  if (!problem.empty()) {
+    std::cerr << "warning: " << problem << "; the scripts and data are in " << plots << "\n";
   }
   return problem;
 }

@@ -1,0 +1,48 @@
+#include "sim/run/gnuplot.h"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+
+#include "sim/core/files.h"
+
+namespace gearsim::sim {
+namespace {
+
+std::string ShellQuoted(const std::filesystem::path& p) {
+  std::string q = "'";
+  for (char c : p.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+std::string DrawWithGnuplot(const std::filesystem::path& folder,
+                            const std::map<std::string, std::string>& files) {
+  std::filesystem::create_directories(folder);
+  for (const auto& [name, content] : files) WriteFileAtomically(folder / name, content);
+  std::filesystem::remove(folder / "gnuplot.log");  // gnuplot's notes (a series with no points)
+  std::string problem;
+  for (const auto& [name, content] : files) {
+    if (std::filesystem::path(name).extension() != ".gp") continue;
+    const std::string command = fmt::format("cd {} && gnuplot {} >> gnuplot.log 2>&1",
+                                            ShellQuoted(folder), ShellQuoted(name));
+    const int status = std::system(command.c_str());
+    if (status != 0 && problem.empty()) {
+      problem = WIFEXITED(status) && WEXITSTATUS(status) == 127
+                    ? "gnuplot was not found on PATH (apt-get install gnuplot-nox)"
+                    : fmt::format("gnuplot failed on {} (see {})", name,
+                                  (folder / "gnuplot.log").string());
+    }
+  }
+  return problem;
+}
+
+std::string GnuplotQuoted(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace gearsim::sim

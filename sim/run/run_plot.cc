@@ -1,0 +1,381 @@
+#include "sim/run/run_plot.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "sim/core/errors.h"
+#include "sim/core/files.h"
+#include "sim/core/units.h"
+#include "sim/run/gnuplot.h"
+
+namespace gearsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kWidth = 1200, kPanelHeight = 250;
+constexpr const char* kMeshes[] = {"gearhead", "motor_load", "load_sensor"};
+
+// One finished run as its folder holds it.
+struct RunFolder {
+  fs::path dir, csv;
+  std::string label;
+  nlohmann::json metrics;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+
+  const std::vector<double>* Column(const std::string& name) const {
+    const auto at = std::find(names.begin(), names.end(), name);
+    return at == names.end() ? nullptr : &columns[at - names.begin()];
+  }
+  std::string plant() const { return metrics["scenario"]["plant"]["type"].get<std::string>(); }
+};
+
+std::string ReadText(const fs::path& file) {
+  std::error_code error;
+  if (!fs::is_regular_file(file, error)) {
+    throw ConfigError(file.string(), "(file)",
+                      "missing or not a regular file: expected a folder that `gearsim run --out` "
+                      "wrote (timeseries.csv, metrics.json)");
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw ConfigError(file.string(), "(file)", "cannot be read");
+  return text.str();
+}
+
+RunFolder ReadRunFolder(const fs::path& dir) {
+  RunFolder run;
+  run.dir = dir;
+  run.csv = dir / "timeseries.csv";
+  run.label = dir.lexically_normal().string();
+  const fs::path metrics_file = dir / "metrics.json";
+  try {
+    run.metrics = nlohmann::json::parse(ReadText(metrics_file));
+    run.plant();
+    run.metrics.at("scenario").at("reference");
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(metrics_file.string(), "(file)",
+                      fmt::format("not the metrics.json of a gearsim run: {}", e.what()));
+  }
+  std::istringstream lines(ReadText(run.csv));
+  std::string line;
+  std::getline(lines, line);
+  for (std::size_t start = 0; start <= line.size();) {
+    const std::size_t comma = std::min(line.find(',', start), line.size());
+    run.names.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+  if (run.names.empty() || run.names.front() != "t_s") {
+    throw ConfigError(run.csv.string() + ":1", "(header)", "expected t_s,<signal names...>");
+  }
+  run.columns.resize(run.names.size());
+  for (int number = 2; std::getline(lines, line); ++number) {
+    const char* at = line.data();
+    const char* end = line.data() + line.size();
+    for (std::size_t c = 0; c < run.names.size(); ++c) {
+      double value = 0.0;
+      const auto [next, error] = std::from_chars(at, end, value);
+      const bool last = c + 1 == run.names.size();
+      if (error != std::errc() || (last ? next != end : next == end || *next != ',')) {
+        throw ConfigError(fmt::format("{}:{}", run.csv.string(), number), run.names[c],
+                          fmt::format("expected {} numbers separated by commas", run.names.size()));
+      }
+      run.columns[c].push_back(value);
+      at = next + 1;
+    }
+  }
+  if (run.columns.front().size() < 2) {
+    throw ConfigError(run.csv.string(), "(file)", "expected at least two rows of samples");
+  }
+  return run;
+}
+
+double Number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
+
+// Lines across a panel (arrows without heads, behind the curves) and their key entries (an
+// empty title: no entry, for the second line of a band).
+struct Guide {
+  std::string arrows, keys;
+  void Horizontal(double y, const std::string& style, const std::string& title) {
+    Line(fmt::format("graph 0, first {0:.12g} to graph 1, first {0:.12g}", y), style, title);
+  }
+  void Vertical(double x, const std::string& style, const std::string& title) {
+    Line(fmt::format("first {0:.12g}, graph 0 to first {0:.12g}, graph 1", x), style, title);
+  }
+  void Line(const std::string& ends, const std::string& style, const std::string& title) {
+    arrows += fmt::format("set arrow from {} nohead back {}\n", ends, style);
+    if (!title.empty()) {
+      keys += fmt::format(", \\\n     NaN with lines {} title {}", style, GnuplotQuoted(title));
+    }
+  }
+};
+
+// One panel: its settings, then `plot` of the curves and the guides' key entries.
+struct Panel {
+  std::string title, ylabel, settings, curves;
+  Guide guides;
+  void Curve(const RunFolder& run, const std::string& x, const std::string& y,
+             const std::string& style, const std::string& title_text) {
+    curves += fmt::format("{}{} using {}:{} with lines {} title {}",
+                          curves.empty() ? "plot " : ", \\\n     ", GnuplotQuoted(run.csv.string()),
+                          x, y, style, GnuplotQuoted(title_text));
+  }
+  std::string Script() const {
+    return fmt::format(
+        "  # {}\n  unset arrow\n  unset label\n  unset y2tics\n  set ytics mirror\n"
+        "  set autoscale y\n"
+        "  set y2label ''\n  set title {}\n  set ylabel {}\n{}{}  {}{}\n",
+        title, GnuplotQuoted(title), GnuplotQuoted(ylabel), Indented(settings),
+        Indented(guides.arrows), curves, guides.keys);
+  }
+  static std::string Indented(const std::string& lines) {
+    std::string out;
+    std::istringstream in(lines);
+    for (std::string line; std::getline(in, line);) out += "  " + line + "\n";
+    return out;
+  }
+};
+
+std::string Column(const std::string& name) { return fmt::format("'{}'", name); }
+std::string Scaled(const std::string& name, double factor) {
+  return fmt::format("(column('{}')*{:.17g})", name, factor);
+}
+
+// Run i's colour; a run's reference only when it differs from the first run's.
+std::string Colour(std::size_t i) { return fmt::format("lc {}", i + 1); }
+
+std::string LabelOf(const std::vector<RunFolder>& runs, std::size_t i, const std::string& what) {
+  return runs.size() == 1 ? what : fmt::format("{}: {}", runs[i].label, what);
+}
+
+// Reference and output, the settling band and the specs of the first run.
+Panel ResponsePanel(const std::vector<RunFolder>& runs, const std::string& edge,
+                    const std::string& quantity) {
+  const RunFolder& first = runs.front();
+  const std::string r = "r_" + edge, y = "y_" + edge;
+  Panel p{fmt::format("reference and output ({})", quantity),
+          fmt::format("{} ({})", quantity, edge),
+          "",
+          "",
+          {}};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!runs[i].Column(r) || !runs[i].Column(y)) {
+      throw ConfigError(runs[i].csv.string(), r, "missing: not a run of this plant");
+    }
+    if (i == 0 || *runs[i].Column(r) != *first.Column(r)) {
+      p.Curve(runs[i], "'t_s'", Column(r), "dt 2 lw 1.2 lc rgb 'gray30'",
+              LabelOf(runs, i, "reference"));
+    }
+    p.Curve(runs[i], "'t_s'", Column(y), "lw 1.5 " + Colour(i), LabelOf(runs, i, "output"));
+  }
+  const std::vector<double>& reference = *first.Column(r);
+  const double initial = reference.front(), final = reference.back();
+  const double band = Number(first.metrics, ("settling_band_" + edge).c_str());
+  const double step_time = Number(first.metrics["scenario"]["reference"], "time_s");
+  const std::string spec = "dt 3 lw 1.5 lc rgb 'red'";
+  if (std::isfinite(band) && band > 0) {
+    const std::string style = "dt 2 lw 1 lc rgb 'forest-green'";
+    p.guides.Horizontal(final + band, style, fmt::format("settling band +-{:.4g} {}", band, edge));
+    p.guides.Horizontal(final - band, style, "");
+  }
+  for (const nlohmann::json& check : first.metrics.value("specs", nlohmann::json::array())) {
+    const std::string metric = check.value("metric", "");
+    const double limit = Number(check, "limit");
+    if (!std::isfinite(limit)) continue;
+    const std::string verdict = check.value("passed", false) ? "PASS" : "FAIL";
+    if ((metric == "settling_time_s" || metric == "rise_time_s") && std::isfinite(step_time)) {
+      p.guides.Vertical(step_time + limit, spec,
+                        fmt::format("{} <= {:g} s ({})", metric, limit, verdict));
+    } else if (metric == "overshoot_pct" && final != initial) {
+      p.guides.Horizontal(final + limit / 100.0 * (final - initial), spec,
+                          fmt::format("overshoot <= {:g} % ({})", limit, verdict));
+    }
+  }
+  return p;
+}
+
+// `offset`: what the actuator adds to the controller's output before it saturates (the maglev's
+// controller works on deviations from the nominal voltage V).
+Panel CommandPanel(const std::vector<RunFolder>& runs, double low, double high, double offset) {
+  Panel p{"command before and after saturation", "voltage (V)", "", "", {}};
+  const std::string command = offset == 0
+                                  ? Column("controller.u_V")
+                                  : fmt::format("(column('controller.u_V')+{:.17g})", offset);
+  const std::string what =
+      offset == 0 ? "controller output" : fmt::format("{:g} V + controller output", offset);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    p.Curve(runs[i], "'t_s'", command, "dt 2 lw 1.2 " + Colour(i), LabelOf(runs, i, what));
+    p.Curve(runs[i], "'t_s'", Column("amplifier.u_sat_V"), "lw 1.5 " + Colour(i),
+            LabelOf(runs, i, "after saturation"));
+  }
+  const std::string style = "dt 4 lw 1 lc rgb 'dark-orange'";
+  // The controller's output can be a hundred times the limits for a sample at a step: the panel
+  // shows the limits with half their span around, and clips what lies beyond.
+  const double margin = 0.5 * (high - low);
+  p.settings = fmt::format("set yrange [{:.12g}:{:.12g}]\n", low - margin, high + margin);
+  p.guides.Horizontal(high, style, fmt::format("limits [{:g}, {:g}] V", low, high));
+  p.guides.Horizontal(low, style, "");
+  return p;
+}
+
+Panel SignalPanel(const std::vector<RunFolder>& runs, const std::string& title,
+                  const std::string& ylabel, const std::string& signal) {
+  Panel p{title, ylabel, "", "", {}};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    p.Curve(runs[i], "'t_s'", Column(signal), "lw 1.5 " + Colour(i), LabelOf(runs, i, signal));
+  }
+  return p;
+}
+
+// A mesh with play as the run's scenario gives it: a dead-zone or elastic play, or teeth (whose
+// play follows from the geometry). A rigid mesh's recorded gap is rounding noise, not drawn.
+bool HasPlay(const RunFolder& run, const std::string& mesh) {
+  const nlohmann::json& plant = run.metrics["scenario"]["plant"];
+  const nlohmann::json* m = nullptr;
+  if (mesh == "gearhead" && plant.contains("gearhead")) m = &plant["gearhead"];
+  if (plant.contains("meshes") && plant["meshes"].contains(mesh)) m = &plant["meshes"][mesh];
+  if (!m || !run.Column(mesh + ".gap_rad")) return false;
+  return m->value("law", "") == "teeth" || Number(*m, "backlash_rad") > 0;
+}
+
+// A mesh's gap in degrees (left axis) and which flank touches (right axis: +1 driving, 0 free,
+// -1 braking, as docs/model.md records it).
+Panel GapPanel(const std::vector<RunFolder>& runs, const std::string& mesh) {
+  Panel p{mesh + ": gap and contact",
+          "gap (deg)",
+          "set y2tics (\"braking flank\" -1, \"free\" 0, \"driving flank\" 1)\nset ytics nomirror\n"
+          "set y2range [-1.4:1.4]\n",
+          "",
+          {}};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!HasPlay(runs[i], mesh)) continue;  // a run whose mesh is rigid has no gap to show
+    p.Curve(runs[i], "'t_s'", Scaled(mesh + ".gap_rad", RadToDeg(1.0)), "lw 1.5 " + Colour(i),
+            LabelOf(runs, i, "gap"));
+    p.Curve(runs[i], "'t_s'", Column(mesh + ".contact") + " axes x1y2", "dt 3 lw 1 " + Colour(i),
+            LabelOf(runs, i, "contact"));
+  }
+  return p;
+}
+
+std::vector<Panel> ServoPanels(const std::vector<RunFolder>& runs) {
+  const double limit = Number(runs.front().metrics["scenario"]["plant"]["amplifier"], "limit_V");
+  std::vector<Panel> panels = {
+      ResponsePanel(runs, "deg", "load angle"), CommandPanel(runs, -limit, limit, 0.0),
+      SignalPanel(runs, "motor current", "current (A)", "motor.current_A")};
+  for (const char* mesh : kMeshes) {
+    if (std::any_of(runs.begin(), runs.end(), [&](const RunFolder& r) { return HasPlay(r, mesh); }))
+      panels.push_back(GapPanel(runs, mesh));
+  }
+  return panels;
+}
+
+std::vector<Panel> MaglevPanels(const std::vector<RunFolder>& runs) {
+  const nlohmann::json& plant = runs.front().metrics["scenario"]["plant"];
+  std::vector<Panel> panels = {
+      ResponsePanel(runs, "mm", "gap from the operating point"),
+      CommandPanel(runs, Number(plant["amplifier"], "min_V"), Number(plant["amplifier"], "max_V"),
+                   Number(plant, "nominal_voltage_V")),
+      SignalPanel(runs, "coil current", "current (A)", "coil.current_A"),
+      SignalPanel(runs, "magnet force", "force (N)", "magnet.force_N")};
+  const double weight = Number(plant, "mass_kg") * Number(plant, "gravity_m_s2");
+  panels.back().guides.Horizontal(weight, "dt 2 lw 1 lc rgb 'gray30'",
+                                  fmt::format("ball's weight m g = {:.4g} N", weight));
+  return panels;
+}
+
+std::string Script(const std::vector<RunFolder>& runs, const std::vector<Panel>& panels,
+                   const TimeWindow& window) {
+  std::string labels;
+  for (const RunFolder& r : runs) labels += (labels.empty() ? "" : ", ") + r.label;
+  const int height = kPanelHeight * static_cast<int>(panels.size()) + 40;
+  std::string body;
+  for (const Panel& p : panels) body += p.Script();
+  return fmt::format(
+      "# gearsim plot: {labels}. Edit and rerun with `gnuplot plot.gp` in this folder.\n"
+      "set datafile separator ','\nset datafile columnheaders\n"
+      "set grid\nset key outside right top\nset xlabel 't (s)'\n"
+      "set offsets 0, 0, graph 0.08, graph 0.08\n"
+      "set xrange [{from}:{to}]\n"
+      "set lmargin at screen 0.07\nset rmargin at screen 0.74\n"
+      "do for [format in \"png svg\"] {{\n"
+      "  if (format eq \"png\") {{\n"
+      "    set terminal pngcairo noenhanced size {w},{h} font 'DejaVu Sans,10'\n"
+      "    set output 'plot.png'\n"
+      "  }} else {{\n"
+      "    set terminal svg noenhanced size {w},{h} dynamic font 'DejaVu Sans,10'\n"
+      "    set output 'plot.svg'\n"
+      "  }}\n"
+      "  set multiplot layout {n},1 title {title}\n"
+      "{body}"
+      "  unset multiplot\n"
+      "  set output\n"
+      "}}\n",
+      fmt::arg("labels", labels), fmt::arg("w", kWidth), fmt::arg("h", height),
+      fmt::arg("n", panels.size()), fmt::arg("title", GnuplotQuoted(labels)),
+      fmt::arg("body", body),
+      fmt::arg("from", window.from_s ? fmt::format("{:.12g}", *window.from_s) : "*"),
+      fmt::arg("to", window.to_s ? fmt::format("{:.12g}", *window.to_s) : "*"));
+}
+
+}  // namespace
+
+TimeWindow ParseTimeWindow(const std::string& text, const std::string& option) {
+  const std::size_t colon = text.find(':');
+  auto side = [&](const std::string& part) -> std::optional<double> {
+    if (part.empty()) return std::nullopt;
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (error != std::errc() || end != part.data() + part.size() || !std::isfinite(value)) {
+      throw ConfigError(
+          option + " " + text, option,
+          fmt::format("expected START:END in s (either may be empty), got '{}'", part));
+    }
+    return value;
+  };
+  if (colon == std::string::npos) {
+    throw ConfigError(option + " " + text, option, "expected START:END in s, e.g. 0.9:1.6");
+  }
+  TimeWindow w{side(text.substr(0, colon)), side(text.substr(colon + 1))};
+  if (w.from_s && w.to_s && !(*w.to_s > *w.from_s)) {
+    throw ConfigError(option + " " + text, option, "END must be later than START");
+  }
+  return w;
+}
+
+RunPlot PlotRuns(const std::vector<fs::path>& dirs, const fs::path& out, const TimeWindow& window) {
+  GEARSIM_DEMAND(!dirs.empty());
+  std::vector<RunFolder> runs;
+  for (const fs::path& dir : dirs) runs.push_back(ReadRunFolder(dir));
+  for (const RunFolder& r : runs) {
+    if (r.plant() != runs.front().plant()) {
+      throw ConfigError((r.dir / "metrics.json").string(), "scenario.plant.type",
+                        fmt::format("a {} run cannot overlay the {} run of {}", r.plant(),
+                                    runs.front().plant(), runs.front().label));
+    }
+  }
+  fs::create_directories(out);
+  // The script reads each CSV where it is, by its path from OUT (gnuplot runs in OUT).
+  const fs::path base = fs::weakly_canonical(fs::absolute(out));
+  for (RunFolder& r : runs)
+    r.csv = fs::weakly_canonical(fs::absolute(r.csv)).lexically_relative(base);
+  const std::vector<Panel> panels =
+      runs.front().plant() == "maglev" ? MaglevPanels(runs) : ServoPanels(runs);
+  RunPlot plot{out / "plot.gp", out / "plot.png", out / "plot.svg", {}, ""};
+  for (const Panel& p : panels) plot.panels.push_back(p.title);
+  plot.problem = DrawWithGnuplot(out, {{"plot.gp", Script(runs, panels, window)}});
+  return plot;
+}
+
+}  // namespace gearsim::sim

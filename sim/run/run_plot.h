@@ -1,0 +1,37 @@
+#pragma once
+// The plots of runs, as a scope would show them: one figure of panels over time drawn by gnuplot
+// from the run folders' own timeseries.csv and metrics.json (what ran, nothing recomputed).
+// Servo: reference and output with the settling band and the specs, the command before and after
+// saturation with the amplifier's limits, the motor current, and per mesh with play its gap and
+// contact state. Maglev: gap with its band and specs, the command, the coil current, the magnet's
+// force against the ball's weight. Several runs of one plant overlay, one colour each.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gearsim::sim {
+
+struct RunPlot {
+  std::filesystem::path script, png, svg;  // OUT/plot.gp, .png, .svg
+  std::vector<std::string> panels;         // the panels' titles, top to bottom
+  std::string problem;                     // why gnuplot did not draw; empty when it did
+};
+
+/// The time axis shown: the whole run by default.
+struct TimeWindow {
+  std::optional<double> from_s, to_s;
+};
+
+/// "START:END" in seconds, either side may be empty ("1:", ":2.5"); throws ConfigError naming
+/// `option` otherwise, or when END <= START.
+TimeWindow ParseTimeWindow(const std::string& text, const std::string& option);
+
+/// Draws the runs of `dirs` (folders `gearsim run --out` wrote) into OUT/plot.{gp,png,svg}; the
+/// script reads the runs' CSV files where they are. Throws ConfigError naming the file when a
+/// folder holds no readable run, or when the runs are of different plants.
+RunPlot PlotRuns(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+                 const TimeWindow& window = {});
+
+}  // namespace gearsim::sim

@@ -1,0 +1,175 @@
+// The plots of runs: the panels each plant gets, the settling band and the specs drawn where the
+// scene puts them (numbers worked out by hand from the scene, not read back from gearsim), runs
+// overlaid, and a folder that holds no run refused by name. The PNG is read back and each panel
+// checked to hold the first run's curve colour (gnuplot's first colour, dark violet #9400d3).
+
+#include "sim/run/run_plot.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "render/image.h"
+#include "sim/core/errors.h"
+#include "sim/run/run_outputs.h"
+#include "sim/run/run_scenario.h"
+#include "tests/support/files.h"
+#include "tests/support/scenes.h"
+
+namespace gearsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path RunInto(const fs::path& dir, const std::string& scene,
+                 const std::vector<std::string>& sets = {}) {
+  const ScenarioConfig config = testing::LoadScene(scene, sets);
+  WriteRunOutputs(dir, config, RunScenario(config));
+  return dir;
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+// Pixels of the first curve colour in each panel's strip (panels stacked from the top, the
+// figure title above them).
+std::vector<int> VioletPixelsPerPanel(const render::Image& image, int panels) {
+  std::vector<int> counts(panels, 0);
+  const int top = 40, strip = (image.height - top) / panels;
+  for (int y = top; y < image.height; ++y) {
+    const int panel = std::min((y - top) / strip, panels - 1);
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = &image.rgb[3 * (y * image.width + x)];
+      if (std::abs(p[0] - 0x94) < 24 && p[1] < 40 && std::abs(p[2] - 0xd3) < 24) ++counts[panel];
+    }
+  }
+  return counts;
+}
+
+// servo_pid_backlash.yaml: a 50 deg step at 1 s, a 1 % band (+-0.5 deg), specs t_s <= 0.3 s and
+// overshoot <= 5 % (52.5 deg), amplifier +-5 V, 1 deg of play in the motor-load mesh only.
+TEST(RunPlotTest, ServoPanelsShowTheBandAndTheSpecsWhereTheSceneSetsThem) {
+  const testing::ScratchDir scratch;
+  const fs::path run = RunInto(scratch / "run", "servo_pid_backlash.yaml");
+  const RunPlot plot = PlotRuns({run}, run);
+  ASSERT_EQ(plot.problem, "");
+  EXPECT_EQ(plot.panels,
+            (std::vector<std::string>{"reference and output (load angle)",
+                                      "command before and after saturation", "motor current",
+                                      "motor_load: gap and contact"}));
+  const std::string script = testing::ReadFile(plot.script);
+  EXPECT_NE(script.find("first 50.5 to graph 1, first 50.5 "), std::string::npos) << script;
+  EXPECT_NE(script.find("first 49.5 to graph 1, first 49.5 "), std::string::npos);
+  EXPECT_NE(script.find("first 52.5 to graph 1, first 52.5 "), std::string::npos);
+  EXPECT_NE(script.find("set arrow from first 1.3, graph 0"), std::string::npos);
+  EXPECT_NE(script.find("settling_time_s <= 0.3 s (PASS)"), std::string::npos);
+  EXPECT_NE(script.find("limits [-5, 5] V"), std::string::npos);
+  EXPECT_NE(script.find("set yrange [-10:10]"), std::string::npos);
+  EXPECT_EQ(Count(script, "'timeseries.csv'"), 7u);  // read where it is, from the same folder
+
+  const render::Image png = render::ReadPng(plot.png);
+  EXPECT_EQ(png.width, 1200);
+  EXPECT_EQ(png.height, 4 * 250 + 40);
+  for (int pixels : VioletPixelsPerPanel(png, 4)) EXPECT_GT(pixels, 300);
+  const std::string svg = testing::ReadFile(plot.svg);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(svg.find("motor_load: gap and contact"), std::string::npos);
+  EXPECT_EQ(testing::ReadFile(run / "gnuplot.log"), "");
+}
+
+TEST(RunPlotTest, RunsOverlayAndOnlyMeshesWithPlayGetAGapPanel) {
+  const testing::ScratchDir scratch;
+  const fs::path rigid = RunInto(scratch / "rigid", "servo_pid.yaml");
+  const fs::path play = RunInto(scratch / "play", "servo_pid_backlash.yaml");
+  EXPECT_EQ(PlotRuns({rigid}, scratch / "one").panels.size(), 3u);
+  const RunPlot both = PlotRuns({rigid, play}, scratch / "both");
+  ASSERT_EQ(both.problem, "");
+  ASSERT_EQ(both.panels.size(), 4u);
+  const std::string script = testing::ReadFile(both.script);
+  EXPECT_NE(script.find("'../rigid/timeseries.csv'"), std::string::npos);
+  EXPECT_NE(script.find("'../play/timeseries.csv'"), std::string::npos);
+  EXPECT_EQ(Count(script, "motor_load.gap_rad"), 1u);  // the rigid run has no gap to draw
+  EXPECT_NE(script.find(fmt::format("{}: output", (scratch / "play").string())), std::string::npos);
+  // One reference: the runs share it.
+  EXPECT_EQ(Count(script, ": reference'"), 1u);
+  EXPECT_NE(script.find("set xrange [*:*]"), std::string::npos);
+  const RunPlot step =
+      PlotRuns({rigid, play}, scratch / "step", ParseTimeWindow("0.95:1.6", "--time"));
+  EXPECT_NE(testing::ReadFile(step.script).find("set xrange [0.95:1.6]"), std::string::npos);
+  EXPECT_FALSE(ParseTimeWindow("1:", "--time").to_s);
+  for (const char* bad : {"1", "2:1", "a:2", "1:nan", "1:2:3"}) {
+    EXPECT_THROW(ParseTimeWindow(bad, "--time"), ConfigError) << bad;
+  }
+}
+
+// maglev_cascade.yaml: the ball's weight m g = 0.2 kg x 9.81 m/s^2 = 1.962 N; the driver's range
+// [0, 12] V around the controller's output plus V = 5 V.
+TEST(RunPlotTest, MaglevPanelsShowTheGapTheCoilAndTheBallsWeight) {
+  const testing::ScratchDir scratch;
+  const fs::path run = RunInto(scratch / "maglev", "maglev_cascade.yaml");
+  const RunPlot plot = PlotRuns({run}, run);
+  ASSERT_EQ(plot.problem, "");
+  EXPECT_EQ(plot.panels,
+            (std::vector<std::string>{"reference and output (gap from the operating point)",
+                                      "command before and after saturation", "coil current",
+                                      "magnet force"}));
+  const std::string script = testing::ReadFile(plot.script);
+  EXPECT_NE(script.find("first 1.962 to graph 1"), std::string::npos);
+  EXPECT_NE(script.find("(column('controller.u_V')+5)"), std::string::npos);
+  EXPECT_NE(script.find("limits [0, 12] V"), std::string::npos);
+  for (int pixels : VioletPixelsPerPanel(render::ReadPng(plot.png), 4)) EXPECT_GT(pixels, 300);
+}
+
+TEST(RunPlotTest, AFolderThatHoldsNoRunIsRefusedByName) {
+  const testing::ScratchDir scratch;
+  fs::create_directories(scratch / "empty");
+  try {
+    PlotRuns({scratch / "empty"}, scratch / "out");
+    FAIL() << "an empty folder was plotted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find((scratch / "empty" / "metrics.json").string() +
+                                         ": (file): missing or not a regular file"),
+              std::string::npos)
+        << e.what();
+  }
+  const fs::path servo = RunInto(scratch / "servo", "servo_pid.yaml");
+  const fs::path maglev = RunInto(scratch / "maglev", "maglev_lead.yaml");
+  EXPECT_THROW(PlotRuns({servo, maglev}, scratch / "mixed"), ConfigError);
+  std::ofstream(servo / "timeseries.csv", std::ios::app) << "1,2,oops\n";
+  try {
+    PlotRuns({servo}, scratch / "out");
+    FAIL() << "a broken CSV was plotted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("timeseries.csv:5003: "), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(scratch / "out" / "plot.gp"));
+}
+
+TEST(RunPlotTest, TheCommandLineDrawsARunAndOverlaysFolders) {
+  const testing::ScratchDir scratch;
+  const std::string run =
+      fmt::format("{} run {}/scenes/servo_pid_backlash.yaml --quiet --plot --out {}", GEARSIM_CLI,
+                  GEARSIM_SOURCE_DIR, (scratch / "a").string());
+  ASSERT_EQ(std::system(run.c_str()), 0);
+  EXPECT_TRUE(fs::is_regular_file(scratch / "a" / "plot.png"));
+  EXPECT_TRUE(fs::is_regular_file(scratch / "a" / "plot.svg"));
+  const std::string overlay = fmt::format("{0} plot {1}/a {1}/a --out {1}/b > /dev/null",
+                                          GEARSIM_CLI, scratch.path().string());
+  ASSERT_EQ(std::system(overlay.c_str()), 0);
+  EXPECT_TRUE(fs::is_regular_file(scratch / "b" / "plot.png"));
+  const std::string no_out =
+      fmt::format("{0} plot {1}/a {1}/a 2> /dev/null", GEARSIM_CLI, scratch.path().string());
+  EXPECT_EQ(WEXITSTATUS(std::system(no_out.c_str())), 2);
+}
+
+}  // namespace
+}  // namespace gearsim::sim
