@@ -10,7 +10,7 @@ function(gearsim_add_bench name)
 endfunction()
 
 gearsim_add_bench(servo_bench gearsim_run gearsim_scenario)
-gearsim_add_bench(render_bench gearsim_run gearsim_render)
+gearsim_add_bench(render_bench gearsim_run gearsim_render gearsim_gl_osmesa)
 gearsim_add_bench(batch_bench gearsim_batch gearsim_run)
 gearsim_add_bench(tooth_contact_bench gearsim_run gearsim_scenario)
 gearsim_add_bench(tooth_bodies_bench gearsim_models gearsim_scenario)

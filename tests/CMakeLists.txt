@@ -52,10 +52,24 @@ endif()
 gearsim_add_test(render_test
   SOURCES render/meshes_test.cc render/render_test.cc render/drawn_teeth_test.cc
           render/antialias_test.cc
-  DEPS gearsim_run gearsim_render)
+  DEPS gearsim_run gearsim_render gearsim_gl_osmesa)
+# The same golden images, determinism, pointer, video and edge-filter exports drawn through EGL.
 if(GEARSIM_BUILD_TESTS)
-  target_compile_definitions(render_test PRIVATE
+  target_compile_definitions(render_test PRIVATE GEARSIM_TEST_GL=kOsMesa
                              GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_executable(render_test_egl render/render_test.cc render/antialias_test.cc)
+  gearsim_target_defaults(render_test_egl)
+  target_link_libraries(render_test_egl PRIVATE gearsim_run gearsim_render gearsim_gl_egl
+                                                GTest::gtest_main)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/egl)
+  target_compile_definitions(render_test_egl PRIVATE GEARSIM_TEST_GL=kEgl
+                             GEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             GEARSIM_CLI="$<TARGET_FILE:gearsim>"
+                             GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/egl")
+  gtest_discover_tests(render_test_egl TEST_PREFIX "Egl." WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60)
+  add_dependencies(render_test gearsim)
+  add_dependencies(render_test_egl gearsim)
 endif()
 
 # Batch folders under faults (full disk, killed worker, stuck point, two batches): reruns end with

@@ -33,7 +33,7 @@ namespace {
 
 // What `run` draws, when it draws: --video, --frames and their settings.
 struct PictureOptions {
-  std::string video, frames, size = "1280x720", camera, antialias = "edge";
+  std::string video, frames, size = "1280x720", camera, antialias = "edge", gl;
   int fps = 30, crf = 23, samples = 4;
   std::string preset = "veryfast";
   double slow_motion = 1.0;
@@ -67,6 +67,9 @@ gearsim::sim::ExportOptions ExportFrom(const PictureOptions& p,
   e.samples = p.antialias == "msaa" ? p.samples : 0;
   e.edge_filter = p.antialias == "edge";
   e.camera = config.camera;
+  e.gl = config.gl;
+  if (p.gl == "osmesa") e.gl = gearsim::GlBackend::kOsMesa;
+  if (p.gl == "egl") e.gl = gearsim::GlBackend::kEgl;
   if (p.camera == "front") e.camera.preset = gearsim::CameraPreset::kFront;
   if (p.camera == "top") e.camera.preset = gearsim::CameraPreset::kTop;
   if (p.camera == "iso") e.camera.preset = gearsim::CameraPreset::kIso;
@@ -476,6 +479,10 @@ int main(int argc, char** argv) {
   run->add_option("--crf", pictures.crf, "libx264 quality, 0..51 (lower: better, larger)")
       ->capture_default_str();
   run->add_option("--preset", pictures.preset, "libx264 speed preset")->capture_default_str();
+  run->add_option("--gl", pictures.gl,
+                  "Off-screen OpenGL back end, overriding the scene's render.gl (default osmesa): "
+                  "osmesa, or egl (a surfaceless EGL display); both are Mesa's llvmpipe here")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
   run->add_option("--camera", pictures.camera,
                   "Camera preset, overriding the scene's render.camera")
       ->check(CLI::IsMember({"front", "top", "iso"}));

@@ -19,7 +19,13 @@ struct VideoSettings {
   std::string preset = "veryfast";  // libx264 speed preset
 };
 
+/// The off-screen OpenGL back end: OSMesa (libgearsim_pictures.so) or a surfaceless EGL
+/// display (libgearsim_pictures_egl.so); both give Mesa's llvmpipe on a machine without a GPU.
+enum class GlBackend { kOsMesa, kEgl };
+inline constexpr const char* kGlBackendNames[] = {"osmesa", "egl"};
+
 struct PictureRequest {
+  GlBackend gl = GlBackend::kOsMesa;
   VideoSettings video_settings;  // the frame size (also of PNG frames), and the video's settings
   int samples = 4;               // MSAA samples
   bool edge_filter = false;      // instead of MSAA, the post-process edge filter

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -15,51 +16,52 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kModuleName = "libgearsim_pictures.so";
+std::string ModuleName(GlBackend gl) {
+  return gl == GlBackend::kEgl ? "libgearsim_pictures_egl.so" : "libgearsim_pictures.so";
+}
 
-std::vector<fs::path> Candidates() {
+std::vector<fs::path> Candidates(const std::string& name) {
   std::vector<fs::path> paths;
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
   if (!error) {
-    paths.push_back(exe.parent_path() / kModuleName);
-    // Installed: PREFIX/bin/gearsim and PREFIX/<libdir>/gearsim/libgearsim_pictures.so.
-    paths.push_back(exe.parent_path() / GEARSIM_PICTURES_FROM_BIN / kModuleName);
+    paths.push_back(exe.parent_path() / name);
+    // Installed: PREFIX/bin/gearsim and PREFIX/<libdir>/gearsim/libgearsim_pictures*.so.
+    paths.push_back(exe.parent_path() / GEARSIM_PICTURES_FROM_BIN / name);
   }
-  const fs::path built = GEARSIM_PICTURES_MODULE;
+  const fs::path built = fs::path(GEARSIM_PICTURES_DIR) / name;
   if (std::find(paths.begin(), paths.end(), built) == paths.end()) paths.push_back(built);
   return paths;
 }
 
-// Opened once and never closed: OSMesa and LLVM keep state for the process's life.
-MakePictureBackend Factory() {
-  static std::once_flag once;
-  static MakePictureBackend factory = nullptr;
-  static std::string problems;
-  std::call_once(once, [] {
-    for (const fs::path& path : Candidates()) {
-      void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!module) {
-        const char* why = dlerror();
-        problems += fmt::format("\n  {}: {}", path.string(), why ? why : "not loaded");
-        continue;
-      }
-      factory = reinterpret_cast<MakePictureBackend>(dlsym(module, kMakePictureBackend));
-      if (factory) return;
-      problems += fmt::format("\n  {}: no {}", path.string(), kMakePictureBackend);
+// Each module opened once and never closed: OSMesa, EGL and LLVM keep state for the process's
+// life.
+MakePictureBackend Factory(GlBackend gl) {
+  static std::mutex mutex;
+  static std::map<GlBackend, MakePictureBackend> factories;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto found = factories.find(gl); found != factories.end()) return found->second;
+  std::string problems;
+  for (const fs::path& path : Candidates(ModuleName(gl))) {
+    void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!module) {
+      const char* why = dlerror();
+      problems += fmt::format("\n  {}: {}", path.string(), why ? why : "not loaded");
+      continue;
     }
-  });
-  if (!factory) {
-    throw std::runtime_error("cannot open the picture module (renderer and video), tried:" +
-                             problems);
+    const auto factory = reinterpret_cast<MakePictureBackend>(dlsym(module, kMakePictureBackend));
+    if (factory) return factories[gl] = factory;
+    problems += fmt::format("\n  {}: no {}", path.string(), kMakePictureBackend);
   }
-  return factory;
+  throw std::runtime_error(
+      fmt::format("cannot open the picture module for gl {} (renderer and video), tried:{}",
+                  kGlBackendNames[static_cast<int>(gl)], problems));
 }
 
 }  // namespace
 
 std::unique_ptr<PictureBackend> OpenPictureBackend(const PictureRequest& request) {
-  return std::unique_ptr<PictureBackend>(Factory()(request));
+  return std::unique_ptr<PictureBackend>(Factory(request.gl)(request));
 }
 
 }  // namespace gearsim::sim

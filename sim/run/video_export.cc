@@ -83,6 +83,7 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
   const long frames = std::lround(wanted);
   PictureRequest request;
   request.video_settings = v;
+  request.gl = options.gl;
   request.samples = options.samples;
   request.edge_filter = options.edge_filter;
   if (options.video) {

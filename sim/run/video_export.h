@@ -16,8 +16,9 @@ struct ExportOptions {
   /// Simulated seconds per video second = 1 / slow_motion: 10 spreads 0.1 s over 1 s of video.
   double slow_motion = 1.0;
   Camera camera;
-  int samples = 4;           // MSAA samples per pixel (0: none)
-  bool edge_filter = false;  // one sample per pixel and the renderer's edge filter instead
+  GlBackend gl = GlBackend::kOsMesa;  // the scene's render.gl, or --gl
+  int samples = 4;                    // MSAA samples per pixel (0: none)
+  bool edge_filter = false;           // one sample per pixel and the renderer's edge filter instead
   /// A video or frame folder of more frames than this is refused before the run starts.
   long max_frames = 100000;
 };

@@ -13,6 +13,7 @@
 #include "controllers/state_feedback.h"
 #include "models/maglev_ball.h"
 #include "models/servo_plant.h"
+#include "sim/core/pictures.h"
 #include "sim/core/snapshot.h"
 
 namespace YAML {
@@ -134,7 +135,8 @@ struct ScenarioConfig {
   Reference reference;
   ControllerConfig controller;
   MetricsConfig metrics;
-  Camera camera;  // `render:` section: the view of --video and --frames
+  Camera camera;                      // `render:` section: the view of --video and --frames
+  GlBackend gl = GlBackend::kOsMesa;  // render.gl: the off-screen OpenGL back end
 };
 
 }  // namespace gearsim::sim

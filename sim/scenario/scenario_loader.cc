@@ -611,7 +611,8 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   return m;
 }
 
-Camera ReadCamera(YamlMap map) {
+// The `render:` section: the camera, and the OpenGL back end that draws.
+Camera ReadCamera(YamlMap& map) {
   Camera camera;
   const std::string preset = map.Choice("camera", {"front", "top", "iso"}, "iso");
   camera.preset = preset == "front" ? CameraPreset::kFront
@@ -638,7 +639,6 @@ Camera ReadCamera(YamlMap map) {
   camera.field_of_view_deg = map.Number("field_of_view_deg", camera.field_of_view_deg);
   map.Require(camera.field_of_view_deg > 1.0 && camera.field_of_view_deg < 150.0,
               "field_of_view_deg", "in (1, 150)", camera.field_of_view_deg);
-  map.Finish();
   return camera;
 }
 
@@ -766,7 +766,11 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   }
   config.controller = ReadController(top.Map("controller"), command_min, command_max, design_model,
                                      config.time.control_period_s);
-  config.camera = ReadCamera(top.Map("render"));
+  YamlMap render = top.Map("render");
+  config.camera = ReadCamera(render);
+  config.gl = render.Choice("gl", {"osmesa", "egl"}, "osmesa") == "egl" ? GlBackend::kEgl
+                                                                        : GlBackend::kOsMesa;
+  render.Finish();
   top.Finish();
   return config;
 }

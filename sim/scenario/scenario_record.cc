@@ -265,8 +265,9 @@ YAML::Node MetricsSection(const MetricsConfig& m, const std::string& si) {
   return n;
 }
 
-YAML::Node RenderSection(const Camera& c) {
+YAML::Node RenderSection(const Camera& c, GlBackend gl) {
   YAML::Node n;
+  n["gl"] = kGlBackendNames[static_cast<int>(gl)];
   n["camera"] = c.preset == CameraPreset::kFront ? "front"
                 : c.preset == CameraPreset::kTop ? "top"
                                                  : "iso";
@@ -299,7 +300,7 @@ YAML::Node RecordScenarioTree(const ScenarioConfig& config) {
       DisturbanceSection(servo ? config.servo.disturbance : config.maglev.disturbance);
   root["controller"] = ControllerSection(config.controller);
   root["metrics"] = MetricsSection(config.metrics, si);
-  root["render"] = RenderSection(config.camera);
+  root["render"] = RenderSection(config.camera, config.gl);
   return root;
 }
 

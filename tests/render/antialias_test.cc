@@ -18,6 +18,7 @@
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
 #include "tests/support/files.h"
+#include "tests/support/tested_gl.h"
 
 namespace gearsim::render {
 namespace {
@@ -172,6 +173,7 @@ TEST(AntialiasTest, AnExportWithTheEdgeFilterWritesFilteredFrames) {
       std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid_backlash.yaml",
       {"simulation.duration_s=0.2", "reference.time_s=0.05", "metrics.steady_state_window_s=0.1"});
   sim::ExportOptions options;
+  options.gl = kTestedGl;
   options.video_settings = {320, 240, 30, 23, "veryfast"};
   options.samples = 0;
   options.frames = scratch / "plain";

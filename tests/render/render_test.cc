@@ -1,6 +1,7 @@
 // The renderer on the real plants: golden images, determinism, the pointer read back from the
 // picture, and the MP4 read back with libavformat.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 extern "C" {
@@ -22,6 +23,7 @@ extern "C" {
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
 #include "tests/support/files.h"
+#include "tests/support/tested_gl.h"
 
 namespace gearsim::render {
 namespace {
@@ -83,6 +85,16 @@ RenderOptions Small() {
   o.width = 160;
   o.height = 120;
   return o;
+}
+
+// This binary draws with the back end it was built for (render_test: OSMesa; render_test_egl:
+// EGL, whose tests are the same golden images and exports prefixed Egl.).
+TEST(RenderTest, TheContextIsTheBackEndThisTestIsBuiltFor) {
+  const std::string description = Renderer(Small()).Description();
+  EXPECT_EQ(description.rfind(kTestedGl == GlBackend::kEgl ? "EGL surfaceless, " : "OSMesa, ", 0),
+            0u)
+      << description;
+  EXPECT_NE(description.find("llvmpipe"), std::string::npos) << description;
 }
 
 TEST(RenderTest, ServoGolden) {
@@ -164,6 +176,7 @@ TEST(RenderTest, VideoOpensWithLibavformat) {
   const fs::path path = fs::path(GEARSIM_TEST_OUTPUT_DIR) / "servo_short.mp4";
   fs::remove(path);
   sim::ExportOptions options;
+  options.gl = kTestedGl;
   options.video = path;
   options.video_settings = {160, 120, 30, 23, "veryfast"};
   sim::ExportStats stats;
@@ -191,6 +204,32 @@ TEST(RenderTest, VideoOpensWithLibavformat) {
   EXPECT_EQ(packets, 15);
   EXPECT_NEAR(format->duration / static_cast<double>(AV_TIME_BASE), 0.5, 1e-3);
   avformat_close_input(&format);
+}
+
+// Both back ends are Mesa's llvmpipe here: the same run drawn by `gearsim run --gl osmesa` and
+// `--gl egl` gives byte-identical PNG frames. (Through the command line: in a process that links
+// one GL library itself, as these tests do, the other module's GL calls would bind to it.)
+TEST(RenderTest, OsMesaAndEglDrawTheSameFrames) {
+  const testing::ScratchDir scratch;
+  for (const char* gl : {"osmesa", "egl"}) {
+    const std::string command = fmt::format(
+        "{} run {}/scenes/servo_pid_backlash.yaml --gl {} --frames {} --size 160x120 --fps 10 "
+        "--out {} --set simulation.duration_s=1.1 --set metrics.steady_state_window_s=0.1 "
+        "> {}.txt",
+        GEARSIM_CLI, GEARSIM_SOURCE_DIR, gl, (scratch / gl).string(),
+        (scratch / (std::string(gl) + "_run")).string(), (scratch / gl).string());
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
+  EXPECT_NE(Bytes(scratch / "osmesa.txt").find("; OSMesa, "), std::string::npos);
+  EXPECT_NE(Bytes(scratch / "egl.txt").find("; EGL surfaceless, "), std::string::npos);
+  int compared = 0;
+  for (const auto& frame : fs::directory_iterator(scratch / "osmesa")) {
+    const fs::path twin = scratch / "egl" / frame.path().filename();
+    ASSERT_TRUE(fs::exists(twin)) << twin;
+    EXPECT_EQ(Bytes(frame.path()), Bytes(twin)) << frame.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 11);
 }
 
 TEST(RenderTest, RefusesAnOddVideoSize) {
