@@ -13,6 +13,7 @@ run=(
   libutfcpp-dev  # UTF-8 validation of every text that reaches a result file
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev
   libfreetype-dev fonts-dejavu-core  # off-screen rendering, video, PNG, HUD text
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # the EGL back end (Mesa's llvmpipe)
   gnuplot-nox  # the plots of a run and of the backlash study (PNG and SVG)
 )
 python=(python3-dev pybind11-dev python3-numpy)
