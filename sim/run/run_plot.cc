@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "sim/core/errors.h"
@@ -24,11 +25,23 @@ namespace fs = std::filesystem;
 constexpr int kWidth = 1200, kPanelHeight = 250;
 constexpr const char* kMeshes[] = {"gearhead", "motor_load", "load_sensor"};
 
-// One finished run as its folder holds it.
+struct SpecLine {
+  std::string metric;
+  double limit = 0.0;
+  bool passed = false;
+};
+
+// One finished run as its folder holds it, checked: what the panels draw from metrics.json, and
+// the record's columns.
 struct RunFolder {
-  fs::path dir, csv;
+  fs::path csv;  // as the script reads it
   std::string label;
-  nlohmann::json metrics;
+  std::string plant;  // "servo" or "maglev"
+  std::optional<double> step_time_s, band;
+  std::vector<SpecLine> specs;
+  double amplifier_low_V = 0.0, amplifier_high_V = 0.0;
+  double nominal_V = 0.0, weight_N = 0.0;  // maglev
+  std::set<std::string> meshes_with_play;  // servo
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;
 
@@ -36,7 +49,6 @@ struct RunFolder {
     const auto at = std::find(names.begin(), names.end(), name);
     return at == names.end() ? nullptr : &columns[at - names.begin()];
   }
-  std::string plant() const { return metrics["scenario"]["plant"]["type"].get<std::string>(); }
 };
 
 std::string ReadText(const fs::path& file) {
@@ -53,55 +65,176 @@ std::string ReadText(const fs::path& file) {
   return text.str();
 }
 
-RunFolder ReadRunFolder(const fs::path& dir) {
-  RunFolder run;
-  run.dir = dir;
-  run.csv = dir / "timeseries.csv";
-  run.label = dir.lexically_normal().string();
-  const fs::path metrics_file = dir / "metrics.json";
-  try {
-    run.metrics = nlohmann::json::parse(ReadText(metrics_file));
-    run.plant();
-    run.metrics.at("scenario").at("reference");
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(metrics_file.string(), "(file)",
-                      fmt::format("not the metrics.json of a gearsim run: {}", e.what()));
+// metrics.json, read defensively: a key path that is missing or of another type is nullptr.
+class MetricsDocument {
+ public:
+  MetricsDocument(const std::string& text, fs::path file) : file_(std::move(file)) {
+    try {
+      json_ = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError(file_.string(), "(file)", fmt::format("not JSON: {}", e.what()));
+    }
   }
-  std::istringstream lines(ReadText(run.csv));
-  std::string line;
-  std::getline(lines, line);
-  for (std::size_t start = 0; start <= line.size();) {
-    const std::size_t comma = std::min(line.find(',', start), line.size());
-    run.names.push_back(line.substr(start, comma - start));
+  const nlohmann::json* Find(const std::string& dotted) const {
+    const nlohmann::json* at = &json_;
+    for (std::size_t start = 0; start <= dotted.size();) {
+      const std::size_t dot = std::min(dotted.find('.', start), dotted.size());
+      if (!at->is_object()) return nullptr;
+      const auto next = at->find(dotted.substr(start, dot - start));
+      if (next == at->end()) return nullptr;
+      at = &*next;
+      start = dot + 1;
+    }
+    return at;
+  }
+  std::optional<double> Number(const std::string& dotted) const {
+    const nlohmann::json* j = Find(dotted);
+    if (!j || !j->is_number()) return std::nullopt;
+    const double value = j->get<double>();
+    return std::isfinite(value) ? std::optional<double>(value) : std::nullopt;
+  }
+  double Required(const std::string& dotted) const {
+    const std::optional<double> value = Number(dotted);
+    if (!value) Fail(dotted, "missing or not a finite number");
+    return *value;
+  }
+  std::string Text(const std::string& dotted) const {
+    const nlohmann::json* j = Find(dotted);
+    return j && j->is_string() ? j->get<std::string>() : "";
+  }
+  [[noreturn]] void Fail(const std::string& dotted, const std::string& problem) const {
+    throw ConfigError(file_.string(), dotted,
+                      problem + " (not the metrics.json of a gearsim run?)");
+  }
+  const nlohmann::json& json() const { return json_; }
+
+ private:
+  nlohmann::json json_;
+  fs::path file_;
+};
+
+// The specs metrics.json judged: {metric, value, limit, passed} each; others are skipped.
+std::vector<SpecLine> SpecsOf(const MetricsDocument& doc) {
+  std::vector<SpecLine> specs;
+  const nlohmann::json* list = doc.Find("specs");
+  if (!list || !list->is_array()) return specs;
+  for (const nlohmann::json& check : *list) {
+    if (!check.is_object()) continue;
+    const auto metric = check.find("metric"), limit = check.find("limit");
+    const auto passed = check.find("passed");
+    if (metric == check.end() || !metric->is_string() || limit == check.end() ||
+        !limit->is_number() || passed == check.end() || !passed->is_boolean())
+      continue;
+    const double l = limit->get<double>();
+    if (std::isfinite(l)) specs.push_back({metric->get<std::string>(), l, passed->get<bool>()});
+  }
+  return specs;
+}
+
+// A mesh with play as the run's scenario gives it: a dead-zone or elastic play, or teeth (whose
+// play follows from the geometry). A rigid mesh's recorded gap is rounding noise, not drawn.
+bool HasPlay(const MetricsDocument& doc, const std::string& mesh) {
+  const std::string at =
+      mesh == "gearhead" ? "scenario.plant.gearhead" : "scenario.plant.meshes." + mesh;
+  return doc.Text(at + ".law") == "teeth" || doc.Number(at + ".backlash_rad").value_or(0.0) > 0;
+}
+
+std::vector<std::string> CsvNames(const std::string& header) {
+  std::vector<std::string> names;
+  for (std::size_t start = 0; start <= header.size();) {
+    const std::size_t comma = std::min(header.find(',', start), header.size());
+    names.push_back(header.substr(start, comma - start));
     start = comma + 1;
   }
-  if (run.names.empty() || run.names.front() != "t_s") {
-    throw ConfigError(run.csv.string() + ":1", "(header)", "expected t_s,<signal names...>");
+  return names;
+}
+
+// The record: its header, then rows of as many numbers, at least two rows.
+void ReadColumns(const std::string& text, const std::string& file, RunFolder& run) {
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  run.names = CsvNames(line);
+  if (run.names.front() != "t_s") {
+    throw ConfigError(file + ":1", "(header)", "expected t_s,<signal names...>");
   }
   run.columns.resize(run.names.size());
-  for (int number = 2; std::getline(lines, line); ++number) {
+  for (long number = 2; std::getline(lines, line); ++number) {
     const char* at = line.data();
     const char* end = line.data() + line.size();
     for (std::size_t c = 0; c < run.names.size(); ++c) {
       double value = 0.0;
       const auto [next, error] = std::from_chars(at, end, value);
       const bool last = c + 1 == run.names.size();
-      if (error != std::errc() || (last ? next != end : next == end || *next != ',')) {
-        throw ConfigError(fmt::format("{}:{}", run.csv.string(), number), run.names[c],
-                          fmt::format("expected {} numbers separated by commas", run.names.size()));
+      if (error != std::errc() || (last ? next != end : next == end || *next != ',') ||
+          !std::isfinite(value)) {
+        throw ConfigError(
+            fmt::format("{}:{}", file, number), run.names[c],
+            fmt::format("expected {} finite numbers separated by commas", run.names.size()));
       }
       run.columns[c].push_back(value);
       at = next + 1;
     }
   }
   if (run.columns.front().size() < 2) {
-    throw ConfigError(run.csv.string(), "(file)", "expected at least two rows of samples");
+    throw ConfigError(file, "(file)", "expected at least two rows of samples");
+  }
+}
+
+// The signals each plant's panels draw.
+const std::vector<std::string>& SignalsOf(const std::string& plant) {
+  static const std::vector<std::string> servo = {"r_deg", "y_deg", "controller.u_V",
+                                                 "amplifier.u_sat_V", "motor.current_A"};
+  static const std::vector<std::string> maglev = {
+      "r_mm", "y_mm", "controller.u_V", "amplifier.u_sat_V", "coil.current_A", "magnet.force_N"};
+  return plant == "maglev" ? maglev : servo;
+}
+
+RunFolder ParseRunFolder(const std::string& metrics_text, const std::string& csv_text,
+                         const fs::path& dir) {
+  RunFolder run;
+  run.csv = dir / "timeseries.csv";
+  run.label = dir.lexically_normal().string();
+  const MetricsDocument doc(metrics_text, dir / "metrics.json");
+  run.plant = doc.Text("scenario.plant.type");
+  if (run.plant != "servo" && run.plant != "maglev") {
+    doc.Fail("scenario.plant.type", "expected servo or maglev");
+  }
+  const bool maglev = run.plant == "maglev";
+  run.step_time_s = doc.Number("scenario.reference.time_s");
+  run.band = doc.Number(maglev ? "settling_band_mm" : "settling_band_deg");
+  run.specs = SpecsOf(doc);
+  if (maglev) {
+    run.amplifier_low_V = doc.Required("scenario.plant.amplifier.min_V");
+    run.amplifier_high_V = doc.Required("scenario.plant.amplifier.max_V");
+    run.nominal_V = doc.Required("scenario.plant.nominal_voltage_V");
+    run.weight_N =
+        doc.Required("scenario.plant.mass_kg") * doc.Required("scenario.plant.gravity_m_s2");
+  } else {
+    run.amplifier_high_V = doc.Required("scenario.plant.amplifier.limit_V");
+    run.amplifier_low_V = -run.amplifier_high_V;
+  }
+  if (!(run.amplifier_high_V > run.amplifier_low_V)) {
+    doc.Fail("scenario.plant.amplifier", "expected an amplifier range of positive width");
+  }
+  ReadColumns(csv_text, run.csv.string(), run);
+  for (const std::string& signal : SignalsOf(run.plant)) {
+    if (!run.Column(signal)) {
+      throw ConfigError(run.csv.string() + ":1", signal, "missing: not a run of this plant");
+    }
+  }
+  for (const char* mesh : kMeshes) {
+    const std::string name = mesh;
+    if (!maglev && HasPlay(doc, name) && run.Column(name + ".gap_rad") &&
+        run.Column(name + ".contact"))
+      run.meshes_with_play.insert(name);
   }
   return run;
 }
 
-double Number(const nlohmann::json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+RunFolder ReadRunFolder(const fs::path& dir) {
+  const std::string metrics = ReadText(dir / "metrics.json");
+  return ParseRunFolder(metrics, ReadText(dir / "timeseries.csv"), dir);
 }
 
 // Lines across a panel (arrows without heads, behind the curves) and their key entries (an
@@ -148,9 +281,9 @@ struct Panel {
   }
 };
 
-std::string Column(const std::string& name) { return fmt::format("'{}'", name); }
+std::string Column(const std::string& name) { return GnuplotQuoted(name); }
 std::string Scaled(const std::string& name, double factor) {
-  return fmt::format("(column('{}')*{:.17g})", name, factor);
+  return fmt::format("(column({})*{:.17g})", GnuplotQuoted(name), factor);
 }
 
 // Run i's colour; a run's reference only when it differs from the first run's.
@@ -171,9 +304,6 @@ Panel ResponsePanel(const std::vector<RunFolder>& runs, const std::string& edge,
           "",
           {}};
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (!runs[i].Column(r) || !runs[i].Column(y)) {
-      throw ConfigError(runs[i].csv.string(), r, "missing: not a run of this plant");
-    }
     if (i == 0 || *runs[i].Column(r) != *first.Column(r)) {
       p.Curve(runs[i], "'t_s'", Column(r), "dt 2 lw 1.2 lc rgb 'gray30'",
               LabelOf(runs, i, "reference"));
@@ -182,25 +312,21 @@ Panel ResponsePanel(const std::vector<RunFolder>& runs, const std::string& edge,
   }
   const std::vector<double>& reference = *first.Column(r);
   const double initial = reference.front(), final = reference.back();
-  const double band = Number(first.metrics, ("settling_band_" + edge).c_str());
-  const double step_time = Number(first.metrics["scenario"]["reference"], "time_s");
   const std::string spec = "dt 3 lw 1.5 lc rgb 'red'";
-  if (std::isfinite(band) && band > 0) {
+  if (first.band && *first.band > 0) {
+    const double band = *first.band;
     const std::string style = "dt 2 lw 1 lc rgb 'forest-green'";
     p.guides.Horizontal(final + band, style, fmt::format("settling band +-{:.4g} {}", band, edge));
     p.guides.Horizontal(final - band, style, "");
   }
-  for (const nlohmann::json& check : first.metrics.value("specs", nlohmann::json::array())) {
-    const std::string metric = check.value("metric", "");
-    const double limit = Number(check, "limit");
-    if (!std::isfinite(limit)) continue;
-    const std::string verdict = check.value("passed", false) ? "PASS" : "FAIL";
-    if ((metric == "settling_time_s" || metric == "rise_time_s") && std::isfinite(step_time)) {
-      p.guides.Vertical(step_time + limit, spec,
-                        fmt::format("{} <= {:g} s ({})", metric, limit, verdict));
-    } else if (metric == "overshoot_pct" && final != initial) {
-      p.guides.Horizontal(final + limit / 100.0 * (final - initial), spec,
-                          fmt::format("overshoot <= {:g} % ({})", limit, verdict));
+  for (const SpecLine& check : first.specs) {
+    const std::string verdict = check.passed ? "PASS" : "FAIL";
+    if ((check.metric == "settling_time_s" || check.metric == "rise_time_s") && first.step_time_s) {
+      p.guides.Vertical(*first.step_time_s + check.limit, spec,
+                        fmt::format("{} <= {:g} s ({})", check.metric, check.limit, verdict));
+    } else if (check.metric == "overshoot_pct" && final != initial) {
+      p.guides.Horizontal(final + check.limit / 100.0 * (final - initial), spec,
+                          fmt::format("overshoot <= {:g} % ({})", check.limit, verdict));
     }
   }
   return p;
@@ -210,9 +336,9 @@ Panel ResponsePanel(const std::vector<RunFolder>& runs, const std::string& edge,
 // controller works on deviations from the nominal voltage V).
 Panel CommandPanel(const std::vector<RunFolder>& runs, double low, double high, double offset) {
   Panel p{"command before and after saturation", "voltage (V)", "", "", {}};
-  const std::string command = offset == 0
-                                  ? Column("controller.u_V")
-                                  : fmt::format("(column('controller.u_V')+{:.17g})", offset);
+  const std::string command =
+      offset == 0 ? Column("controller.u_V")
+                  : fmt::format("(column({})+{:.17g})", GnuplotQuoted("controller.u_V"), offset);
   const std::string what =
       offset == 0 ? "controller output" : fmt::format("{:g} V + controller output", offset);
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -239,17 +365,6 @@ Panel SignalPanel(const std::vector<RunFolder>& runs, const std::string& title,
   return p;
 }
 
-// A mesh with play as the run's scenario gives it: a dead-zone or elastic play, or teeth (whose
-// play follows from the geometry). A rigid mesh's recorded gap is rounding noise, not drawn.
-bool HasPlay(const RunFolder& run, const std::string& mesh) {
-  const nlohmann::json& plant = run.metrics["scenario"]["plant"];
-  const nlohmann::json* m = nullptr;
-  if (mesh == "gearhead" && plant.contains("gearhead")) m = &plant["gearhead"];
-  if (plant.contains("meshes") && plant["meshes"].contains(mesh)) m = &plant["meshes"][mesh];
-  if (!m || !run.Column(mesh + ".gap_rad")) return false;
-  return m->value("law", "") == "teeth" || Number(*m, "backlash_rad") > 0;
-}
-
 // A mesh's gap in degrees (left axis) and which flank touches (right axis: +1 driving, 0 free,
 // -1 braking, as docs/model.md records it).
 Panel GapPanel(const std::vector<RunFolder>& runs, const std::string& mesh) {
@@ -260,7 +375,8 @@ Panel GapPanel(const std::vector<RunFolder>& runs, const std::string& mesh) {
           "",
           {}};
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (!HasPlay(runs[i], mesh)) continue;  // a run whose mesh is rigid has no gap to show
+    if (!runs[i].meshes_with_play.count(mesh))
+      continue;  // a run whose mesh is rigid has no gap to show
     p.Curve(runs[i], "'t_s'", Scaled(mesh + ".gap_rad", RadToDeg(1.0)), "lw 1.5 " + Colour(i),
             LabelOf(runs, i, "gap"));
     p.Curve(runs[i], "'t_s'", Column(mesh + ".contact") + " axes x1y2", "dt 3 lw 1 " + Colour(i),
@@ -270,26 +386,27 @@ Panel GapPanel(const std::vector<RunFolder>& runs, const std::string& mesh) {
 }
 
 std::vector<Panel> ServoPanels(const std::vector<RunFolder>& runs) {
-  const double limit = Number(runs.front().metrics["scenario"]["plant"]["amplifier"], "limit_V");
+  const RunFolder& first = runs.front();
   std::vector<Panel> panels = {
-      ResponsePanel(runs, "deg", "load angle"), CommandPanel(runs, -limit, limit, 0.0),
+      ResponsePanel(runs, "deg", "load angle"),
+      CommandPanel(runs, first.amplifier_low_V, first.amplifier_high_V, 0.0),
       SignalPanel(runs, "motor current", "current (A)", "motor.current_A")};
   for (const char* mesh : kMeshes) {
-    if (std::any_of(runs.begin(), runs.end(), [&](const RunFolder& r) { return HasPlay(r, mesh); }))
+    if (std::any_of(runs.begin(), runs.end(),
+                    [&](const RunFolder& r) { return r.meshes_with_play.count(mesh) > 0; }))
       panels.push_back(GapPanel(runs, mesh));
   }
   return panels;
 }
 
 std::vector<Panel> MaglevPanels(const std::vector<RunFolder>& runs) {
-  const nlohmann::json& plant = runs.front().metrics["scenario"]["plant"];
+  const RunFolder& first = runs.front();
   std::vector<Panel> panels = {
       ResponsePanel(runs, "mm", "gap from the operating point"),
-      CommandPanel(runs, Number(plant["amplifier"], "min_V"), Number(plant["amplifier"], "max_V"),
-                   Number(plant, "nominal_voltage_V")),
+      CommandPanel(runs, first.amplifier_low_V, first.amplifier_high_V, first.nominal_V),
       SignalPanel(runs, "coil current", "current (A)", "coil.current_A"),
       SignalPanel(runs, "magnet force", "force (N)", "magnet.force_N")};
-  const double weight = Number(plant, "mass_kg") * Number(plant, "gravity_m_s2");
+  const double weight = first.weight_N;
   panels.back().guides.Horizontal(weight, "dt 2 lw 1 lc rgb 'gray30'",
                                   fmt::format("ball's weight m g = {:.4g} N", weight));
   return panels;
@@ -329,7 +446,17 @@ std::string Script(const std::vector<RunFolder>& runs, const std::vector<Panel>&
       fmt::arg("to", window.to_s ? fmt::format("{:.12g}", *window.to_s) : "*"));
 }
 
+std::vector<Panel> PanelsOf(const std::vector<RunFolder>& runs) {
+  return runs.front().plant == "maglev" ? MaglevPanels(runs) : ServoPanels(runs);
+}
+
 }  // namespace
+
+std::string PlotScriptOf(const std::string& metrics_json, const std::string& timeseries_csv,
+                         const fs::path& dir, const TimeWindow& window) {
+  const std::vector<RunFolder> runs = {ParseRunFolder(metrics_json, timeseries_csv, dir)};
+  return Script(runs, PanelsOf(runs), window);
+}
 
 TimeWindow ParseTimeWindow(const std::string& text, const std::string& option) {
   const std::size_t colon = text.find(':');
@@ -358,11 +485,12 @@ RunPlot PlotRuns(const std::vector<fs::path>& dirs, const fs::path& out, const T
   GEARSIM_DEMAND(!dirs.empty());
   std::vector<RunFolder> runs;
   for (const fs::path& dir : dirs) runs.push_back(ReadRunFolder(dir));
-  for (const RunFolder& r : runs) {
-    if (r.plant() != runs.front().plant()) {
-      throw ConfigError((r.dir / "metrics.json").string(), "scenario.plant.type",
-                        fmt::format("a {} run cannot overlay the {} run of {}", r.plant(),
-                                    runs.front().plant(), runs.front().label));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunFolder& r = runs[i];
+    if (r.plant != runs.front().plant) {
+      throw ConfigError((dirs[i] / "metrics.json").string(), "scenario.plant.type",
+                        fmt::format("a {} run cannot overlay the {} run of {}", r.plant,
+                                    runs.front().plant, runs.front().label));
     }
   }
   fs::create_directories(out);
@@ -370,8 +498,7 @@ RunPlot PlotRuns(const std::vector<fs::path>& dirs, const fs::path& out, const T
   const fs::path base = fs::weakly_canonical(fs::absolute(out));
   for (RunFolder& r : runs)
     r.csv = fs::weakly_canonical(fs::absolute(r.csv)).lexically_relative(base);
-  const std::vector<Panel> panels =
-      runs.front().plant() == "maglev" ? MaglevPanels(runs) : ServoPanels(runs);
+  const std::vector<Panel> panels = PanelsOf(runs);
   RunPlot plot{out / "plot.gp", out / "plot.png", out / "plot.svg", {}, ""};
   for (const Panel& p : panels) plot.panels.push_back(p.title);
   plot.problem = DrawWithGnuplot(out, {{"plot.gp", Script(runs, panels, window)}});

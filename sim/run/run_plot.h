@@ -34,4 +34,10 @@ TimeWindow ParseTimeWindow(const std::string& text, const std::string& option);
 RunPlot PlotRuns(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
                  const TimeWindow& window = {});
 
+/// The script PlotRuns writes for one run given as the texts of its metrics.json and
+/// timeseries.csv, `dir` naming them (in messages and in the script): the reader of PlotRuns
+/// without files or gnuplot, for its fuzz target. Throws ConfigError as PlotRuns does.
+std::string PlotScriptOf(const std::string& metrics_json, const std::string& timeseries_csv,
+                         const std::filesystem::path& dir, const TimeWindow& window = {});
+
 }  // namespace gearsim::sim

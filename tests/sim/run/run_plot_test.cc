@@ -154,6 +154,42 @@ TEST(RunPlotTest, AFolderThatHoldsNoRunIsRefusedByName) {
   EXPECT_FALSE(fs::exists(scratch / "out" / "plot.gp"));
 }
 
+// The reader's refusals name the file and the key: a metrics.json without what the panels need,
+// of another plant, not JSON; a record with a value that is not a finite number.
+TEST(RunPlotTest, TheReaderNamesWhatIsMissingOrWrong) {
+  const testing::ScratchDir scratch;
+  const fs::path run = RunInto(scratch / "run", "servo_pid.yaml");
+  const std::string metrics = testing::ReadFile(run / "metrics.json");
+  const std::string csv = testing::ReadFile(run / "timeseries.csv");
+  EXPECT_NO_THROW(PlotScriptOf(metrics, csv, "r"));
+  auto refusal = [&](const std::string& m, const std::string& c) -> std::string {
+    try {
+      PlotScriptOf(m, c, "r");
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  std::string no_limit = metrics;
+  no_limit.replace(no_limit.find("\"limit_V\""), std::string("\"limit_V\"").size(), "\"limit\"");
+  EXPECT_EQ(
+      refusal(no_limit, csv).rfind("r/metrics.json: scenario.plant.amplifier.limit_V: missing", 0),
+      0u)
+      << refusal(no_limit, csv);
+  std::string other = metrics;
+  const std::string servo = "\"type\": \"servo\"";
+  other.replace(other.find(servo), servo.size(), "\"type\": \"robot\"");
+  EXPECT_NE(refusal(other, csv).find("scenario.plant.type: expected servo or maglev"),
+            std::string::npos);
+  EXPECT_NE(refusal("{", csv).find("r/metrics.json: (file): not JSON"), std::string::npos);
+  std::string infinite = csv;
+  const std::size_t row3 = infinite.find('\n', infinite.find('\n') + 1) + 1;
+  infinite.replace(row3 + infinite.substr(row3).find(','), 1, ",inf,");
+  EXPECT_NE(refusal(metrics, infinite).find("r/timeseries.csv:3: "), std::string::npos)
+      << refusal(metrics, infinite);
+  EXPECT_NE(refusal(metrics, "t_s,y_deg\n0,1\n1,2\n").find("r_deg: missing"), std::string::npos);
+}
+
 TEST(RunPlotTest, TheCommandLineDrawsARunAndOverlaysFolders) {
   const testing::ScratchDir scratch;
   const std::string run =
