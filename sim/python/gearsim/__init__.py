@@ -46,9 +46,10 @@ class GearsimError(Exception):
 class ConfigError(GearsimError, ValueError):
     """Bad input: a scene or sweep file, a `set` override, an argument.
 
-    `location` is where, as the CLI prints it: "file:line:column", a file alone, or
-    "--set key=value" for an override (then `file`, `line` and `column` are None and `override` is
-    the "key=value"). `key` is the dotted key path, `problem` what was expected.
+    `location` is where, as the CLI prints it: "file:line:column", a file alone, "--set
+    key=value" for an override (then `file`, `line` and `column` are None and `override` is the
+    "key=value"), or an option such as "--shard 3/2" or "--jobs 0" (`file` None). `key` is the
+    dotted key path, `problem` what was expected.
     """
 
     def __init__(self, message: str, location: str, key: str, problem: str):
@@ -65,6 +66,8 @@ class ConfigError(GearsimError, ValueError):
             self.file, self.line, self.column = placed[1], int(placed[2]), int(placed[3])
         elif location.startswith("--set "):
             self.file, self.override = None, location[len("--set ") :]
+        elif location.startswith("--"):
+            self.file = None  # an option of the call, not a file
 
 
 class SimulationError(GearsimError, RuntimeError):
@@ -234,12 +237,8 @@ def batch(
     if jobs is None:
         jobs = os.cpu_count() or 1
     if not isinstance(jobs, int) or not 1 <= jobs <= 1024:
-        raise ConfigError(
-            f"jobs: jobs: expected an integer in 1..1024, got {jobs!r}",
-            "jobs",
-            "jobs",
-            f"expected an integer in 1..1024, got {jobs!r}",
-        )
+        problem = f"expected an integer in 1..1024, got {jobs!r}"
+        raise ConfigError(f"--jobs {jobs!r}: jobs: {problem}", f"--jobs {jobs!r}", "jobs", problem)
     counts = _gearsim.batch(
         os.fspath(sweep), os.fspath(out), jobs, shard, save_runs, float(point_timeout_s), progress
     )

@@ -231,8 +231,13 @@ def test_a_batch_is_the_cli_batch(tmp_path):
         set={"plant.meshes.motor_load.backlash_deg": 0.5, "simulation.duration_s": 2},
     )
     assert result.summary[1]["overshoot_pct"] == direct.metrics["overshoot_pct"]
-    with pytest.raises(gearsim.ConfigError):
+    with pytest.raises(gearsim.ConfigError) as caught:
         gearsim.batch(sweep, jobs=0, out=tmp_path / "none")
+    assert caught.value.key == "jobs" and caught.value.file is None
+    with pytest.raises(gearsim.ConfigError) as caught:
+        gearsim.batch(sweep, shard="3/2", out=tmp_path / "none")
+    assert caught.value.location.startswith("--shard") and caught.value.file is None
+    assert not (tmp_path / "none").exists()
 
 
 def test_an_installed_copy_imports_and_runs(tmp_path):
