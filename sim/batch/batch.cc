@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/batch/batch_report.h"
 #include "sim/batch/folder_lock.h"
 #include "sim/batch/worker_pool.h"
 #include "sim/core/errors.h"
@@ -367,6 +368,7 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   }
   manifest["wall_s_per_point"] = timings;
   const BatchCounts written = WriteSummary(options.out, manifest);
+  if (options.report) WriteBatchReport(options.out, manifest);
   WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
   counts.ok = written.ok;
   counts.spec_failed = written.spec_failed;
@@ -438,6 +440,7 @@ BatchCounts MergeBatches(const std::vector<fs::path>& dirs, const fs::path& out)
   merged["merged_from"] = sources;
   merged["wall_s_per_point"] = timings;
   const BatchCounts counts = WriteSummary(out, merged);
+  WriteBatchReport(out, merged);
   WriteFileAtomically(out / "manifest.json", merged.dump(2) + "\n");
   return counts;
 }

@@ -37,6 +37,9 @@ struct BatchOptions {
   /// reason "timeout: ..."; 0: each point's own limit, kPointTimeoutBase_s +
   /// kPointTimeoutPerStep_s x its physics steps.
   double point_timeout_s = 0.0;
+  /// Also write OUT/report.md and OUT/report.html (batch_report.h); the backlash study, which
+  /// writes its own report, turns it off for its batches.
+  bool report = true;
 };
 
 /// The default time limit of a point: a minute, plus 1 ms per physics step, some 170 times what

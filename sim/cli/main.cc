@@ -201,8 +201,8 @@ void ShowProgress(std::size_t done, std::size_t total,
 void PrintCounts(const gearsim::sim::BatchCounts& c, const std::string& out) {
   std::cout << fmt::format(
       "{} points: {} ok, {} spec_failed, {} diverged, {} invalid, {} error ({} already done)\n"
-      "wrote      {}/summary.csv, {}/manifest.json\n",
-      c.total, c.ok, c.spec_failed, c.diverged, c.invalid, c.error, c.skipped, out, out);
+      "wrote      {}/summary.csv, {}/manifest.json, {}/report.md, {}/report.html\n",
+      c.total, c.ok, c.spec_failed, c.diverged, c.invalid, c.error, c.skipped, out, out, out, out);
 }
 
 struct BatchArguments {
@@ -305,7 +305,8 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
         std::cout << fmt::format("{} controllers x {} values of {} x 2 runs\nworst case {}\n",
                                  o.scenes.size(), o.values.size(),
                                  sim::SweptKeyOf(o.quantity, o.mesh).key, r.worst_case);
-        std::cout << fmt::format("wrote      {0}/report.md, {0}/summary.csv, {0}/plots/\n", a.out);
+        std::cout << fmt::format(
+            "wrote      {0}/report.md, {0}/report.html, {0}/summary.csv, {0}/plots/\n", a.out);
         if (r.worst_video) std::cout << fmt::format("wrote      {}\n", r.worst_video->string());
         for (const sim::ToleranceAnswer& t : r.tolerances) {
           std::cout << fmt::format("tolerance  {}\n", sim::ToleranceText(o, t));
@@ -579,7 +580,8 @@ int main(int argc, char** argv) {
       "Sweep the gear play for one or more servo controllers: every point as the scene is and "
       "after a seeded load kick; limit cycles in the late window next to the describing "
       "function's prediction; writes DIR/summary.csv, DIR/plots/ (gnuplot PNG + SVG and their "
-      ".gp scripts), DIR/report.md. Resumable like batch.");
+      ".gp scripts), DIR/report.md and DIR/report.html (one offline page, the SVG plots inline). "
+      "Resumable like batch.");
   backlash->add_option("scenes", st.scenes, "Servo scenes, one per controller")
       ->check(CLI::ExistingFile);
   backlash

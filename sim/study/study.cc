@@ -286,6 +286,7 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
   for (const ControllerPlan& plan : plans) {
     BatchOptions batch;
     batch.out = o.out / "runs" / plan.name;
+    batch.report = false;
     batch.jobs = o.jobs;
     batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
       return ToJson(MeasureStudyRun(config, run, o.window_s, o.mesh));

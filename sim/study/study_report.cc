@@ -9,6 +9,7 @@
 #include "sim/core/files.h"
 #include "sim/core/units.h"
 #include "sim/run/gnuplot.h"
+#include "sim/run/html_report.h"
 #include "sim/study/cycle_map_report.h"
 #include "sim/study/map_comparison.h"
 
@@ -476,7 +477,9 @@ void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double k
     WriteFileAtomically(o.out / "tolerance.csv", ToleranceCsv(o, result.tolerances));
   }
   const std::string plot_problem = WriteAndDrawPlots(o.out / "plots", plots);
-  WriteFileAtomically(o.out / "report.md", ReportMarkdown(o, result, kick_time_s, g, plot_problem));
+  const std::string markdown = ReportMarkdown(o, result, kick_time_s, g, plot_problem);
+  WriteFileAtomically(o.out / "report.md", markdown);
+  WriteHtmlReport(o.out, markdown, "gearsim backlash study");
 }
 
 }  // namespace gearsim::sim

@@ -8,7 +8,8 @@
 
 namespace gearsim::sim {
 
-/// Writes OUT/summary.csv, OUT/plots/*.{dat,gp,png,svg} and OUT/report.md. Plots need gnuplot on
+/// Writes OUT/summary.csv, OUT/plots/*.{dat,gp,png,svg}, OUT/report.md and OUT/report.html (the
+/// same, one offline page with the SVG plots inline). Plots need gnuplot on
 /// PATH; without it the scripts and data are still written and report.md says so.
 void WriteStudyReport(const StudyOptions& options, const StudyResult& result, double kick_time_s);
 
