@@ -15,12 +15,14 @@ run=(
   libfreetype-dev fonts-dejavu-core  # off-screen rendering, video, PNG, HUD text
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # the EGL back end (Mesa's llvmpipe)
   gnuplot-nox  # the plots of a run and of the backlash study (PNG and SVG)
+  libcmark-gfm-dev libcmark-gfm-extensions-dev  # report.html from report.md (GitHub tables)
 )
 python=(python3-dev pybind11-dev python3-numpy)
 test=(
   clang-format  # scripts/check_format.sh
   googletest libgtest-dev libbenchmark-dev
   python3-pytest python3-pandas  # the Python module's tests (tests/sim/python)
+  chromium  # the report page drawn by a real browser, headless (tests/sim/batch/batch_report_test)
   octave octave-control  # the independent cross-check of the linear analysis (tests/octave)
   slurm-wlm munge  # the job-array scripts' test on a one-node cluster (tests/slurm)
   clang libclang-rt-14-dev  # libFuzzer for the input parsers' fuzz targets (scripts/fuzz.sh)

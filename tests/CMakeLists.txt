@@ -17,7 +17,7 @@ gearsim_add_test(sim_test
   SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
           sim/scenario/scenario_record_test.cc
           sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
-          sim/run/run_plot_test.cc
+          sim/run/run_plot_test.cc sim/run/html_report_test.cc sim/batch/batch_report_test.cc
           sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
           sim/analysis/design_test.cc
@@ -28,8 +28,11 @@ gearsim_add_test(sim_test
           sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/hostile/hostile_corpus_test.cc
   DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli
        gearsim_render)
+option(GEARSIM_REQUIRE_BROWSER "Fail the report's Chromium check instead of skipping it (CI)" OFF)
 if(GEARSIM_BUILD_TESTS)
   add_dependencies(sim_test gearsim)
+  target_compile_definitions(sim_test PRIVATE
+                             GEARSIM_REQUIRE_BROWSER=$<BOOL:${GEARSIM_REQUIRE_BROWSER}>)
 endif()
 
 # GNU Octave's control package recomputes the linear analysis from the parameters of docs/model.md and

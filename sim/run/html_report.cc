@@ -78,7 +78,7 @@ struct Document {
 constexpr const char* kStyle =
     "body{font-family:'DejaVu Sans',sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;"
     "color:#222;line-height:1.4}"
-    "table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
+    "table{border-collapse:collapse;margin:1em 0;font-size:0.9em;display:block;overflow-x:auto}"
     "th,td{border:1px solid #bbb;padding:0.2em 0.5em;text-align:left}"
     "th{background:#eee}code{background:#f4f4f4;padding:0 0.2em}"
     "figure{margin:1em 0}figure svg{max-width:100%;height:auto}"

@@ -47,6 +47,8 @@ TEST(BatchTest, SummaryIsTheSameForAnyJobCountAndAfterAResume) {
   EXPECT_EQ(b.ok, a.ok);
   const std::string summary = testing::ReadFile(one / "summary.csv");
   EXPECT_EQ(summary, testing::ReadFile(two / "summary.csv"));
+  EXPECT_EQ(testing::ReadFile(one / "report.md"), testing::ReadFile(two / "report.md"));
+  EXPECT_EQ(testing::ReadFile(one / "report.html"), testing::ReadFile(two / "report.html"));
   // A batch killed before two points finished: their result files are missing. The rerun runs
   // only those and writes the same summary, no row missing and none twice.
   int removed = 0;

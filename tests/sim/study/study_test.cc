@@ -63,6 +63,23 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
             std::string::npos)
       << summary;
   EXPECT_NE(report.find("cycle as run (first harmonic @ f)"), std::string::npos) << report;
+  // report.html: every plot report.md shows, its SVG inline; the tables as tables.
+  const std::string html = testing::ReadFile(out / "report.html");
+  std::size_t images = 0, figures = 0, tables = 0, md_tables = 0;
+  for (std::size_t at = report.find("]("); at != std::string::npos; at = report.find("](", at + 1))
+    images += report.compare(at + 2, 6, "plots/") == 0;
+  for (std::size_t at = html.find("<figure><svg"); at != std::string::npos;
+       at = html.find("<figure><svg", at + 1))
+    ++figures;
+  for (std::size_t at = html.find("<table>"); at != std::string::npos;
+       at = html.find("<table>", at + 1))
+    ++tables;
+  for (std::size_t at = report.find("\n|---|"); at != std::string::npos;
+       at = report.find("\n|---|", at + 1))
+    ++md_tables;
+  EXPECT_GT(images, 5u);
+  EXPECT_EQ(figures, images);
+  EXPECT_EQ(tables, md_tables);
   const auto results = fs::directory_iterator(out / "runs" / "servo_pid" / "runs");
   const fs::path one = results->path();
   const auto written = fs::last_write_time(one);

@@ -1,0 +1,95 @@
+// A batch's report: the counts and the points as summary.csv has them, a plot per swept key with
+// more than one value, and the page as a real browser draws it (Debian's Chromium, headless): the
+// plots' points, gnuplot's first colour (dark violet #9400d3), are on the screenshot.
+
+#include "sim/batch/batch_report.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "render/image.h"
+#include "sim/batch/batch.h"
+#include "tests/support/files.h"
+
+namespace gearsim::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+// Two plays swept (a plot), one duration (no plot: a single value).
+fs::path RunPlaySweep(const fs::path& out) {
+  const Sweep sweep = LoadSweepText(R"(
+name: play_pair
+base: servo_pid_backlash.yaml
+axes:
+  - {key: plant.meshes.motor_load.backlash_deg, values: [0, 1]}
+  - {key: simulation.duration_s, values: [1.5]}
+)",
+                                    std::string(GEARSIM_SOURCE_DIR) + "/scenes/test.sweep.yaml");
+  BatchOptions options;
+  options.out = out;
+  options.jobs = 2;
+  const BatchCounts counts = RunBatch(sweep, options);
+  EXPECT_EQ(counts.ok + counts.spec_failed, 2u);
+  return out;
+}
+
+TEST(BatchReportTest, TheCountsThePlotsAndThePointsOfTheSweep) {
+  const testing::ScratchDir scratch;
+  const fs::path out = RunPlaySweep(scratch / "batch");
+  const std::string md = testing::ReadFile(out / "report.md");
+  EXPECT_EQ(md.rfind("# Batch play_pair\n", 0), 0u) << md;
+  EXPECT_NE(md.find("| diverged | 0 |"), std::string::npos);
+  EXPECT_EQ(Count(md, "](plots/"), 1u);  // the single duration gets no plot
+  EXPECT_TRUE(
+      fs::is_regular_file(out / "plots" / "metrics_vs_plant.meshes.motor_load.backlash_deg.svg"));
+  const std::string points = md.substr(md.find("## Points"));
+  EXPECT_EQ(Count(points, "\n| 0 | 0 | 1.5 | "), 1u) << points;
+  EXPECT_EQ(Count(points, "\n| 1 | 1 | 1.5 | "), 1u);
+  const std::string html = testing::ReadFile(out / "report.html");
+  EXPECT_EQ(Count(html, "<figure><svg"), 1u);
+  EXPECT_EQ(Count(html, "<table>"), 2u);
+  EXPECT_EQ(Count(html, "src="), 0u);  // nothing to fetch: the page stands alone
+}
+
+TEST(BatchReportTest, AHeadlessChromiumDrawsTheReportsPlots) {
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
+    if (GEARSIM_REQUIRE_BROWSER) FAIL() << "chromium not found (apt-get install chromium)";
+    GTEST_SKIP() << "chromium not found: the browser check is not part of this run";
+  }
+  const testing::ScratchDir scratch;
+  const fs::path out = RunPlaySweep(scratch / "batch");
+  const fs::path shot = scratch / "shot.png";
+  // The flags this machine's closed network needs (no background connections), as root.
+  const std::string command = fmt::format(
+      "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--user-data-dir={} --window-size=1000,1400 --screenshot={} file://{} > {} 2>&1",
+      (scratch / "profile").string(), shot.string(), fs::absolute(out / "report.html").string(),
+      (scratch / "chromium.log").string());
+  ASSERT_EQ(std::system(command.c_str()), 0) << testing::ReadFile(scratch / "chromium.log");
+  const render::Image image = render::ReadPng(shot);
+  ASSERT_EQ(image.width, 1000);
+  long violet = 0, dark = 0;
+  for (std::size_t p = 0; p + 2 < image.rgb.size(); p += 3) {
+    const int r = image.rgb[p], g = image.rgb[p + 1], b = image.rgb[p + 2];
+    violet += std::abs(r - 0x94) < 30 && g < 50 && std::abs(b - 0xd3) < 30;
+    dark += r < 80 && g < 80 && b < 80;  // text, axes
+  }
+  EXPECT_GT(violet, 100) << "no plot points on " << shot;
+  EXPECT_GT(dark, 1000) << "no text on " << shot;
+}
+
+}  // namespace
+}  // namespace gearsim::sim
