@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/core/files.h"
+#include "sim/core/text.h"
 #include "sim/run/gnuplot.h"
 #include "sim/run/html_report.h"
 
@@ -22,16 +23,6 @@ namespace fs = std::filesystem;
 const char* const kPlotted[][2] = {
     {"settling_time_s", "settling time (s)"}, {"overshoot_pct", "overshoot (%)"}, {"iae", "IAE"}};
 
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> fields;
-  for (std::size_t start = 0; start <= line.size();) {
-    const std::size_t comma = std::min(line.find(',', start), line.size());
-    fields.push_back(line.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return fields;
-}
-
 struct Summary {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -41,8 +32,8 @@ Summary ReadSummary(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   Summary s;
   std::string line;
-  if (std::getline(in, line)) s.header = Fields(line);
-  while (std::getline(in, line)) s.rows.push_back(Fields(line));
+  if (std::getline(in, line)) s.header = SplitFields(line, ',');
+  while (std::getline(in, line)) s.rows.push_back(SplitFields(line, ','));
   return s;
 }
 

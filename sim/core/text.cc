@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <utf8.h>
 
+#include <algorithm>
 #include <iterator>
 
 #include "sim/core/errors.h"
@@ -53,6 +54,16 @@ void RequireText(const std::string& text, const std::string& key) {
   if (!bad) return;
   throw ConfigError(Printable(text), key,
                     fmt::format("byte {}: {}", *bad + 1, BadByteProblem(text, *bad)));
+}
+
+std::vector<std::string> SplitFields(const std::string& line, char separator) {
+  std::vector<std::string> fields;
+  for (std::size_t start = 0; start <= line.size();) {
+    const std::size_t end = std::min(line.find(separator, start), line.size());
+    fields.push_back(line.substr(start, end - start));
+    start = end + 1;
+  }
+  return fields;
 }
 
 }  // namespace gearsim

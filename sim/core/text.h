@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gearsim {
 
@@ -30,5 +31,8 @@ std::string Printable(const std::string& text);
 /// Throws ConfigError(Printable(text), key, "byte N: ... not UTF-8 text ...") unless `text` is
 /// clean; for values without lines of their own (a file name, an option's value).
 void RequireText(const std::string& text, const std::string& key);
+
+/// The fields of `line` between `separator`s ("a,,b" -> a, "", b; "" -> one empty field).
+std::vector<std::string> SplitFields(const std::string& line, char separator);
 
 }  // namespace gearsim

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,6 +13,7 @@
 
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/run/gnuplot.h"
 
@@ -51,18 +51,16 @@ struct RunFolder {
   }
 };
 
+// A run's record can be long (a 60 s servo run writes some 23 MB), so the limit is generous.
 std::string ReadText(const fs::path& file) {
-  std::error_code error;
-  if (!fs::is_regular_file(file, error)) {
+  try {
+    return ReadInputFile(file, std::uintmax_t{1} << 30);
+  } catch (const InputFileError& e) {
     throw ConfigError(file.string(), "(file)",
-                      "missing or not a regular file: expected a folder that `gearsim run --out` "
-                      "wrote (timeseries.csv, metrics.json)");
+                      fmt::format("missing or not a regular file: expected a folder that `gearsim "
+                                  "run --out` wrote (timeseries.csv, metrics.json); it {}",
+                                  e.what()));
   }
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw ConfigError(file.string(), "(file)", "cannot be read");
-  return text.str();
 }
 
 // metrics.json, read defensively: a key path that is missing or of another type is nullptr.
@@ -139,22 +137,12 @@ bool HasPlay(const MetricsDocument& doc, const std::string& mesh) {
   return doc.Text(at + ".law") == "teeth" || doc.Number(at + ".backlash_rad").value_or(0.0) > 0;
 }
 
-std::vector<std::string> CsvNames(const std::string& header) {
-  std::vector<std::string> names;
-  for (std::size_t start = 0; start <= header.size();) {
-    const std::size_t comma = std::min(header.find(',', start), header.size());
-    names.push_back(header.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return names;
-}
-
 // The record: its header, then rows of as many numbers, at least two rows.
 void ReadColumns(const std::string& text, const std::string& file, RunFolder& run) {
   std::istringstream lines(text);
   std::string line;
   std::getline(lines, line);
-  run.names = CsvNames(line);
+  run.names = SplitFields(line, ',');
   if (run.names.front() != "t_s") {
     throw ConfigError(file + ":1", "(header)", "expected t_s,<signal names...>");
   }

@@ -21,6 +21,15 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   return text.str();
 }
 
+/// How many times `what` occurs in `text` (overlaps counted).
+inline std::size_t Occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
 /// A new, empty folder of this test's own under the system's temporary folder, named after the
 /// test (gearsim_<suite>_<test>_XXXXXX), so tests never share a path and parallel runs never
 /// collide. Removed at the end of the test unless it failed, when its path is printed instead.

@@ -19,14 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::size_t Count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
-    ++n;
-  }
-  return n;
-}
-
 // Two plays swept (a plot), one duration (no plot: a single value).
 fs::path RunPlaySweep(const fs::path& out) {
   const Sweep sweep = LoadSweepText(R"(
@@ -51,16 +43,16 @@ TEST(BatchReportTest, TheCountsThePlotsAndThePointsOfTheSweep) {
   const std::string md = testing::ReadFile(out / "report.md");
   EXPECT_EQ(md.rfind("# Batch play_pair\n", 0), 0u) << md;
   EXPECT_NE(md.find("| diverged | 0 |"), std::string::npos);
-  EXPECT_EQ(Count(md, "](plots/"), 1u);  // the single duration gets no plot
+  EXPECT_EQ(testing::Occurrences(md, "](plots/"), 1u);  // the single duration gets no plot
   EXPECT_TRUE(
       fs::is_regular_file(out / "plots" / "metrics_vs_plant.meshes.motor_load.backlash_deg.svg"));
   const std::string points = md.substr(md.find("## Points"));
-  EXPECT_EQ(Count(points, "\n| 0 | 0 | 1.5 | "), 1u) << points;
-  EXPECT_EQ(Count(points, "\n| 1 | 1 | 1.5 | "), 1u);
+  EXPECT_EQ(testing::Occurrences(points, "\n| 0 | 0 | 1.5 | "), 1u) << points;
+  EXPECT_EQ(testing::Occurrences(points, "\n| 1 | 1 | 1.5 | "), 1u);
   const std::string html = testing::ReadFile(out / "report.html");
-  EXPECT_EQ(Count(html, "<figure><svg"), 1u);
-  EXPECT_EQ(Count(html, "<table>"), 2u);
-  EXPECT_EQ(Count(html, "src="), 0u);  // nothing to fetch: the page stands alone
+  EXPECT_EQ(testing::Occurrences(html, "<figure><svg"), 1u);
+  EXPECT_EQ(testing::Occurrences(html, "<table>"), 2u);
+  EXPECT_EQ(testing::Occurrences(html, "src="), 0u);  // nothing to fetch: the page stands alone
 }
 
 TEST(BatchReportTest, AHeadlessChromiumDrawsTheReportsPlots) {

@@ -16,14 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::size_t Count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
-    ++n;
-  }
-  return n;
-}
-
 TEST(HtmlReportTest, TablesAndPlotsInlineAndNothingRawPassesThrough) {
   const testing::ScratchDir scratch;
   fs::create_directories(scratch / "plots");
@@ -42,19 +34,19 @@ TEST(HtmlReportTest, TablesAndPlotsInlineAndNothingRawPassesThrough) {
   EXPECT_NE(html.find("<title>T &lt;&amp;&gt;</title>"), std::string::npos);
   // Raw HTML is not passed on: cmark-gfm's safe rendering drops it, naming the omission.
   EXPECT_NE(html.find("<h1>Report <!-- raw HTML omitted --></h1>"), std::string::npos) << html;
-  EXPECT_EQ(Count(html, "<table>"), 1u);
+  EXPECT_EQ(testing::Occurrences(html, "<table>"), 1u);
   EXPECT_NE(html.find("<td>0.264</td>"), std::string::npos);
   // Both plots inline, each its own figure, the XML prolog and DOCTYPE dropped.
   EXPECT_NE(html.find("<figure><svg width=\"10\" height=\"10\"><circle id=\"a\""),
             std::string::npos);
   EXPECT_NE(html.find("<figcaption>first plot</figcaption>"), std::string::npos);
   EXPECT_NE(html.find("<figcaption>second &amp; last</figcaption>"), std::string::npos);
-  EXPECT_EQ(Count(html, "<figure>"), 2u);
-  EXPECT_EQ(Count(html, "<p><figure>"), 0u);
-  EXPECT_EQ(Count(html, "<?xml"), 0u);
-  EXPECT_EQ(Count(html, "\x01"), 0u);
+  EXPECT_EQ(testing::Occurrences(html, "<figure>"), 2u);
+  EXPECT_EQ(testing::Occurrences(html, "<p><figure>"), 0u);
+  EXPECT_EQ(testing::Occurrences(html, "<?xml"), 0u);
+  EXPECT_EQ(testing::Occurrences(html, "\x01"), 0u);
   EXPECT_NE(html.find("<img src=\"plots/b.png\" alt=\"no svg here\""), std::string::npos) << html;
-  EXPECT_EQ(Count(html, "<script>"), 0u);
+  EXPECT_EQ(testing::Occurrences(html, "<script>"), 0u);
   EXPECT_NE(html.find("&amp; more"), std::string::npos);
   WriteHtmlReport(scratch.path(), markdown, "T");
   EXPECT_EQ(testing::ReadFile(scratch / "report.html"), HtmlReport(markdown, scratch.path(), "T"));

@@ -31,14 +31,6 @@ fs::path RunInto(const fs::path& dir, const std::string& scene,
   return dir;
 }
 
-std::size_t Count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
-    ++n;
-  }
-  return n;
-}
-
 // Pixels of the first curve colour in each panel's strip (panels stacked from the top, the
 // figure title above them).
 std::vector<int> VioletPixelsPerPanel(const render::Image& image, int panels) {
@@ -73,7 +65,8 @@ TEST(RunPlotTest, ServoPanelsShowTheBandAndTheSpecsWhereTheSceneSetsThem) {
   EXPECT_NE(script.find("settling_time_s <= 0.3 s (PASS)"), std::string::npos);
   EXPECT_NE(script.find("limits [-5, 5] V"), std::string::npos);
   EXPECT_NE(script.find("set yrange [-10:10]"), std::string::npos);
-  EXPECT_EQ(Count(script, "'timeseries.csv'"), 7u);  // read where it is, from the same folder
+  EXPECT_EQ(testing::Occurrences(script, "'timeseries.csv'"),
+            7u);  // read where it is, from the same folder
 
   const render::Image png = render::ReadPng(plot.png);
   EXPECT_EQ(png.width, 1200);
@@ -97,10 +90,11 @@ TEST(RunPlotTest, RunsOverlayAndOnlyMeshesWithPlayGetAGapPanel) {
   const std::string script = testing::ReadFile(both.script);
   EXPECT_NE(script.find("'../rigid/timeseries.csv'"), std::string::npos);
   EXPECT_NE(script.find("'../play/timeseries.csv'"), std::string::npos);
-  EXPECT_EQ(Count(script, "motor_load.gap_rad"), 1u);  // the rigid run has no gap to draw
+  EXPECT_EQ(testing::Occurrences(script, "motor_load.gap_rad"),
+            1u);  // the rigid run has no gap to draw
   EXPECT_NE(script.find(fmt::format("{}: output", (scratch / "play").string())), std::string::npos);
   // One reference: the runs share it.
-  EXPECT_EQ(Count(script, ": reference'"), 1u);
+  EXPECT_EQ(testing::Occurrences(script, ": reference'"), 1u);
   EXPECT_NE(script.find("set xrange [*:*]"), std::string::npos);
   const RunPlot step =
       PlotRuns({rigid, play}, scratch / "step", ParseTimeWindow("0.95:1.6", "--time"));
