@@ -21,6 +21,9 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+# libnlopt-cxx-dev: the tuner's COBYLA through NLopt's C++ API (its CMake file shares a name with
+# the C library's, so pkg-config names the C++ one).
+pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx>=2.7)
 include(GNUInstallDirs)
 
 # The Python module (sim/python/): pybind11 and numpy from Debian. Debian's python3-numpy and
@@ -120,7 +123,7 @@ set(GEARSIM_LAYERS
     "sim/scenario"
     "sim/run"
     "sim/analysis sim/batch"
-    "sim/study"
+    "sim/study sim/design"
     "sim/cli sim/python")
 
 add_subdirectory(sim/core)
@@ -154,4 +157,5 @@ foreach(header ${GEARSIM_HEADERS})
 endforeach()
 add_library(gearsim_header_check OBJECT ${GEARSIM_HEADER_UNITS})
 gearsim_target_defaults(gearsim_header_check)
-target_link_libraries(gearsim_header_check PRIVATE gearsim_study gearsim_analysis gearsim_batch)
+target_link_libraries(gearsim_header_check PRIVATE gearsim_study gearsim_analysis gearsim_batch
+                                                   gearsim_design)

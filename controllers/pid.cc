@@ -148,9 +148,12 @@ StateSpace DiscretePidModel(const PidParams& params, double period_s) {
   // S_{k+1} = S_k + T ki e_k.
   const auto [a, c] = DerivativeRecursionOf(params, period_s);
   const double feedthrough = IntegratorFeedthrough(params.integrator) * period_s * params.ki;
+  // Without integral action S stays 0 from rest; its mode is put at z = 0 rather than 1, so the
+  // realization's poles are the loop's (a P or PD loop is not marginally stable).
+  const double hold = params.ki == 0.0 ? 0.0 : 1.0;
   StateSpace m;
   m.a = Eigen::MatrixXd(3, 3);
-  m.a << 1.0, 0.0, 0.0, 0.0, a, -c, 0.0, 0.0, 0.0;
+  m.a << hold, 0.0, 0.0, 0.0, a, -c, 0.0, 0.0, 0.0;
   m.b = Eigen::MatrixXd(3, 1);
   m.b << period_s * params.ki, c, 1.0;
   m.c = Eigen::MatrixXd(1, 3);

@@ -31,5 +31,7 @@ metrics:
   specs:                       # the design specs of docs/model.md, section 6, for the cascade
     overshoot_pct: 37
     settling_time_s: 0.030
-    disturbance_attenuation: 1.0e-3  # m of gap per V of a < 50 Hz input sine
+    disturbance_attenuation: 1.0e-3  # m of gap per V of an input sine below 50 Hz
+    disturbance_below_Hz: 50
     noise_attenuation: 1.0e-5        # of sensor noise above 1.5 kHz
+    noise_above_Hz: 1500

@@ -16,6 +16,7 @@ run=(
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # the EGL back end (Mesa's llvmpipe)
   gnuplot-nox  # the plots of a run and of the backlash study (PNG and SVG)
   libcmark-gfm-dev libcmark-gfm-extensions-dev  # report.html from report.md (GitHub tables)
+  libnlopt-cxx-dev  # `gearsim design tune`: NLopt's COBYLA
 )
 python=(python3-dev pybind11-dev python3-numpy)
 test=(

@@ -20,14 +20,14 @@ gearsim_add_test(sim_test
           sim/run/run_plot_test.cc sim/run/html_report_test.cc sim/batch/batch_report_test.cc
           sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
-          sim/analysis/design_test.cc
+          sim/design/design_test.cc sim/design/tuner_test.cc sim/analysis/sampled_run_test.cc
           sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
           sim/analysis/hunting_cycles_test.cc
           sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
           sim/analysis/limit_cycle_test.cc sim/study/study_test.cc sim/study/cycle_maps_test.cc
           sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/hostile/hostile_corpus_test.cc
-  DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_batch gearsim_study gearsim_cli
-       gearsim_render)
+  DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_design gearsim_batch gearsim_study
+       gearsim_cli gearsim_render)
 option(GEARSIM_REQUIRE_BROWSER "Fail the report's Chromium check instead of skipping it (CI)" OFF)
 if(GEARSIM_BUILD_TESTS)
   add_dependencies(sim_test gearsim)

@@ -34,16 +34,28 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
   const Eigen::VectorXd drive = s.g.col(0) * final_reference + s.g.col(1) * constant_volts;
   v.values.steady_state_error = final_reference - (s.h * rest.fullPivLu().solve(drive))(0, 0);
 
-  if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
+  const double nyquist_rad_s = kPi / config.time.control_period_s;
+  if (specs.disturbance_below_Hz) {
+    v.values.disturbance_attenuation =
+        LargestSampledGain(loop, s.g.col(1), plant.lowest_frequency_rad_s(),
+                           2.0 * kPi * *specs.disturbance_below_Hz)
+            .value;
+  } else if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
     v.values.disturbance_attenuation = SampledGain(loop, s.g.col(1), 2.0 * kPi * d.frequency_Hz);
   } else if (specs.disturbance_attenuation) {
     v.not_judged.push_back(
         "disturbance_attenuation: the scene injects no sine input disturbance (set "
-        "disturbance={type: sine, volts: V, frequency_Hz: F} to judge it at F)");
+        "disturbance={type: sine, volts: V, frequency_Hz: F} to judge it at F, or "
+        "metrics.specs.disturbance_below_Hz for a band)");
   }
   const std::optional<SensorTone> noise = plant.SensorToneOf(config);
   const bool noise_tone = noise.has_value();
-  if (noise_tone && loop.noise_input) {
+  if (specs.noise_above_Hz && loop.noise_input) {
+    v.values.noise_attenuation =
+        LargestSampledGain(loop, *loop.noise_input, 2.0 * kPi * *specs.noise_above_Hz,
+                           nyquist_rad_s)
+            .value;
+  } else if (noise_tone && loop.noise_input) {
     v.values.noise_attenuation =
         SampledGain(loop, *loop.noise_input, 2.0 * kPi * noise->frequency_Hz);
   } else if (specs.noise_attenuation) {
@@ -51,7 +63,8 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
                                         "does not carry its estimator's noise path"
                                       : "noise_attenuation: the scene injects no sine sensor "
                                         "noise (set plant.sensor={noise: sine, level_mm: L, "
-                                        "frequency_Hz: F} to judge it at F)");
+                                        "frequency_Hz: F} to judge it at F, or "
+                                        "metrics.specs.noise_above_Hz for a band)");
   }
   v.checks = JudgeSpecs(v.values, specs, UnitsOf(config.plant));
   v.passed = AllPassed(v.checks);

@@ -17,11 +17,13 @@ namespace gearsim::sim {
 ///    scene's settling band), over the time the run has after its step;
 ///  - steady-state error: r - y_ss at the sampled loop's equilibrium under the scene's final
 ///    reference and its constant input disturbance (0 V for none or a sine);
-///  - disturbance attenuation: |y / d| at the frequency of the scene's sine input disturbance;
-///  - noise attenuation: |y / n| at the frequency of the scene's sine sensor noise.
-/// An attenuation spec is judged only when the scene injects that tone, as in a run (the reason
-/// is in not_judged otherwise), and noise not for state feedback, whose estimator the loop model
-/// does not carry.
+///  - disturbance attenuation: the largest |y / d| below metrics.specs.disturbance_below_Hz, or
+///    without that band |y / d| at the frequency of the scene's sine input disturbance;
+///  - noise attenuation: the largest |y / n| from metrics.specs.noise_above_Hz to the Nyquist
+///    frequency, or without that band |y / n| at the frequency of the scene's sine sensor noise.
+/// An attenuation spec is judged only over its band or when the scene injects that tone, as in a
+/// run (the reason is in not_judged otherwise), and noise not for state feedback, whose estimator
+/// the loop model does not carry.
 struct LinearSpecVerdict {
   SpecInputs values;
   std::vector<SpecCheck> checks;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "controllers/state_feedback.h"
@@ -163,6 +164,57 @@ double SampledGain(const ScenarioLoop& loop, const Eigen::VectorXd& input, doubl
   const Eigen::VectorXcd response =
       shifted.partialPivLu().solve(input.cast<std::complex<double>>());
   return std::abs((s.h.cast<std::complex<double>>() * response)(0, 0));
+}
+
+namespace {
+
+// The largest f(w) over [w_low, w_high], as LargestSampledGain describes.
+FrequencyPeak LargestOver(const std::function<double(double)>& f, double w_low, double w_high,
+                          int points_per_decade) {
+  const double span = std::log10(w_high / w_low);
+  const int points = std::max(3, static_cast<int>(std::ceil(span * points_per_decade)) + 1);
+  std::vector<double> u(points), value(points);
+  int best = 0;
+  for (int i = 0; i < points; ++i) {
+    u[i] = std::log(w_low) + (std::log(w_high) - std::log(w_low)) * i / (points - 1.0);
+    value[i] = f(std::exp(u[i]));
+    if (value[i] > value[best]) best = i;
+  }
+  double a = u[std::max(best - 1, 0)], b = u[std::min(best + 1, points - 1)];
+  FrequencyPeak peak{value[best], std::exp(u[best])};
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - ratio * (b - a), d = a + ratio * (b - a);
+  double fc = f(std::exp(c)), fd = f(std::exp(d));
+  for (int i = 0; i < 30; ++i) {
+    if (fc > fd) {
+      b = d, d = c, fd = fc;
+      c = b - ratio * (b - a), fc = f(std::exp(c));
+    } else {
+      a = c, c = d, fc = fd;
+      d = a + ratio * (b - a), fd = f(std::exp(d));
+    }
+  }
+  for (const auto& [v, w] : {std::pair{fc, c}, std::pair{fd, d}}) {
+    if (v > peak.value) peak = {v, std::exp(w)};
+  }
+  return peak;
+}
+
+}  // namespace
+
+FrequencyPeak LargestSampledGain(const ScenarioLoop& loop, const Eigen::VectorXd& input,
+                                 double w_low, double w_high, int points_per_decade) {
+  return LargestOver([&](double w) { return SampledGain(loop, input, w); }, w_low, w_high,
+                     points_per_decade);
+}
+
+FrequencyPeak ModulusMargin(const ScenarioLoop& loop, double w_low, int points_per_decade) {
+  const controllers::StateSpace& l = loop.sampled_open_loop.value();
+  FrequencyPeak p =
+      LargestOver([&](double w) { return -std::abs(1.0 + SampledAt(l, w, loop.period_s)); }, w_low,
+                  kPi / loop.period_s, points_per_decade);
+  p.value = -p.value;
+  return p;
 }
 
 std::complex<double> ContinuousAt(const StateSpace& model, double w_rad_s) {

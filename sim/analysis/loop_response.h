@@ -48,6 +48,24 @@ PredictedStep PredictStep(const ScenarioLoop& loop, double step_size, double ban
 /// w (rad/s): |H (e^(jwT) I - F)^-1 input|.
 double SampledGain(const ScenarioLoop& loop, const Eigen::VectorXd& input, double w_rad_s);
 
+/// A frequency where a response is at its extreme over a band, and the value there.
+struct FrequencyPeak {
+  double value = 0.0;
+  double w_rad_s = 0.0;
+};
+
+/// The largest SampledGain over [w_low, w_high] (rad/s): a scan of `points_per_decade` log-spaced
+/// frequencies (both ends included), then a golden-section search on log w between the best
+/// point's neighbours. A band's edge is a candidate like any other frequency.
+FrequencyPeak LargestSampledGain(const ScenarioLoop& loop, const Eigen::VectorXd& input,
+                                 double w_low, double w_high, int points_per_decade = 20);
+
+/// The sampled loop's distance from -1, min |1 + L(e^(j w T))| over [w_low, pi / T], found as
+/// LargestSampledGain finds its peak (the modulus margin: 1 / the sensitivity's peak; a distance
+/// m gives a gain margin of at least 1 / (1 - m) and a phase margin of at least 2 asin(m / 2)).
+/// @pre loop.sampled_open_loop (not state feedback).
+FrequencyPeak ModulusMargin(const ScenarioLoop& loop, double w_low, int points_per_decade = 20);
+
 /// L(j w) and L(e^(j w T)).
 std::complex<double> ContinuousAt(const controllers::StateSpace& model, double w_rad_s);
 std::complex<double> SampledAt(const controllers::StateSpace& model, double w_rad_s,

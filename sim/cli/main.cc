@@ -13,14 +13,16 @@
 #include <thread>
 
 #include "sim/analysis/analysis.h"
-#include "sim/analysis/design.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/batch/batch.h"
 #include "sim/cli/exit_codes.h"
+#include "sim/cli/output_path.h"
+#include "sim/cli/tune_command.h"
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
 #include "sim/core/text.h"
 #include "sim/core/version.h"
+#include "sim/design/design.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_plot.h"
 #include "sim/run/video_export.h"
@@ -316,17 +318,7 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
       std::cerr);
 }
 
-// One `gearsim design <kind>` subcommand and its options; defaults follow docs/model.md.
-// A file or folder to write: an empty name would write into the current folder.
-const CLI::Validator kOutputPath(
-    [](std::string& path) -> std::string {
-      if (path.empty()) return "must not be empty: give a file or folder name";
-      if (const auto bad = gearsim::FirstBadTextByte(path)) {
-        return gearsim::BadByteProblem(path, *bad);
-      }
-      return "";
-    },
-    "PATH");
+using gearsim::cli::kOutputPath;
 // Worker processes: a machine has at least one core, and no machine here a thousand.
 const CLI::Range kJobs(1, 1024);
 
@@ -540,6 +532,8 @@ int main(int argc, char** argv) {
                    "Integral state feedback: poles -2 sigma +- j w_d and -3 sigma, K_I and K",
                    gearsim::sim::DesignKind::kIntegral, "scenes/servo_integral.yaml",
                    integral_design);
+  gearsim::cli::TuneOptions tune;
+  gearsim::cli::AddTuneCommand(design, tune);
 
   BatchArguments b;
   CLI::App* batch = app.add_subcommand(
@@ -662,6 +656,7 @@ int main(int argc, char** argv) {
     return StudyCommand(st, command_line);
   }
   if (analyze->parsed()) return AnalyzeCommand(scene, overrides, json, bode);
+  if (tune.command->parsed()) return gearsim::cli::TuneCommand(tune);
   for (DesignOptions* o : {&pid_design, &place_design, &integral_design}) {
     if (o->command->parsed()) {
       return DesignCommand(o->scene, o->overrides, Completed(*o), o->write_scene, o->verify);

@@ -66,4 +66,16 @@ std::vector<std::string> SplitFields(const std::string& line, char separator) {
   return fields;
 }
 
+std::string Commented(const std::string& text) {
+  std::string out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    out += "# " + text.substr(start, end - start) + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
 }  // namespace gearsim

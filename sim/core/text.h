@@ -32,6 +32,9 @@ std::string Printable(const std::string& text);
 /// clean; for values without lines of their own (a file name, an option's value).
 void RequireText(const std::string& text, const std::string& key);
 
+/// Each line of `text` behind "# " (a report kept as comments on top of a scene it wrote).
+std::string Commented(const std::string& text);
+
 /// The fields of `line` between `separator`s ("a,,b" -> a, "", b; "" -> one empty field).
 std::vector<std::string> SplitFields(const std::string& line, char separator);
 

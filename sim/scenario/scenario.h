@@ -106,6 +106,11 @@ struct Specs {
   std::optional<double> rise_time_s;
   std::optional<double> disturbance_attenuation;  // output amplitude (SI) per disturbance volt
   std::optional<double> noise_attenuation;        // true output amplitude per noise amplitude
+  /// The bands the attenuation specs hold over where a model can scan them (`analyze`, `design
+  /// tune`): every input sine below disturbance_below_Hz, every sensor sine from noise_above_Hz
+  /// to the control rate's Nyquist frequency. A run judges at the tone it injects.
+  std::optional<double> disturbance_below_Hz;
+  std::optional<double> noise_above_Hz;
 };
 
 struct MetricsConfig {

@@ -606,6 +606,16 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   m.specs.disturbance_attenuation = optional_number("disturbance_attenuation");
   m.specs.noise_attenuation = optional_number("noise_attenuation");
   m.specs.steady_state_error = LoopQuantity(specs, "steady_state_error", plant);
+  // The bands end below the control rate's Nyquist frequency, where the sampled loop ends.
+  const Bounds below_nyquist{0.0, 0.5 / time.control_period_s, true, true};
+  for (auto [key, value] : {std::pair{"disturbance_below_Hz", &m.specs.disturbance_below_Hz},
+                            std::pair{"noise_above_Hz", &m.specs.noise_above_Hz}}) {
+    if (specs.Has(key)) {
+      *value = specs.Number(key, std::nullopt, below_nyquist);
+    } else {
+      specs.Number(key, 0.0);  // known key
+    }
+  }
   specs.Finish();
   map.Finish();
   return m;

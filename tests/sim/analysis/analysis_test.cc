@@ -17,11 +17,17 @@
 namespace gearsim::sim {
 namespace {
 
+// The cascade's specs without their bands: the attenuations judged only at an injected tone, as
+// a run judges them.
+const char* const kSpecsAtTones =
+    "metrics.specs={overshoot_pct: 37, settling_time_s: 0.030, disturbance_attenuation: 1.0e-3, "
+    "noise_attenuation: 1.0e-5}";
+
 // The linear analysis of the cascade predicts the step response the nonlinear Bullet run then
 // shows (5 um step, no saturation): overshoot and settling agree to a fraction of the run's
 // sampling and of the plant's nonlinearity at that amplitude; and both judge the scene's specs.
 TEST(AnalysisTest, CascadePredictionsMatchTheNonlinearRun) {
-  const ScenarioConfig config = testing::LoadScene("maglev_cascade.yaml");
+  const ScenarioConfig config = testing::LoadScene("maglev_cascade.yaml", {kSpecsAtTones});
   const Analysis a = AnalyzeScenario(config);
   ASSERT_TRUE(a.cascade && a.cascade->closed_loop_stable);
   const std::vector<SpecCheck>& checks = a.specs.checks;
@@ -45,7 +51,7 @@ TEST(AnalysisTest, CascadePredictionsMatchTheNonlinearRun) {
 // changed limit changes both verdicts.
 TEST(AnalysisTest, AnalyzeAndRunJudgeTheScenesOwnSpecs) {
   const ScenarioConfig config =
-      testing::LoadScene("maglev_cascade.yaml", {"metrics.specs.overshoot_pct=50"});
+      testing::LoadScene("maglev_cascade.yaml", {kSpecsAtTones, "metrics.specs.overshoot_pct=50"});
   const std::vector<SpecCheck> checks = AnalyzeScenario(config).specs.checks;
   const RunResult run = RunScenario(config);
   ASSERT_EQ(checks.size(), run.metrics.checks.size());
@@ -74,7 +80,8 @@ TEST(AnalysisTest, ToneAttenuationOnTheLinearModelMatchesTheRun) {
   };
   for (const Case& c : cases) {
     const ScenarioConfig config = testing::LoadScene(
-        "maglev_cascade.yaml", {c.set, "simulation.duration_s=0.5", "metrics.late_window_s=0.2"});
+        "maglev_cascade.yaml",
+        {kSpecsAtTones, c.set, "simulation.duration_s=0.5", "metrics.late_window_s=0.2"});
     const std::vector<SpecCheck> checks = AnalyzeScenario(config).specs.checks;
     const RunResult run = RunScenario(config);
     ASSERT_EQ(checks.size(), 3u) << c.metric;

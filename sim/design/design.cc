@@ -1,4 +1,4 @@
-#include "sim/analysis/design.h"
+#include "sim/design/design.h"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -12,6 +12,7 @@
 #include "controllers/state_feedback.h"
 #include "models/servo_linear_model.h"
 #include "sim/core/errors.h"
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/plant_descriptor.h"
@@ -59,18 +60,6 @@ std::string SceneWith(const ScenarioConfig& base, const std::string& name,
   YAML::Emitter out;
   out << root;
   return header + out.c_str() + "\n";
-}
-
-std::string Commented(const std::string& report) {
-  std::string out;
-  std::size_t start = 0;
-  while (start < report.size()) {
-    const std::size_t end = report.find('\n', start);
-    out += "# " + report.substr(start, end - start) + "\n";
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
 }
 
 void Demand(bool ok, const std::string& option, const std::string& problem) {

@@ -1,6 +1,6 @@
 // `gearsim design` as a library call: the scenes it writes carry exactly the designed controller.
 
-#include "sim/analysis/design.h"
+#include "sim/design/design.h"
 
 #include <gtest/gtest.h>
 

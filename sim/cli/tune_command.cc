@@ -1,0 +1,136 @@
+#include "sim/cli/tune_command.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "sim/cli/exit_codes.h"
+#include "sim/cli/output_path.h"
+#include "sim/core/files.h"
+#include "sim/design/tune_report.h"
+#include "sim/design/tune_verify.h"
+#include "sim/scenario/scenario_loader.h"
+
+namespace gearsim::cli {
+namespace {
+
+// One line per search: where the search is, and the best so far (its worst spec's excess
+// ln(value / limit): <= 0 means every spec met).
+void ShowSearch(const sim::TuneProgress& p) {
+  const int width = 20;
+  const int filled = width * p.search / std::max(p.searches, 1);
+  std::cerr << fmt::format(
+      "{:<40} [{}{}] {}/{}  evaluations {:>6}  this search {:+.4f}  best {:+.4f}{}\n", p.phase,
+      std::string(filled, '#'), std::string(width - filled, '.'), p.search, p.searches,
+      p.evaluations, p.search_worst, p.best_worst, p.best_met ? "  (every spec met)" : "");
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty()) std::filesystem::create_directories(folder);
+  WriteFileAtomically(path, text);
+}
+
+}  // namespace
+
+void AddTuneCommand(CLI::App* design, TuneOptions& o) {
+  CLI::App* c = design->add_subcommand(
+      "tune",
+      "Tune the scene's controller structure (PID gains and filter; the cascade's gains, zeros "
+      "and poles) until every spec of metrics.specs holds on the loop as it runs (the scene's "
+      "controller code at the control period against the plant's ZOH model, with the command's "
+      "limits) with the sampled loop at least --min-distance from -1; or say which specs bind and "
+      "write the trade-off. NLopt's COBYLA from a Halton scan; deterministic for a seed.");
+  o.command = c;
+  c->add_option("scene", o.scene, "Scene whose controller structure and specs are tuned")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  c->add_option("--set", o.overrides, "Override a key of the scene (repeatable)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  c->add_option("--structure", o.request.structure,
+                "pid, pi, pd, p (a PID scene); cascade or cascade:Z1/P1,Z2/P2 (zeros/poles of C1 "
+                "and C2, e.g. cascade:1/3,2/2 adds two roll-off poles to C1). Default: the "
+                "scene's");
+  c->add_option("--min-distance", o.request.min_distance,
+                "Least distance of the sampled loop L(e^jwT) from -1 (0.5: gain margin >= 6 dB, "
+                "phase margin >= 29 deg)")
+      ->capture_default_str();
+  c->add_option("--objective", o.objective,
+                "least-energy: once every spec holds with --headroom to spare, the least control "
+                "energy; most-headroom: the largest common factor to spare on every spec")
+      ->check(CLI::IsMember({"least-energy", "most-headroom"}))
+      ->capture_default_str();
+  c->add_option("--headroom", o.request.headroom,
+                "With least-energy: each spec held to limit / this (1.25: 20 % inside)")
+      ->capture_default_str();
+  c->add_option("--searches", o.request.searches,
+                "COBYLA searches: from the scene's controller, then the scan's best")
+      ->capture_default_str();
+  c->add_option("--scan", o.request.scan_points, "Halton points scanned for the starts")
+      ->capture_default_str();
+  c->add_option("--evaluations", o.request.evaluations_per_search,
+                "Loop evaluations per search at most")
+      ->capture_default_str();
+  c->add_option("--seed", o.request.seed, "Shifts the scan: the same seed, the same controller")
+      ->capture_default_str();
+  c->add_option("--span", o.request.span_decades,
+                "Gains searched within this many decades of "
+                "the scene's")
+      ->capture_default_str();
+  c->add_flag("!--no-explain", o.request.explain,
+              "When the specs cannot all be met, skip the binding specs and the trade-off");
+  c->add_option("--write-scene", o.write_scene, "Write the tuned scene to FILE")
+      ->check(kOutputPath);
+  c->add_option("--out", o.out,
+                "Folder of the trade-off (trade_off.csv, .png, .svg) when the specs bind "
+                "(default out/tune_<scene name>)")
+      ->check(kOutputPath);
+  c->add_flag("--verify", o.verify,
+              "Run the scene's and the tuned controller in the Bullet simulation, every spec "
+              "judged by the run (tones for the attenuation bands; servo: also with --play)");
+  c->add_option("--play", o.play_deg,
+                "Motor-load play (deg) of the servo's hunting comparison in --verify; 0: none")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+}
+
+int TuneCommand(const TuneOptions& o) {
+  return RunGuarded(
+      [&] {
+        sim::TuneRequest request = o.request;
+        request.least_energy = o.objective == "least-energy";
+        const sim::ScenarioConfig base = sim::LoadScenario(o.scene, o.overrides);
+        const sim::TuneOutcome outcome = sim::Tune(base, request, ShowSearch);
+        const std::string report = sim::TuneReport(base, request, outcome);
+        std::cout << report;
+        const std::string tuned_yaml = sim::TunedScene(base, outcome, report);
+        if (!o.write_scene.empty()) {
+          WriteText(o.write_scene, tuned_yaml);
+          std::cout << fmt::format("wrote      {}\n", o.write_scene);
+        }
+        if (!outcome.front.empty()) {
+          const std::string folder = o.out.empty() ? "out/tune_" + base.name : o.out;
+          std::filesystem::create_directories(folder);
+          const std::string problem = sim::WriteTradeOff(folder, outcome);
+          std::cout << fmt::format(
+              "trade-off  {}/trade_off.csv{}\n", folder,
+              problem.empty() ? ", trade_off.png, trade_off.svg" : " (not drawn: " + problem + ")");
+        }
+        bool passed = outcome.best.met;
+        if (o.verify) {
+          const std::string label = o.write_scene.empty() ? "(tuned scene)" : o.write_scene;
+          const sim::Verification v =
+              sim::VerifyTuned(base, tuned_yaml, label, outcome, o.play_deg);
+          std::cout << sim::VerificationReport(base, v);
+          passed = passed && v.tuned_passed;
+        }
+        return passed ? kExitDone : kExitSpecsNotMet;
+      },
+      std::cerr);
+}
+
+}  // namespace gearsim::cli

@@ -1,0 +1,513 @@
+#include "sim/design/tuner.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+
+#include "sim/analysis/loop_response.h"
+#include "sim/analysis/sampled_run.h"
+#include "sim/core/errors.h"
+#include "sim/core/units.h"
+#include "sim/scenario/plant_descriptor.h"
+
+namespace gearsim::sim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const char* const kDistance = "distance_from_-1";
+const char* const kEnergy = "control_energy_V2_s";
+
+void Demand(bool ok, const std::string& option, const std::string& problem) {
+  if (!ok) throw ConfigError("gearsim design tune", option, problem);
+}
+
+// Which attenuation specs the loop can judge: over a band, or at the scene's tone.
+struct Judgeable {
+  bool disturbance = false, noise = false;
+  std::vector<std::string> not_tuned;
+};
+
+Judgeable WhatCanBeJudged(const ScenarioConfig& config) {
+  Judgeable j;
+  const Specs& specs = config.metrics.specs;
+  const PlantDescriptor& plant = DescriptorOf(config);
+  const models::Disturbance& d = plant.InputDisturbance(config);
+  if (specs.disturbance_attenuation) {
+    j.disturbance = specs.disturbance_below_Hz ||
+                    (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0);
+    if (!j.disturbance) {
+      j.not_tuned.push_back(
+          "disturbance_attenuation: no band (metrics.specs.disturbance_below_Hz) and no sine "
+          "input disturbance to judge it at");
+    }
+  }
+  if (specs.noise_attenuation) {
+    j.noise = specs.noise_above_Hz || plant.SensorToneOf(config).has_value();
+    if (!j.noise) {
+      j.not_tuned.push_back(
+          "noise_attenuation: no band (metrics.specs.noise_above_Hz) and no sine sensor noise to "
+          "judge it at");
+    }
+  }
+  return j;
+}
+
+// ln(value / limit) with the floors that keep a perfect value (no overshoot) finite, and an
+// unreached time (never settled) worse than any reached one.
+double Excess(const TuneTarget& t, double available_s) {
+  if (t.lower_limit) return std::log(t.limit / std::max(t.value, 1e-6 * t.limit));
+  if (!t.judged) return std::log(std::max(t.value, 1e-30));
+  double v = t.value;
+  if (!std::isfinite(v)) v = std::max(1.5 * available_s, 1.5 * t.limit) * std::exp(1.0);
+  const double floor = t.name == "overshoot_pct" ? 1e-3 : 1e-6;
+  return std::log(std::max(v, floor * t.limit) / t.limit);
+}
+
+}  // namespace
+
+LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& request) {
+  LoopEvaluation e;
+  const Specs& specs = config.metrics.specs;
+  const PlantDescriptor& plant = DescriptorOf(config);
+  const Judgeable judgeable = WhatCanBeJudged(config);
+  const double available = config.time.duration_s - config.reference.step_time_s();
+  auto add = [&](const char* name, const std::optional<double>& limit) {
+    if (limit) e.targets.push_back({name, kInf, *limit, false, std::nullopt});
+  };
+  add("settling_time_s", specs.settling_time_s);
+  add("overshoot_pct", specs.overshoot_pct);
+  add("rise_time_s", specs.rise_time_s);
+  add("steady_state_error", specs.steady_state_error);
+  if (judgeable.disturbance) add("disturbance_attenuation", specs.disturbance_attenuation);
+  if (judgeable.noise) add("noise_attenuation", specs.noise_attenuation);
+  e.targets.push_back({kDistance, 0.0, request.min_distance, true, std::nullopt});
+  e.targets.push_back({kEnergy, kInf, 1.0, false, std::nullopt, false});
+
+  try {
+    const ScenarioLoop loop = LoopOf(config);
+    const Eigen::MatrixXd& f = loop.sampled_closed_loop.f;
+    e.spectral_radius = f.eigenvalues().cwiseAbs().maxCoeff();
+    e.stable = e.spectral_radius < 1.0;
+    if (e.stable) {
+      const SampledRun run = RunSampledLoop(config);
+      e.stable = std::all_of(run.output.begin(), run.output.end(),
+                             [](double y) { return std::isfinite(y); });
+      if (e.stable) e.metrics = SampledRunMetrics(config, run);
+    }
+    if (e.stable) {
+      const double nyquist = kPi / config.time.control_period_s;
+      const auto& dist = plant.InputDisturbance(config);
+      const std::optional<SensorTone> tone = plant.SensorToneOf(config);
+      for (TuneTarget& t : e.targets) {
+        FrequencyPeak peak;
+        if (t.name == "settling_time_s") {
+          t.value = e.metrics.settling_time_s.value_or(kInf);
+        } else if (t.name == "overshoot_pct") {
+          t.value = e.metrics.overshoot_pct;
+        } else if (t.name == "rise_time_s") {
+          t.value = e.metrics.rise_time_s.value_or(kInf);
+        } else if (t.name == "steady_state_error") {
+          t.value = std::abs(e.metrics.steady_state_error);
+        } else if (t.name == "disturbance_attenuation") {
+          const Eigen::VectorXd input = loop.sampled_closed_loop.g.col(1);
+          peak = specs.disturbance_below_Hz
+                     ? LargestSampledGain(loop, input, plant.lowest_frequency_rad_s(),
+                                          2.0 * kPi * *specs.disturbance_below_Hz)
+                     : FrequencyPeak{SampledGain(loop, input, 2.0 * kPi * dist.frequency_Hz),
+                                     2.0 * kPi * dist.frequency_Hz};
+          t.value = peak.value;
+          t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+        } else if (t.name == "noise_attenuation") {
+          const Eigen::VectorXd& input = loop.noise_input.value();
+          peak = specs.noise_above_Hz
+                     ? LargestSampledGain(loop, input, 2.0 * kPi * *specs.noise_above_Hz, nyquist)
+                     : FrequencyPeak{SampledGain(loop, input, 2.0 * kPi * tone->frequency_Hz),
+                                     2.0 * kPi * tone->frequency_Hz};
+          t.value = peak.value;
+          t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+        } else if (t.name == kEnergy) {
+          t.value = e.metrics.control_energy_V2_s;
+        } else {
+          peak = ModulusMargin(loop, plant.lowest_frequency_rad_s());
+          t.value = peak.value;
+          t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+        }
+      }
+    }
+  } catch (const std::exception&) {
+    e.stable = false;  // a controller the loop cannot realize counts as the worst there is
+  }
+  for (const TuneTarget& t : e.targets) {
+    // An unstable loop: every target far off, and further the further out its poles are.
+    e.excess.push_back(e.stable ? Excess(t, available)
+                                : 10.0 + 100.0 * std::max(e.spectral_radius - 1.0, 0.0));
+  }
+  if (!e.stable) {
+    for (TuneTarget& t : e.targets) t.value = t.lower_limit ? 0.0 : kInf;
+  }
+  return e;
+}
+
+namespace {
+
+// What a search minimizes: the largest excess over `soft` (the epigraph's t), subject to each
+// `hard` target's excess staying at most its allowance.
+struct Problem {
+  std::vector<int> soft;
+  std::vector<std::pair<int, double>> hard;
+};
+
+struct Score {
+  double hard = 0.0;   // the largest hard excess beyond its allowance, 0 when all hold
+  double worst = 0.0;  // the largest soft excess
+};
+
+Score ScoreOf(const std::vector<double>& excess, const Problem& p) {
+  Score s{0.0, p.soft.empty() ? -kInf : -kInf};
+  for (int i : p.soft) s.worst = std::max(s.worst, excess[i]);
+  for (const auto& [i, allowed] : p.hard) s.hard = std::max(s.hard, excess[i] - allowed);
+  if (p.soft.empty()) s.worst = -1e3;
+  return s;
+}
+
+bool Better(const Score& a, const Score& b) {
+  constexpr double kTolerance = 1e-9;
+  if (a.hard > kTolerance || b.hard > kTolerance) return a.hard < b.hard;
+  return a.worst < b.worst;
+}
+
+// The parameters on log10 of their magnitudes, evaluated with the last point cached (COBYLA asks
+// for the objective and the constraints of one point separately).
+class Evaluator {
+ public:
+  Evaluator(const TunableController& structure, const TuneRequest& request)
+      : structure_(structure), request_(request) {
+    for (const TunedParameter& p : structure.parameters()) {
+      low_.push_back(std::log10(p.low));
+      high_.push_back(std::log10(p.high));
+    }
+  }
+  int dimension() const { return static_cast<int>(low_.size()); }
+  const std::vector<double>& low() const { return low_; }
+  const std::vector<double>& high() const { return high_; }
+  long evaluations() const { return evaluations_; }
+
+  std::vector<double> Magnitudes(const double* x) const {
+    std::vector<double> values(low_.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      values[i] = std::pow(10.0, std::clamp(x[i], low_[i], high_[i]));
+    }
+    return values;
+  }
+
+  const TunedPoint& At(const double* x) {
+    const std::vector<double> values = Magnitudes(x);
+    if (!has_last_ || values != last_.values) {
+      last_.values = values;
+      last_.evaluation = EvaluateLoop(structure_.Apply(values), request_);
+      last_.met = std::all_of(last_.evaluation.targets.begin(), last_.evaluation.targets.end(),
+                              [](const TuneTarget& t) { return t.met(); });
+      has_last_ = true;
+      ++evaluations_;
+    }
+    return last_;
+  }
+
+ private:
+  const TunableController& structure_;
+  const TuneRequest& request_;
+  std::vector<double> low_, high_;
+  TunedPoint last_;
+  bool has_last_ = false;
+  long evaluations_ = 0;
+};
+
+std::vector<double> LogOf(const std::vector<double>& values) {
+  std::vector<double> x;
+  for (double v : values) x.push_back(std::log10(v));
+  return x;
+}
+
+// One COBYLA search of `p` from x0 (log10 magnitudes); the best point it evaluated.
+struct Found {
+  TunedPoint point;
+  Score score;
+};
+
+struct SearchContext {
+  Evaluator* evaluator;
+  const Problem* problem;
+  Found* best;
+  bool any = false;
+};
+
+double Objective(unsigned n, const double* x, double*, void*) { return x[n - 1]; }
+
+void Constraints(unsigned m, double* result, unsigned n, const double* x, double*, void* data) {
+  auto* c = static_cast<SearchContext*>(data);
+  const TunedPoint& point = c->evaluator->At(x);
+  const std::vector<double>& excess = point.evaluation.excess;
+  unsigned k = 0;
+  for (int i : c->problem->soft) result[k++] = excess[i] - x[n - 1];
+  for (const auto& [i, allowed] : c->problem->hard) result[k++] = excess[i] - allowed;
+  GEARSIM_DEMAND(k == m);
+  const Score score = ScoreOf(excess, *c->problem);
+  if (!c->any || Better(score, c->best->score)) {
+    c->best->point = point;
+    c->best->score = score;
+    c->any = true;
+  }
+}
+
+Found Search(Evaluator& evaluator, const Problem& problem, const std::vector<double>& x0,
+             int evaluations) {
+  const int n = evaluator.dimension();
+  Found best;
+  SearchContext context{&evaluator, &problem, &best};
+  const TunedPoint& first = evaluator.At(x0.data());
+  best.point = first;
+  best.score = ScoreOf(first.evaluation.excess, problem);
+  context.any = true;
+  if (problem.soft.empty() && problem.hard.empty()) return best;
+
+  nlopt::opt opt(nlopt::LN_COBYLA, n + 1);
+  std::vector<double> low = evaluator.low(), high = evaluator.high();
+  low.push_back(-1e3);
+  high.push_back(1e3);
+  opt.set_lower_bounds(low);
+  opt.set_upper_bounds(high);
+  opt.set_min_objective(Objective, nullptr);
+  const std::size_t constraints = problem.soft.size() + problem.hard.size();
+  opt.add_inequality_mconstraint(Constraints, &context, std::vector<double>(constraints, 0.0));
+  opt.set_maxeval(evaluations);
+  opt.set_xtol_abs(1e-7);
+  std::vector<double> step(n, 0.25);
+  step.push_back(0.5);
+  opt.set_initial_step(step);
+  std::vector<double> x = x0;
+  x.push_back(std::max(best.score.worst, -50.0) + 0.05);
+  if (problem.soft.empty()) x.back() = 0.0;
+  double value = 0.0;
+  try {
+    opt.optimize(x, value);
+  } catch (const std::exception&) {
+    // A round-off stop or a failed step: the best point evaluated so far stands.
+  }
+  return best;
+}
+
+// Halton's sequence (bases the first primes), each coordinate shifted by a number drawn from
+// the seed (a Cranley-Patterson rotation): point i in [0, 1)^d.
+class Scan {
+ public:
+  Scan(int dimension, std::uint64_t seed) {
+    static const int kPrimes[] = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29, 31, 37,
+                                  41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89};
+    Demand(dimension <= static_cast<int>(std::size(kPrimes)), "--structure",
+           fmt::format("at most {} parameters, got {}", std::size(kPrimes), dimension));
+    std::uint64_t state = seed;
+    for (int d = 0; d < dimension; ++d) {
+      bases_.push_back(kPrimes[d]);
+      // SplitMix64: a fixed, portable stream from the seed.
+      std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+      z ^= z >> 31;
+      shifts_.push_back(static_cast<double>(z >> 11) * 0x1.0p-53);
+    }
+  }
+  std::vector<double> Point(std::uint64_t index) const {
+    std::vector<double> u;
+    for (std::size_t d = 0; d < bases_.size(); ++d) {
+      double f = 1.0, r = 0.0;
+      for (std::uint64_t i = index + 1; i > 0; i /= bases_[d]) {
+        f /= bases_[d];
+        r += f * static_cast<double>(i % bases_[d]);
+      }
+      r += shifts_[d];
+      u.push_back(r - std::floor(r));
+    }
+    return u;
+  }
+
+ private:
+  std::vector<int> bases_;
+  std::vector<double> shifts_;
+};
+
+struct ScanPoint {
+  std::vector<double> x;
+  std::vector<double> excess;
+};
+
+// The `count` scan points that score best on `p`, in order.
+std::vector<std::vector<double>> BestStarts(const std::vector<ScanPoint>& scan, const Problem& p,
+                                            int count) {
+  std::vector<int> order(scan.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return Better(ScoreOf(scan[a].excess, p), ScoreOf(scan[b].excess, p));
+  });
+  std::vector<std::vector<double>> starts;
+  for (int i = 0; i < count && i < static_cast<int>(order.size()); ++i) {
+    starts.push_back(scan[order[i]].x);
+  }
+  return starts;
+}
+
+}  // namespace
+
+TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
+                 const std::function<void(const TuneProgress&)>& progress) {
+  Demand(request.min_distance > 0.0 && request.min_distance < 1.0, "--min-distance",
+         fmt::format("in (0, 1), got {}", request.min_distance));
+  Demand(request.searches >= 1 && request.searches <= 1000, "--searches", "in [1, 1000]");
+  Demand(request.scan_points >= 0 && request.scan_points <= 1000000, "--scan", "in [0, 1e6]");
+  Demand(request.evaluations_per_search >= 10 && request.evaluations_per_search <= 1000000,
+         "--evaluations", "in [10, 1e6]");
+  Demand(request.front_points >= 2 && request.front_points <= 100, "--front-points", "in [2, 100]");
+  Demand(request.headroom >= 1.0 && request.headroom <= 100.0, "--headroom", "in [1, 100]");
+  Demand(request.front_relaxation > 1.0 && request.front_relaxation <= 100.0, "--front-relaxation",
+         "in (1, 100]");
+  TuneOutcome out{TunableController(base, request.structure, request.span_decades),
+                  EvaluateLoop(base, request),
+                  {},
+                  {},
+                  WhatCanBeJudged(base).not_tuned,
+                  {},
+                  {},
+                  {},
+                  0};
+  Evaluator evaluator(out.structure, request);
+  const std::vector<double> x_start = LogOf(out.structure.start());
+  out.start = evaluator.At(x_start.data());
+  const std::vector<TuneTarget>& targets = out.start.evaluation.targets;
+  const int specs = static_cast<int>(targets.size()) - 2;  // then the distance, the energy
+  Demand(specs > 0, "scene",
+         "the scene sets no spec the tuner can judge (metrics.specs: settling_time_s, "
+         "overshoot_pct, rise_time_s, steady_state_error, or an attenuation with its band)");
+  Problem all;
+  for (int i = 0; i < specs; ++i) all.soft.push_back(i);
+  all.hard = {{specs, 0.0}};
+
+  std::vector<ScanPoint> scan;
+  const Scan halton(evaluator.dimension(), request.seed);
+  for (int i = 0; i < request.scan_points; ++i) {
+    const std::vector<double> u = halton.Point(static_cast<std::uint64_t>(i));
+    std::vector<double> x(u.size());
+    for (std::size_t d = 0; d < u.size(); ++d) {
+      x[d] = evaluator.low()[d] + u[d] * (evaluator.high()[d] - evaluator.low()[d]);
+    }
+    scan.push_back({x, evaluator.At(x.data()).evaluation.excess});
+  }
+
+  // Searches from the scene's controller and from the scan's best for `p`; the best found.
+  auto searches = [&](const std::string& phase, const Problem& p,
+                      std::vector<std::vector<double>> starts, int count, int evaluations) {
+    for (std::vector<double>& s : BestStarts(scan, p, count)) starts.push_back(std::move(s));
+    starts.resize(std::min<std::size_t>(starts.size(), count));
+    Found best;
+    bool any = false;
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      const Found found = Search(evaluator, p, starts[k], evaluations);
+      if (!any || Better(found.score, best.score)) best = found, any = true;
+      if (progress) {
+        progress({phase, static_cast<int>(k) + 1, static_cast<int>(starts.size()),
+                  evaluator.evaluations(), found.score.worst, best.score.worst,
+                  best.score.hard <= 1e-9 && best.score.worst <= 0.0});
+      }
+    }
+    return best;
+  };
+
+  const Found tuned =
+      searches("tune", all, {x_start}, request.searches, request.evaluations_per_search);
+  out.best = tuned.point;
+  if (out.best.met && request.least_energy) {
+    // Among the controllers that keep every spec at least as far inside as the headroom asks
+    // (or as far as the first phase got), the one with the least control energy.
+    Problem gentle{{specs + 1}, {{specs, 0.0}}};
+    const double allowed = std::max(tuned.score.worst, -std::log(request.headroom));
+    for (int i = 0; i < specs; ++i) gentle.hard.push_back({i, allowed});
+    const Found least = searches("least energy", gentle, {LogOf(out.best.values)}, 2,
+                                 request.evaluations_per_search);
+    if (least.score.hard <= 1e-9) out.best = least.point;
+  }
+  if (out.best.met || !request.explain) {
+    out.evaluations = evaluator.evaluations();
+    return out;
+  }
+
+  // Which specs bind: those without which the rest are met (the distance always held).
+  const int few = std::max(2, request.searches / 3);
+  const int budget = request.evaluations_per_search;
+  std::vector<Found> without(specs);
+  for (int i = 0; i < specs; ++i) {
+    Problem p;
+    for (int j = 0; j < specs; ++j) {
+      if (j != i) p.soft.push_back(j);
+    }
+    p.hard = all.hard;
+    without[i] = searches("without " + targets[i].name, p, {LogOf(out.best.values)}, few, budget);
+    if (without[i].score.hard > 1e-9 || without[i].score.worst > 0.0) continue;
+    // Its best with every other spec held at its limit.
+    Problem alone{{i}, {{specs, 0.0}}};
+    for (int j : p.soft) alone.hard.push_back({j, 0.0});
+    const Found f =
+        searches("best " + targets[i].name, alone, {LogOf(without[i].point.values)}, 1, budget);
+    BindingSpec b{targets[i].name, targets[i].limit, std::nullopt};
+    if (f.score.hard <= 1e-9) b.best = f.point.evaluation.targets[i].value;
+    out.binding.push_back(b);
+  }
+  if (out.binding.empty()) {
+    for (int i = 0; i < specs; ++i) {
+      for (int j = i + 1; j < specs; ++j) {
+        Problem p;
+        for (int k = 0; k < specs; ++k) {
+          if (k != i && k != j) p.soft.push_back(k);
+        }
+        p.hard = all.hard;
+        const Found f =
+            searches("without " + targets[i].name + " and " + targets[j].name, p,
+                     {LogOf(without[i].point.values), LogOf(without[j].point.values)}, 2, budget);
+        if (f.score.hard <= 1e-9 && f.score.worst <= 0.0) {
+          out.binding_pairs.push_back({targets[i].name, targets[j].name});
+        }
+      }
+    }
+  }
+
+  // The trade-off: each binding spec's best value as each other spec's limit is relaxed.
+  for (const BindingSpec& b : out.binding) {
+    const int bi =
+        static_cast<int>(std::find_if(targets.begin(), targets.end(),
+                                      [&](const TuneTarget& t) { return t.name == b.name; }) -
+                         targets.begin());
+    for (int a = 0; a < specs; ++a) {
+      if (a == bi) continue;
+      std::vector<double> x = LogOf(without[bi].point.values);
+      for (int k = 0; k < request.front_points; ++k) {
+        const double factor = std::pow(request.front_relaxation, k / (request.front_points - 1.0));
+        Problem p{{bi}, {{specs, 0.0}}};
+        for (int j = 0; j < specs; ++j) {
+          if (j != bi) p.hard.push_back({j, j == a ? std::log(factor) : 0.0});
+        }
+        const Found f =
+            searches(fmt::format("trade-off {} vs {} x{:.3g}", b.name, targets[a].name, factor), p,
+                     {x}, 1, budget);
+        x = LogOf(f.point.values);
+        out.front.push_back({targets[a].name, b.name, targets[a].limit * factor,
+                             f.point.evaluation.targets[bi].value, b.limit, f.score.hard <= 1e-9,
+                             f.point.values});
+      }
+    }
+  }
+  out.evaluations = evaluator.evaluations();
+  return out;
+}
+
+}  // namespace gearsim::sim
