@@ -76,6 +76,14 @@ std::string TuneReport(const ScenarioConfig& base, const TuneRequest& request,
     return t;
   }
   t += "result     no controller of this structure found meets every spec\n";
+  std::string missed;
+  for (const TuneTarget& target : o.best.evaluation.targets) {
+    if (!target.met()) missed += (missed.empty() ? "" : ", ") + target.name;
+  }
+  t += fmt::format("tuned      the controller above misses {}{}\n", missed,
+                   o.binding.empty() ? ""
+                                     : " (of the controllers that meet every spec but one, the "
+                                       "one whose missed spec comes closest to its limit)");
   for (const BindingSpec& s : o.binding) {
     t += fmt::format(
         "binding    {}: without it the others are met; with them held it reaches {} against "
@@ -86,6 +94,11 @@ std::string TuneReport(const ScenarioConfig& base, const TuneRequest& request,
   for (const auto& pair : o.binding_pairs) {
     t += fmt::format("binding    {} and {} together: without both the others are met\n", pair[0],
                      pair[1]);
+  }
+  if (base.controller.kind == ControllerConfig::Kind::kCascade && request.structure.empty()) {
+    t +=
+        "hint       a structure with more roll-off may do better, e.g. --structure cascade:1/3,2/2 "
+        "(two more poles on C1)\n";
   }
   if (o.binding.empty() && o.binding_pairs.empty() && request.explain) {
     t += "binding    no single spec or pair: dropping any one or two leaves the rest unmet (or "
@@ -129,7 +142,8 @@ std::string WriteTradeOff(const std::filesystem::path& folder, const TuneOutcome
     });
     const bool log_y = binding.find("attenuation") != std::string::npos;
     panels += fmt::format(
-        "{}set title {}\nset xlabel {}\nset ylabel {}\n"
+        "{}set title {}\nset xlabel {}\nset ylabel {}\nset format x '%.3g'\n"
+        "set offsets graph 0.02, 0.02, 0.1, 0.1\n"
         "plot 'trade_off.csv' using ((strcol(1) eq {} && strcol(3) eq {} && $6 == 1) ? $2 : 1/0):4 "
         "with linespoints lw 2 pt 7 lc rgb '#6a3d9a' title 'best with the others held', "
         "{} with lines dt 2 lc rgb '#e31a1c' title 'limit {}'\n",

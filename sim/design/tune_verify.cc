@@ -13,8 +13,10 @@
 namespace gearsim::sim {
 namespace {
 
-constexpr double kToneVolts = 0.6;           // the maglev exam's largest input sine
-constexpr double kNoiseLevel_mm = 0.01;      // a sensor sine well inside the gap's linear range
+constexpr double kToneVolts = 0.6;  // the maglev exam's largest input sine
+// A sensor sine small enough that no controller here drives the coil into its limits with it
+// (the exam's cascade turns 0.01 mm at 1.5 kHz into about 6.7 V).
+constexpr double kNoiseLevel_mm = 0.001;
 constexpr double kToneCycles = 10.0;         // whole periods in the late window
 constexpr double kRestAmplitude_deg = 1e-4;  // below this a servo is at rest
 
@@ -31,17 +33,21 @@ const TuneTarget* Target(const TuneOutcome& o, const std::string& name) {
   return nullptr;
 }
 
-// A tone run: the tone from t = 0, the run as long as the step needs plus 10 periods.
-std::vector<std::string> ToneOverrides(const ScenarioConfig& base, const std::string& tone,
-                                       double frequency_Hz, const std::string& spec, double limit) {
-  const double window = std::max(base.metrics.late_window_s, kToneCycles / frequency_Hz);
-  const double settled =
-      base.reference.step_time_s() + base.metrics.specs.settling_time_s.value_or(0.1) * 3.0;
-  // Whole control periods, as the loader demands.
+// A tone run: the tone alone (no step) from t = 0, run until both loops' slowest modes have
+// decayed (7 time constants of the larger spectral radius, T / -ln rho, at most 20 s), then for
+// the late window of at least 10 periods.
+std::vector<std::string> ToneOverrides(const ScenarioConfig& base, const TuneOutcome& outcome,
+                                       const std::string& tone, double frequency_Hz,
+                                       const std::string& spec, double limit) {
   const double period = base.time.control_period_s;
-  const double duration =
-      std::max(base.time.duration_s, std::ceil((settled + window) / period) * period);
-  return {tone, fmt::format("simulation.duration_s={:.10g}", duration),
+  const double window = std::max(base.metrics.late_window_s, kToneCycles / frequency_Hz);
+  const double rho =
+      std::max(outcome.scene.spectral_radius, outcome.best.evaluation.spectral_radius);
+  const double decay = std::min(20.0, 7.0 * period / -std::log(std::min(rho, 1.0 - 1e-12)));
+  // Whole control periods, as the loader demands.
+  const double duration = std::ceil((decay + window) / period) * period;
+  return {tone, fmt::format("reference.amplitude_{}=0", UnitsOf(base.plant).edge),
+          fmt::format("simulation.duration_s={:.10g}", duration),
           fmt::format("metrics.late_window_s={:.10g}", window),
           fmt::format("metrics.specs={{{}: {}}}", spec, limit)};
 }
@@ -83,7 +89,7 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
       v.pairs.push_back(
           RunPair(base, tuned_yaml, tuned_label,
                   fmt::format("input sine {} V at {:.4g} Hz (the band's worst)", volts, *t->at_Hz),
-                  ToneOverrides(base, tone, *t->at_Hz, "disturbance_attenuation",
+                  ToneOverrides(base, outcome, tone, *t->at_Hz, "disturbance_attenuation",
                                 *specs.disturbance_attenuation)));
     }
   }
@@ -102,7 +108,7 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
           base, tuned_yaml, tuned_label,
           fmt::format("sensor sine {} mm at {:.4g} Hz ({})", kNoiseLevel_mm, f,
                       f < *t->at_Hz ? "the highest a run's record resolves" : "the band's worst"),
-          ToneOverrides(base, tone, f, "noise_attenuation", *specs.noise_attenuation)));
+          ToneOverrides(base, outcome, tone, f, "noise_attenuation", *specs.noise_attenuation)));
     }
   }
   if (base.plant == PlantKind::kServo && play_deg > 0.0 &&

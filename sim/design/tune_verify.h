@@ -15,9 +15,10 @@ namespace gearsim::sim {
 /// One pair of runs, the scene's controller and the tuned one, of the same variant:
 ///  - "step": the scenes as they are, every spec a run can judge;
 ///  - per attenuation spec tuned over its band, a tone at the band's worst frequency (the
-///    tuner's): an input sine of the scene's amplitude (0.6 V without one: the maglev exam's
-///    largest) from t = 0, or a sensor sine of 0.01 mm, the run long enough for 10 periods in
-///    its late window after the step has settled, judged on that spec alone;
+///    tuner's) without the step: an input sine of the scene's amplitude (0.6 V without one: the
+///    maglev exam's largest) from t = 0, or a sensor sine of 0.001 mm, the run long enough for
+///    both loops' slowest modes to decay and then 10 periods in the late window, judged on that
+///    spec alone;
 ///  - servo scenes: the step with `play_deg` of motor-load play (unless the scene has play), its
 ///    hunting measured over the second half of the time after the step (DetectLimitCycle).
 struct VerifyPair {

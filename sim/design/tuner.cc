@@ -459,10 +459,20 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
     for (int j : p.soft) alone.hard.push_back({j, 0.0});
     const Found f =
         searches("best " + targets[i].name, alone, {LogOf(without[i].point.values)}, 1, budget);
-    BindingSpec b{targets[i].name, targets[i].limit, std::nullopt};
-    if (f.score.hard <= 1e-9) b.best = f.point.evaluation.targets[i].value;
+    BindingSpec b{targets[i].name, targets[i].limit, std::nullopt, std::nullopt};
+    if (f.score.hard <= 1e-9) {
+      b.best = f.point.evaluation.targets[i].value;
+      b.point = f.point;
+    }
     out.binding.push_back(b);
   }
+  // Meeting all but one spec beats missing every one a little: the binding spec that comes
+  // closest to its limit gives the tuned controller.
+  const BindingSpec* closest = nullptr;
+  for (const BindingSpec& b : out.binding) {
+    if (b.point && (!closest || *b.best / b.limit < *closest->best / closest->limit)) closest = &b;
+  }
+  if (closest) out.best = *closest->point;
   if (out.binding.empty()) {
     for (int i = 0; i < specs; ++i) {
       for (int j = i + 1; j < specs; ++j) {

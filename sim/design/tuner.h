@@ -68,7 +68,8 @@ struct TunedPoint {
 struct BindingSpec {
   std::string name;
   double limit = 0.0;
-  std::optional<double> best;  // empty when the others could not be held either
+  std::optional<double> best;       // empty when the others could not be held either
+  std::optional<TunedPoint> point;  // the controller that reaches `best`
 };
 
 /// One point of a trade-off: `relaxed`'s limit raised to relaxed_limit, the binding spec's best
@@ -92,6 +93,9 @@ struct TuneOutcome {
   TunableController structure;
   LoopEvaluation scene;  // the scene's own controller
   TunedPoint start;      // where the searches begin: the scene's, with any added corners
+  /// The tuned controller: when every spec can be met, the one the objective picks; when not,
+  /// the one that meets all but a binding spec and brings that one closest to its limit (the
+  /// first phase's compromise when no single spec binds).
   TunedPoint best;
   std::vector<std::string> not_tuned;  // specs the loop cannot judge, with the reason
   std::vector<BindingSpec> binding;    // filled when best.met is false

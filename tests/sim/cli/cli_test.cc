@@ -158,6 +158,67 @@ TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
   EXPECT_FALSE(fs::exists(scene));
 }
 
+// The maglev exam's four specs with two roll-off poles added to C1: the tuned scene meets each of
+// them in Bullet (the step's settling and overshoot, the input sine and the sensor sine at the
+// bands' worst frequencies), and runs on its own.
+TEST(CliTest, TuneMeetsTheExamSpecsInBullet) {
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path scene = scratch / "tune" / "maglev_tuned.yaml";
+  const Result r = RunCli(
+      "design tune scenes/maglev_cascade.yaml --structure cascade:1/3,2/2 "
+      "--searches 4 --scan 128 --verify --write-scene " +
+      scene.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("result     every spec met on the loop as it runs"), std::string::npos);
+  EXPECT_EQ(gearsim::testing::Occurrences(r.output, " PASS\n"), 4) << r.output;
+  EXPECT_EQ(gearsim::testing::Occurrences(r.output, " FAIL\n"), 0) << r.output;
+  EXPECT_NE(r.output.find("verdict: the tuned controller meets every spec"), std::string::npos);
+  const Result again = RunCli("run " + scene.string() + " --out " + (scratch / "run").string());
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("overall    PASS"), std::string::npos) << again.output;
+}
+
+// A settling time of one control period: exit 1, the spec named as binding, and the trade-off
+// written, each row's settling time above the impossible limit.
+TEST(CliTest, TuneNamesTheBindingSpecAndWritesTheTradeOff) {
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path out = scratch / "trade";
+  const Result r = RunCli(
+      "design tune scenes/maglev_cascade.yaml --set metrics.specs.settling_time_s=0.0001 "
+      "--structure cascade:1/3,2/2 --searches 3 --scan 64 --evaluations 300 --out " +
+      out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("binding    settling_time_s: without it the others are met"),
+            std::string::npos)
+      << r.output;
+  const std::string csv = ReadFile(out / "trade_off.csv");
+  EXPECT_EQ(gearsim::testing::Occurrences(csv, "\n"), 1 + 3 * 7) << csv;
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  while (std::getline(rows, row)) {
+    const std::size_t at = row.find(",settling_time_s,");
+    ASSERT_NE(at, std::string::npos) << row;
+    EXPECT_GT(std::stod(row.substr(at + 17)), 0.0001) << row;
+  }
+  EXPECT_GT(fs::file_size(out / "trade_off.png"), 1000u);
+}
+
+TEST(CliTest, TuneRejectsABadStructureAndWritesNothing) {
+  const gearsim::testing::ScratchDir scratch;
+  const fs::path scene = scratch / "bad_tune.yaml";
+  const Result r = RunCli(
+      "design tune scenes/maglev_cascade.yaml --structure cascade:9/1,2/2 "
+      "--write-scene " +
+      scene.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.output,
+            "error: gearsim design tune: --structure: a cascade scene takes cascade or "
+            "cascade:Z1/P1,Z2/P2 (zeros and poles of C1 and C2, each 0..6), got "
+            "'cascade:9/1,2/2'\n");
+  EXPECT_FALSE(fs::exists(scene));
+}
+
 // --video end to end: the MP4 and the run's outputs appear; a bad size writes nothing at all.
 TEST(CliTest, RunWritesAVideoOrNothing) {
   const gearsim::testing::ScratchDir scratch;
