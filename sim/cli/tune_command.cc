@@ -16,15 +16,15 @@
 namespace gearsim::cli {
 namespace {
 
-// One line per search: where the search is, and the best so far (its worst spec's excess
-// ln(value / limit): <= 0 means every spec met).
+// One line per search: where the search is, and the best so far (the largest excess ln(value /
+// limit) over what the phase minimizes; "all held": every limit of the phase holds).
 void ShowSearch(const sim::TuneProgress& p) {
   const int width = 20;
   const int filled = width * p.search / std::max(p.searches, 1);
   std::cerr << fmt::format(
       "{:<40} [{}{}] {}/{}  evaluations {:>6}  this search {:+.4f}  best {:+.4f}{}\n", p.phase,
       std::string(filled, '#'), std::string(width - filled, '.'), p.search, p.searches,
-      p.evaluations, p.search_worst, p.best_worst, p.best_met ? "  (every spec met)" : "");
+      p.evaluations, p.search_worst, p.best_worst, p.best_met ? "  (all held)" : "");
 }
 
 void WriteText(const std::string& path, const std::string& text) {

@@ -167,7 +167,7 @@ struct Score {
 };
 
 Score ScoreOf(const std::vector<double>& excess, const Problem& p) {
-  Score s{0.0, p.soft.empty() ? -kInf : -kInf};
+  Score s{0.0, -kInf};
   for (int i : p.soft) s.worst = std::max(s.worst, excess[i]);
   for (const auto& [i, allowed] : p.hard) s.hard = std::max(s.hard, excess[i] - allowed);
   if (p.soft.empty()) s.worst = -1e3;
@@ -412,13 +412,15 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
     starts.resize(std::min<std::size_t>(starts.size(), count));
     Found best;
     bool any = false;
+    // The energy has no limit: with it minimized, holding means the hard limits hold.
+    const bool energy = std::find(p.soft.begin(), p.soft.end(), specs + 1) != p.soft.end();
     for (std::size_t k = 0; k < starts.size(); ++k) {
       const Found found = Search(evaluator, p, starts[k], evaluations);
       if (!any || Better(found.score, best.score)) best = found, any = true;
       if (progress) {
         progress({phase, static_cast<int>(k) + 1, static_cast<int>(starts.size()),
                   evaluator.evaluations(), found.score.worst, best.score.worst,
-                  best.score.hard <= 1e-9 && best.score.worst <= 0.0});
+                  best.score.hard <= 1e-9 && (energy || best.score.worst <= 0.0)});
       }
     }
     return best;

@@ -85,8 +85,8 @@ struct TuneProgress {
   std::string phase;  // "tune", "without overshoot_pct", "trade-off ..."
   int search = 0, searches = 0;
   long evaluations = 0;
-  double search_worst = 0.0, best_worst = 0.0;  // largest excess over the specs (<= 0: met)
-  bool best_met = false;
+  double search_worst = 0.0, best_worst = 0.0;  // the largest excess the phase minimizes
+  bool best_met = false;                        // the best so far holds every limit of the phase
 };
 
 struct TuneOutcome {
