@@ -20,7 +20,8 @@ gearsim_add_test(sim_test
           sim/run/run_plot_test.cc sim/run/html_report_test.cc sim/batch/batch_report_test.cc
           sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
-          sim/design/design_test.cc sim/design/tuner_test.cc sim/analysis/sampled_run_test.cc
+          sim/design/design_test.cc sim/design/tuner_test.cc sim/design/tune_report_test.cc
+          sim/analysis/sampled_run_test.cc
           sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
           sim/analysis/hunting_cycles_test.cc
           sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc

@@ -143,7 +143,7 @@ std::string WriteTradeOff(const std::filesystem::path& folder, const TuneOutcome
     const bool log_y = binding.find("attenuation") != std::string::npos;
     panels += fmt::format(
         "{}set title {}\nset xlabel {}\nset ylabel {}\nset format x '%.3g'\n"
-        "set offsets graph 0.02, 0.02, 0.1, 0.1\n"
+        "set offsets graph 0.02, graph 0.02, graph 0.1, graph 0.1\n"
         "plot 'trade_off.csv' using ((strcol(1) eq {} && strcol(3) eq {} && $6 == 1) ? $2 : 1/0):4 "
         "with linespoints lw 2 pt 7 lc rgb '#6a3d9a' title 'best with the others held', "
         "{} with lines dt 2 lc rgb '#e31a1c' title 'limit {}'\n",

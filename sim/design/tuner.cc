@@ -456,11 +456,14 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
     p.hard = all.hard;
     without[i] = searches("without " + targets[i].name, p, {LogOf(out.best.values)}, few, budget);
     if (without[i].score.hard > 1e-9 || without[i].score.worst > 0.0) continue;
-    // Its best with every other spec held at its limit.
+    // Its best with every other spec held at its limit, searched from where the others are met
+    // and from phase 1's compromise: a point that never settles (or never rises) is on a plateau
+    // of its time spec, which a search from there cannot leave.
     Problem alone{{i}, {{specs, 0.0}}};
     for (int j : p.soft) alone.hard.push_back({j, 0.0});
     const Found f =
-        searches("best " + targets[i].name, alone, {LogOf(without[i].point.values)}, 1, budget);
+        searches("best " + targets[i].name, alone,
+                 {LogOf(without[i].point.values), LogOf(tuned.point.values)}, 2, budget);
     BindingSpec b{targets[i].name, targets[i].limit, std::nullopt, std::nullopt};
     if (f.score.hard <= 1e-9) {
       b.best = f.point.evaluation.targets[i].value;
@@ -501,7 +504,8 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
                          targets.begin());
     for (int a = 0; a < specs; ++a) {
       if (a == bi) continue;
-      std::vector<double> x = LogOf(without[bi].point.values);
+      // From the binding spec's best (every other spec held), else from where they are met.
+      std::vector<double> x = LogOf(b.point ? b.point->values : without[bi].point.values);
       for (int k = 0; k < request.front_points; ++k) {
         const double factor = std::pow(request.front_relaxation, k / (request.front_points - 1.0));
         Problem p{{bi}, {{specs, 0.0}}};

@@ -199,7 +199,9 @@ TEST(CliTest, TuneNamesTheBindingSpecAndWritesTheTradeOff) {
   while (std::getline(rows, row)) {
     const std::size_t at = row.find(",settling_time_s,");
     ASSERT_NE(at, std::string::npos) << row;
-    EXPECT_GT(std::stod(row.substr(at + 17)), 0.0001) << row;
+    const double settling = std::stod(row.substr(at + 17));
+    EXPECT_GT(settling, 0.0001) << row;
+    EXPECT_LT(settling, 0.1) << row;  // settled, in the 0.1 s after the step
   }
   EXPECT_GT(fs::file_size(out / "trade_off.png"), 1000u);
 }

@@ -76,11 +76,13 @@ TEST(TunerTest, AnImpossibleSpecIsReportedAsBinding) {
   EXPECT_EQ(o.binding[0].name, "settling_time_s");
   ASSERT_TRUE(o.binding[0].best.has_value());
   EXPECT_GT(*o.binding[0].best, 0.0001);
+  EXPECT_LT(*o.binding[0].best, 0.1);  // it settles, within the 0.1 s after the step
   // The trade-off: the settling time's best against each other spec's relaxed limit.
   EXPECT_EQ(o.front.size(), 3u * 2u);
   for (const FrontPoint& f : o.front) {
     EXPECT_EQ(f.binding, "settling_time_s");
     EXPECT_GT(f.binding_value, 0.0001);
+    EXPECT_LT(f.binding_value, 0.1);
   }
 }
 
