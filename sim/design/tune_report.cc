@@ -26,10 +26,12 @@ std::string Unit(const std::string& name) {
   return "";
 }
 
-std::string TargetLine(const TuneTarget& start, const TuneTarget& tuned) {
+// `unjudged` says what became of a target without a limit (the energy).
+std::string TargetLine(const TuneTarget& start, const TuneTarget& tuned,
+                       const std::string& unjudged) {
   if (!tuned.judged) {
-    return fmt::format("  {:<24} {:>10}  {:>10}  (minimized once the specs hold)\n", start.name,
-                       Value(start.value), Value(tuned.value));
+    return fmt::format("  {:<24} {:>10}  {:>10}  ({})\n", start.name, Value(start.value),
+                       Value(tuned.value), unjudged);
   }
   const std::string where =
       tuned.at_Hz ? fmt::format("  (at {:.4g} Hz)", *tuned.at_Hz) : std::string();
@@ -69,7 +71,9 @@ std::string TuneReport(const ScenarioConfig& base, const TuneRequest& request,
   t += fmt::format("targets    {:<24} {:>10}  {:>10}  limit\n", "", "scene's", "tuned");
   const auto& a = o.scene.targets;
   const auto& b = o.best.evaluation.targets;
-  for (std::size_t i = 0; i < a.size(); ++i) t += TargetLine(a[i], b[i]);
+  const std::string unjudged =
+      request.least_energy ? "minimized once the specs hold" : "reported, not minimized";
+  for (std::size_t i = 0; i < a.size(); ++i) t += TargetLine(a[i], b[i], unjudged);
   if (!o.best.evaluation.stable) t += "           the best loop found is unstable\n";
   if (o.best.met) {
     t += "result     every spec met on the loop as it runs\n";

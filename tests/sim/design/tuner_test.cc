@@ -108,6 +108,29 @@ TEST(TunerTest, TheExamSpecsAreMetWithRollOffPoles) {
   EXPECT_EQ(missed, 4);  // settling, overshoot, noise, and the distance 0.46 < 0.5
 }
 
+// The least-energy phase starts where the most-headroom search ends and holds every spec at
+// least 1 / headroom inside its limit (or as far inside as that search got): its controller is
+// never less gentle, and keeps that headroom.
+TEST(TunerTest, TheLeastEnergyControllerKeepsTheHeadroomAndSpendsLess) {
+  const ScenarioConfig base = testing::LoadScene("servo_pid.yaml");
+  TuneRequest most = Quick("");
+  most.least_energy = false;
+  const TuneOutcome headroom = Tune(base, most, nullptr);
+  const TuneOutcome gentle = Tune(base, Quick(""), nullptr);
+  ASSERT_TRUE(headroom.best.met);
+  ASSERT_TRUE(gentle.best.met);
+  const auto& h = headroom.best.evaluation;
+  const auto& g = gentle.best.evaluation;
+  const std::size_t specs = h.targets.size() - 2;  // then the distance, the energy
+  double worst = -1e9;
+  for (std::size_t i = 0; i < specs; ++i) worst = std::max(worst, h.excess[i]);
+  for (std::size_t i = 0; i < specs; ++i) {
+    EXPECT_LE(g.excess[i], std::max(worst, -std::log(1.25)) + 1e-9) << g.targets[i].name;
+  }
+  EXPECT_LE(g.excess[specs], 0.0);                            // the distance from -1 held
+  EXPECT_LT(g.targets.back().value, h.targets.back().value);  // the control energy
+}
+
 TEST(TunerTest, TheSameSeedGivesTheSameController) {
   const ScenarioConfig base = testing::LoadScene("servo_pid.yaml");
   const TuneOutcome a = Tune(base, Quick(""), nullptr);
