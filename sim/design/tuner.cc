@@ -410,6 +410,14 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
                       std::vector<std::vector<double>> starts, int count, int evaluations) {
     for (std::vector<double>& s : BestStarts(scan, p, count)) starts.push_back(std::move(s));
     starts.resize(std::min<std::size_t>(starts.size(), count));
+    // A search is a function of its start: the same start twice would only repeat its work.
+    for (std::size_t k = 1; k < starts.size();) {
+      if (std::find(starts.begin(), starts.begin() + k, starts[k]) != starts.begin() + k) {
+        starts.erase(starts.begin() + k);
+      } else {
+        ++k;
+      }
+    }
     Found best;
     bool any = false;
     // The energy has no limit: with it minimized, holding means the hard limits hold.
