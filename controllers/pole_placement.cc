@@ -54,6 +54,17 @@ Eigen::MatrixXd RealPoleMatrix(std::vector<std::complex<double>> poles) {
 
 }  // namespace
 
+bool InConjugatePairs(const std::vector<std::complex<double>>& values) {
+  for (const std::complex<double>& v : values) {
+    if (v.imag() == 0.0) continue;
+    if (std::count(values.begin(), values.end(), v) !=
+        std::count(values.begin(), values.end(), std::conj(v))) {
+      return false;
+    }
+  }
+  return true;
+}
+
 Eigen::RowVectorXd PlaceAckermann(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                   const std::vector<std::complex<double>>& poles) {
   DemandPlaceable(a, b, poles);

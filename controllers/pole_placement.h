@@ -27,6 +27,10 @@ struct SylvesterPlacement {
 SylvesterPlacement PlaceBySylvester(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                                     const std::vector<std::complex<double>>& poles);
 
+/// Whether every complex value has its conjugate beside it, as often as itself (the roots of a
+/// real polynomial); real values pass as they are.
+bool InConjugatePairs(const std::vector<std::complex<double>>& values);
+
 /// Nbar = 1 / (-C (A - B K)^-1 B): the reference gain that makes the DC gain from r to y one.
 double ReferenceGain(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
                      const Eigen::RowVectorXd& c, const Eigen::RowVectorXd& k);

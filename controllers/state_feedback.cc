@@ -36,6 +36,11 @@ void StateFeedbackParams::Validate() const {
                         p.real(), p.imag()));
       }
     }
+    if (!InConjugatePairs(observer_poles)) {
+      throw std::invalid_argument(
+          "poles_im: complex observer poles must come in conjugate pairs (the same poles_re with "
+          "poles_im of both signs)");
+    }
     if (NumericalRank(ObservabilityMatrix(model.a, model.c)) < n) {
       throw std::invalid_argument(
           "type: the model is not observable from its output; no observer exists");

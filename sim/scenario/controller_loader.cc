@@ -31,11 +31,11 @@ controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = 
     std::vector<std::complex<double>> zeros, poles;
     for (double z : map.NumberList("zeros", true)) zeros.emplace_back(z, 0.0);
     for (double p : map.NumberList("poles", true)) poles.emplace_back(p, 0.0);
-    tf = controllers::TransferFunction::FromZerosPolesGain(zeros, poles, map.Number("gain", 1.0));
+    tf = controllers::TransferFunction::FromZerosPolesGain(
+        zeros, poles, map.Number("gain", 1.0, Closed(-kMaxControllerGain, kMaxControllerGain)));
   } else if (corners) {
     const double gain = map.Number("gain", 1.0, Closed(-kMaxControllerGain, kMaxControllerGain));
-    const int integrators = map.Integer("integrators", 0);
-    map.Require(integrators >= 0 && integrators <= 3, "integrators", "in [0, 3]", integrators);
+    const int integrators = map.Integer("integrators", 0, Closed(0, 3));
     const auto zeros = map.NumberList("zeros_rad_s", true);
     const auto poles = map.NumberList("poles_rad_s", true);
     ValidateAt(map, [&] {
@@ -84,8 +84,8 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
   if (map.Has("design")) {
     YamlMap spec = map.Map("design");
     const double settling_s = spec.Number("settling_time_s", std::nullopt, AboveUpTo(0.0, 1e4));
-    const double damping = spec.Number("damping", controllers::kDefaultDominantDamping);
-    spec.Require(damping > 0.0 && damping < 1.0, "damping", "in (0, 1)", damping);
+    const double damping =
+        spec.Number("damping", controllers::kDefaultDominantDamping, {0.0, 1.0, true, true});
     spec.Finish();
     controllers::StateFeedbackDesign design;
     ValidateAt(map, [&] {

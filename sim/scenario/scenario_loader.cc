@@ -52,7 +52,14 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
     throw ConfigError(origin.label, path, "a key path must not end with '.'");
   }
   std::vector<YAML::Node> chain = {root};
-  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+  // The first key the override makes: everything from there down is the override's, so an error
+  // about it (a misspelt section, say) names the --set, not the file.
+  std::string created;
+  std::string prefix;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    prefix += (i ? "." : "") + keys[i];
+    if (created.empty() && !chain.back()[keys[i]]) created = prefix;
+    if (i + 1 == keys.size()) break;
     YAML::Node next = chain.back()[keys[i]];
     if (next && !next.IsMap() && !next.IsNull()) {
       throw ConfigError("--set " + text, path, fmt::format("'{}' is not a mapping", keys[i]));
@@ -60,7 +67,7 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
     chain.push_back(next);
   }
   chain.back()[keys.back()] = value;
-  source.Attribute(path, origin);
+  source.Attribute(created.empty() ? path : created, origin);
 }
 
 // `play_given`: whether the file gave a backlash_deg (or _rad) other than 0, which the teeth law
@@ -181,9 +188,20 @@ void ResolveToothPlay(YamlMap& plant, YamlMap& mesh_map, bool play_given, models
   });
 }
 
+// The largest loop quantity a key may give, in the edge unit: ten turns of the load gear (its
+// potentiometer reads less than one), or the maglev's longest floor gap.
+double LoopLimit(PlantKind plant) { return plant == PlantKind::kServo ? 3600.0 : 5000.0; }
+// A level or step of the loop's output, either sign; and a tolerance or band, above 0 (or from
+// 0 when `zero_ok`), each within LoopLimit.
+Bounds LoopLevel(PlantKind plant) { return Closed(-LoopLimit(plant), LoopLimit(plant)); }
+Bounds LoopTolerance(PlantKind plant, bool zero_ok) {
+  return zero_ok ? Closed(0.0, LoopLimit(plant)) : AboveUpTo(0.0, LoopLimit(plant));
+}
+
 // The loop's output quantity in a key: an angle for the servo, a length for the maglev.
-std::optional<double> LoopQuantity(YamlMap& map, const std::string& base, PlantKind plant) {
-  return plant == PlantKind::kServo ? map.Angle(base) : map.Length(base);
+std::optional<double> LoopQuantity(YamlMap& map, const std::string& base, PlantKind plant,
+                                   const Bounds& edge_bounds) {
+  return plant == PlantKind::kServo ? map.Angle(base, edge_bounds) : map.Length(base, edge_bounds);
 }
 
 std::string LoopKey(const std::string& base, PlantKind plant) {
@@ -309,7 +327,7 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
   kick.Number("speed_rad_s", 0.0);  // known key
   kick.Finish();
   YamlMap error = plant.Map("model_error");
-  reading.a_scale = error.Number("a_scale", 1.0);
+  reading.a_scale = error.Number("a_scale", 1.0, AboveUpTo(0.0, 100.0));
   // The friction the error adds must not be negative: s >= (N k)^2 / R / (b_eq + (N k)^2 / R).
   const models::ServoLinearModel m = models::LinearizeServo(servo);
   const double electrical = std::pow(m.total_ratio * servo.motor.torque_constant_Nm_per_A, 2) /
@@ -339,7 +357,10 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
   p.mass_kg = plant.Number("mass_kg", p.mass_kg, Closed(1e-3, 10.0));
   // A per-student offset moves its parameter; the sum must stay in the parameter's range.
   auto with_offset = [&](const char* key, double value, const char* offset_key, Bounds bounds) {
-    const double sum = plant.Number(key, value) + plant.Number(offset_key, 0.0);
+    // Each part within the parameter's span, so that no two huge values cancel.
+    const double span = std::max(std::abs(bounds.low), std::abs(bounds.high));
+    const double sum =
+        plant.Number(key, value, bounds) + plant.Number(offset_key, 0.0, Closed(-span, span));
     if (!bounds.Contains(sum)) {
       plant.Fail(plant.Has(offset_key) ? offset_key : key,
                  fmt::format("{} + {} must be in {}, got {}", key, offset_key, bounds.Text(), sum));
@@ -395,8 +416,8 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
       sensor.Integer("seed", static_cast<int>(p.sensor_noise.seed), Closed(0, kMaxSeed)));
   sensor.Finish();
   YamlMap initial = plant.Map("initial");
-  const auto offset = initial.Length("offset");
-  const auto gap = initial.Length("gap");
+  const auto offset = initial.Length("offset", Closed(-5000.0, 5000.0));
+  const auto gap = initial.Length("gap", Closed(-5000.0, 5000.0));  // then inside the room below
   if (offset && gap)
     initial.Fail("gap_mm", "give either offset_mm (from h_eq) or gap_mm, not both");
   p.initial_speed_m_s = initial.Number("speed_m_s", 0.0, Closed(-10.0, 10.0));
@@ -506,9 +527,9 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
   const std::string kind = map.Choice("type", {"step", "steps", "sine"}, std::nullopt);
   if (kind == "step") {
     r.kind = Reference::Kind::kStep;
-    const double time_s = map.Number("time_s", 1.0);
+    const double time_s = map.Number("time_s", 1.0, Closed(0.0, kMaxDuration_s));
     check_time(map, time_s);
-    const auto amplitude = LoopQuantity(map, "amplitude", plant);
+    const auto amplitude = LoopQuantity(map, "amplitude", plant, LoopLevel(plant));
     if (!amplitude) MissingLoopQuantity(map, "amplitude", plant, "the step size");
     r.steps = {{time_s, *amplitude}};
   } else if (kind == "steps") {
@@ -519,9 +540,9 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
     }
     for (YamlMap& item : items) {
       Reference::Step step;
-      step.time_s = item.Number("time_s", std::nullopt);
+      step.time_s = item.Number("time_s", std::nullopt, Closed(0.0, kMaxDuration_s));
       check_time(item, step.time_s);
-      const auto value = LoopQuantity(item, "value", plant);
+      const auto value = LoopQuantity(item, "value", plant, LoopLevel(plant));
       if (!value) MissingLoopQuantity(item, "value", plant, "the reference level");
       step.value = *value;
       if (!r.steps.empty() && !(step.time_s > r.steps.back().time_s)) {
@@ -535,8 +556,8 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
       map.Fail("steps", "missing; expected a list of {time_s, value_" + unit + "}");
   } else {
     r.kind = Reference::Kind::kSine;
-    r.amplitude = LoopQuantity(map, "amplitude", plant).value_or(0.0);
-    r.offset = LoopQuantity(map, "offset", plant).value_or(0.0);
+    r.amplitude = LoopQuantity(map, "amplitude", plant, LoopLevel(plant)).value_or(0.0);
+    r.offset = LoopQuantity(map, "offset", plant, LoopLevel(plant)).value_or(0.0);
     // Sampled once a control period, a tone at or above the Nyquist frequency is not a sine.
     const double nyquist_Hz = 0.5 / time.control_period_s;
     r.frequency_Hz = map.Number("frequency_Hz", std::nullopt);
@@ -544,7 +565,7 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
                 fmt::format("in (0, {:g}) (below the Nyquist frequency 1 / (2 control_period_s))",
                             nyquist_Hz),
                 r.frequency_Hz);
-    r.start_s = map.Number("time_s", 1.0);
+    r.start_s = map.Number("time_s", 1.0, Closed(0.0, kMaxDuration_s));
     check_time(map, r.start_s);
   }
   map.Finish();
@@ -573,17 +594,12 @@ models::Disturbance ReadDisturbance(YamlMap map, double default_start_s, const T
 
 MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) {
   MetricsConfig m;
-  const auto band = LoopQuantity(map, "settling_band", plant);
-  if (band) {
-    m.settling_band = *band;
-    map.Require(*band > 0.0, map.Has("settling_band_deg") ? "settling_band_deg" : "settling_band",
-                "> 0", *band);
-  }
+  const auto band = LoopQuantity(map, "settling_band", plant, LoopTolerance(plant, false));
+  if (band) m.settling_band = *band;
   if (map.Has("settling_band_pct")) {
     if (band)
       map.Fail("settling_band_pct", "give either settling_band_pct or settling_band_deg, not both");
-    m.settling_band_pct = map.Number("settling_band_pct", std::nullopt);
-    map.Require(*m.settling_band_pct > 0.0, "settling_band_pct", "> 0", *m.settling_band_pct);
+    m.settling_band_pct = map.Number("settling_band_pct", std::nullopt, AboveUpTo(0.0, 100.0));
   } else {
     map.Number("settling_band_pct", 0.0);  // known key
     if (!band) m.settling_band_pct = 1.0;
@@ -593,19 +609,23 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s, inside);
   m.late_window_s = map.Number("late_window_s", m.late_window_s, inside);
   YamlMap specs = map.Map("specs");
-  auto optional_number = [&](const char* key) -> std::optional<double> {
+  // Every spec is an upper limit: a negative one could never be met.
+  auto optional_number = [&](const char* key, const Bounds& bounds) -> std::optional<double> {
     if (!specs.Has(key)) {
       specs.Number(key, 0.0);
       return std::nullopt;
     }
-    return specs.Number(key, std::nullopt);
+    return specs.Number(key, std::nullopt, bounds);
   };
-  m.specs.settling_time_s = optional_number("settling_time_s");
-  m.specs.overshoot_pct = optional_number("overshoot_pct");
-  m.specs.rise_time_s = optional_number("rise_time_s");
-  m.specs.disturbance_attenuation = optional_number("disturbance_attenuation");
-  m.specs.noise_attenuation = optional_number("noise_attenuation");
-  m.specs.steady_state_error = LoopQuantity(specs, "steady_state_error", plant);
+  const Bounds run_time = Closed(0.0, kMaxDuration_s);
+  m.specs.settling_time_s = optional_number("settling_time_s", run_time);
+  m.specs.overshoot_pct = optional_number("overshoot_pct", Closed(0.0, 1e4));
+  m.specs.rise_time_s = optional_number("rise_time_s", run_time);
+  // Output amplitude per V, or per unit of sensor noise: a loop amplifies by far less than 1e6.
+  m.specs.disturbance_attenuation = optional_number("disturbance_attenuation", Closed(0.0, 1e6));
+  m.specs.noise_attenuation = optional_number("noise_attenuation", Closed(0.0, 1e6));
+  m.specs.steady_state_error =
+      LoopQuantity(specs, "steady_state_error", plant, LoopTolerance(plant, true));
   // The bands end below the control rate's Nyquist frequency, where the sampled loop ends.
   const Bounds below_nyquist{0.0, 0.5 / time.control_period_s, true, true};
   for (auto [key, value] : {std::pair{"disturbance_below_Hz", &m.specs.disturbance_below_Hz},
@@ -646,9 +666,8 @@ Camera ReadCamera(YamlMap& map) {
   if (camera.eye && *camera.eye == *camera.target) {
     map.Fail("target_m", "must differ from eye_m: the camera needs a direction");
   }
-  camera.field_of_view_deg = map.Number("field_of_view_deg", camera.field_of_view_deg);
-  map.Require(camera.field_of_view_deg > 1.0 && camera.field_of_view_deg < 150.0,
-              "field_of_view_deg", "in (1, 150)", camera.field_of_view_deg);
+  camera.field_of_view_deg =
+      map.Number("field_of_view_deg", camera.field_of_view_deg, {1.0, 150.0, true, true});
   return camera;
 }
 

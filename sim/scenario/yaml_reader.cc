@@ -278,6 +278,17 @@ std::vector<double> YamlMap::NumberList(const std::string& key, bool optional,
 YamlMap YamlMap::Map(const std::string& key) {
   Use(key);
   if (!Has(key)) return YamlMap(YAML::Node(), PathOf(key), *source_, anchor_);
+  // `reference:` with nothing after it is a section left empty by mistake, not "all defaults":
+  // the section's own required keys would otherwise be reported missing, far from the null.
+  if (node_[key].IsNull()) {
+    // The null has no place of its own (yaml-cpp marks where the next token starts): the key's.
+    for (const auto& entry : node_) {
+      if (entry.first.Scalar() != key) continue;
+      throw ConfigError(gearsim::sim::LocationOf(entry.first, PathOf(key), *source_), PathOf(key),
+                        "given with no value (null); expected a mapping of keys (leave the key "
+                        "out for its defaults)");
+    }
+  }
   return YamlMap(node_[key], PathOf(key), *source_);
 }
 

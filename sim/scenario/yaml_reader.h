@@ -87,7 +87,8 @@ class YamlMap {
   /// `optional`, else an error.
   std::vector<double> NumberList(const std::string& key, bool optional,
                                  std::size_t max_length = kMaxListLength);
-  /// A child mapping; an absent key gives an empty map at this map's location.
+  /// A child mapping; an absent key gives an empty map at this map's location, a null one (`key:`
+  /// with no value) is refused.
   YamlMap Map(const std::string& key);
   /// A child sequence of mappings.
   std::vector<YamlMap> MapList(const std::string& key);
