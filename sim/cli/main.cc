@@ -16,7 +16,7 @@
 #include "sim/analysis/loop_response.h"
 #include "sim/batch/batch.h"
 #include "sim/cli/exit_codes.h"
-#include "sim/cli/output_path.h"
+#include "sim/cli/option_checks.h"
 #include "sim/cli/tune_command.h"
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
@@ -319,8 +319,9 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
 }
 
 using gearsim::cli::kOutputPath;
+using gearsim::cli::Within;
 // Worker processes: a machine has at least one core, and no machine here a thousand.
-const CLI::Range kJobs(1, 1024);
+const CLI::Validator kJobs = Within(1, 1024);
 
 struct DesignOptions {
   std::string scene;
@@ -350,32 +351,41 @@ void AddDesignCommand(CLI::App* design, const std::string& name, const std::stri
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  c->add_option("--settling-time", o.request.settling_time_s, "t_s in s")->capture_default_str();
+  c->add_option("--settling-time", o.request.settling_time_s, "t_s in s")
+      ->capture_default_str()
+      ->check(Within(0, 1e4, true));
   c->add_option("--overshoot", o.request.overshoot_pct, "Overshoot limit in % (judged by --verify)")
-      ->capture_default_str();
-  c->add_option(
-      "--damping", o.damping,
-      pid ? "xi (default: from the overshoot)" : "xi of the dominant poles (default 0.6)");
-  c->add_option(
-      "--band", o.request.settling_band_pct,
-      pid ? "Settling band in % of r (default 1)" : "Settling band in % of r (default 5)");
+      ->capture_default_str()
+      ->check(Within(0, 100, true, true));
+  c->add_option("--damping", o.damping,
+                pid ? "xi (default: from the overshoot)" : "xi of the dominant poles (default 0.6)")
+      ->check(Within(0, 1, true, true));
+  c->add_option("--band", o.request.settling_band_pct,
+                pid ? "Settling band in % of r (default 1)" : "Settling band in % of r (default 5)")
+      ->check(Within(0, 100, true));
   if (pid) {
     c->add_option("--phase-margin", o.phase_margin_deg,
-                  "m_phi in deg (default: the second-order loop's for xi)");
+                  "m_phi in deg (default: the second-order loop's for xi)")
+        ->check(Within(0, 180, true, true));
     c->add_option("--alpha", o.request.alpha, "tau_L = alpha / w_a_min, alpha in [1/10, 1/3]")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(Within(0, 1, true));
     c->add_option("--b", o.request.derivative_ratio, "kd = kp^2 / (b ki), b >= 4")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(Within(4, 1e6));
     c->add_option("--retune", o.retune,
                   "Factors on kp,ki,kd after the design (the lab's: 9,10,4.5)")
         ->delimiter(',')
-        ->expected(3);
+        ->expected(3)
+        ->check(Within(0, 1e4, true));
     c->add_option("--derivative-filter", o.derivative_filter_s,
-                  "tau_L in s instead of alpha / w_a_min (the lab's: 0.001)");
+                  "tau_L in s instead of alpha / w_a_min (the lab's: 0.001)")
+        ->check(Within(0, 10, true));
   } else {
     c->add_option("--observer-speedup", o.request.observer_speedup,
                   "Observer poles = this x the slowest closed-loop poles")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(Within(0, 1e3, true));
   }
   c->add_option("--write-scene", o.write_scene, "Write the designed scene to FILE")
       ->check(kOutputPath);
@@ -455,12 +465,16 @@ int main(int argc, char** argv) {
       ->check(kOutputPath);
   run->add_option("--max-frames", pictures.max_frames,
                   "Refuse a video or frame folder of more frames (duration x fps x slow motion)")
-      ->capture_default_str();
-  run->add_option("--fps", pictures.fps, "Video frames per second")->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(1, 1e9));
+  run->add_option("--fps", pictures.fps, "Video frames per second")
+      ->capture_default_str()
+      ->check(Within(1, 240));
   run->add_option("--size", pictures.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   run->add_option("--slow-motion", pictures.slow_motion,
                   "Video seconds per simulated second (10: 0.1 s of run fills 1 s of video)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(1e-3, 1e4));
   run->add_option("--antialias", pictures.antialias,
                   "edge: one sample per pixel and a post-process edge filter (on llvmpipe 1.4x "
                   "the frame time); msaa: --samples per pixel (4x: 2.5x the frame time, the "
@@ -468,9 +482,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"edge", "msaa", "none"}))
       ->capture_default_str();
   run->add_option("--samples", pictures.samples, "MSAA samples per pixel, with --antialias msaa")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(0, 16));
   run->add_option("--crf", pictures.crf, "libx264 quality, 0..51 (lower: better, larger)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(0, 51));
   run->add_option("--preset", pictures.preset, "libx264 speed preset")->capture_default_str();
   run->add_option("--gl", pictures.gl,
                   "Off-screen OpenGL back end, overriding the scene's render.gl (default osmesa): "
@@ -554,7 +570,7 @@ int main(int argc, char** argv) {
                    "Kill a point still running after this many seconds and record it as "
                    "'error: timeout' (0: 60 s + 1 ms per physics step of the point)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(Within(0, 1e7));
 
   std::vector<std::string> merge_dirs;
   std::string merge_out = "out/merged";
@@ -604,12 +620,17 @@ int main(int argc, char** argv) {
   backlash
       ->add_option("--kick-deg-s", st.kick_deg_s,
                    "Load kick size: uniform in [0.5, 1] of this, random sign (seeded)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(0, 1e5, true));
   backlash->add_option("--seed", st.seed, "Seed of the kicks")
       ->capture_default_str()
-      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{2147483647}));
-  backlash->add_option("--window-s", st.window_s, "Late window: the last this many seconds")
-      ->capture_default_str();
+      ->check(Within(0, 2147483647));
+  backlash
+      ->add_option("--window-s", st.window_s,
+                   "Late window: the last this many seconds (at least 0.1: a few periods of a "
+                   "cycle)")
+      ->capture_default_str()
+      ->check(Within(0.1, 1e7));
   backlash->add_option("-j,--jobs", st.jobs, "Worker processes")
       ->capture_default_str()
       ->check(kJobs);
@@ -624,10 +645,12 @@ int main(int argc, char** argv) {
       "Also map it over the swept values and these restitutions of the swept mesh, "
       "START:STOP:STEP, e.g. 0:0.9:0.1 (plots/map_restitution_*)");
   CLI::Option* max_cycle =
-      backlash->add_option("--max-cycle-deg", st.max_cycle_deg,
-                           "The tolerance answer: per controller, the largest swept value whose "
-                           "predicted cycle stays below this peak to peak (deg of load angle), by "
-                           "bisection on the exact map, confirmed by a Bullet run (tolerance.csv)");
+      backlash
+          ->add_option("--max-cycle-deg", st.max_cycle_deg,
+                       "The tolerance answer: per controller, the largest swept value whose "
+                       "predicted cycle stays below this peak to peak (deg of load angle), by "
+                       "bisection on the exact map, confirmed by a Bullet run (tolerance.csv)")
+          ->check(Within(0, 3600, true));
   backlash->add_option("--set", st.overrides, "Override a key of every scene (repeatable)")
       ->expected(1)
       ->allow_extra_args(false)

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "sim/cli/exit_codes.h"
-#include "sim/cli/output_path.h"
+#include "sim/cli/option_checks.h"
 #include "sim/core/files.h"
 #include "sim/design/tune_report.h"
 #include "sim/design/tune_verify.h"
@@ -58,7 +58,8 @@ void AddTuneCommand(CLI::App* design, TuneOptions& o) {
   c->add_option("--min-distance", o.request.min_distance,
                 "Least distance of the sampled loop L(e^jwT) from -1 (0.5: gain margin >= 6 dB, "
                 "phase margin >= 29 deg)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(0, 1, true, true));
   c->add_option("--objective", o.objective,
                 "least-energy: once every spec holds with --headroom to spare, the least control "
                 "energy; most-headroom: the largest common factor to spare on every spec")
@@ -66,21 +67,34 @@ void AddTuneCommand(CLI::App* design, TuneOptions& o) {
       ->capture_default_str();
   c->add_option("--headroom", o.request.headroom,
                 "With least-energy: each spec held to limit / this (1.25: 20 % inside)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(1, 100));
   c->add_option("--searches", o.request.searches,
                 "COBYLA searches: from the scene's controller, then the scan's best")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(1, 1000));
   c->add_option("--scan", o.request.scan_points, "Halton points scanned for the starts")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(0, 1e6));
   c->add_option("--evaluations", o.request.evaluations_per_search,
                 "Loop evaluations per search at most")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(10, 1e6));
+  c->add_option("--front-points", o.request.front_points,
+                "Points of the trade-off front per relaxed spec, when the specs bind")
+      ->capture_default_str()
+      ->check(Within(2, 100));
+  c->add_option("--front-relaxation", o.request.front_relaxation,
+                "The trade-off relaxes a spec's limit from 1x up to this x its bound")
+      ->capture_default_str()
+      ->check(Within(1, 100, true));
   c->add_option("--seed", o.request.seed, "Shifts the scan: the same seed, the same controller")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Within(0, 2147483647));
   c->add_option("--span", o.request.span_decades,
-                "Gains searched within this many decades of "
-                "the scene's")
-      ->capture_default_str();
+                "Gains searched within this many decades of the scene's")
+      ->capture_default_str()
+      ->check(Within(0, 6, true));
   c->add_flag("!--no-explain", o.request.explain,
               "When the specs cannot all be met, skip the binding specs and the trade-off");
   c->add_option("--write-scene", o.write_scene, "Write the tuned scene to FILE")
@@ -95,7 +109,7 @@ void AddTuneCommand(CLI::App* design, TuneOptions& o) {
   c->add_option("--play", o.play_deg,
                 "Motor-load play (deg) of the servo's hunting comparison in --verify; 0: none")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(Within(0, 10));
 }
 
 int TuneCommand(const TuneOptions& o) {

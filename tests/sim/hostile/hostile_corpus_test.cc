@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -556,6 +558,96 @@ TEST(HostileCorpusTest, HostileCommandLines) {
     fs::remove_all(out);
   }
   tally.Print("hostile command lines");
+}
+
+// The numeric options of a command as its --help lists them ("  -j,--jobs INT:in [1, 1024]=2"):
+// the option's long name and how many values it takes.
+std::vector<std::pair<std::string, int>> NumericOptions(const std::string& help) {
+  std::vector<std::pair<std::string, int>> options;
+  std::istringstream lines(help);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string names, type;
+    if (!(words >> names >> type) || names.rfind("-", 0) != 0) continue;
+    if (type.rfind("FLOAT", 0) != 0 && type.rfind("INT", 0) != 0 && type.rfind("UINT", 0) != 0) {
+      continue;
+    }
+    const std::string name = names.substr(names.rfind(',') + 1);
+    const std::size_t times = line.find(" x ");
+    options.emplace_back(name, times == std::string::npos ? 1 : std::stoi(line.substr(times + 3)));
+  }
+  return options;
+}
+
+// Every numeric option of every command refuses a value that is not finite or is absurdly
+// large, with exit 2 and the option named, before anything is written. The commands come from
+// `gearsim --help`, their options from each one's --help, so a new one is covered at once.
+TEST(HostileCorpusTest, EveryNumericOptionRefusesNonFiniteAndHugeValues) {
+  const testing::ScratchDir scratch;
+  const std::string out = (scratch / "out").string();
+  const std::string scene = testing::ScenePath("servo_pid.yaml");
+  const std::string sweep = testing::ScenePath("lab_tables/pid.sweep.yaml");
+  // A command line that is valid but for the option under test.
+  const std::map<std::string, std::string> commands = {
+      {"run", "run " + scene + " --out " + out},
+      {"plot", ""},  // reads run folders; takes a time window as text
+      {"analyze", "analyze " + scene},
+      {"design pid", "design pid " + scene},
+      {"design place", "design place"},
+      {"design integral", "design integral"},
+      {"design tune", "design tune " + scene + " --out " + out},
+      {"batch", "batch " + sweep + " --out " + out},
+      {"merge", ""},  // no numbers
+      {"study backlash", "study backlash --out " + out},
+  };
+  auto subcommands = [](const std::string& help) {
+    std::vector<std::string> names;
+    const std::size_t start = help.find("Subcommands:");
+    if (start == std::string::npos) return names;
+    std::istringstream lines(help.substr(start));
+    std::string line;
+    std::getline(lines, line);
+    while (std::getline(lines, line) && line.rfind("  ", 0) == 0) {
+      std::istringstream words(line);
+      std::string name;
+      words >> name;
+      names.push_back(name);
+    }
+    return names;
+  };
+  std::vector<std::string> pending = {""};
+  Tally tally;
+  int options = 0;
+  while (!pending.empty()) {
+    const std::string command = pending.back();
+    pending.pop_back();
+    const std::string help = RunCli(command + " --help").output;
+    const std::vector<std::string> children = subcommands(help);
+    for (const std::string& child : children) {
+      pending.push_back(command.empty() ? child : command + " " + child);
+    }
+    if (!children.empty() || command.empty()) continue;
+    ASSERT_TRUE(commands.count(command)) << "no valid command line for '" << command << "'";
+    const std::string& base = commands.at(command);
+    for (const auto& [name, count] : NumericOptions(help)) {
+      ASSERT_FALSE(base.empty()) << command << " has numeric option " << name;
+      ++options;
+      for (const char* value : {"inf", "nan", "-inf", "1e300", "-1e300"}) {
+        std::string values = value;
+        for (int i = 1; i < count; ++i) values += ",1";
+        const std::string arguments = base + " " + name + " " + values;
+        ++tally.inputs;
+        const Cli r = RunCli(arguments);
+        EXPECT_EQ(r.exit_code, 2) << arguments << "\n" << r.output;
+        if (r.exit_code == 2) ++tally.refused;
+        EXPECT_NE(r.output.find(name), std::string::npos) << arguments << "\n" << r.output;
+        EXPECT_FALSE(fs::exists(out)) << arguments << " wrote " << out;
+        fs::remove_all(out);
+      }
+    }
+  }
+  EXPECT_GE(options, 30);  // the commands' numeric options, as counted when this was written
+  tally.Print("numeric options");
 }
 
 }  // namespace
