@@ -177,7 +177,17 @@ int DesignCommand(const std::string& scene, const std::vector<std::string>& over
         const sim::RunResult result = sim::RunScenario(designed);
         std::cout << "\nverify: the Bullet run of the designed scene\n"
                   << sim::Summary(designed, result);
-        return result.metrics.passed ? 0 : gearsim::cli::kExitSpecsNotMet;
+        if (result.metrics.passed) return 0;
+        std::cout << (request.kind == sim::DesignKind::kPid
+                          ? "hint       the frequency method places one crossing of a "
+                            "second-order loop; the real loop (the PI zero, the D filter, the "
+                            "amplifier's limit) can miss the specs. Scale the gains (--retune "
+                            "KP,KI,KD; the lab's 9,10,4.5), or search them on the loop as it runs: "
+                            "gearsim design tune SCENE\n"
+                          : "hint       the poles are placed on the nominal linear model; the "
+                            "observer, the amplifier's limit and any model error move the step. "
+                            "Try another --settling-time or --damping\n");
+        return gearsim::cli::kExitSpecsNotMet;
       },
       std::cerr);
 }

@@ -147,6 +147,17 @@ TEST(CliTest, DesignPlacePredictsTheRunsSteadyStateError) {
   EXPECT_GT(std::abs(predicted), 2.5);  // outside the +-5 % band of the 50 deg step
 }
 
+// The frequency method's defaults miss their own specs in the real loop (36.6 % overshoot
+// against 5 %): the verdict says so with exit 1, and points to what to try.
+TEST(CliTest, DesignPidThatMissesItsSpecsSaysWhatToTry) {
+  const Result r = RunCli("design pid --verify");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_GT(NumberAfter(r.output, "overshoot  "), 5.0) << r.output;
+  EXPECT_NE(r.output.find("overall    FAIL\nhint       "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--retune"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gearsim design tune SCENE"), std::string::npos) << r.output;
+}
+
 TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
   const gearsim::testing::ScratchDir scratch;
   const fs::path dir = scratch / "design_bad";
