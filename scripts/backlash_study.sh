@@ -8,9 +8,10 @@
 #   scripts/backlash_study.sh        (needs build/gearsim; GEARSIM=path to use another binary)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+source "$root/scripts/ran.sh"
 gearsim=${GEARSIM:-$root/build/gearsim}
 cd "$root"
-"$gearsim" study backlash --controllers pid,feedforward,integral --play-deg 0:2:0.1 \
+ran "$gearsim" study backlash --controllers pid,feedforward,integral --play-deg 0:2:0.1 \
   --map-gain-scale 0.25:2.5:0.25 --map-restitution 0:0.9:0.1 --max-cycle-deg 0.5 \
   --video-worst --out out/backlash_study
 docs=docs/backlash_study

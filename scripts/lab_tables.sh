@@ -7,6 +7,7 @@
 # missing; *.runs/ is ignored by git).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+source "$root/scripts/ran.sh"
 gearsim=${GEARSIM:-$root/build/gearsim}
 out_md=${1:-$root/docs/lab_tables.md}
 work="${out_md%.md}.runs"
@@ -17,7 +18,7 @@ mkdir -p "$(dirname "$out_md")"
   echo "Made by \`scripts/lab_tables.sh\` from \`scenes/lab_tables/*.sweep.yaml\` (gearsim batch)."
   echo "t_s is judged in each scene's band (PID: +-1 % of r; state feedback: +-5 %)."
   for table in pid feedforward integral; do
-    "$gearsim" batch "$root/scenes/lab_tables/$table.sweep.yaml" --out "$work/$table" >/dev/null 2>&1
+    ran "$gearsim" batch "$root/scenes/lab_tables/$table.sweep.yaml" --out "$work/$table" >/dev/null 2>&1
     echo
     echo "## servo_$table"
     echo

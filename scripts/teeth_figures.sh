@@ -7,15 +7,16 @@ set -euo pipefail
 build=${1:-build}
 out=${2:-docs/teeth}
 root="$(cd "$(dirname "$0")/.." && pwd)"
+source "$root/scripts/ran.sh"
 gearsim="$build/gearsim"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$out"
-play_deg=$("$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/step" |
+play_deg=$(ran "$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/step" |
   sed -n 's/^teeth .*play \([0-9.]*\) deg computed.*/\1/p')
 # The frame: close on the motor-load mesh (the motor gear left, the load gear right) while the
 # load turns under the step.
-"$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/frame" --frames "$work/frames" \
+ran "$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/frame" --frames "$work/frames" \
   --set simulation.duration_s=1.05 --set metrics.steady_state_window_s=0.01 \
   --set "render.eye_m=[-0.0095, 0.0, 0.016]" --set "render.target_m=[-0.0095, 0.0, 0]" \
   --set render.field_of_view_deg=30 > /dev/null
@@ -58,10 +59,10 @@ GP
 step=(--set reference.amplitude_deg=10 --set metrics.settling_band_pct=5)
 kick=(--set plant.load_kick.time_s=3 --set plant.load_kick.speed_deg_s=15)
 lumped=(--set "plant.meshes.motor_load.backlash_deg=$play_deg")
-"$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/t_step" "${step[@]}" > "$work/t_step.txt"
-"$gearsim" run "$root/scenes/servo_pid_backlash.yaml" --out "$work/d_step" "${step[@]}" "${lumped[@]}" > /dev/null
-"$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/t_kick" "${kick[@]}" > /dev/null
-"$gearsim" run "$root/scenes/servo_pid_backlash.yaml" --out "$work/d_kick" "${kick[@]}" "${lumped[@]}" > /dev/null
+ran "$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/t_step" "${step[@]}" > "$work/t_step.txt"
+ran "$gearsim" run "$root/scenes/servo_pid_backlash.yaml" --out "$work/d_step" "${step[@]}" "${lumped[@]}" > /dev/null
+ran "$gearsim" run "$root/scenes/servo_pid_teeth.yaml" --out "$work/t_kick" "${kick[@]}" > /dev/null
+ran "$gearsim" run "$root/scenes/servo_pid_backlash.yaml" --out "$work/d_kick" "${kick[@]}" "${lumped[@]}" > /dev/null
 python3 - "$work" "$root/scripts" > "$out/cross_validation.md" <<'PY'
 import json, math, sys
 sys.path.insert(0, sys.argv[2])

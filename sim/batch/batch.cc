@@ -14,6 +14,7 @@
 #include "sim/batch/folder_lock.h"
 #include "sim/batch/worker_pool.h"
 #include "sim/core/errors.h"
+#include "sim/core/exit_codes.h"
 #include "sim/core/files.h"
 #include "sim/core/hash.h"
 #include "sim/core/units.h"
@@ -376,6 +377,17 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   counts.invalid = written.invalid;
   counts.error = written.error;
   return counts;
+}
+
+int ExitCodeOf(const BatchCounts& c) {
+  int code = kExitDone;
+  for (const auto& [count, status] : {std::pair{c.spec_failed, "spec_failed"},
+                                      {c.invalid, "invalid"},
+                                      {c.diverged, "diverged"},
+                                      {c.error, "error"}}) {
+    if (count > 0) code = WorseExitCode(code, ExitCodeOfStatus(status));
+  }
+  return code;
 }
 
 BatchCounts MergeBatches(const std::vector<fs::path>& dirs, const fs::path& out) {

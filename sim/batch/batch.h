@@ -52,6 +52,10 @@ struct BatchCounts {
   std::size_t total = 0, skipped = 0, ok = 0, spec_failed = 0, diverged = 0, invalid = 0, error = 0;
 };
 
+/// The batch's exit code: the worst of its points' (sim/core/exit_codes.h), so 0 only when every
+/// point ran and met its specs.
+int ExitCodeOf(const BatchCounts& counts);
+
 /// Runs this shard's points not yet finished in OUT/runs/ (each point's result is
 /// OUT/runs/<hash>.json, keyed by the hash of its resolved scenario and written atomically;
 /// a missing, cut-short or `error` result is run again), then writes OUT/summary.csv (one row

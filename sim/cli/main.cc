@@ -119,7 +119,7 @@ int RunCommand(const std::string& scene, const std::string& out_dir,
           }
         }
         if (plot) DrawPlots({out_dir}, out_dir, quiet);
-        return 0;
+        return result.metrics.passed ? gearsim::kExitDone : gearsim::kExitSpecsNotMet;
       },
       std::cerr);
 }
@@ -187,7 +187,7 @@ int DesignCommand(const std::string& scene, const std::vector<std::string>& over
                           : "hint       the poles are placed on the nominal linear model; the "
                             "observer, the amplifier's limit and any model error move the step. "
                             "Try another --settling-time or --damping\n");
-        return gearsim::cli::kExitSpecsNotMet;
+        return gearsim::kExitSpecsNotMet;
       },
       std::cerr);
 }
@@ -239,8 +239,9 @@ int BatchCommand(const BatchArguments& a) {
         options.progress = [&](std::size_t done, std::size_t total) {
           ShowProgress(done, total, start);
         };
-        PrintCounts(sim::RunBatch(sweep, options), a.out);
-        return 0;
+        const sim::BatchCounts counts = sim::RunBatch(sweep, options);
+        PrintCounts(counts, a.out);
+        return sim::ExitCodeOf(counts);
       },
       std::cerr);
 }
@@ -249,8 +250,9 @@ int MergeCommand(const std::vector<std::string>& dirs, const std::string& out) {
   using namespace gearsim;
   return gearsim::cli::RunGuarded(
       [&] {
-        PrintCounts(sim::MergeBatches({dirs.begin(), dirs.end()}, out), out);
-        return 0;
+        const sim::BatchCounts counts = sim::MergeBatches({dirs.begin(), dirs.end()}, out);
+        PrintCounts(counts, out);
+        return sim::ExitCodeOf(counts);
       },
       std::cerr);
 }
@@ -323,7 +325,7 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
         for (const sim::ToleranceAnswer& t : r.tolerances) {
           std::cout << fmt::format("tolerance  {}\n", sim::ToleranceText(o, t));
         }
-        return 0;
+        return sim::ExitCodeOf(r);
       },
       std::cerr);
 }
@@ -448,7 +450,7 @@ int main(int argc, char** argv) {
       "  gearsim analyze scenes/maglev_cascade.yaml\n"
       "  gearsim design pid --damping 0.7 --phase-margin 65 --retune 9,10,4.5 --verify"};
   app.set_version_flag("--version", gearsim::Version());
-  app.footer(gearsim::cli::kExitCodesHelp);
+  app.footer(gearsim::kExitCodesHelp);
   app.require_subcommand(1);
 
   // One subcommand runs, so they share the scene and its overrides.
@@ -670,14 +672,14 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : gearsim::cli::kExitConfigError;
+    return code == 0 ? 0 : gearsim::kExitConfigError;
   }
   st.max_cycle_given = max_cycle->count() > 0;
   if (run->parsed()) return RunCommand(scene, out_dir, overrides, quiet, pictures, plot);
   if (plot_command->parsed()) {
     if (plot_dirs.size() > 1 && plot_out.empty()) {
       std::cerr << "error: plot: give --out DIR for several run folders\n";
-      return gearsim::cli::kExitConfigError;
+      return gearsim::kExitConfigError;
     }
     return PlotCommand(plot_dirs, plot_out, plot_time);
   }

@@ -129,6 +129,7 @@ py::dict Batch(const std::string& sweep_file, const std::string& out, int jobs,
   counts["diverged"] = c.diverged;
   counts["invalid"] = c.invalid;
   counts["error"] = c.error;
+  counts["exit_code"] = gearsim::sim::ExitCodeOf(c);
   return counts;
 }
 

@@ -10,6 +10,7 @@
 #include "sim/analysis/limit_cycle.h"
 #include "sim/batch/batch.h"
 #include "sim/core/errors.h"
+#include "sim/core/exit_codes.h"
 #include "sim/core/units.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/scenario_loader.h"
@@ -213,6 +214,16 @@ StudyRun StudyRunFromResult(const nlohmann::json& r) {
     run.measured = m;
   }
   return run;
+}
+
+int ExitCodeOf(const StudyResult& result) {
+  int code = kExitDone;
+  for (const StudyRow& row : result.rows) {
+    for (const StudyRun* run : {&row.nominal, &row.perturbed}) {
+      code = WorseExitCode(code, ExitCodeOfStatus(run->status));
+    }
+  }
+  return code;
 }
 
 SweptKey SweptKeyOf(StudyQuantity quantity, const std::string& mesh) {

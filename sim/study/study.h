@@ -122,6 +122,9 @@ struct StudyResult {
   std::vector<ToleranceAnswer> tolerances;  // options.max_cycle_deg
 };
 
+/// The study's exit code: the worst of its runs' (sim/core/exit_codes.h).
+int ExitCodeOf(const StudyResult& result);
+
 /// Runs every point (resumable: DIR/runs/<controller>/ is a batch folder of each controller),
 /// then writes the report (summary.csv, plots/, report.md) and with video_worst DIR/worst.mp4.
 StudyResult RunBacklashStudy(const StudyOptions& options);

@@ -7,6 +7,8 @@
 #   3. a point that runs past --point-timeout: killed, recorded as "error: timeout", retried;
 #   4. two batches on one folder: the second is refused while the first runs, and a different
 #      sweep is refused on a finished folder.
+# A batch whose points did not all finish exits 5 (sim/core/exit_codes.h); the rerun that
+# finishes them exits 0.
 # Usage: batch_faults_test.sh GEARSIM SOURCE_DIR
 set -uo pipefail
 gearsim="$1"
@@ -67,6 +69,8 @@ ls "$out"/*.partial.* "$out"/runs/*.partial.* > /dev/null 2>&1 && fail "full dis
 out="$work/saved"
 (ulimit -f 64; "$gearsim" batch "$work/play.sweep.yaml" -j 2 --save-runs --out "$out") \
   > /dev/null 2> "$work/saved.err"
+code=$?
+[ "$code" = 5 ] || fail "full disk for the saved runs: exit $code, expected 5 (points unfinished)"
 [ "$(grep -c ',error,cannot write .*timeseries.csv: File too large' "$out/summary.csv")" = 12 ] ||
   fail "the write-limited points are not errors naming the file: $(sed -n 2p "$out/summary.csv")"
 "$gearsim" batch "$work/play.sweep.yaml" -j 2 --save-runs --out "$out" > "$work/saved.out" ||
@@ -97,7 +101,9 @@ for _ in $(seq 100); do
 done
 sleep 0.3
 kill -KILL "$worker" 2> /dev/null || fail "no worker to kill"
-wait "$batch" || fail "the batch with a killed worker exited $?"
+wait "$batch"
+code=$?
+[ "$code" = 5 ] || fail "the batch with a killed worker: exit $code, expected 5"
 grep -q ",error,the run crashed (signal 9)," "$out/summary.csv" ||
   fail "the killed worker's point is not an error (signal 9)"
 "$gearsim" batch "$work/play.sweep.yaml" -j 2 --out "$out" > "$work/killed.out" || fail "the rerun after the kill"
@@ -114,8 +120,9 @@ YAML
 "$gearsim" batch "$work/long.sweep.yaml" -j 2 --out "$work/long_reference" > /dev/null ||
   fail "the long reference"
 out="$work/long"
-"$gearsim" batch "$work/long.sweep.yaml" -j 2 --point-timeout 0.2 --out "$out" > /dev/null ||
-  fail "the batch with a timeout"
+"$gearsim" batch "$work/long.sweep.yaml" -j 2 --point-timeout 0.2 --out "$out" > /dev/null
+code=$?
+[ "$code" = 5 ] || fail "the batch with a timeout: exit $code, expected 5"
 [ "$(column "$out" 1 3),$(column "$out" 1 4)" = "error,timeout: the run took longer than 0.2 s" ] ||
   fail "the long point: $(column "$out" 1 3),$(column "$out" 1 4)"
 "$gearsim" batch "$work/long.sweep.yaml" -j 2 --out "$out" > /dev/null || fail "the rerun after the timeout"

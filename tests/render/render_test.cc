@@ -215,7 +215,7 @@ TEST(RenderTest, OsMesaAndEglDrawTheSameFrames) {
     const std::string command = fmt::format(
         "{} run {}/scenes/servo_pid_backlash.yaml --gl {} --frames {} --size 160x120 --fps 10 "
         "--out {} --set simulation.duration_s=1.1 --set metrics.steady_state_window_s=0.1 "
-        "> {}.txt",
+        "--set 'metrics.specs={{}}' > {}.txt",
         GEARSIM_CLI, GEARSIM_SOURCE_DIR, gl, (scratch / gl).string(),
         (scratch / (std::string(gl) + "_run")).string(), (scratch / gl).string());
     ASSERT_EQ(std::system(command.c_str()), 0) << command;

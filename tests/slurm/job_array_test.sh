@@ -35,7 +35,10 @@ SWEEP
 export GEARSIM="$gearsim"
 read -r array merge < <("$source_dir/scripts/slurm/submit.sh" "$work/grid.sweep.yaml" "$work/out" 3)
 echo "array job $array, merge job $merge"
-"$gearsim" batch "$work/grid.sweep.yaml" -j 2 --out "$work/direct" >/dev/null 2>&1
+# Exit 1: some of the short runs miss the scene's settling spec (results written all the same).
+direct=0
+"$gearsim" batch "$work/grid.sweep.yaml" -j 2 --out "$work/direct" >/dev/null 2>&1 || direct=$?
+[[ "$direct" == 0 || "$direct" == 1 ]] || { echo "FAIL: the unsharded batch exited $direct"; exit 1; }
 
 # Wait for the merge job to leave the queue (no accounting here, so poll squeue).
 for _ in $(seq 1 240); do

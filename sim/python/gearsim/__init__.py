@@ -196,10 +196,13 @@ def _summary_value(text: str) -> Any:
 
 class BatchResult:
     """A finished batch: `counts` (points per status), `summary` (summary.csv as one dict per
-    point, numbers as numbers, empty cells None), `out` (its folder)."""
+    point, numbers as numbers, empty cells None), `out` (its folder), `exit_code` (what
+    `gearsim batch` exits with for it: 0 every point met its specs, 1 a spec failed, 2 a point's
+    scenario was refused, 3 a point diverged, 5 a point did not finish; the worst of them)."""
 
     def __init__(self, out: Path, counts: dict):
         self.out = out
+        self.exit_code: int = counts.pop("exit_code")
         self.counts = counts
         with open(out / "summary.csv", newline="", encoding="utf-8") as f:
             self.summary: list[dict] = [

@@ -2,14 +2,17 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "sim/core/errors.h"
+#include "sim/core/exit_codes.h"
 #include "tests/support/files.h"
 
 namespace gearsim::sim {
@@ -208,7 +211,20 @@ TEST(BatchTest, MergedShardsGiveTheUnshardedSummary) {
     const std::string command =
         fmt::format("{} batch {} -j 1 --shard {}/4 --out {} > /dev/null 2>&1", GEARSIM_CLI,
                     sweep_file.string(), k, shards.back().string());
-    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << command;
+    // The shard exits with its worst point's code, as its summary.csv lists them.
+    std::istringstream summary(testing::ReadFile(shards.back() / "summary.csv"));
+    std::string line;
+    std::getline(summary, line);
+    int worst = kExitDone;
+    while (std::getline(summary, line)) {
+      for (const char* s : {",ok,", ",spec_failed,", ",invalid,", ",diverged,", ",error,"}) {
+        const std::string name = std::string(s).substr(1, std::strlen(s) - 2);
+        if (line.find(s) != std::string::npos) worst = WorseExitCode(worst, ExitCodeOfStatus(name));
+      }
+    }
+    EXPECT_EQ(WEXITSTATUS(status), worst) << command;
   }
   // Shard 4 of 4 is missing: merging the others names its points and writes nothing.
   try {

@@ -238,7 +238,7 @@ TEST(CliTest, RunWritesAVideoOrNothing) {
   const fs::path out = scratch / "video";
   const Result r = RunCli(
       "run scenes/servo_pid.yaml --set simulation.duration_s=0.2 --set reference.time_s=0.1 "
-      "--set metrics.steady_state_window_s=0.1 --size 160x120 "
+      "--set metrics.steady_state_window_s=0.1 --set 'metrics.specs={}' --size 160x120 "
       "--video " +
       (out / "v.mp4").string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -261,7 +261,7 @@ TEST(CliTest, OnlyARunThatDrawsLoadsTheRenderer) {
   const std::string run =
       "run scenes/servo_pid.yaml --set simulation.duration_s=0.1 "
       "--set reference.time_s=0.05 --set metrics.steady_state_window_s=0.05 "
-      "--quiet --out ";
+      "--set 'metrics.specs={}' --quiet --out ";
   const Result plain = RunCli("--version > /dev/null; LD_DEBUG=libs " + std::string(GEARSIM_CLI) +
                               " " + run + (scratch / "plain").string());
   ASSERT_EQ(plain.exit_code, 0) << plain.output;

@@ -33,7 +33,12 @@ SHORT = {  # a valid 0.2 s run: the step at 0.05 s, the windows inside the run
 
 
 def cli(*args, check=True):
-    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, check=check)
+    """Runs the CLI; with `check`, a run that ends with its results written (0, or 1 for a
+    failed spec: a shortened run misses the scene's specs) is expected."""
+    done = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
+    if check and done.returncode not in (0, 1):
+        raise subprocess.CalledProcessError(done.returncode, done.args, done.stdout, done.stderr)
+    return done
 
 
 def cli_set(overrides):
@@ -216,13 +221,15 @@ def test_a_batch_is_the_cli_batch(tmp_path):
         "  - {key: plant.meshes.motor_load.backlash_deg, values: [0, 0.5, 1]}\n"
         "  - {key: simulation.duration_s, values: [2]}\n"
     )
-    cli("batch", sweep, "-j", 2, "--out", tmp_path / "cli")
+    code = cli("batch", sweep, "-j", 2, "--out", tmp_path / "cli").returncode
     seen = []
     result = gearsim.batch(sweep, jobs=2, out=tmp_path / "py",
                            progress=lambda done, total: seen.append((done, total)))
     summary = (tmp_path / "py" / "summary.csv").read_bytes()
     assert summary == (tmp_path / "cli" / "summary.csv").read_bytes()
     assert result.counts["total"] == 3 and result.counts["ok"] + result.counts["spec_failed"] == 3
+    # The CLI's exit code and the result's agree: 1 when a point failed a spec, else 0.
+    assert result.exit_code == code == (1 if result.counts["spec_failed"] else 0)
     assert [row["plant.meshes.motor_load.backlash_deg"] for row in result.summary] == [0, 0.5, 1]
     assert seen[-1] == (3, 3)
     # A record's metric is the run's metric.
@@ -261,6 +268,6 @@ def test_an_installed_copy_imports_and_runs(tmp_path):
     shutil.rmtree(tmp_path / "frames", ignore_errors=True)
     subprocess.run([prefix / "bin" / "gearsim", "run", scene, "--out", tmp_path / "run",
                     "--quiet", "--frames", tmp_path / "frames", "--size", "64x48",
-                    *cli_set({**SHORT, "simulation.duration_s": 0.1})],
+                    *cli_set({**SHORT, "simulation.duration_s": 0.1, "metrics.specs": "{}"})],
                    check=True, cwd=tmp_path)
     assert len(list((tmp_path / "frames").glob("frame_*.png"))) >= 3

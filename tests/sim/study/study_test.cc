@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "sim/core/errors.h"
+#include "sim/core/exit_codes.h"
 #include "sim/scenario/scenario_loader.h"
 #include "tests/support/files.h"
 
@@ -188,7 +190,10 @@ TEST(StudyTest, SweepsTolerancesAndReportsThePlayTheyGive) {
         "cd {} && {} study backlash scenes/servo_pid_teeth.yaml {} -j 2 "
         "--set simulation.duration_s=2.5 --window-s 1 --out {} > /dev/null 2>&1",
         GEARSIM_SOURCE_DIR, GEARSIM_CLI, c.option, out.string());
-    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    // The kicked runs hunt and miss the step's specs: the study says so with exit 1.
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << command;
+    ASSERT_EQ(WEXITSTATUS(status), kExitSpecsNotMet) << command;
     const auto rows = CsvRows(testing::ReadFile(out / "summary.csv"));
     ASSERT_EQ(rows.size(), c.values.size()) << c.column;
     for (std::size_t i = 0; i < rows.size(); ++i) {
