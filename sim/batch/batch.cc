@@ -325,29 +325,38 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   // the parent cannot write (a full disk) ends the batch once the pool is down, naming the file.
   std::size_t done = counts.skipped;
   std::string write_failure;
-  RunInWorkers(
-      todo, options.jobs,
-      [&](std::size_t index) {
-        RunWorker(sweep, sweep.points[index], options, runs / (plans[index].key + ".json"));
-      },
-      [&](std::size_t index, const std::string& failure) {
-        const fs::path file = runs / (plans[index].key + ".json");
-        // The worker died without a word (or without managing to write it).
-        if (!failure.empty() && ReadResult(file).is_null()) {
-          nlohmann::json r;
-          r["index"] = index;
-          r["status"] = "error";
-          r["reason"] = failure;
-          try {
-            WriteFileAtomically(file, r.dump() + "\n");
-          } catch (const std::runtime_error& e) {
-            if (write_failure.empty()) write_failure = e.what();
+  if (options.progress) options.progress({done, counts.total, counts.skipped});
+  try {
+    RunInWorkers(
+        todo, options.jobs,
+        [&](std::size_t index) {
+          RunWorker(sweep, sweep.points[index], options, runs / (plans[index].key + ".json"));
+        },
+        [&](std::size_t index, const std::string& failure) {
+          const fs::path file = runs / (plans[index].key + ".json");
+          // The worker died without a word (or without managing to write it).
+          if (!failure.empty() && ReadResult(file).is_null()) {
+            nlohmann::json r;
+            r["index"] = index;
+            r["status"] = "error";
+            r["reason"] = failure;
+            try {
+              WriteFileAtomically(file, r.dump() + "\n");
+            } catch (const std::runtime_error& e) {
+              if (write_failure.empty()) write_failure = e.what();
+            }
           }
-        }
-        ++done;
-        if (options.progress) options.progress(done, counts.total);
-      },
-      [&](std::size_t index) { return PointTimeout(options, plans[index]); });
+          ++done;
+          if (options.progress) options.progress({done, counts.total, counts.skipped});
+        },
+        [&](std::size_t index) { return PointTimeout(options, plans[index]); });
+  } catch (const UnfinishedError& e) {
+    throw UnfinishedError(
+        fmt::format("{} of {} points done (their results are kept in {}); the same command "
+                    "resumes with the other {}",
+                    done, counts.total, runs.string(), counts.total - done),
+        done, counts.total, e.interrupted());
+  }
   std::string unfinished;
   std::size_t missing = 0;
   for (const nlohmann::json& p : points) {
@@ -355,11 +364,12 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
     if (++missing <= 5) unfinished += fmt::format(" {}", ResultFile(options.out, p).string());
   }
   if (missing > 0) {
-    throw std::runtime_error(fmt::format(
-        "{}{} of {} points have no result ({}{}); free the space and rerun the same command: "
-        "it runs only those",
-        write_failure.empty() ? "" : write_failure + "; ", missing, points.size(),
-        unfinished.substr(1), missing > 5 ? " ..." : ""));
+    throw UnfinishedError(
+        fmt::format("{}{} of {} points have no result ({}{}); free the space and rerun the same "
+                    "command: it runs only those",
+                    write_failure.empty() ? "" : write_failure + "; ", missing, points.size(),
+                    unfinished.substr(1), missing > 5 ? " ..." : ""),
+        points.size() - missing, points.size(), false);
   }
   manifest["finished"] = Now();
   nlohmann::json timings = nlohmann::json::array();

@@ -22,11 +22,19 @@ struct Shard {
 /// "K/N"; throws ConfigError naming `--shard` otherwise.
 Shard ParseShard(const std::string& text);
 
+/// Where a batch (or a study) stands: `done` of `total` points have results, `already_done` of
+/// them were found finished when it started (a resumed batch), so a rate counts done -
+/// already_done.
+struct Progress {
+  std::size_t done = 0, total = 0, already_done = 0;
+};
+
 struct BatchOptions {
   std::filesystem::path out;
   int jobs = 1;
-  /// Progress after each finished point: (done, total). The CLI draws a bar or plain lines.
-  std::function<void(std::size_t, std::size_t)> progress;
+  /// Progress once at the start (done = already_done) and after each finished point. The CLI
+  /// draws a bar or plain lines.
+  std::function<void(const Progress&)> progress;
   Shard shard;
   /// Also write OUT/runs/<hash>/timeseries.csv and metrics.json for every point.
   bool save_runs = false;

@@ -12,12 +12,18 @@
 #include <optional>
 #include <stdexcept>
 
+#include "sim/core/errors.h"
 #include "sim/core/memory.h"
 
 namespace gearsim::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Set by SIGINT while a pool runs: the parent stops at its next look (poll returns at once), the
+// workers, which ignore SIGINT, are killed by the pool, and what finished stays.
+volatile sig_atomic_t interrupt_requested = 0;
+void RequestInterrupt(int) { interrupt_requested = 1; }
 
 struct Worker {
   pid_t pid = -1;
@@ -41,7 +47,7 @@ bool WriteIndex(int fd, std::uint64_t index) {
 struct Pool {
   int results[2] = {-1, -1};  // every worker writes the index it finished; 8-byte writes are atomic
   std::vector<Worker> workers;
-  struct sigaction previous = {};
+  struct sigaction previous = {}, previous_interrupt = {};
 
   Pool() {
     if (pipe(results) != 0) throw std::runtime_error("pipe failed");
@@ -49,6 +55,12 @@ struct Pool {
     struct sigaction ignore = {};
     ignore.sa_handler = SIG_IGN;
     sigaction(SIGPIPE, &ignore, &previous);
+    // Ctrl-C: noted, not fatal (no SA_RESTART: a poll under way returns at once).
+    interrupt_requested = 0;
+    struct sigaction note = {};
+    note.sa_handler = RequestInterrupt;
+    sigemptyset(&note.sa_mask);
+    sigaction(SIGINT, &note, &previous_interrupt);
   }
   ~Pool() {
     for (const Worker& w : workers) kill(w.pid, SIGKILL);
@@ -59,6 +71,7 @@ struct Pool {
     close(results[0]);
     close(results[1]);
     sigaction(SIGPIPE, &previous, nullptr);
+    sigaction(SIGINT, &previous_interrupt, nullptr);
   }
 
   void Spawn(const std::function<void(std::size_t)>& task) {
@@ -72,6 +85,8 @@ struct Pool {
       throw std::runtime_error("fork failed");
     }
     if (pid == 0) {
+      // The terminal's Ctrl-C reaches the whole process group: the parent alone decides.
+      signal(SIGINT, SIG_IGN);
       close(requests[1]);
       close(results[0]);
       for (const Worker& w : workers) close(w.requests);  // or they would never see EOF
@@ -121,7 +136,13 @@ void RunInWorkers(const std::vector<std::size_t>& tasks, int jobs,
     ++finished;
     done(index, "");
   };
+  auto stop_if_interrupted = [&] {
+    if (!interrupt_requested) return;
+    // ~Pool kills and reaps the workers; the tasks they had are simply not done.
+    throw UnfinishedError("interrupted", finished, tasks.size(), true);
+  };
   while (finished < tasks.size()) {
+    stop_if_interrupted();
     for (Worker& w : workers) {
       if (!w.busy && next < tasks.size()) {
         w.busy = tasks[next++];
@@ -137,6 +158,7 @@ void RunInWorkers(const std::vector<std::size_t>& tasks, int jobs,
       std::uint64_t index = 0;
       if (ReadIndex(pool.results[0], &index)) finish(index);
     }
+    stop_if_interrupted();
     // A worker past its task's limit is killed; waitpid then reports it like any death.
     const Clock::time_point now = Clock::now();
     for (Worker& w : workers) {

@@ -15,7 +15,9 @@ namespace gearsim::sim {
 /// i (a signal, an exit, or "timeout: ..." when it ran longer than timeout_s(i) seconds and was
 /// killed; 0 means no limit); a fresh worker then takes over the remaining tasks. task must not
 /// throw (an escaped exception ends its worker, reported as a failure). If done throws, the
-/// workers are killed and reaped before the exception leaves.
+/// workers are killed and reaped before the exception leaves. SIGINT (Ctrl-C) while it runs
+/// kills the workers (which ignore it themselves) and throws UnfinishedError (interrupted) with
+/// the count of tasks done; the previous SIGINT handler is back when it returns or throws.
 void RunInWorkers(const std::vector<std::size_t>& tasks, int jobs,
                   const std::function<void(std::size_t)>& task,
                   const std::function<void(std::size_t, const std::string&)>& done,

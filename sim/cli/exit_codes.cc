@@ -24,6 +24,9 @@ int RunGuarded(const std::function<int()>& command, std::ostream& err) {
   } catch (const ConfigError& e) {
     err << "error: " << e.what() << "\n";
     return kExitConfigError;
+  } catch (const UnfinishedError& e) {
+    err << (e.interrupted() ? "interrupted: " : "error: ") << e.what() << "\n";
+    return e.interrupted() ? kExitInterrupted : kExitUnfinished;
   } catch (const SimulationError& e) {
     err << "simulation failed: " << e.what() << "\n";
     return kExitSimulationError;

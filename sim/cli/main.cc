@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -192,23 +193,45 @@ int DesignCommand(const std::string& scene, const std::vector<std::string>& over
       std::cerr);
 }
 
-// A progress bar on a terminal, plain lines otherwise: done/total, rate, ETA.
-void ShowProgress(std::size_t done, std::size_t total,
-                  std::chrono::steady_clock::time_point start) {
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double rate = done / std::max(elapsed, 1e-9);
-  const double eta = rate > 0 ? (total - done) / rate : 0.0;
-  if (isatty(STDERR_FILENO)) {
-    const int width = 30, filled = static_cast<int>(width * done / std::max<std::size_t>(total, 1));
-    std::cerr << fmt::format("\r[{}{}] {}/{}  {:.2f} runs/s  ETA {:.0f} s ",
-                             std::string(filled, '='), std::string(width - filled, ' '), done,
-                             total, rate, eta)
-              << (done == total ? "\n" : "") << std::flush;
-  } else {
-    std::cerr << fmt::format("{}/{} done, {:.2f} runs/s, ETA {:.0f} s\n", done, total, rate, eta);
+// Progress on stderr, a bar on a terminal and plain lines otherwise: done/total, the rate of the
+// runs this command ran (the points a resumed batch found done are said once, before its first
+// run, and kept out of the rate), and the time left at that rate.
+class ProgressMeter {
+ public:
+  void operator()(const gearsim::sim::Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!started_) {
+      started_ = true;
+      start_ = now;
+    }
+    const bool ran = p.done > p.already_done;
+    if (!resumed_said_ && (ran || p.done == p.total)) {
+      resumed_said_ = true;
+      if (p.already_done > 0) {
+        std::cerr << fmt::format("resuming: {} of {} already done\n", p.already_done, p.total);
+      }
+    }
+    if (!ran) return;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = (p.done - p.already_done) / std::max(elapsed, 1e-9);
+    const double eta = (p.total - p.done) / rate;
+    if (isatty(STDERR_FILENO)) {
+      const int width = 30;
+      const int filled = static_cast<int>(width * p.done / std::max<std::size_t>(p.total, 1));
+      std::cerr << fmt::format("\r[{}{}] {}/{}  {:.2f} runs/s  ETA {:.0f} s ",
+                               std::string(filled, '='), std::string(width - filled, ' '), p.done,
+                               p.total, rate, eta)
+                << (p.done == p.total ? "\n" : "") << std::flush;
+    } else {
+      std::cerr << fmt::format("{}/{} done, {:.2f} runs/s, ETA {:.0f} s\n", p.done, p.total, rate,
+                               eta);
+    }
   }
-}
+
+ private:
+  bool started_ = false, resumed_said_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
 
 void PrintCounts(const gearsim::sim::BatchCounts& c, const std::string& out) {
   std::cout << fmt::format(
@@ -220,7 +243,7 @@ void PrintCounts(const gearsim::sim::BatchCounts& c, const std::string& out) {
 struct BatchArguments {
   std::string sweep_file, out = "out/batch", shard = "1/1";
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool save_runs = false;
+  bool save_runs = false, quiet = false;
   double point_timeout_s = 0.0;
 };
 
@@ -231,16 +254,14 @@ int BatchCommand(const BatchArguments& a) {
         sim::BatchOptions options;
         options.shard = sim::ParseShard(a.shard);
         const sim::Sweep sweep = sim::LoadSweep(a.sweep_file);
-        const auto start = std::chrono::steady_clock::now();
+        ProgressMeter meter;
         options.out = a.out;
         options.jobs = a.jobs;
         options.save_runs = a.save_runs;
         options.point_timeout_s = a.point_timeout_s;
-        options.progress = [&](std::size_t done, std::size_t total) {
-          ShowProgress(done, total, start);
-        };
+        if (!a.quiet) options.progress = std::ref(meter);
         const sim::BatchCounts counts = sim::RunBatch(sweep, options);
-        PrintCounts(counts, a.out);
+        if (!a.quiet) PrintCounts(counts, a.out);
         return sim::ExitCodeOf(counts);
       },
       std::cerr);
@@ -267,7 +288,7 @@ struct StudyArguments {
   double kick_deg_s = 20.0, window_s = 1.5;
   std::uint64_t seed = 1;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool video_worst = false;
+  bool video_worst = false, quiet = false;
 };
 
 int StudyCommand(const StudyArguments& a, const std::string& command_line) {
@@ -308,6 +329,8 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
         o.out = a.out;
         o.video_worst = a.video_worst;
         o.command_line = command_line;
+        ProgressMeter meter;
+        if (!a.quiet) o.progress = std::ref(meter);
         if (!a.map_gain_scale.empty()) {
           o.map_gain_scales = sim::ParseSweepRange(a.map_gain_scale, "--map-gain-scale", false);
         }
@@ -316,6 +339,7 @@ int StudyCommand(const StudyArguments& a, const std::string& command_line) {
         }
         if (a.max_cycle_given) o.max_cycle_deg = a.max_cycle_deg;
         const sim::StudyResult r = sim::RunBacklashStudy(o);
+        if (a.quiet) return sim::ExitCodeOf(r);
         std::cout << fmt::format("{} controllers x {} values of {} x 2 runs\nworst case {}\n",
                                  o.scenes.size(), o.values.size(),
                                  sim::SweptKeyOf(o.quantity, o.mesh).key, r.worst_case);
@@ -575,6 +599,7 @@ int main(int argc, char** argv) {
       ->add_option("--shard", b.shard,
                    "Run only share K of N (points i with i % N == K-1); join with merge")
       ->capture_default_str();
+  batch->add_flag("-q,--quiet", b.quiet, "Print nothing on success (no progress, no counts)");
   batch->add_flag("--save-runs", b.save_runs,
                   "Also write DIR/runs/<hash>/timeseries.csv and metrics.json per point");
   batch
@@ -648,6 +673,7 @@ int main(int argc, char** argv) {
       ->check(kJobs);
   backlash->add_option("--out", st.out, "Report folder")->capture_default_str()->check(kOutputPath);
   backlash->add_flag("--video-worst", st.video_worst, "Export DIR/worst.mp4 of the worst case");
+  backlash->add_flag("-q,--quiet", st.quiet, "Print nothing on success (no progress, no summary)");
   backlash->add_option(
       "--map-gain-scale", st.map_gain_scale,
       "Also map the predicted cycle (exact map) over the swept values and these "

@@ -2,6 +2,7 @@
 // The three kinds of failure: bad user input, a numerical failure in a run, and a broken
 // invariant of our own (a bug). The command line gives each its own exit code (sim/cli/main.cc).
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +34,22 @@ class SimulationError : public std::runtime_error {
  private:
   double time_s_;
   std::string signal_, problem_;
+};
+
+/// Work of many points that stopped before each had a result: `done` of `total` have theirs (kept
+/// on disk) and the same command resumes with the rest. `interrupted`: by Ctrl-C (SIGINT); else
+/// results that could not be written (a full disk).
+class UnfinishedError : public std::runtime_error {
+ public:
+  UnfinishedError(const std::string& message, std::size_t done, std::size_t total, bool interrupted)
+      : std::runtime_error(message), done_(done), total_(total), interrupted_(interrupted) {}
+  std::size_t done() const { return done_; }
+  std::size_t total() const { return total_; }
+  bool interrupted() const { return interrupted_; }
+
+ private:
+  std::size_t done_, total_;
+  bool interrupted_;
 };
 
 /// One of our own invariants broke: a bug in gearsim, never the user's input. Thrown (not an

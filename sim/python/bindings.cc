@@ -114,9 +114,9 @@ py::dict Batch(const std::string& sweep_file, const std::string& out, int jobs,
     options.save_runs = save_runs;
     options.point_timeout_s = point_timeout_s;
     if (progress) {
-      options.progress = [&progress](std::size_t done, std::size_t total) {
+      options.progress = [&progress](const gearsim::sim::Progress& p) {
         py::gil_scoped_acquire locked;
-        progress(done, total);
+        progress(p.done, p.total);
       };
     }
     c = gearsim::sim::RunBatch(gearsim::sim::LoadSweep(sweep_file), options);

@@ -294,7 +294,10 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     }
   }
   StudyResult result;
+  std::size_t total_runs = 0, runs_before = 0, already_before = 0;  // over every controller
+  for (const ControllerPlan& plan : plans) total_runs += plan.sweep.points.size();
   for (const ControllerPlan& plan : plans) {
+    std::size_t plan_already_done = 0;
     BatchOptions batch;
     batch.out = o.out / "runs" / plan.name;
     batch.report = false;
@@ -302,7 +305,37 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
       return ToJson(MeasureStudyRun(config, run, o.window_s, o.mesh));
     };
-    RunBatch(plan.sweep, batch);
+    if (o.progress) {
+      batch.progress = [&](const Progress& p) {
+        plan_already_done = p.already_done;
+        o.progress({runs_before + p.done, total_runs, already_before + p.already_done});
+      };
+    }
+    try {
+      RunBatch(plan.sweep, batch);
+    } catch (const ConfigError& e) {
+      if (e.key() != "--out") throw;
+      // The folder the user named, not the batch inside it.
+      if (e.problem().rfind("holds the batch of another sweep", 0) != 0) {
+        throw ConfigError(o.out.string(), "--out", e.problem());
+      }
+      throw ConfigError(
+          o.out.string(), "--out",
+          fmt::format("holds a study of other points or controllers ({} has other "
+                      "runs than this study's {}); give another --out, or remove "
+                      "the folder to start over",
+                      (fs::path("runs") / plan.name).string(), plan.sweep.points.size()));
+    } catch (const UnfinishedError& e) {
+      // The study's own folder and count, not the inner batch's.
+      throw UnfinishedError(
+          fmt::format("{} of {} runs of the study done (kept in {}); the same command resumes "
+                      "with the other {}",
+                      runs_before + e.done(), total_runs, o.out.string(),
+                      total_runs - runs_before - e.done()),
+          runs_before + e.done(), total_runs, e.interrupted());
+    }
+    runs_before += plan.sweep.points.size();
+    already_before += plan_already_done;
     const std::vector<nlohmann::json> runs = ReadBatchResults(batch.out);
     for (std::size_t i = 0; i < o.values.size(); ++i) {
       StudyRow row;

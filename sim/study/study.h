@@ -7,6 +7,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/analysis/hunting_cycles.h"
 #include "sim/analysis/limit_cycle.h"
+#include "sim/batch/batch.h"
 #include "sim/study/cycle_maps.h"
 
 namespace gearsim::sim {
@@ -58,6 +60,8 @@ struct StudyOptions {
   std::vector<double> map_gain_scales, map_restitutions;
   /// --max-cycle-deg: the largest swept value whose predicted cycle stays below this.
   std::optional<double> max_cycle_deg;
+  /// Progress over every run of the study, as a batch gives it (batch.h).
+  std::function<void(const Progress&)> progress;
 };
 
 /// "start:stop:step" (inclusive, e.g. 0:2:0.1) as values start + i step; throws ConfigError naming

@@ -6,7 +6,8 @@
 #   2. a worker killed (SIGKILL) in the middle of a point: recorded as error, retried on rerun;
 #   3. a point that runs past --point-timeout: killed, recorded as "error: timeout", retried;
 #   4. two batches on one folder: the second is refused while the first runs, and a different
-#      sweep is refused on a finished folder.
+#      sweep is refused on a finished folder;
+#   5. Ctrl-C: exit 130 with the count done, and the rerun resumes.
 # A batch whose points did not all finish exits 5 (sim/core/exit_codes.h); the rerun that
 # finishes them exits 0.
 # Usage: batch_faults_test.sh GEARSIM SOURCE_DIR
@@ -144,6 +145,30 @@ same_summary "$out" "$work/reference" "two batches on one folder"
 refused "$work/long.sweep.yaml" "$out" "another sweep" \
   "error: $out: --out: holds the batch of another sweep ($work/play.sweep.yaml, 12 points);"
 same_summary "$out" "$work/reference" "the folder after another sweep was refused"
+
+# 5. Ctrl-C (SIGINT to the batch) once a point has finished: exit 130, a line that says how many
+# points are done and that the same command resumes; the rerun starts from them, counts only its
+# own runs in the rate, and ends with the uninterrupted summary.
+out="$work/interrupted"
+"$gearsim" batch "$work/play.sweep.yaml" -j 1 --out "$out" > /dev/null 2> "$work/interrupted.err" &
+batch=$!
+for _ in $(seq 500); do
+  ls "$out"/runs/*.json > /dev/null 2>&1 && break
+  sleep 0.01
+done
+kill -INT "$batch"
+wait "$batch"
+code=$?
+[ "$code" = 130 ] || fail "the interrupted batch: exit $code, expected 130"
+grep -Eq "^interrupted: [0-9]+ of 12 points done \(their results are kept in $out/runs\); the same command resumes with the other [0-9]+$" \
+  "$work/interrupted.err" || fail "the interrupted batch said: $(tail -1 "$work/interrupted.err")"
+[ ! -e "$out/summary.csv" ] || fail "the interrupted batch wrote a summary"
+pgrep -f "batch $work/play.sweep.yaml -j 1" > /dev/null && fail "a worker outlived the interrupted batch"
+"$gearsim" batch "$work/play.sweep.yaml" -j 2 --out "$out" > /dev/null 2> "$work/resumed.err" ||
+  fail "the resumed batch exited $?"
+grep -Eq "^resuming: [0-9]+ of 12 already done$" "$work/resumed.err" ||
+  fail "the resumed batch's first line: $(head -1 "$work/resumed.err")"
+same_summary "$out" "$work/reference" "an interrupted batch, resumed"
 
 [ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
 echo "all batch fault checks passed"

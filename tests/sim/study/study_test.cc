@@ -41,6 +41,8 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
       "--set simulation.duration_s=3 --window-s 1 --out {} > {}/stdout.txt 2>&1",
       GEARSIM_SOURCE_DIR, GEARSIM_CLI, out.string(), scratch.path().string());
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  // Progress over all 8 runs of both controllers, as the batch shows it.
+  EXPECT_NE(testing::ReadFile(scratch / "stdout.txt").find("8/8 done, "), std::string::npos);
   const std::string summary = testing::ReadFile(out / "summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);  // header + 2 x 2
   const std::string report = testing::ReadFile(out / "report.md");
@@ -88,6 +90,17 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
   ASSERT_EQ(std::system(command.c_str()), 0);
   EXPECT_EQ(fs::last_write_time(one), written);  // not rerun
   EXPECT_EQ(testing::ReadFile(out / "summary.csv"), summary);
+  EXPECT_NE(testing::ReadFile(scratch / "stdout.txt").find("resuming: 8 of 8 already done\n"),
+            std::string::npos);
+  // Another sweep into the same folder is refused naming that folder, not a batch inside it.
+  std::string other = command;
+  other.replace(other.find("0:1:1"), 5, "0:2:1");
+  const int refused = std::system(other.c_str());
+  EXPECT_EQ(WEXITSTATUS(refused), kExitConfigError);
+  EXPECT_EQ(testing::ReadFile(scratch / "stdout.txt")
+                .rfind("error: " + out.string() + ": --out: holds a study", 0),
+            0u)
+      << testing::ReadFile(scratch / "stdout.txt");
   EXPECT_EQ(testing::ReadFile(out / "report.md"), report);
 }
 
