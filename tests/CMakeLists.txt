@@ -17,7 +17,7 @@ gearsim_add_test(sim_test
   SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
           sim/scenario/scenario_record_test.cc
           sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
-          sim/run/run_plot_test.cc sim/run/html_report_test.cc sim/batch/batch_report_test.cc
+          sim/run/run_plot_test.cc sim/run/html_report_test.cc sim/run/reported_values_test.cc sim/batch/batch_report_test.cc
           sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
           sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
           sim/design/design_test.cc sim/design/tuner_test.cc sim/design/tune_report_test.cc

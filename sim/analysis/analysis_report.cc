@@ -54,7 +54,7 @@ std::string LoopText(const std::string& name, const LoopAnalysis& loop) {
 }
 
 std::string Seconds(const std::optional<double>& v) {
-  return v ? fmt::format("{:.4f} s", *v) : std::string("never");
+  return v ? fmt::format("{:.4f} s", *v) : std::string(kNever);
 }
 
 }  // namespace
@@ -153,8 +153,7 @@ std::string AnalysisReport(const Analysis& a) {
         "the scene's specs on the linear model (sampled, no saturation), as a run judges them:\n";
   }
   for (const SpecCheck& c : a.specs.checks) {
-    out += fmt::format("  spec {:<24} {:>10.4g} <= {:<8g} {}\n", c.name, c.value, c.limit,
-                       c.passed ? "met" : "NOT met");
+    out += "  " + SpecCheckLine(c, c.passed ? "met" : "NOT met") + "\n";
   }
   for (const std::string& why : a.specs.not_judged) out += fmt::format("  not judged: {}\n", why);
   return out;

@@ -33,6 +33,10 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
   const double constant_volts = constant_on ? d.volts : 0.0;
   const Eigen::VectorXd drive = s.g.col(0) * final_reference + s.g.col(1) * constant_volts;
   v.values.steady_state_error = final_reference - (s.h * rest.fullPivLu().solve(drive))(0, 0);
+  const double step_size = config.reference.step_size();
+  ZeroBelowResolution(Resolution(config.metrics, step_size, SettlingBand(config.metrics, step_size),
+                                 plant.SensorQuantum(config)),
+                      step_size, v.values.step.overshoot_pct, v.values.steady_state_error);
 
   const double nyquist_rad_s = kPi / config.time.control_period_s;
   if (specs.disturbance_below_Hz) {

@@ -1,5 +1,7 @@
 #include "sim/run/metrics.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -58,6 +60,20 @@ double SettlingBand(const MetricsConfig& config, double step_size) {
                                        config.settling_band_pct.value_or(1.0) / 100.0);
 }
 
+double Resolution(const MetricsConfig& config, double step_size, double band,
+                  double sensor_quantum) {
+  const double scale = step_size != 0.0 ? std::abs(step_size) : band;
+  return std::max(config.resolution_of_step * scale, sensor_quantum);
+}
+
+void ZeroBelowResolution(double resolution, double step_size, double& overshoot_pct,
+                         double& steady_state_error) {
+  // Below the resolution a difference is round-off (a peak 4e-16 past the reference) or an
+  // integrator's last 1e-12, not a property of the loop.
+  if (overshoot_pct / 100.0 * std::abs(step_size) < resolution) overshoot_pct = 0.0;
+  if (std::abs(steady_state_error) < resolution) steady_state_error = 0.0;
+}
+
 Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
   GEARSIM_DEMAND(s.time_s.size() == s.output.size() && s.time_s.size() >= 2);
   Metrics m;
@@ -90,6 +106,13 @@ Metrics ComputeMetrics(const StepResponse& s, const MetricsConfig& config) {
     }
   }
   m.steady_state_error = s.final_reference - sum / std::max(count, 1);
+  const double step_size = s.final_reference - s.initial;
+  m.resolution = Resolution(config, step_size, m.settling_band, s.sensor_quantum);
+  if (config.record_raw_values) {
+    m.raw_overshoot_pct = m.overshoot_pct;
+    m.raw_steady_state_error = m.steady_state_error;
+  }
+  ZeroBelowResolution(m.resolution, step_size, m.overshoot_pct, m.steady_state_error);
   return m;
 }
 
@@ -112,6 +135,11 @@ std::vector<SpecCheck> JudgeSpecs(const SpecInputs& in, const Specs& specs, Loop
     Judge(checks, "noise_attenuation", in.noise_attenuation, specs.noise_attenuation);
   }
   return checks;
+}
+
+std::string SpecCheckLine(const SpecCheck& c, const std::string& verdict) {
+  const std::string value = std::isfinite(c.value) ? fmt::format("{:.4g}", c.value) : kNever;
+  return fmt::format("spec {:<24} {:>10} <= {:<8g} {}", c.name, value, c.limit, verdict);
 }
 
 bool AllPassed(const std::vector<SpecCheck>& checks) {

@@ -20,6 +20,7 @@ struct StepResponse {
   double final_reference = 0.0;
   double command_min = 0.0;  // the controller's output limits: beyond them is saturation
   double command_max = 0.0;
+  double sensor_quantum = 0.0;  // the measurement's step (an ADC's), loop SI unit; 0: none
 };
 
 struct SpecCheck {
@@ -63,6 +64,15 @@ struct SpecInputs {
 /// judge of specs: `run` applies it to the record and `analyze` to the linear model.
 std::vector<SpecCheck> JudgeSpecs(const SpecInputs& inputs, const Specs& specs, LoopUnits units);
 
+/// How every printed line says that a time was never reached (a run that never settled): one
+/// word for the summary, analyze, the study's report and the tuner. Data files keep their empty
+/// value (JSON null, an empty CSV cell).
+inline constexpr const char* kNever = "never";
+
+/// One check as a line: "spec overshoot_pct  0 <= 5  PASS", with `verdict` ("PASS" or "FAIL",
+/// "met" or "NOT met") and kNever for a time never reached.
+std::string SpecCheckLine(const SpecCheck& check, const std::string& verdict);
+
 /// True when every check passed (and when there is none).
 bool AllPassed(const std::vector<SpecCheck>& checks);
 
@@ -76,6 +86,11 @@ struct Metrics {
   double settling_band = 0.0;
   double overshoot_pct = 0.0;
   double steady_state_error = 0.0;
+  /// The loop's resolution (loop SI unit): max(resolution_of_step x the step, or the band with
+  /// no step; the sensor's quantum). The overshoot and the steady-state error are 0 below it,
+  /// their values before that in the raw_ fields when the scene records them.
+  double resolution = 0.0;
+  std::optional<double> raw_overshoot_pct, raw_steady_state_error;
   double iae = 0.0;
   double ise = 0.0;
   double itae = 0.0;
@@ -98,6 +113,15 @@ struct Metrics {
 /// `window_s`. Empty when not even one period fits or the sampling is too coarse (< 4 per period).
 std::optional<double> ToneAmplitude(std::span<const double> time_s, std::span<const double> signal,
                                     double frequency_Hz, double window_s);
+
+/// The loop's resolution (loop SI unit, docs/model.md section 5): resolution_of_step times the
+/// step's size (with no step, the settling band's half-width), or the sensor's quantum if larger.
+double Resolution(const MetricsConfig& config, double step_size, double band,
+                  double sensor_quantum);
+/// Sets an overshoot (in % of `step_size`) and a steady-state error (loop SI unit) that are
+/// below `resolution` to 0: the one rule for a run's metrics and the linear model's.
+void ZeroBelowResolution(double resolution, double step_size, double& overshoot_pct,
+                         double& steady_state_error);
 
 /// Every metric of the record except the tones (see ToneAmplitude); `checks` and `passed` are
 /// left for JudgeSpecs once the tones are measured.

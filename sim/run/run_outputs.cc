@@ -38,7 +38,7 @@ nlohmann::json ToJson(const YAML::Node& node) {
 }
 
 // Every recorded signal is finite, but a sum over a long run can still exceed a double: such a
-// metric says "overflow", where JSON would turn it into null, the "not reached" of Optional.
+// metric says "overflow", where JSON would turn it into null, the "never" (not reached) of Optional.
 nlohmann::json Value(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json("overflow");
 }
@@ -71,6 +71,11 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
   j["settling_band_" + edge] = Value(u.edge_per_si * m.settling_band);
   j["overshoot_pct"] = Value(m.overshoot_pct);
   j["steady_state_error_" + edge] = Value(u.edge_per_si * m.steady_state_error);
+  j["resolution_" + edge] = Value(u.edge_per_si * m.resolution);
+  if (m.raw_overshoot_pct) j["raw_overshoot_pct"] = Value(*m.raw_overshoot_pct);
+  if (m.raw_steady_state_error) {
+    j["raw_steady_state_error_" + edge] = Value(u.edge_per_si * *m.raw_steady_state_error);
+  }
   j["iae"] = Value(m.iae);
   j["ise"] = Value(m.ise);
   j["itae"] = Value(m.itae);
@@ -140,7 +145,7 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
   const Metrics& m = result.metrics;
   const LoopUnits u = UnitsOf(config.plant);
   auto seconds = [](const std::optional<double>& v) {
-    return v ? fmt::format("{:.4f} s", *v) : std::string("not reached");
+    return v ? fmt::format("{:.4f} s", *v) : std::string(kNever);
   };
   std::string out = fmt::format("scenario   {}{}\n", config.source_file,
                                 config.name.empty() ? "" : " (" + config.name + ")");
@@ -173,8 +178,7 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
                        u.edge_per_si * *m.noise_output_amplitude, u.edge, *m.noise_attenuation);
   }
   for (const SpecCheck& c : m.checks) {
-    out += fmt::format("spec {:<24} {:>10.4g} <= {:<8g} {}\n", c.name, c.value, c.limit,
-                       c.passed ? "PASS" : "FAIL");
+    out += SpecCheckLine(c, c.passed ? "PASS" : "FAIL") + "\n";
   }
   if (!m.checks.empty()) out += fmt::format("overall    {}\n", m.passed ? "PASS" : "FAIL");
   return out;

@@ -78,6 +78,7 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   response.command_max = config.controller.kind == ControllerConfig::Kind::kPid
                              ? config.controller.pid.command_max
                              : config.controller.limits.max;
+  response.sensor_quantum = DescriptorOf(config).SensorQuantum(config);
   result.metrics = ComputeMetrics(response, config.metrics);
   MeasureTones(config, result);
   JudgeMetrics(result.metrics, config.metrics.specs, units);

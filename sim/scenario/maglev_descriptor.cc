@@ -30,6 +30,7 @@ class Maglev final : public PlantDescriptor {
     }
     return SensorTone{noise.frequency_Hz, noise.level_m};
   }
+  double SensorQuantum(const ScenarioConfig&) const override { return 0.0; }
   controllers::StateSpace LoopModel(const ScenarioConfig& config) const override {
     return MaglevLoopModel(config.maglev);
   }

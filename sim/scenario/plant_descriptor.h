@@ -45,6 +45,9 @@ class PlantDescriptor {
   virtual const models::Disturbance& InputDisturbance(const ScenarioConfig& config) const = 0;
   /// The scene's sine sensor noise, if it injects one.
   virtual std::optional<SensorTone> SensorToneOf(const ScenarioConfig& config) const = 0;
+  /// The smallest step the loop's measurement can make, in the loop's SI unit (an ADC's least
+  /// significant bit); 0 for a continuous one.
+  virtual double SensorQuantum(const ScenarioConfig& config) const = 0;
 
   /// The simulated plant's linear model in loop units (x, u in V, y the loop output; D = 0).
   virtual controllers::StateSpace LoopModel(const ScenarioConfig& config) const = 0;

@@ -119,6 +119,11 @@ struct MetricsConfig {
   std::optional<double> settling_band_pct;
   double steady_state_window_s = 0.5;  // the mean over the last window is the final value
   double late_window_s = 0.05;         // tones are measured over whole periods in this window
+  /// A loop quantity's resolution, relative to the step (or, with no step, to the settling band):
+  /// an overshoot or steady-state error below it (or below the sensor's quantum) is reported as 0
+  /// (docs/model.md section 5).
+  double resolution_of_step = 1e-9;
+  bool record_raw_values = false;  // metrics.json also keeps the values before that rounding
   Specs specs;
 };
 

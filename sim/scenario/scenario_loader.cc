@@ -608,6 +608,8 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   const Bounds inside = Closed(time.control_period_s, time.duration_s);
   m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s, inside);
   m.late_window_s = map.Number("late_window_s", m.late_window_s, inside);
+  m.resolution_of_step = map.Number("resolution_of_step", m.resolution_of_step, Closed(0.0, 1e-2));
+  m.record_raw_values = map.Choice("raw_values", {"omit", "record"}, "omit") == "record";
   YamlMap specs = map.Map("specs");
   // Every spec is an upper limit: a negative one could never be met.
   auto optional_number = [&](const char* key, const Bounds& bounds) -> std::optional<double> {

@@ -251,6 +251,8 @@ YAML::Node MetricsSection(const MetricsConfig& m, const std::string& si) {
   }
   n["steady_state_window_s"] = Number(m.steady_state_window_s);
   n["late_window_s"] = Number(m.late_window_s);
+  n["resolution_of_step"] = Number(m.resolution_of_step);
+  n["raw_values"] = m.record_raw_values ? "record" : "omit";
   YAML::Node specs(YAML::NodeType::Map);
   auto put = [&](const std::string& key, const std::optional<double>& value) {
     if (value) specs[key] = Number(*value);

@@ -1,5 +1,7 @@
 // The DC servo with its gear train (docs/model.md, section 1).
 
+#include <cmath>
+
 #include "models/servo_plant.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/plant_descriptor.h"
@@ -27,6 +29,11 @@ class Servo final : public PlantDescriptor {
   }
   std::optional<SensorTone> SensorToneOf(const ScenarioConfig&) const override {
     return std::nullopt;  // the potentiometer's noise is white only
+  }
+  double SensorQuantum(const ScenarioConfig& config) const override {
+    const models::PotentiometerParams& s = config.servo.sensor;
+    if (s.adc_bits == 0) return 0.0;
+    return 2.0 * s.adc_range_V / std::ldexp(1.0, s.adc_bits) / std::abs(s.gain_V_per_rad);
   }
   controllers::StateSpace LoopModel(const ScenarioConfig& config) const override {
     return ServoLoopModel(config.servo);

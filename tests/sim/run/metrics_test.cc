@@ -112,5 +112,52 @@ TEST(MetricsTest, ToneAmplitudeIsolatesOneFrequency) {
   EXPECT_FALSE(ToneAmplitude(t, y, 4000.0, 0.2));  // under 4 samples per period
 }
 
+// A response that reaches the reference to round-off (a peak 4e-16 past it, an error of 3e-13
+// left) has no overshoot and no error: below the resolution 1e-9 of the step both are 0, and a
+// scene that asks keeps the raw values. A real overshoot (1e-6 of the step) and error stay.
+TEST(MetricsTest, ValuesBelowTheResolutionAreZero) {
+  auto ends = [](double peak, double final) {
+    return [=](double t) { return t < 0.5 ? 1.0 + peak : 1.0 - final; };
+  };
+  MetricsConfig config;
+  config.settling_band_pct = 2.0;
+  config.record_raw_values = true;
+  const Metrics round_off = Compute(Make(ends(4e-16, 3e-13)), config);
+  EXPECT_EQ(round_off.resolution, 1e-9);
+  EXPECT_EQ(round_off.overshoot_pct, 0.0);
+  EXPECT_EQ(round_off.steady_state_error, 0.0);
+  EXPECT_FALSE(std::signbit(round_off.steady_state_error));
+  ASSERT_TRUE(round_off.raw_overshoot_pct && round_off.raw_steady_state_error);
+  EXPECT_NEAR(*round_off.raw_overshoot_pct, 4e-14, 5e-15);  // 1 + 4e-16 is 1 + 1 ulp
+  EXPECT_NEAR(*round_off.raw_steady_state_error, 3e-13, 1e-14);
+  const Metrics real = Compute(Make(ends(1e-6, 2e-6)), config);
+  EXPECT_NEAR(real.overshoot_pct, 1e-4, 1e-12);
+  EXPECT_NEAR(real.steady_state_error, 2e-6, 1e-12);
+  config.resolution_of_step = 0.0;  // no rounding
+  config.record_raw_values = false;
+  const Metrics unrounded = Compute(Make(ends(4e-16, 3e-13)), config);
+  EXPECT_GT(unrounded.overshoot_pct, 0.0);
+  EXPECT_NEAR(unrounded.steady_state_error, 3e-13, 1e-14);
+  EXPECT_FALSE(unrounded.raw_overshoot_pct);
+}
+
+// An ADC's quantum is the resolution when it is coarser: an error of half an LSB is 0, of two
+// LSB is kept.
+TEST(MetricsTest, TheSensorsQuantumBoundsTheResolution) {
+  const double lsb = 1e-3;
+  EXPECT_EQ(Resolution(MetricsConfig{}, 1.0, 0.01, lsb), lsb);
+  EXPECT_EQ(Resolution(MetricsConfig{}, -2.0, 0.01, 0.0), 2e-9);
+  EXPECT_DOUBLE_EQ(Resolution(MetricsConfig{}, 0.0, 0.01, 0.0), 1e-11);  // no step: the band's
+  double overshoot = 0.04, error = 0.5 * lsb;                     // 0.04 % of 1 is 4e-4 < 1e-3
+  ZeroBelowResolution(lsb, 1.0, overshoot, error);
+  EXPECT_EQ(overshoot, 0.0);
+  EXPECT_EQ(error, 0.0);
+  overshoot = 0.2;
+  error = -2.0 * lsb;
+  ZeroBelowResolution(lsb, 1.0, overshoot, error);
+  EXPECT_EQ(overshoot, 0.2);
+  EXPECT_EQ(error, -2.0 * lsb);
+}
+
 }  // namespace
 }  // namespace gearsim::sim

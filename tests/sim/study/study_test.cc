@@ -45,6 +45,24 @@ TEST(StudyTest, WritesTheReportAndIsResumable) {
   EXPECT_NE(testing::ReadFile(scratch / "stdout.txt").find("8/8 done, "), std::string::npos);
   const std::string summary = testing::ReadFile(out / "summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);  // header + 2 x 2
+  // The plotted overshoot and steady-state error: 0, or at least the resolution (1e-9 of the
+  // 50 deg step: 5e-8 deg, 1e-7 %), never a round-off drawn as data.
+  for (const char* controller : {"servo_pid", "servo_integral"}) {
+    std::istringstream data(testing::ReadFile(out / "plots" / (std::string(controller) + ".dat")));
+    std::string line;
+    std::getline(data, line);  // # play_deg settling_s overshoot_pct sse_deg ...
+    ASSERT_NE(line.find("overshoot_pct sse_deg"), std::string::npos) << line;
+    int rows = 0;
+    while (std::getline(data, line)) {
+      std::istringstream fields(line);
+      double play = 0, settling = 0, overshoot = 0, sse = 0;
+      ASSERT_TRUE(fields >> play >> settling >> overshoot >> sse) << line;
+      EXPECT_TRUE(overshoot == 0.0 || overshoot >= 1e-7) << controller << ": " << line;
+      EXPECT_TRUE(sse == 0.0 || std::abs(sse) >= 5e-8) << controller << ": " << line;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 2) << controller;
+  }
   const std::string report = testing::ReadFile(out / "report.md");
   for (const char* part : {"## servo_pid", "## servo_integral", "| 0 | ", "| 1 | ",
                            "Describing function", "![settling time](plots/settling_time.png)"}) {
