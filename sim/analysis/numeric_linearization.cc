@@ -95,6 +95,10 @@ NumericLinearization Servo(const ScenarioConfig& config) {
   auto engaged = [&](const models::Plant& p) {
     const auto& train = dynamic_cast<const models::ServoPlant&>(p).train();
     for (Mesh mesh : {Mesh::kGearhead, Mesh::kMotorLoad, Mesh::kLoadSensor}) {
+      // A mesh without play is a rigid ratio: it cannot open, whatever torque it carries (none,
+      // once a heavily braked train runs at its steady speed).
+      const models::MeshSpec& spec = params.train.mesh(mesh);
+      if (spec.backlash_rad == 0.0 && spec.law != models::ContactLaw::kTeeth) continue;
       if (train.contact_state(mesh) == models::ContactState::kFree) {
         throw SimulationError(kWarmUp_s,
                               std::string(models::kMeshNames[static_cast<int>(mesh)]) + ".contact",

@@ -338,14 +338,31 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
                             "negative)",
                             lowest),
                 reading.a_scale);
-  // The friction the error adds must be one the physics step can integrate.
-  ValidateAt(error, [&] {
+  // The friction the error adds must be one the physics step can integrate: the range's top is
+  // then the largest scale it can (found by bisection; the nominal train passed its check above).
+  auto integrable = [&](double scale) {
     try {
-      WithModelError(servo, reading.a_scale).train.Validate(physics_step_s);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("a_scale: ") + e.what());
+      WithModelError(servo, scale).train.Validate(physics_step_s);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
     }
-  });
+  };
+  if (!integrable(reading.a_scale)) {
+    double ok = std::min(1.0, lowest), bad = reading.a_scale;
+    for (int i = 0; i < 100 && bad - ok > 1e-12 * ok; ++i) {
+      const double mid = 0.5 * (ok + bad);
+      (integrable(mid) ? ok : bad) = mid;
+    }
+    // Six digits, rounded down: the top as printed is accepted.
+    const double digit = std::pow(10.0, std::floor(std::log10(ok)) - 5.0);
+    ok = std::floor(ok / digit) * digit;
+    error.Fail("a_scale",
+               fmt::format("must be in [{:.6g}, {:.6g}] with physics_step_s = {:g}: beyond, the "
+                           "load friction it adds is more than one physics step can integrate "
+                           "(b dt / J <= 1, docs/model.md section 4); got {:g}",
+                           lowest, ok, physics_step_s, reading.a_scale));
+  }
   error.Finish();
   plant.Finish();
   return reading;

@@ -5,6 +5,7 @@
 // sanitizer job too: what the review found (a heap overflow in the realization, a null
 // dereference after the run's end) must not come back anywhere in this grid.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -102,6 +103,41 @@ TEST_P(AnalyzeVariantsTest, TheSceneAndItsCommonVariants) {
       GetParam().filename().string().c_str(), analysed, refused, unlinearizable);
   // Every scene takes the variants of its plant: the scene itself and at least four more.
   EXPECT_GE(analysed, 5);
+}
+
+// The ends of the model error's range as a refusal states them: "must be in [low, high]" (or
+// "in [low, 100]"), from the value that was refused.
+std::pair<double, double> RangeFromRefusal(const fs::path& scene, double refused) {
+  try {
+    LoadScenario(scene.string(), {"plant.model_error.a_scale=" + std::to_string(refused)});
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    const std::size_t open = what.find('[');
+    EXPECT_NE(open, std::string::npos) << what;
+    if (open == std::string::npos) return {0.0, 0.0};
+    const double low = std::stod(what.substr(open + 1));
+    const double high = std::stod(what.substr(what.find(", ", open) + 2));
+    return {low, high};
+  }
+  return {refused, refused};  // accepted: the end is the value itself
+}
+
+// Every value of plant.model_error.a_scale that a scene accepts analyses (the numeric
+// linearization's probe sees a 100 times faster plant at rest on its rigid ratios); a value past
+// either end is refused at load with the range.
+TEST_P(AnalyzeVariantsTest, TheModelErrorAnalysesAtBothEndsOfItsRange) {
+  if (LoadScenario(GetParam().string()).plant != PlantKind::kServo) GTEST_SKIP() << "servo only";
+  const double low = RangeFromRefusal(GetParam(), 1e-3).first;
+  const double high = RangeFromRefusal(GetParam(), 100.0).second;
+  ASSERT_GT(high, low);
+  for (double scale : {low, high}) {
+    const std::string set = fmt::format("plant.model_error.a_scale={}", scale);
+    const ScenarioConfig config = LoadScenario(GetParam().string(), {set});
+    EXPECT_NO_THROW(AnalyzeScenario(config)) << GetParam().filename() << " --set " << set;
+  }
+  EXPECT_THROW(LoadScenario(GetParam().string(),
+                            {fmt::format("plant.model_error.a_scale={}", high * 1.001)}),
+               ConfigError);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, AnalyzeVariantsTest, ::testing::ValuesIn(ShippedScenes()),
