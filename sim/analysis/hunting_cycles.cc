@@ -57,6 +57,13 @@ Orbit Iterate(const HuntingMap& map, LoopState s, long periods) {
   return o;
 }
 
+// The load angle's peak to peak over `periods` from s in continuous time.
+double ContinuousPeakToPeak(const HuntingMap& map, LoopState s, long periods) {
+  OutputRange range;
+  for (long k = 0; k < periods; ++k) s = map.Step(s, nullptr, &range);
+  return range.span();
+}
+
 LoopState StepN(const HuntingMap& map, LoopState s, int n) {
   for (int k = 0; k < n; ++k) s = map.Step(s);
   return s;
@@ -189,6 +196,7 @@ HuntingCycle LockedCycle(const HuntingMap& map, const Orbit& window, int n) {
   }
   const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
   c.pp_rad = *hi - *lo;
+  c.pp_continuous_rad = ContinuousPeakToPeak(map, f.state, n);
   c.first_harmonic_rad = FirstHarmonic(y);
   c.impacts_per_period = impacts;
   c.saturates = orbit.saturated;
@@ -213,6 +221,8 @@ HuntingCycle UnlockedCycle(const HuntingMap& map, const Orbit& window) {
   c.locked = false;
   c.period_s = measured.period_s;
   c.pp_rad = measured.peak_to_peak;
+  c.pp_continuous_rad =
+      ContinuousPeakToPeak(map, window.states.front(), static_cast<long>(window.states.size()));
   c.first_harmonic_rad = measured.first_harmonic;
   if (measured.found)
     c.impacts_per_period = impacts * measured.period_s / (t.back() + map.period_s());
@@ -339,6 +349,7 @@ nlohmann::json ToJson(const HuntingPrediction& p) {
                                    {"period_s", c.period_s},
                                    {"period_control_steps", c.period_control_steps},
                                    {"pp_deg", RadToDeg(c.pp_rad)},
+                                   {"pp_continuous_deg", RadToDeg(c.pp_continuous_rad)},
                                    {"first_harmonic_deg", RadToDeg(c.first_harmonic_rad)},
                                    {"impacts_per_period", c.impacts_per_period},
                                    {"multipliers", mu},

@@ -22,6 +22,9 @@ struct HuntingCycle {
   int period_control_steps = 0;  // locked: n; not locked: 0
   double period_s = 0.0;         // locked: n T; not locked: mean time between upward mean crossings
   double pp_rad = 0.0;           // the load angle at the control instants (as sampled): max - min
+  /// The load angle over the continuous time between them (the closed form's turning points):
+  /// what a fine-step simulation shows, at least pp_rad.
+  double pp_continuous_rad = 0.0;
   double first_harmonic_rad = 0.0;                // amplitude of its component at 1 / period_s
   double impacts_per_period = 0.0;                // flank arrivals per period (both flanks)
   std::vector<std::complex<double>> multipliers;  // locked: largest modulus first
@@ -67,8 +70,8 @@ HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config,
                                        const HuntingSearch& search = {});
 
 /// {available, formulation, hunting_cycles: [{locked, period_s, period_control_steps, pp_deg,
-/// first_harmonic_deg, impacts_per_period, multipliers: [[re, im]...], stable, saturates}],
-/// kick_scan: [{kick_deg_s, ends}]}.
+/// pp_continuous_deg, first_harmonic_deg, impacts_per_period, multipliers: [[re, im]...], stable,
+/// saturates}], kick_scan: [{kick_deg_s, ends}]}.
 nlohmann::json ToJson(const HuntingPrediction& prediction);
 
 }  // namespace gearsim::sim

@@ -139,7 +139,8 @@ LoopState HuntingMap::Rest(int flank) const {
   return s;
 }
 
-LoopState HuntingMap::Step(const LoopState& state, PeriodEvents* events) const {
+LoopState HuntingMap::Step(const LoopState& state, PeriodEvents* events,
+                           OutputRange* between) const {
   PeriodEvents local;
   PeriodEvents& ev = events ? *events : local;
   ev = {};
@@ -168,7 +169,7 @@ LoopState HuntingMap::Step(const LoopState& state, PeriodEvents* events) const {
       flank = 0;
     }
   }
-  next.flank = Propagate(z, flank, period_, ev);
+  next.flank = Propagate(z, flank, period_, ev, between);
   next.plant = z.head(n);
   return next;
 }
@@ -193,8 +194,8 @@ void HuntingMap::AntiWindup(const LoopState& state, double y, double& u, LoopSta
   u = std::clamp(u, pid_low_V_, pid_high_V_);
 }
 
-int HuntingMap::Propagate(Eigen::VectorXd& z, int flank, double duration,
-                          PeriodEvents& events) const {
+int HuntingMap::Propagate(Eigen::VectorXd& z, int flank, double duration, PeriodEvents& events,
+                          OutputRange* between) const {
   const double level = half_play_ * (1.0 + kFlankTolerance);
   double t = 0.0;
   for (int guard = 0; duration - t > 1e-12 * duration; ++guard) {
@@ -218,6 +219,7 @@ int HuntingMap::Propagate(Eigen::VectorXd& z, int flank, double duration,
     } else {
       event = FirstCrossing(a, step, z, -flank * torque_, 0.0, h);
     }
+    if (between) TrackOutput(a, z, std::min(event, h), *between);
     if (event > h) {
       z = step * z;
       t += h;
@@ -228,6 +230,28 @@ int HuntingMap::Propagate(Eigen::VectorXd& z, int flank, double duration,
     flank = flank == 0 ? Arrive(z, reached, events) : 0;
   }
   return flank;
+}
+
+void HuntingMap::TrackOutput(const Eigen::MatrixXd& a, Eigen::VectorXd z, double h,
+                             OutputRange& range) const {
+  range.Include(z(2));
+  range.Include(((a * h).exp() * z)(2));
+  // Inside the segment theta_l turns where w_l = z(3) changes sign: each such time is a crossing
+  // of -sign(w_l) w_l above 0, found on the closed form (with the excursions FirstCrossing
+  // sees); the turns are far apart (a substep is an eighth of a period), a few at most.
+  Eigen::RowVectorXd speed = Eigen::RowVectorXd::Zero(z.size());
+  double t = 0.0;
+  for (int turn = 0; turn < 8 && t < h; ++turn) {
+    const double w = z(3);
+    if (w == 0.0) break;
+    speed(3) = w > 0.0 ? -1.0 : 1.0;
+    const double left = h - t;
+    const double at = FirstCrossing(a, (a * left).exp(), z, speed, 0.0, left);
+    if (at > left) break;
+    z = (a * at).exp() * z;
+    t += at;
+    range.Include(z(2));
+  }
 }
 
 double HuntingMap::FirstCrossing(const Eigen::MatrixXd& a, const Eigen::MatrixXd& step,

@@ -18,6 +18,8 @@
 // limits.
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -41,6 +43,19 @@ struct PeriodEvents {
   bool saturated = false;
 };
 
+/// The load angle's range over the continuous time of one or more periods, not only at the control
+/// instants: its values at every segment's ends and where the load's speed changes sign inside
+/// one (found on the closed form, as the events are).
+struct OutputRange {
+  double low = std::numeric_limits<double>::infinity();
+  double high = -std::numeric_limits<double>::infinity();
+  void Include(double y) {
+    low = std::min(low, y);
+    high = std::max(high, y);
+  }
+  double span() const { return high - low; }
+};
+
 /// A chatter sequence is summed when what remains of it, 2 e v / (a (1 - e)) for a bounce at
 /// speed v against a relative acceleration a towards the flank, is shorter than this.
 inline constexpr double kChatterTail_s = 1e-9;
@@ -62,7 +77,9 @@ class HuntingMap {
   /// torque), everything else at zero.
   LoopState Rest(int flank) const;
   /// One control period: sample y, run the controller, hold its command, propagate the plant.
-  LoopState Step(const LoopState& state, PeriodEvents* events = nullptr) const;
+  /// With `between`, the load angle's continuous range over the period is added to it.
+  LoopState Step(const LoopState& state, PeriodEvents* events = nullptr,
+                 OutputRange* between = nullptr) const;
 
   static double Output(const LoopState& s) { return s.plant(2); }  // theta_l, rad
   static double Gap(const LoopState& s) { return s.plant(0) - s.plant(2); }
@@ -73,7 +90,10 @@ class HuntingMap {
 
  private:
   // Propagates z = [plant; u] over `duration` in mode `flank`, with events; returns the flank.
-  int Propagate(Eigen::VectorXd& z, int flank, double duration, PeriodEvents& events) const;
+  int Propagate(Eigen::VectorXd& z, int flank, double duration, PeriodEvents& events,
+                OutputRange* between) const;
+  // Adds theta_l's range over [0, h] of z(t) = exp(a t) z to `range`.
+  void TrackOutput(const Eigen::MatrixXd& a, Eigen::VectorXd z, double h, OutputRange& range) const;
   // The first time in (0, h] at which w z(t) > level, or h + 1 when there is none.
   double FirstCrossing(const Eigen::MatrixXd& a, const Eigen::MatrixXd& step,
                        const Eigen::VectorXd& z, const Eigen::RowVectorXd& w, double level,

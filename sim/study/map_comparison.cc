@@ -83,6 +83,9 @@ std::string MapCsvColumns(const StudyRow& row) {
 std::string MapSection(const std::string& name, const std::vector<const StudyRow*>& rows) {
   std::string md = fmt::format(
       "### {}: the exact map against the simulation\n\n"
+      "Both peak to peaks are the load angle at the control instants, as the loop samples it and "
+      "the run records it (the continuous one, between the instants, is `analyze --json`'s "
+      "`pp_continuous_deg`).\n\n"
       "| play (deg) | simulated cycle (period, peak to peak) | map: the same kick ends | map "
       "(period, peak to peak) | period error | peak-to-peak error | multipliers (largest "
       "modulus) |\n|---|---|---|---|---|---|---|\n",

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -13,6 +14,7 @@
 #include "sim/analysis/limit_cycle.h"
 #include "sim/core/units.h"
 #include "sim/run/run_scenario.h"
+#include "sim/run/simulator.h"
 #include "tests/support/scenes.h"
 
 namespace gearsim::sim {
@@ -36,7 +38,7 @@ HuntingCycle OnlyCycleOfKick(const ScenarioConfig& config, double kick_deg_s) {
   return p.cycles.empty() ? HuntingCycle{} : p.cycles.front();
 }
 
-// Item 2 of issue 14: the lab PID (forward-Euler D term and integrator, as Simulink runs it) with
+// The lab PID (forward-Euler D term and integrator, as Simulink runs it) with
 // 0.5, 1 and 2 deg of dead-zone play, plastic and e = 0.5, kicked at rest, simulated in Bullet at
 // dt = 1e-5 s. A locked predicted cycle has the simulated period in control periods; an unlocked
 // one agrees within 0.5 %; the peak to peak (of the sampled load angle) within 1 %. Measured: the
@@ -81,6 +83,37 @@ TEST_P(HuntingAgreement, TheExactMapPredictsTheBulletCycle) {
 INSTANTIATE_TEST_SUITE_P(LabPid, HuntingAgreement,
                          ::testing::Combine(::testing::Values(0.5, 1.0, 2.0),
                                             ::testing::Values(0.0, 0.5)));
+
+// Between the control instants the load moves on: its continuous peak to peak (the map's
+// closed form, turning points found as events are) is what a simulation sampled at every physics
+// step shows. The lab PID with 1 deg of plastic play, kicked as above, in Bullet at dt = 1e-6 s
+// with the load angle read after every step of the last 0.5 s: within 0.1 %. Measured: the map
+// 0.8247713 deg continuous against 0.8091251 deg at the instants (+1.93 %).
+TEST(HuntingMapTest, TheContinuousPeakToPeakIsTheFineStepRuns) {
+  constexpr double kKick_deg_s = 30.0, kKick_s = 1.2, kEnd_s = 2.5, kWindow_s = 0.5;
+  const ScenarioConfig config = LoadScene(
+      "servo_pid_backlash.yaml",
+      {Mesh(1.0, 0.0), "simulation.physics_step_s=1e-6",
+       fmt::format("simulation.duration_s={}", kEnd_s), "reference.amplitude_deg=10",
+       fmt::format("plant.load_kick={{time_s: {}, speed_deg_s: {}}}", kKick_s, kKick_deg_s)});
+  Simulator simulator(config);
+  double low = INFINITY, high = -INFINITY;
+  simulator.SetFrameHook(config.time.physics_step_s, [&](double t) {
+    if (t < kEnd_s - kWindow_s) return;
+    double x[2];
+    simulator.plant().TrueState(x);
+    low = std::min(low, x[0]);
+    high = std::max(high, x[0]);
+  });
+  simulator.Run();
+  const HuntingCycle predicted = OnlyCycleOfKick(config, kKick_deg_s);
+  ASSERT_TRUE(predicted.locked);
+  const double simulated = RadToDeg(high - low);
+  std::printf("continuous pp: map %.7f deg (at the instants %.7f), Bullet at 1e-6 s %.7f deg\n",
+              RadToDeg(predicted.pp_continuous_rad), RadToDeg(predicted.pp_rad), simulated);
+  EXPECT_NEAR(RadToDeg(predicted.pp_continuous_rad) / simulated, 1.0, 1e-3);
+  EXPECT_GT(predicted.pp_continuous_rad, predicted.pp_rad * 1.005);  // the instants miss the peaks
+}
 
 // With a play of b -> 0 the map is the rigid loop: the sampled-data linear model of
 // docs/model.md (ZOH of A = [[0, 1], [0, a]] in closed form) under the PID written out in
