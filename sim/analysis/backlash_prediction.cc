@@ -76,7 +76,9 @@ BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
     const Complex closed = 1.0 - g(0, 0) * d;
     return std::pair{g(1, 1) + g(1, 0) * d * g(0, 1) / closed, g(0, 1) / closed};
   };
-  const bool rigid = train.motor_load.law == models::ContactLaw::kDeadZone;
+  // The teeth law is rigid too: exact involutes in contact are a dead zone of their computed
+  // play (docs/model.md 4a), so the DF is the rigid contact's, not a spring of stiffness 0.
+  const bool rigid = train.motor_load.law != models::ContactLaw::kElastic;
   // The rigid law as a spring far stiffer than anything the loop reaches below Nyquist.
   const double stiffness = rigid ? 1e10 : train.motor_load.stiffness_Nm_per_rad;
   const double half = 0.5 * play;

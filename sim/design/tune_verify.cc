@@ -158,16 +158,33 @@ std::string VerificationReport(const ScenarioConfig& base, const Verification& v
                      mb.iae);
     if (p.scene_cycle && p.tuned_cycle) {
       auto cycle = [](const LimitCycle& c) {
-        return c.found ? fmt::format("{:.3g} deg, {:.3g} s", 0.5 * c.peak_to_peak, c.period_s)
+        return c.found ? fmt::format("{:.3g} deg, {:.3g} s", c.peak_to_peak, c.period_s)
                        : c.verdict;
       };
-      t += fmt::format("  {:<26} {:>12} {:>12}   (half peak-to-peak, period; late window)\n",
-                       "hunting", cycle(*p.scene_cycle), cycle(*p.tuned_cycle));
+      t += fmt::format("  {:<26} {:>12} {:>12}   (peak to peak, period; late window)\n", "hunting",
+                       cycle(*p.scene_cycle), cycle(*p.tuned_cycle));
     }
   }
   for (const std::string& n : v.not_verified) t += fmt::format("not verified  {}\n", n);
-  t += fmt::format("verdict: the tuned controller {} every spec in the Bullet runs\n",
-                   v.tuned_passed ? "meets" : "does NOT meet");
+  t += fmt::format(
+      "verdict: the tuned controller {} every spec in the Bullet runs of the scene as it is\n",
+      v.tuned_passed ? "meets" : "does NOT meet");
+  // The play run is a comparison, not a spec of the scene: said apart from the verdict, so that
+  // a tuned loop that hunts with play is not read as passing there.
+  for (const VerifyPair& p : v.pairs) {
+    if (!p.scene_cycle || !p.tuned_cycle) continue;
+    auto outcome = [](const RunResult& run, const LimitCycle& c) {
+      const std::optional<double>& ts = run.metrics.settling_time_s;
+      std::string s = ts ? fmt::format("settles at {:.4g} s", *ts) : std::string("never settles");
+      if (c.found) {
+        s += fmt::format(", hunting {:.3g} deg peak to peak every {:.3g} s", c.peak_to_peak,
+                         c.period_s);
+      }
+      return s;
+    };
+    t += fmt::format("{} (a comparison, not a spec): the scene's controller {}; the tuned one {}\n",
+                     p.variant, outcome(p.scene, *p.scene_cycle), outcome(p.tuned, *p.tuned_cycle));
+  }
   return t;
 }
 

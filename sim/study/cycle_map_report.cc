@@ -59,6 +59,15 @@ std::string MapSummary(const StudyOptions& o, const CycleMap& map) {
 
 }  // namespace
 
+// The answer to the digits the bisection supports: rounded down (it is an "up to") to the
+// bracket's first significant decimal.
+std::string Supported(double value, double bracket) {
+  if (!(bracket > 0.0)) return fmt::format("{:.6g}", value);
+  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(bracket))));
+  const double scale = std::pow(10.0, decimals);
+  return fmt::format("{:.{}f}", std::floor(value * scale) / scale, decimals);
+}
+
 std::string ToleranceText(const StudyOptions& o, const ToleranceAnswer& a) {
   const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
   const std::string quantity = swept.label.substr(0, swept.label.find(" ("));
@@ -68,45 +77,45 @@ std::string ToleranceText(const StudyOptions& o, const ToleranceAnswer& a) {
         a.controller, a.bound_deg);
   }
   std::string text = fmt::format(
-      "{}: {} up to {:.6g} {}{} keeps the predicted cycle below {} deg peak to peak ({:.6g} deg "
+      "{}: {} up to {} {}{} keeps the predicted cycle below {} deg peak to peak ({:.6g} deg "
       "there",
-      a.controller, quantity, *a.largest_value, swept.unit,
+      a.controller, quantity, Supported(*a.largest_value, a.bracket), swept.unit,
       swept.column == "play_deg" ? std::string() : fmt::format(" (play {:.4f} deg)", a.play_deg),
       a.bound_deg, a.predicted_pp_deg);
   text += a.above_all
               ? fmt::format(
                     "; no swept value reaches it, so the answer is at least the "
                     "range's end)")
-              : fmt::format("; {:.6g} deg at {:.6g} {}, {} bisections)", a.first_over_pp_deg,
-                            a.first_over_value, swept.unit, a.bisections);
+              : fmt::format("; {:.6g} deg at {:.6g} {}; {} bisections to a bracket of {:.2g} {})",
+                            a.first_over_pp_deg, a.first_over_value, swept.unit, a.bisections,
+                            a.bracket, swept.unit);
   if (a.confirm_status != "ok") return text + "; the confirming run failed: " + a.confirm_status;
-  std::string run =
+  const std::string run =
       a.confirmed_pp_deg > 0.0
           ? fmt::format(
-                "{:.6g} deg peak to peak ({:+.2f} % from the prediction, {} "
-                "the bound)",
-                a.confirmed_pp_deg,
+                "{:.6g} deg peak to peak, {:+.2f} % from the prediction", a.confirmed_pp_deg,
                 a.predicted_pp_deg > 0.0 ? 100.0 * (a.confirmed_pp_deg / a.predicted_pp_deg - 1.0)
-                                         : 0.0,
-                a.confirmed_below ? "below" : "above")
+                                         : 0.0)
           : std::string("at rest");
-  return text + fmt::format("; the Bullet run there, kicked {:.4g} deg/s: {}: {}",
-                            a.confirm_kick_deg_s, run,
-                            a.confirmed ? "confirmed"
-                                        : fmt::format("**not confirmed** (more than {:.0f} % off)",
-                                                      100.0 * kToleranceAgreement));
+  return text + fmt::format(
+                    "; the Bullet run there, kicked {:.4g} deg/s: {}: prediction {} (within "
+                    "{:.0f} %), run {} the bound",
+                    a.confirm_kick_deg_s, run,
+                    a.prediction_confirmed ? "confirmed" : "**not confirmed**",
+                    100.0 * kToleranceAgreement, a.run_below_bound ? "below" : "**above**");
 }
 
 std::string ToleranceCsv(const StudyOptions& o, const std::vector<ToleranceAnswer>& answers) {
   const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
   std::string csv = fmt::format(
-      "controller,max_cycle_pp_deg,largest_{0},{1}predicted_pp_deg,above_all_swept,"
+      "controller,max_cycle_pp_deg,largest_{0},bracket_{0},{1}predicted_pp_deg,above_all_swept,"
       "first_over_{0},first_over_pp_deg,bisections,confirm_kick_deg_s,confirm_status,"
-      "confirmed_pp_deg,confirmed_below,confirmed\n",
+      "confirmed_pp_deg,prediction_confirmed,run_below_bound\n",
       swept.column, swept.column == "play_deg" ? "" : "play_deg,");
   for (const ToleranceAnswer& a : answers) {
-    csv += fmt::format("{},{},{},", a.controller, a.bound_deg,
-                       a.largest_value ? fmt::format("{:.9g}", *a.largest_value) : "");
+    csv += fmt::format("{},{},{},{},", a.controller, a.bound_deg,
+                       a.largest_value ? fmt::format("{:.9g}", *a.largest_value) : "",
+                       a.above_all || !a.largest_value ? "" : fmt::format("{:.3g}", a.bracket));
     if (swept.column != "play_deg") csv += fmt::format("{:.9g},", a.play_deg);
     std::string status = a.confirm_status;
     std::replace(status.begin(), status.end(), ',', ';');
@@ -116,7 +125,8 @@ std::string ToleranceCsv(const StudyOptions& o, const std::vector<ToleranceAnswe
                        a.above_all ? std::string() : fmt::format("{:.9g}", a.first_over_value),
                        a.above_all ? std::string() : fmt::format("{:.6g}", a.first_over_pp_deg),
                        a.bisections, a.confirm_kick_deg_s, status, a.confirmed_pp_deg,
-                       a.confirmed_below ? "true" : "false", a.confirmed ? "true" : "false");
+                       a.prediction_confirmed ? "true" : "false",
+                       a.run_below_bound ? "true" : "false");
   }
   return csv;
 }

@@ -171,6 +171,7 @@ ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRo
       }
     }
     a.first_over_value = hi;
+    a.bracket = hi - lo;
   }
   if (a.bisections == 0 || at_lo.kick_rad_s == 0.0) at_lo = ProbeAt(o, below, lo);
   a.largest_value = lo;
@@ -187,10 +188,11 @@ ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRo
     const StudyMeasurement m = MeasureStudyRun(config, RunScenario(config), o.window_s, o.mesh);
     a.confirm_status = "ok";
     a.confirmed_pp_deg = m.cycle.found ? m.cycle.peak_to_peak : 0.0;
-    a.confirmed_below = a.confirmed_pp_deg < a.bound_deg;
-    a.confirmed = a.predicted_pp_deg > 0.0 ? std::abs(a.confirmed_pp_deg - a.predicted_pp_deg) <=
-                                                 kToleranceAgreement * a.predicted_pp_deg
-                                           : a.confirmed_pp_deg == 0.0;
+    a.run_below_bound = a.confirmed_pp_deg < a.bound_deg;
+    a.prediction_confirmed = a.predicted_pp_deg > 0.0
+                                 ? std::abs(a.confirmed_pp_deg - a.predicted_pp_deg) <=
+                                       kToleranceAgreement * a.predicted_pp_deg
+                                 : a.confirmed_pp_deg == 0.0;
   } catch (const std::exception& e) {
     a.confirm_status = std::string("error: ") + e.what();
   }

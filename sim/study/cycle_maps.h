@@ -59,16 +59,18 @@ struct ToleranceAnswer {
   double first_over_value = 0.0;   // the bracket's upper end (not above_all)
   double first_over_pp_deg = 0.0;  // the map's cycle there
   int bisections = 0;
+  double bracket = 0.0;  // first_over_value - largest_value after the bisection (not above_all)
   /// The Bullet run at largest_value with a kick the map's largest cycle comes from (of those, the
   /// nearest in size to the study's kick).
   double confirm_kick_deg_s = 0.0;
-  std::string confirm_status;    // the run's status (ok, error: ...)
-  double confirmed_pp_deg = 0;   // its late-window cycle's peak to peak (0: at rest)
-  bool confirmed_below = false;  // the run's cycle is below the bound too
-  /// The run agrees with the prediction: both at rest, or peak to peak within
-  /// kToleranceAgreement (the finite physics step moves Bullet's cycle by a fraction of a percent,
-  /// so a run at the bisected answer may land on either side of the bound).
-  bool confirmed = false;
+  std::string confirm_status;   // the run's status (ok, error: ...)
+  double confirmed_pp_deg = 0;  // its late-window cycle's peak to peak (0: at rest)
+  /// Two separate verdicts. The prediction is confirmed when the run agrees with it: both at
+  /// rest, or peak to peak within kToleranceAgreement. The run's own cycle may still land on
+  /// either side of the bound (the finite physics step moves Bullet's cycle by a fraction of a
+  /// percent, and the answer is where the prediction meets the bound).
+  bool prediction_confirmed = false;
+  bool run_below_bound = false;
 };
 
 /// How near the confirming run's peak to peak must be to the prediction's (relative).

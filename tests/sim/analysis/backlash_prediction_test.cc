@@ -87,6 +87,28 @@ TEST(BacklashPredictionTest, RigidHuntingScalesWithThePlay) {
   EXPECT_NEAR(large.prediction.cycles[0].gap_amplitude_rad * kDeg, 0.5, 1e-5);
 }
 
+// Rigid involute teeth in contact are a dead zone of their computed play: the teeth law's
+// describing function is the rigid contact's (k -> oo), the same cycle as the dead zone on that
+// play, not "no cycle" from a spring of stiffness 0.
+TEST(BacklashPredictionTest, TheTeethLawIsTheRigidContact) {
+  const ScenarioConfig teeth = LoadScenario(Scene("servo_pid_teeth.yaml"));
+  const double play_rad = teeth.servo.train.motor_load.backlash_rad;
+  ASSERT_GT(play_rad, 0.0);
+  const ScenarioConfig dead_zone =
+      LoadScenario(Scene("servo_pid_backlash.yaml"),
+                   {fmt::format("plant.meshes.motor_load={{backlash_rad: {}, law: dead_zone}}", play_rad)});
+  const BacklashPrediction t = PredictBacklashCycle(teeth), d = PredictBacklashCycle(dead_zone);
+  ASSERT_TRUE(t.available && d.available) << t.note << d.note;
+  EXPECT_NE(t.note.find("rigid contact"), std::string::npos) << t.note;
+  ASSERT_EQ(t.cycles.size(), d.cycles.size());
+  ASSERT_FALSE(t.cycles.empty());
+  for (std::size_t i = 0; i < t.cycles.size(); ++i) {
+    EXPECT_NEAR(t.cycles[i].frequency_Hz / d.cycles[i].frequency_Hz, 1.0, 0.01);
+    EXPECT_NEAR(t.cycles[i].output_amplitude_rad / d.cycles[i].output_amplitude_rad, 1.0, 0.01);
+    EXPECT_EQ(t.cycles[i].stable, d.cycles[i].stable);
+  }
+}
+
 TEST(BacklashPredictionTest, NoPlayNoCycleAndOnlyTheServo) {
   const BacklashPrediction none = PredictBacklashCycle(LoadScenario(Scene("servo_pid.yaml")));
   EXPECT_TRUE(none.available);

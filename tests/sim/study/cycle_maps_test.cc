@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "sim/core/units.h"
+#include "sim/study/cycle_map_report.h"
 #include "sim/study/study.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
@@ -85,7 +86,20 @@ TEST(CycleMapsTest, TheToleranceIsWhereTheHomogeneousCycleMeetsTheBound) {
   EXPECT_GE(a.first_over_pp_deg, kBound_deg);
   EXPECT_NEAR(a.predicted_pp_deg, slope * *a.largest_value, 1e-6 * kBound_deg);
   EXPECT_EQ(a.confirm_status, "ok");
-  EXPECT_TRUE(a.confirmed) << a.confirmed_pp_deg;
+  EXPECT_TRUE(a.prediction_confirmed) << a.confirmed_pp_deg;
+  EXPECT_EQ(a.run_below_bound, a.confirmed_pp_deg < kBound_deg);
+  // The text says the two verdicts apart, each as the booleans have it, and the answer to the
+  // bracket's digits (1/2048 deg: four decimals, rounded down).
+  const std::string text = ToleranceText(o, a);
+  EXPECT_NE(text.find("prediction confirmed (within 1 %)"), std::string::npos) << text;
+  EXPECT_NE(text.find(a.run_below_bound ? "run below the bound" : "run **above** the bound"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(fmt::format("up to {:.4f} deg", std::floor(*a.largest_value * 1e4) / 1e4)),
+            std::string::npos)
+      << text;
+  const std::string csv = ToleranceCsv(o, answers);
+  EXPECT_NE(csv.find(",prediction_confirmed,run_below_bound\n"), std::string::npos) << csv;
 }
 
 // The command end to end: the maps' plots and report section, tolerance.csv; bad ranges refused.
