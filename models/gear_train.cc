@@ -185,6 +185,31 @@ double ReflectedFrictionAtLoad(const GearTrainParams& p) {
   return p.rotor_friction_Nm_s_per_rad * n * n + p.load_friction_Nm_s_per_rad;
 }
 
+double GearTrainParams::ReducedInertia(Mesh which) const {
+  const auto j = ResolveInertias(*this);
+  const auto ratio = RatiosToLoad(*this);
+  const int m = Index(which);
+  const int a = Index(kMeshEnds[m].driver);
+  const int b = Index(kMeshEnds[m].driven);
+  auto reflected = [&](int body) { return j[body] * std::pow(ratio[body] / ratio[b], 2); };
+  double j_driver = 0.0, j_driven = 0.0;
+  for (int i = a; i >= 0; --i) {
+    j_driver += reflected(i);
+    if (i == 0 || mesh(static_cast<Mesh>(i - 1)).backlash_rad > 0.0) break;
+  }
+  for (int i = b; i < kBodies; ++i) {
+    j_driven += reflected(i);
+    if (i == kBodies - 1 || mesh(static_cast<Mesh>(i)).backlash_rad > 0.0) break;
+  }
+  return j_driver * j_driven / (j_driver + j_driven);
+}
+
+double GearTrainParams::ElasticWnDt(Mesh which, double physics_step_s) const {
+  const MeshSpec& s = mesh(which);
+  if (s.law != ContactLaw::kElastic || s.backlash_rad == 0.0) return 0.0;
+  return std::sqrt(s.stiffness_Nm_per_rad / ReducedInertia(which)) * physics_step_s;
+}
+
 void GearTrainParams::Validate(double physics_step_s) const {
   if (!(rotor_inertia_kg_m2 > 0.0)) {
     throw std::invalid_argument(
@@ -228,22 +253,8 @@ void GearTrainParams::Validate(double physics_step_s) const {
       throw std::invalid_argument(fmt::format("{}.damping_Nm_s_per_rad: must be >= 0, got {}", name,
                                               s.damping_Nm_s_per_rad));
     }
-    // Reduced inertia of the two sides of the mesh, in driven-wheel coordinates; each side is
-    // every body joined to it through zero-play (rigid) meshes.
-    const int a = Index(kMeshEnds[m].driver);
-    const int b = Index(kMeshEnds[m].driven);
-    auto reflected = [&](int body) { return j[body] * std::pow(ratio[body] / ratio[b], 2); };
-    double j_driver = 0.0, j_driven = 0.0;
-    for (int i = a; i >= 0; --i) {
-      j_driver += reflected(i);
-      if (i == 0 || mesh(static_cast<Mesh>(i - 1)).backlash_rad > 0.0) break;
-    }
-    for (int i = b; i < kBodies; ++i) {
-      j_driven += reflected(i);
-      if (i == kBodies - 1 || mesh(static_cast<Mesh>(i)).backlash_rad > 0.0) break;
-    }
-    const double j_reduced = j_driver * j_driven / (j_driver + j_driven);
-    const double wn_dt = std::sqrt(s.stiffness_Nm_per_rad / j_reduced) * physics_step_s;
+    const double j_reduced = ReducedInertia(static_cast<Mesh>(m));
+    const double wn_dt = ElasticWnDt(static_cast<Mesh>(m), physics_step_s);
     const double damping_dt = s.damping_Nm_s_per_rad / j_reduced * physics_step_s;
     if (wn_dt > kMaxElasticStepProduct || damping_dt > kMaxElasticStepProduct) {
       const double k_max = j_reduced * std::pow(kMaxElasticStepProduct / physics_step_s, 2);

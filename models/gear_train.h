@@ -97,9 +97,22 @@ struct GearTrainParams {
   /// is a ratio: one link of inertia J_mg + N^2 J_m).
   bool has_tooth_contact() const;
 
+  /// The reduced inertia of a mesh's two sides, in driven-wheel coordinates; each side is every
+  /// body joined to it through zero-play (rigid) meshes.
+  double ReducedInertia(Mesh mesh) const;
+  /// An elastic mesh with play: its contact's w_n dt = sqrt(k / J_reduced) dt (0 for the other
+  /// laws). Stable up to 1 (Validate refuses more); a hunting period within about 0.1 % of the
+  /// continuous law needs <= kAccurateElasticWnDt (docs/model.md section 4).
+  double ElasticWnDt(Mesh mesh, double physics_step_s) const;
+
   /// Throws std::invalid_argument naming the field, e.g. when the wheels outweigh J_l.
   void Validate(double physics_step_s) const;
 };
+
+/// The w_n dt up to which the elastic law's hunting period stays within about 0.1 % of its
+/// dt -> 0 limit (measured: BacklashPredictionTest.ElasticAccuracy); above it a run is
+/// warned, and from 1 refused.
+inline constexpr double kAccurateElasticWnDt = 0.07;
 
 /// Bullet clamps every joint speed to this (its default, 100 rad/s, would silently cap the rotor,
 /// which reaches 5 V / k_phi = 650 rad/s). Reaching it is reported as a failed run.

@@ -100,6 +100,7 @@ int RunCommand(const std::string& scene, const std::string& out_dir,
   return gearsim::cli::RunGuarded(
       [&] {
         const sim::ScenarioConfig config = sim::LoadScenario(scene, overrides);
+        for (const std::string& w : config.warnings) std::cerr << "warning: " << w << "\n";
         const bool draw = !pictures.video.empty() || !pictures.frames.empty();
         sim::ExportStats stats;
         const sim::RunResult result =

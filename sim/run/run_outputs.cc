@@ -38,7 +38,8 @@ nlohmann::json ToJson(const YAML::Node& node) {
 }
 
 // Every recorded signal is finite, but a sum over a long run can still exceed a double: such a
-// metric says "overflow", where JSON would turn it into null, the "never" (not reached) of Optional.
+// metric says "overflow", where JSON would turn it into null, the "never" (not reached) of
+// Optional.
 nlohmann::json Value(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json("overflow");
 }
@@ -159,6 +160,16 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
       u.si, m.ise, u.si, m.saturation_time_s, m.peak_current_A);
   for (const auto& e : result.events)
     out += fmt::format("event      {} at t = {:.5f} s\n", e.what, e.time_s);
+  if (config.plant == PlantKind::kServo) {
+    for (models::Mesh mesh : {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor}) {
+      const double wn_dt = config.servo.train.ElasticWnDt(mesh, config.time.physics_step_s);
+      if (wn_dt == 0.0) continue;
+      out += fmt::format(
+          "elastic    {}: w_n dt = {:.3g} (accurate to about 0.1 % of a hunting period up to {}, "
+          "stable below 1)\n",
+          models::kMeshNames[static_cast<int>(mesh)], wn_dt, models::kAccurateElasticWnDt);
+    }
+  }
   for (const ToothMeshReport& t : result.tooth_meshes) {
     const MeshGeometry& g = t.geometry;
     out += fmt::format(

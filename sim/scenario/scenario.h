@@ -130,6 +130,9 @@ struct MetricsConfig {
 struct ScenarioConfig {
   std::string name;
   std::string source_file;
+  /// What the scene may run but not accurately, each "file:line:col: key: why" (an elastic mesh
+  /// too stiff for its physics step to resolve); `run` prints them on stderr.
+  std::vector<std::string> warnings;
   // The scene's tree after extends and --set, as the loader read it (shared by copies of the
   // configuration: YAML::Clone it to change it). Kept as a tree: writing it out as text took a
   // tenth of a short run's start-up, and only `design` reads it.

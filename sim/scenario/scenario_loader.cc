@@ -230,6 +230,7 @@ std::string LoopKey(const std::string& base, PlantKind plant) {
 struct ServoReading {
   models::ServoParams nominal;
   double a_scale = 1.0;
+  std::vector<std::string> warnings;
 };
 
 // Model error a = s a_nom (a = A[1][1] = -(b_eq + (N k)^2 / R) / J_eq) with B unchanged: extra
@@ -314,6 +315,18 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
   amplifier.Finish();
 
   ValidateAt(plant, [&] { train.Validate(physics_step_s); });
+  for (auto [mesh, map] : {std::pair{models::Mesh::kMotorLoad, &motor_load},
+                           std::pair{models::Mesh::kLoadSensor, &load_sensor}}) {
+    const double wn_dt = train.ElasticWnDt(mesh, physics_step_s);
+    if (wn_dt <= models::kAccurateElasticWnDt) continue;
+    const std::string key = "stiffness_Nm_per_rad";
+    reading.warnings.push_back(fmt::format(
+        "{}: {}: w_n dt = {:.3g} at physics_step_s = {:g} is stable (below 1) but not accurate: "
+        "a hunting period within about 0.1 % needs w_n dt <= {} (physics_step_s <= {:.2g} s, or "
+        "a softer contact; docs/model.md section 4)",
+        map->LocationOf(key), map->PathOf(key), wn_dt, physics_step_s, models::kAccurateElasticWnDt,
+        physics_step_s * models::kAccurateElasticWnDt / wn_dt));
+  }
   YamlMap kick = plant.Map("load_kick");
   servo.load_kick.time_s = kick.Number("time_s", 0.0, FromBelow(0.0, duration_s));
   // deg/s, or rad/s (the recorded scenario's key: a record must load back bit for bit).
@@ -793,6 +806,7 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   controllers::StateSpace design_model;
   if (config.plant == PlantKind::kServo) {
     const ServoReading servo = ReadServo(plant, config.time);
+    config.warnings = servo.warnings;
     design_model = ServoLoopModel(servo.nominal);
     config.servo_nominal = servo.nominal;
     config.servo = WithModelError(servo.nominal, servo.a_scale);

@@ -8,6 +8,7 @@
 
 #include "sim/analysis/limit_cycle.h"
 #include "sim/run/run_outputs.h"
+#include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::sim {
@@ -66,6 +67,39 @@ TEST(BacklashPredictionTest, SoftElasticContactCycleMatchesTheSimulation) {
   }
 }
 
+// The elastic law's accuracy against its own dt -> 0 limit (docs/model.md section 4): the lab
+// PID with 1 deg of play and a contact of 1000 N m/rad (damping 0.002), kicked, its hunting
+// period at the physics steps that give w_n dt = 0.65 (the default 1e-4 s), 0.065 and 0.0065.
+// At 0.065 the period is within 0.1 % of the finest; at 0.65, the accepted but inaccurate end,
+// it is more than 2 % off, and the scene gets a warning. Measured: 0.0056000, 0.0054103 and
+// 0.0054093 s (+3.5 %, +0.018 %), peak to peak 0.8405, 0.8424 and 0.8433 deg.
+TEST(BacklashPredictionTest, ElasticAccuracy) {
+  const std::vector<std::string> elastic = {
+      "plant.meshes.motor_load={backlash_deg: 1, law: elastic, stiffness_Nm_per_rad: 1000, "
+      "damping_Nm_s_per_rad: 0.002}",
+      "disturbance.volts=0", "reference.amplitude_deg=10", "simulation.duration_s=2.5",
+      "plant.load_kick={time_s: 1.2, speed_deg_s: 30}"};
+  std::vector<double> wn_dt, period;
+  for (const char* dt : {"1e-4", "1e-5", "1e-6"}) {
+    std::vector<std::string> sets = elastic;
+    sets.push_back(std::string("simulation.physics_step_s=") + dt);
+    const ScenarioConfig config = LoadScenario(Scene("servo_pid.yaml"), sets);
+    wn_dt.push_back(
+        config.servo.train.ElasticWnDt(models::Mesh::kMotorLoad, config.time.physics_step_s));
+    const RunResult r = RunScenario(config);
+    const LimitCycle c =
+        DetectLimitCycle(r.recorder.times(), r.recorder.Column("y_deg"), 1.7, 1e-4);
+    ASSERT_TRUE(c.found) << dt << ": " << c.verdict;
+    period.push_back(c.period_s);
+    std::printf("elastic k = 1000: dt %s, w_n dt %.4g, period %.7f s, pp %.6f deg\n", dt,
+                wn_dt.back(), c.period_s, c.peak_to_peak);
+  }
+  EXPECT_NEAR(wn_dt[0], 0.65, 0.01);
+  EXPECT_LE(wn_dt[1], models::kAccurateElasticWnDt);  // the bound the warnings use
+  EXPECT_NEAR(period[1] / period[2], 1.0, 1e-3);
+  EXPECT_GT(std::abs(period[0] / period[2] - 1.0), 0.02);
+}
+
 // The loop is piecewise linear in the play (no saturation on the cycle): scaling the play and
 // the kick by 2 scales the hunting cycle by 2 and keeps its period, in the simulation and in the
 // prediction alike.
@@ -94,9 +128,9 @@ TEST(BacklashPredictionTest, TheTeethLawIsTheRigidContact) {
   const ScenarioConfig teeth = LoadScenario(Scene("servo_pid_teeth.yaml"));
   const double play_rad = teeth.servo.train.motor_load.backlash_rad;
   ASSERT_GT(play_rad, 0.0);
-  const ScenarioConfig dead_zone =
-      LoadScenario(Scene("servo_pid_backlash.yaml"),
-                   {fmt::format("plant.meshes.motor_load={{backlash_rad: {}, law: dead_zone}}", play_rad)});
+  const ScenarioConfig dead_zone = LoadScenario(
+      Scene("servo_pid_backlash.yaml"),
+      {fmt::format("plant.meshes.motor_load={{backlash_rad: {}, law: dead_zone}}", play_rad)});
   const BacklashPrediction t = PredictBacklashCycle(teeth), d = PredictBacklashCycle(dead_zone);
   ASSERT_TRUE(t.available && d.available) << t.note << d.note;
   EXPECT_NE(t.note.find("rigid contact"), std::string::npos) << t.note;

@@ -158,6 +158,28 @@ TEST(CliTest, DesignPidThatMissesItsSpecsSaysWhatToTry) {
   EXPECT_NE(r.output.find("gearsim design tune SCENE"), std::string::npos) << r.output;
 }
 
+// An elastic contact stable at the physics step but too stiff for it to be accurate runs, with a
+// warning naming the key, w_n dt and the step that would resolve it; the summary gives w_n dt.
+TEST(CliTest, AnInaccurateElasticContactRunsWithAWarning) {
+  const gearsim::testing::ScratchDir scratch;
+  const std::string set =
+      "plant.meshes.motor_load={backlash_deg: 1, law: elastic, stiffness_Nm_per_rad: 1000}";
+  const Result r = RunCli("run scenes/servo_pid.yaml --set simulation.duration_s=1.5 --set '" +
+                          set + "' --out " + (scratch / "run").string());
+  EXPECT_LE(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("warning: --set " + set +
+                          ": plant.meshes.motor_load.stiffness_Nm_per_rad: w_n dt = 0.654 at "
+                          "physics_step_s = 0.0001 is stable (below 1) but not accurate"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("elastic    motor_load: w_n dt = 0.654 "), std::string::npos);
+  const Result fine = RunCli(
+      "run scenes/servo_pid.yaml --set simulation.duration_s=1.5 --set "
+      "simulation.physics_step_s=1e-5 --set '" +
+      set + "' --out " + (scratch / "fine").string());
+  EXPECT_EQ(fine.output.find("warning:"), std::string::npos) << fine.output;
+}
+
 TEST(CliTest, DesignRejectsABadOptionAndWritesNothing) {
   const gearsim::testing::ScratchDir scratch;
   const fs::path dir = scratch / "design_bad";
