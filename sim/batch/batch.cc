@@ -17,6 +17,7 @@
 #include "sim/core/exit_codes.h"
 #include "sim/core/files.h"
 #include "sim/core/hash.h"
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/core/version.h"
 #include "sim/run/run_outputs.h"
@@ -143,11 +144,7 @@ BatchCounts WriteSummary(const fs::path& out, const nlohmann::json& manifest) {
     counts.error += status == "error";
     std::string row = std::to_string(p["index"].get<std::size_t>());
     for (const auto& kv : p["values"]) row += fmt::format(",{}", kv[1].get<double>());
-    std::string reason = r.value("reason", "");
-    for (char& c : reason) {
-      if (c == ',' || c == '\n' || c == '"') c = ';';
-    }
-    row += fmt::format(",{},{}", status, reason);
+    row += fmt::format(",{},{}", status, CsvField(r.value("reason", "")));
     for (const char* m : kMetrics) {
       row += fmt::format(
           ",{}", r.contains("metrics") && r["metrics"].contains(m) ? Text(r["metrics"][m]) : "");

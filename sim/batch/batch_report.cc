@@ -32,8 +32,8 @@ Summary ReadSummary(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   Summary s;
   std::string line;
-  if (std::getline(in, line)) s.header = SplitFields(line, ',');
-  while (std::getline(in, line)) s.rows.push_back(SplitFields(line, ','));
+  if (std::getline(in, line)) s.header = SplitCsvRecord(line);
+  while (std::getline(in, line)) s.rows.push_back(SplitCsvRecord(line));
   return s;
 }
 

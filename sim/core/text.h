@@ -38,4 +38,11 @@ std::string Commented(const std::string& text);
 /// The fields of `line` between `separator`s ("a,,b" -> a, "", b; "" -> one empty field).
 std::vector<std::string> SplitFields(const std::string& line, char separator);
 
+/// One CSV field as RFC 4180 writes it: quoted, its quotes doubled, when it holds a comma or a
+/// quote; a line end becomes a space (a record is one line). The one writer of free text (a
+/// failure's reason, a verdict) into every CSV gearsim writes.
+std::string CsvField(std::string text);
+/// The fields of one CSV record of one line, RFC 4180 quoting undone (SplitFields for "a,b").
+std::vector<std::string> SplitCsvRecord(const std::string& line);
+
 }  // namespace gearsim

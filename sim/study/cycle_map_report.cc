@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "sim/core/text.h"
 #include "sim/study/study_report.h"
 
 namespace gearsim::sim {
@@ -117,9 +118,7 @@ std::string ToleranceCsv(const StudyOptions& o, const std::vector<ToleranceAnswe
                        a.largest_value ? fmt::format("{:.9g}", *a.largest_value) : "",
                        a.above_all || !a.largest_value ? "" : fmt::format("{:.3g}", a.bracket));
     if (swept.column != "play_deg") csv += fmt::format("{:.9g},", a.play_deg);
-    std::string status = a.confirm_status;
-    std::replace(status.begin(), status.end(), ',', ';');
-    std::replace(status.begin(), status.end(), '\n', ' ');
+    const std::string status = CsvField(a.confirm_status);
     csv += fmt::format("{:.6g},{},{},{},{},{:.6g},{},{:.6g},{},{}\n", a.predicted_pp_deg,
                        a.above_all ? "true" : "false",
                        a.above_all ? std::string() : fmt::format("{:.9g}", a.first_over_value),

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/study/study_report.h"
 
@@ -69,9 +70,7 @@ MapComparison CompareWithMap(const StudyRow& row) {
 
 std::string MapCsvColumns(const StudyRow& row) {
   const MapComparison m = CompareWithMap(row);
-  std::string verdict = Verdict(row, m.predicted);
-  std::replace(verdict.begin(), verdict.end(), ',', ';');
-  std::string csv = fmt::format(",{}", verdict);
+  std::string csv = fmt::format(",{}", CsvField(Verdict(row, m.predicted)));
   if (!m.predicted) return csv + ",,,,,,,";
   const HuntingCycle& c = *m.predicted;
   csv += fmt::format(",{:.9g},{},{:.6g},{:.6g},{}", c.period_s,

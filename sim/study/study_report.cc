@@ -7,6 +7,7 @@
 #include <map>
 
 #include "sim/core/files.h"
+#include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/run/gnuplot.h"
 #include "sim/run/html_report.h"
@@ -81,13 +82,6 @@ std::string CycleText(const StudyRun& run) {
   const LimitCycle& c = run.measured->cycle;
   if (!c.found) return c.verdict;
   return fmt::format("{:.4g} deg @ {:.4g} Hz", c.first_harmonic, FrequencyOf(c));
-}
-
-std::string CsvField(std::string text) {
-  for (char& c : text) {
-    if (c == ',' || c == '\n' || c == '"') c = ';';
-  }
-  return text;
 }
 
 // summary.csv: one row per controller and swept value; a tolerance sweep has the tolerance's

@@ -156,10 +156,11 @@ axes:
   ASSERT_EQ(status.size(), 4u);
   EXPECT_EQ(status[1], "diverged");
   EXPECT_EQ(status[2], "invalid");
-  // The reason's commas are semicolons in the CSV.
-  EXPECT_NE(testing::ReadFile(out / "summary.csv")
-                .find("resistance_ohm: must be in [0.001; 1000]; got -1"),
-            std::string::npos);
+  // The reason, commas and all, is one quoted field (RFC 4180) ending its row's status column.
+  const std::string summary = testing::ReadFile(out / "summary.csv");
+  EXPECT_NE(summary.find(",invalid,\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("resistance_ohm: must be in [0.001, 1000], got -1\""), std::string::npos)
+      << summary;
 }
 
 TEST(BatchTest, ShardsSplitThePointsAndBadShardTextIsRefused) {

@@ -137,6 +137,27 @@ def test_every_bad_file_raises_config_error_with_its_place(path):
     assert isinstance(e, ValueError) and isinstance(e, gearsim.GearsimError)
 
 
+def test_summary_csv_quotes_a_reason_and_pandas_reads_it_back(tmp_path):
+    """A refused point's reason holds commas ("must be in [0, 30], got 40"): summary.csv quotes
+    it (RFC 4180) and pandas and the csv module read the very message back."""
+    sweep = tmp_path / "bad_point.sweep.yaml"
+    sweep.write_text(
+        f"base: {ROOT}/scenes/servo_pid_backlash.yaml\n"
+        "axes:\n"
+        "  - {key: plant.meshes.motor_load.backlash_deg, values: [0.5, 40]}\n"
+        "  - {key: simulation.duration_s, values: [1.5]}\n"
+    )
+    result = gearsim.batch(sweep, jobs=1, out=tmp_path / "out")
+    assert result.counts["invalid"] == 1 and result.exit_code == 2
+    reason = result.summary[1]["reason"]
+    assert "must be in [0, 30], got 40" in reason
+    import pandas
+
+    frame = pandas.read_csv(tmp_path / "out" / "summary.csv")
+    assert frame["reason"][1] == reason and frame["status"][1] == "invalid"
+    assert len(frame.columns) == len(result.summary[0])
+
+
 def test_a_file_that_is_not_a_regular_file_is_refused_by_name():
     with pytest.raises(gearsim.ConfigError) as caught:
         gearsim.run("scenes")
