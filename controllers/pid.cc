@@ -59,6 +59,9 @@ void PidParams::Validate(double period_s) const {
 }
 
 DerivativeRecursion DerivativeRecursionOf(const PidParams& p, double period_s) {
+  // Without a derivative gain there is no D term, whatever its filter: d stays 0 (forward Euler
+  // would divide by tau_L = 0 and turn a P or PI controller's command into NaN).
+  if (p.kd == 0.0) return {0.0, 0.0};
   const double tau = p.derivative_filter_s, t = period_s;
   switch (p.derivative) {
     case DifferenceRule::kForwardEuler:
@@ -136,11 +139,21 @@ void Pid::Record(SignalSink& sink) const {
 }
 
 TransferFunction PidTransferFunction(const PidParams& p) {
-  const double tau = p.derivative_filter_s;
-  const Polynomial num =
-      Add(Add(Multiply({p.kp, 0.0}, {tau, 1.0}), Multiply({p.ki}, {tau, 1.0})), {p.kd, 0.0, 0.0});
-  // Trimmed: with tau = 0 the denominator s (tau s + 1) loses its leading term.
-  return {Trimmed(num), Trimmed(Multiply({1.0, 0.0}, {tau, 1.0}))};
+  // The terms the controller has, summed: kp, + ki / s, + kd s / (tau s + 1). A term that is
+  // absent brings no pole: a P or PD controller has no integrator pole at s = 0 for the loop to
+  // carry as a hidden mode (closed-loop "poles" at 0 on a loop that is stable).
+  Polynomial num = {p.kp}, den = {1.0};
+  if (p.ki != 0.0) {
+    num = Add(Multiply(num, {1.0, 0.0}), Multiply({p.ki}, den));
+    den = Multiply(den, {1.0, 0.0});
+  }
+  if (p.kd != 0.0) {
+    const double tau = p.derivative_filter_s;
+    num = Add(Multiply(num, {tau, 1.0}), Multiply({p.kd, 0.0}, den));
+    den = Multiply(den, {tau, 1.0});
+  }
+  // Trimmed: with tau = 0 the filter's factor (tau s + 1) loses its leading term.
+  return {Trimmed(num), Trimmed(den)};
 }
 
 StateSpace DiscretePidModel(const PidParams& params, double period_s) {

@@ -10,6 +10,7 @@
 #include "controllers/linear_analysis.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/core/units.h"
+#include "sim/run/run_scenario.h"
 #include "sim/run/simulator.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
@@ -133,6 +134,34 @@ double Nearest(const std::vector<std::complex<double>>& set, std::complex<double
   double best = INFINITY;
   for (const auto& q : set) best = std::min(best, std::abs(q - p));
   return best;
+}
+
+// The textbook P loop on the type-1 servo: 1 + kp P = 0 is J_eq R s^2 + (R b_eq + N^2 k^2) s +
+// N k kp = 0, two poles in the left half plane and nothing at s = 0 (a P controller has no
+// integrator to leave a hidden mode there). Also without a derivative filter and with forward
+// Euler, whose filter pole 1 - T / tau_L would divide by 0: the controller as it runs and its
+// sampled model stay finite, and the sampled loop is stable.
+TEST(AnalysisTest, AProportionalLoopIsStableAsTheTextbookSays) {
+  const ScenarioConfig config = testing::LoadScene(
+      "servo_pid.yaml", {"controller.ki=0", "controller.kd=0", "controller.derivative_filter_s=0"});
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_TRUE(a.loop);
+  const double kp = config.controller.pid.kp;
+  const auto& den = a.plant.model.den;  // P = num / (den0 s^2 + den1 s)
+  const double n = a.plant.model.num.back();
+  const std::complex<double> disc =
+      std::sqrt(std::complex<double>(den[1] * den[1] - 4.0 * den[0] * kp * n));
+  ASSERT_EQ(a.loop->closed_loop_poles.size(), 2u);
+  for (const std::complex<double> root :
+       {(-den[1] + disc) / (2.0 * den[0]), (-den[1] - disc) / (2.0 * den[0])}) {
+    EXPECT_LT(Nearest(a.loop->closed_loop_poles, root), 1e-9 * std::abs(root)) << root;
+  }
+  EXPECT_TRUE(a.loop->closed_loop_stable);
+  EXPECT_TRUE(a.sampled.stable);
+  EXPECT_GT(a.sampled.largest_z_pole_magnitude, 0.9);  // the loop's own slow poles, not garbage
+  EXPECT_LT(a.sampled.largest_z_pole_magnitude, 1.0);
+  const RunResult run = RunScenario(config);
+  EXPECT_TRUE(std::isfinite(run.metrics.iae));
 }
 
 // The sampled closed loop (F, G, H) is the scene's controller object as it runs around the
