@@ -85,6 +85,14 @@ if(GEARSIM_BUILD_TESTS)
   set_tests_properties(BatchFaults PROPERTIES RUN_SERIAL ON)
 endif()
 
+# The figures README.md and docs/ show that a fast command makes: remade and compared
+# (scripts/doc_figures.py); fails naming each stale one.
+if(GEARSIM_BUILD_TESTS)
+  add_test(NAME DocFigures
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py $<TARGET_FILE:gearsim>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 # A one-node Slurm cluster runs a sweep as a job array and merges it (tests/slurm/).
 option(GEARSIM_REQUIRE_SLURM "Fail the Slurm test instead of skipping it without Slurm (CI)" OFF)
 if(GEARSIM_BUILD_TESTS)

@@ -96,9 +96,19 @@ json SpecVerdict(const LinearSpecVerdict& v, LoopUnits units) {
     checks.push_back(
         {{"metric", c.name}, {"value", c.value}, {"limit", c.limit}, {"passed", c.passed}});
   }
+  json bands = json::object();
+  if (v.disturbance_worst) {
+    bands["disturbance_attenuation"] = {{"below_Hz", v.disturbance_worst->edge_Hz},
+                                        {"worst_at_Hz", v.disturbance_worst->at_Hz}};
+  }
+  if (v.noise_worst) {
+    bands["noise_attenuation"] = {{"above_Hz", v.noise_worst->edge_Hz},
+                                  {"worst_at_Hz", v.noise_worst->at_Hz}};
+  }
   return {{"source",
            "the scene's metrics.specs, judged as a run judges them, on the loop as it runs "
            "(sampled, linear, no saturation)"},
+          {"bands", bands},
           {"steady_state_error_" + std::string(units.edge),
            units.edge_per_si * v.values.steady_state_error},
           {"checks", checks},

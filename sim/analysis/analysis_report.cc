@@ -153,7 +153,17 @@ std::string AnalysisReport(const Analysis& a) {
         "the scene's specs on the linear model (sampled, no saturation), as a run judges them:\n";
   }
   for (const SpecCheck& c : a.specs.checks) {
-    out += "  " + SpecCheckLine(c, c.passed ? "met" : "NOT met") + "\n";
+    out += "  " + SpecCheckLine(c, c.passed ? "met" : "NOT met");
+    // A band's worst case: where it is, and over which band.
+    if (c.name == "disturbance_attenuation" && a.specs.disturbance_worst) {
+      out += fmt::format("  (the largest |y/d| over (0, {:g}] Hz, at {:.4g} Hz)",
+                         a.specs.disturbance_worst->edge_Hz, a.specs.disturbance_worst->at_Hz);
+    }
+    if (c.name == "noise_attenuation" && a.specs.noise_worst) {
+      out += fmt::format("  (the largest |y/n| from {:g} Hz to Nyquist, at {:.4g} Hz)",
+                         a.specs.noise_worst->edge_Hz, a.specs.noise_worst->at_Hz);
+    }
+    out += "\n";
   }
   for (const std::string& why : a.specs.not_judged) out += fmt::format("  not judged: {}\n", why);
   return out;

@@ -40,10 +40,11 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
 
   const double nyquist_rad_s = kPi / config.time.control_period_s;
   if (specs.disturbance_below_Hz) {
-    v.values.disturbance_attenuation =
-        LargestSampledGain(loop, s.g.col(1), plant.lowest_frequency_rad_s(),
-                           2.0 * kPi * *specs.disturbance_below_Hz)
-            .value;
+    const FrequencyPeak worst = LargestSampledGain(loop, s.g.col(1), plant.lowest_frequency_rad_s(),
+                                                   2.0 * kPi * *specs.disturbance_below_Hz);
+    v.values.disturbance_attenuation = worst.value;
+    v.disturbance_worst =
+        LinearSpecVerdict::BandWorst{*specs.disturbance_below_Hz, worst.w_rad_s / (2.0 * kPi)};
   } else if (d.kind == models::Disturbance::Kind::kSine && d.volts != 0.0) {
     v.values.disturbance_attenuation = SampledGain(loop, s.g.col(1), 2.0 * kPi * d.frequency_Hz);
   } else if (specs.disturbance_attenuation) {
@@ -55,10 +56,11 @@ LinearSpecVerdict JudgeSpecsOnLinearModel(const ScenarioConfig& config, const Sc
   const std::optional<SensorTone> noise = plant.SensorToneOf(config);
   const bool noise_tone = noise.has_value();
   if (specs.noise_above_Hz && loop.noise_input) {
-    v.values.noise_attenuation =
-        LargestSampledGain(loop, *loop.noise_input, 2.0 * kPi * *specs.noise_above_Hz,
-                           nyquist_rad_s)
-            .value;
+    const FrequencyPeak worst = LargestSampledGain(
+        loop, *loop.noise_input, 2.0 * kPi * *specs.noise_above_Hz, nyquist_rad_s);
+    v.values.noise_attenuation = worst.value;
+    v.noise_worst =
+        LinearSpecVerdict::BandWorst{*specs.noise_above_Hz, worst.w_rad_s / (2.0 * kPi)};
   } else if (noise_tone && loop.noise_input) {
     v.values.noise_attenuation =
         SampledGain(loop, *loop.noise_input, 2.0 * kPi * noise->frequency_Hz);

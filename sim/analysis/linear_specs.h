@@ -2,6 +2,7 @@
 // The scene's own specs (metrics.specs) judged on its linear model, by the same judge as a run
 // (JudgeSpecs), so `analyze` and `run` of one scene never hold two different sets of limits.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct LinearSpecVerdict {
   std::vector<SpecCheck> checks;
   bool passed = true;
   std::vector<std::string> not_judged;  // "noise_attenuation: the scene injects no sine noise"
+  /// An attenuation judged over a band: the band's edge and where its largest gain is (Hz).
+  struct BandWorst {
+    double edge_Hz = 0.0, at_Hz = 0.0;
+  };
+  std::optional<BandWorst> disturbance_worst, noise_worst;
 };
 
 /// `step`: PredictStep of the scene's step with its band, over the time the run has after it.
