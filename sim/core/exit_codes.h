@@ -18,7 +18,10 @@ inline constexpr int kExitInterrupted = 130;  // Ctrl-C (SIGINT); the same comma
 /// The codes for --help and the README.
 inline constexpr const char* kExitCodesHelp =
     "Exit codes, the worst that happened (batch, merge and study: the worst of their points): 0 "
-    "done, every spec met; 1 a spec failed; 2 bad scenario, option or output folder (nothing "
+    "done, every spec met (analyze: analysed; its spec lines are predictions); 1 a spec failed (in "
+    "a run, or "
+    "design tune found no controller meeting them); 2 bad scenario, option or output folder "
+    "(nothing "
     "written; in a batch or study: a point's scenario refused, the rest ran); 3 a run diverged; "
     "4 an internal error (a bug in gearsim: please report it with the command line); 5 a point "
     "did not finish (it crashed, timed out or its result could not be written: the same command "
