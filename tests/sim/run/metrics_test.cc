@@ -148,7 +148,7 @@ TEST(MetricsTest, TheSensorsQuantumBoundsTheResolution) {
   EXPECT_EQ(Resolution(MetricsConfig{}, 1.0, 0.01, lsb), lsb);
   EXPECT_EQ(Resolution(MetricsConfig{}, -2.0, 0.01, 0.0), 2e-9);
   EXPECT_DOUBLE_EQ(Resolution(MetricsConfig{}, 0.0, 0.01, 0.0), 1e-11);  // no step: the band's
-  double overshoot = 0.04, error = 0.5 * lsb;                     // 0.04 % of 1 is 4e-4 < 1e-3
+  double overshoot = 0.04, error = 0.5 * lsb;  // 0.04 % of 1 is 4e-4 < 1e-3
   ZeroBelowResolution(lsb, 1.0, overshoot, error);
   EXPECT_EQ(overshoot, 0.0);
   EXPECT_EQ(error, 0.0);
