@@ -496,6 +496,18 @@ Cli RunCli(const std::string& arguments) {
   return r;
 }
 
+// One command line refused: exit 2, a message that names `named`, nothing written to `out`.
+void ExpectRefused(const std::string& arguments, const std::string& named, const std::string& out,
+                   Tally& tally) {
+  ++tally.inputs;
+  const Cli r = RunCli(arguments);
+  EXPECT_EQ(r.exit_code, 2) << arguments << "\n" << r.output;
+  if (r.exit_code == 2) ++tally.refused;
+  EXPECT_NE(r.output.find(named), std::string::npos) << arguments << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(out)) << arguments << " wrote " << out;
+  fs::remove_all(out);
+}
+
 // Command lines: each refused with exit 2 and a message that names the option or the file, and
 // nothing written.
 TEST(HostileCorpusTest, HostileCommandLines) {
@@ -548,15 +560,7 @@ TEST(HostileCorpusTest, HostileCommandLines) {
       {"study backlash -j 0 --out " + out, "--jobs"},
   };
   Tally tally;
-  for (const auto& [arguments, named] : lines) {
-    ++tally.inputs;
-    const Cli r = RunCli(arguments);
-    EXPECT_EQ(r.exit_code, 2) << arguments << "\n" << r.output;
-    if (r.exit_code == 2) ++tally.refused;
-    EXPECT_NE(r.output.find(named), std::string::npos) << arguments << "\n" << r.output;
-    EXPECT_FALSE(fs::exists(out)) << arguments << " wrote " << out;
-    fs::remove_all(out);
-  }
+  for (const auto& [arguments, named] : lines) ExpectRefused(arguments, named, out, tally);
   tally.Print("hostile command lines");
 }
 
@@ -635,14 +639,7 @@ TEST(HostileCorpusTest, EveryNumericOptionRefusesNonFiniteAndHugeValues) {
       for (const char* value : {"inf", "nan", "-inf", "1e300", "-1e300"}) {
         std::string values = value;
         for (int i = 1; i < count; ++i) values += ",1";
-        const std::string arguments = base + " " + name + " " + values;
-        ++tally.inputs;
-        const Cli r = RunCli(arguments);
-        EXPECT_EQ(r.exit_code, 2) << arguments << "\n" << r.output;
-        if (r.exit_code == 2) ++tally.refused;
-        EXPECT_NE(r.output.find(name), std::string::npos) << arguments << "\n" << r.output;
-        EXPECT_FALSE(fs::exists(out)) << arguments << " wrote " << out;
-        fs::remove_all(out);
+        ExpectRefused(base + " " + name + " " + values, name, out, tally);
       }
     }
   }
