@@ -1,5 +1,5 @@
 // The yardstick: gearsim's servo against MuJoCo's model of the same train, cost per physics step
-// and trajectories, in one run (issue 15, item 1).
+// and trajectories, in one run.
 //
 //   Gearsim         `gearsim run` minus file output on scenes/servo_pid_backlash.yaml (5 s,
 //                   dt = 1e-4, PID at 1 kHz, 1 deg dead-zone play in the motor-load mesh)
@@ -15,9 +15,9 @@
 // (semi-implicit, like Bullet's), RK4 its fourth-order one.
 // Counters: us_per_step (CPU time), and for MuJoCo max_diff_deg, the largest difference of the load
 // angle from gearsim's at the control instants. After the table the program prints the ratios of
-// us_per_step to MuJoCo Euler's, the figure issue 15 steers by.
+// us_per_step to MuJoCo Euler's, the figure the performance work steers by.
 //
-// Accuracy per cost (issue 15, item 6): Accuracy/<engine>/<dt> runs the lab scene linear (zero
+// Accuracy per cost: Accuracy/<engine>/<dt> runs the lab scene linear (zero
 // play, a 1 deg step, no disturbance: no saturation) for 2 s against its exact solution, the
 // sampled-data loop in closed form (tests/support/sampled_pid_loop.h), and reports the largest
 // load-angle error at the control instants (err_deg) and the CPU time per simulated second

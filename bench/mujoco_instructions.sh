@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Instructions per physics step (callgrind, noise-free) of gearsim's servo run and of MuJoCo's
-# models of the same train (bench/mujoco_bench.cc), and their ratios: the figure issue 15 steers by.
+# models of the same train (bench/mujoco_bench.cc), and their ratios: the figure the performance work steers by.
 #   bench/mujoco_instructions.sh [BUILD_DIR]      (needs valgrind and a build with libmujoco-dev)
 set -euo pipefail
 build=${1:-build}

@@ -1,4 +1,4 @@
-// Multibody links or rigid bodies on hinges for the teeth law (issue 13 asks to measure which)?
+// Multibody links or rigid bodies on hinges for the teeth law? Measured here.
 // The same two wheels of scenes/servo_pid_teeth.yaml (the motor gear carrying the rotor,
 // J_mg + N^2 J_m, and the load gear with the sensor gear reflected onto it), the same tooth
 // compounds (MakeWheelShape), the same world, solver and settings, the teeth law's speculation

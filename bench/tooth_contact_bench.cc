@@ -2,7 +2,7 @@
 // scenes/servo_pid_teeth.yaml (involute teeth colliding in Bullet, 0.974 deg of play) and
 // scenes/servo_pid_backlash.yaml given that play. Only the simulation (the play probe that a
 // teeth run adds to its summary is not counted). Counter: us_per_step; the ratio of the two is
-// the figure (issue 13 aims at <= 10).
+// the figure (the aim: <= 10).
 //
 // For a repeatable ratio count instructions of one run of each ("_single"):
 //   valgrind --tool=callgrind --toggle-collect='*RunScene*'

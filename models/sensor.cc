@@ -29,11 +29,15 @@ Potentiometer::Potentiometer(const PotentiometerParams& params)
   params_.Validate();
 }
 
+double PotentiometerParams::adc_step_V() const {
+  return adc_bits > 0 ? 2.0 * adc_range_V / std::ldexp(1.0, adc_bits) : 0.0;
+}
+
 double Potentiometer::Sample(double angle_rad) {
   double volts = params_.gain_V_per_rad * angle_rad;
   if (params_.noise_std_V > 0.0) volts += params_.noise_std_V * noise_(generator_);
   if (params_.adc_bits > 0) {
-    const double lsb = 2.0 * params_.adc_range_V / std::ldexp(1.0, params_.adc_bits);
+    const double lsb = params_.adc_step_V();
     volts = std::clamp(std::round(volts / lsb) * lsb, -params_.adc_range_V, params_.adc_range_V);
   }
   return volts;

@@ -17,6 +17,8 @@ struct PotentiometerParams {
   double adc_range_V = 5.0;  // the ADC spans [-range, +range]
   double noise_std_V = 0.0;  // white Gaussian noise per sample
   std::uint64_t seed = 1;
+  /// The ADC's step, 2 range / 2^bits in V; 0 without an ADC.
+  double adc_step_V() const;
   /// Throws std::invalid_argument naming the field.
   void Validate() const;
 };

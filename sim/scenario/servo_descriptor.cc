@@ -32,8 +32,7 @@ class Servo final : public PlantDescriptor {
   }
   double SensorQuantum(const ScenarioConfig& config) const override {
     const models::PotentiometerParams& s = config.servo.sensor;
-    if (s.adc_bits == 0) return 0.0;
-    return 2.0 * s.adc_range_V / std::ldexp(1.0, s.adc_bits) / std::abs(s.gain_V_per_rad);
+    return s.adc_step_V() / std::abs(s.gain_V_per_rad);
   }
   controllers::StateSpace LoopModel(const ScenarioConfig& config) const override {
     return ServoLoopModel(config.servo);

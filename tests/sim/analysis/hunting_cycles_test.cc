@@ -193,7 +193,7 @@ TEST(HuntingMapTest, TheLargestMultiplierIsTheObservedContraction) {
   EXPECT_NEAR(std::pow(distance[7] / distance[3], 0.25), mu, 0.01 * mu);  // 0.5258 vs 0.5272
 }
 
-// Item 3 of issue 14: a rest and a cycle coexist, and where a load kick from rest ends is where
+// A rest and a cycle coexist, and where a load kick from rest ends is where
 // the map says, kick by kick, in Bullet too. The lab PID with 1 deg of plastic play and load
 // friction 3e-3 N m s/rad rests after its step; a kick of 10 deg/s either way starts a slow small
 // cycle, one of 1000 deg/s saturates the amplifier and the loop comes back to rest.

@@ -1,4 +1,4 @@
-// The exact map over many points (issue 14, items 5 and 6): the gain scale is the scene with its
+// The exact map over many points: the gain scale is the scene with its
 // gains scaled, the tolerance answer is where the cycle meets the bound, and the study writes the
 // maps and the answer.
 
