@@ -15,7 +15,7 @@ gearsim_add_bench(batch_bench gearsim_batch gearsim_run)
 gearsim_add_bench(tooth_contact_bench gearsim_run gearsim_scenario)
 gearsim_add_bench(tooth_bodies_bench gearsim_models gearsim_scenario)
 
-# The MuJoCo yardstick (the README's performance section): only where Debian's libmujoco-dev is installed. Found by its
+# The MuJoCo yardstick (docs/benchmarks.md): only where Debian's libmujoco-dev is installed. Found by its
 # header and library: Debian 12's mujocoConfig.cmake names /usr/include/libqhull_r/, which only
 # libqhull-dev creates, and MuJoCo's API does not need it.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's backlash study, one command: the PID, feedforward and integral servo scenes with
+# The backlash study of docs/backlash_study.md, one command: the PID, feedforward and integral servo scenes with
 # the motor-load play swept over 0..2 deg in 0.1 deg steps (gearsim study backlash, 126 runs),
 # the exact map's 2-D maps (play against gain scale 0.25..2.5 and restitution 0..0.9) and
 # tolerance answer (the largest play keeping the cycle below 0.5 deg peak to peak, one Bullet run

@@ -5,7 +5,7 @@
 #         gnuplot for the plots (scripts/run_default.sh installs only this set);
 # python: the Python module (sim/python/): pybind11, the Python headers, numpy;
 # test:   what only the test suite, CI and the benchmarks use (scripts/test.sh installs all three).
-# The README says how large each set is on a fresh Debian 12.
+# docs/install.md says how large each set is on a fresh Debian 12.
 set -euo pipefail
 run=(
   build-essential cmake ninja-build pkg-config

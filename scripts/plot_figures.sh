@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Remakes the README's plot figures in docs/plots/ from fresh runs (out/ holds the run folders).
+# Remakes the plot figures of README.md and docs/plots.md in docs/plots/ from fresh runs (out/ holds the run folders).
 #   GEARSIM=build/gearsim scripts/plot_figures.sh
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"

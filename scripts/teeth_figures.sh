@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figures and the table of the teeth law in the README (docs/teeth/): a frame of meshing teeth,
+# The figures and the table of the teeth law in docs/teeth.md (into docs/teeth/): a frame of meshing teeth,
 # the transmission error against the load angle, and the teeth law beside the dead zone on the
 # same play (the PID step, the kicked hunting cycle, the play).
 #   scripts/teeth_figures.sh [BUILD_DIR] [OUT_DIR]

@@ -85,12 +85,18 @@ if(GEARSIM_BUILD_TESTS)
   set_tests_properties(BatchFaults PROPERTIES RUN_SERIAL ON)
 endif()
 
-# The figures README.md and docs/ show that a fast command makes: remade and compared
-# (scripts/doc_figures.py); fails naming each stale one.
+# The figures README.md and docs/ show that a command makes: remade and compared, one test per
+# document (scripts/doc_figures.py); each fails naming its stale figures.
 if(GEARSIM_BUILD_TESTS)
-  add_test(NAME DocFigures
-           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py $<TARGET_FILE:gearsim>
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  execute_process(COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py --documents
+                  OUTPUT_VARIABLE figure_documents OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py)
+  foreach(document IN LISTS figure_documents)
+    add_test(NAME DocFigures.${document}
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py $<TARGET_FILE:gearsim>
+                     --only ${document}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
 endif()
 
 # A one-node Slurm cluster runs a sweep as a job array and merges it (tests/slurm/).

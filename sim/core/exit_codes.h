@@ -15,7 +15,7 @@ inline constexpr int kExitInternalError = 4;    // a bug in gearsim
 inline constexpr int kExitUnfinished = 5;  // a point did not finish: crash, timeout, failed write
 inline constexpr int kExitInterrupted = 130;  // Ctrl-C (SIGINT); the same command resumes
 
-/// The codes for --help and the README.
+/// The codes for --help and the README's table of exit codes.
 inline constexpr const char* kExitCodesHelp =
     "Exit codes, the worst that happened (batch, merge and study: the worst of their points): 0 "
     "done, every spec met (analyze: analysed; its spec lines are predictions); 1 a spec failed (in "
