@@ -113,7 +113,10 @@ void BM_ExportServoRun(benchmark::State& state) {
   const auto config = Scene(5.0);
   sim::ExportOptions options;
   options.video = std::filesystem::temp_directory_path() / "gearsim_bench_run.mp4";
-  SetAntialias(state.range(0), &options.samples, &options.edge_filter);
+  const long mode = state.range(0);
+  options.antialias = mode == kMsaa         ? sim::Antialias::kMsaa
+                      : mode == kEdgeFilter ? sim::Antialias::kEdge
+                                            : sim::Antialias::kNone;
   for (auto _ : state) benchmark::DoNotOptimize(sim::RunScenarioWithPictures(config, options));
 }
 BENCHMARK(BM_ExportServoRun)

@@ -85,6 +85,13 @@ if(GEARSIM_BUILD_TESTS)
   set_tests_properties(BatchFaults PROPERTIES RUN_SERIAL ON)
 endif()
 
+# docs/cli.md is the commands' --help (scripts/cli_reference.py).
+if(GEARSIM_BUILD_TESTS)
+  add_test(NAME CliReference
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/cli_reference.py $<TARGET_FILE:gearsim>
+                   --check ${PROJECT_SOURCE_DIR}/docs/cli.md)
+endif()
+
 # The figures README.md and docs/ show that a command makes: remade and compared, one test per
 # document (scripts/doc_figures.py); each fails naming its stale figures.
 if(GEARSIM_BUILD_TESTS)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "sim/batch/batch_report.h"
 #include "sim/batch/folder_lock.h"
@@ -263,6 +265,8 @@ double PointTimeout(const BatchOptions& options, const PointPlan& plan) {
   if (options.point_timeout_s > 0.0) return options.point_timeout_s;
   return kPointTimeoutBase_s + kPointTimeoutPerStep_s * plan.physics_steps;
 }
+
+int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   const FolderLock lock(options.out);

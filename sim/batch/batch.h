@@ -29,9 +29,13 @@ struct Progress {
   std::size_t done = 0, total = 0, already_done = 0;
 };
 
+/// Worker processes by default: the machine's cores (at least 1).
+int DefaultJobs();
+
+/// Every default of a batch, for `gearsim batch` and the library alike.
 struct BatchOptions {
-  std::filesystem::path out;
-  int jobs = 1;
+  std::filesystem::path out = "out/batch";
+  int jobs = DefaultJobs();
   /// Progress once at the start (done = already_done) and after each finished point. The CLI
   /// draws a bar or plain lines.
   std::function<void(const Progress&)> progress;

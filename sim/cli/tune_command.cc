@@ -1,20 +1,30 @@
-#include "sim/cli/tune_command.h"
+// gearsim design tune: the scene's controller structure tuned to its specs on the loop as it
+// runs, the trade-off when they bind, and with --verify the Bullet runs.
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
 
+#include "sim/cli/command_support.h"
+#include "sim/cli/commands.h"
 #include "sim/cli/exit_codes.h"
-#include "sim/cli/option_checks.h"
-#include "sim/core/files.h"
 #include "sim/design/tune_report.h"
 #include "sim/design/tune_verify.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::cli {
 namespace {
+
+struct TuneOptions {
+  std::string scene = "scenes/maglev_cascade.yaml";
+  std::vector<std::string> overrides;
+  sim::TuneRequest request;  // the library's defaults
+  std::string write_scene, out;
+  bool verify = false;
+  double play_deg = 1.0;  // the servo's hunting comparison in --verify
+  std::string objective = request.least_energy ? "least-energy" : "most-headroom";
+};
 
 // One line per search: where the search is, and the best so far (the largest excess ln(value /
 // limit) over what the phase minimizes; "all held": every limit of the phase holds).
@@ -27,30 +37,25 @@ void ShowSearch(const sim::TuneProgress& p) {
       p.evaluations, p.search_worst, p.best_worst, p.best_met ? "  (all held)" : "");
 }
 
-void WriteText(const std::string& path, const std::string& text) {
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  if (!folder.empty()) std::filesystem::create_directories(folder);
-  WriteFileAtomically(path, text);
-}
+int Tune(const TuneOptions& o);
 
 }  // namespace
 
-void AddTuneCommand(CLI::App* design, TuneOptions& o) {
-  CLI::App* c = design->add_subcommand(
+Command AddTuneCommand(CLI::App& design) {
+  const std::string kSearch = "Search (expert)";
+  auto options = std::make_shared<TuneOptions>();
+  TuneOptions& o = *options;
+  CLI::App* c = design.add_subcommand(
       "tune",
       "Tune the scene's controller structure (PID gains and filter; the cascade's gains, zeros "
       "and poles) until every spec of metrics.specs holds on the loop as it runs (the scene's "
       "controller code at the control period against the plant's ZOH model, with the command's "
       "limits) with the sampled loop at least --min-distance from -1; or say which specs bind and "
       "write the trade-off. NLopt's COBYLA from a Halton scan; deterministic for a seed.");
-  o.command = c;
   c->add_option("scene", o.scene, "Scene whose controller structure and specs are tuned")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
-  c->add_option("--set", o.overrides, "Override a key of the scene (repeatable)")
-      ->expected(1)
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddOverrides(c, o.overrides, "Override a key of the scene (repeatable)");
   c->add_option("--structure", o.request.structure,
                 "pid, pi, pd, p (a PID scene); cascade or cascade:Z1/P1,Z2/P2 (zeros/poles of C1 "
                 "and C2, e.g. cascade:1/3,2/2 adds two roll-off poles to C1). Default: the "
@@ -72,29 +77,36 @@ void AddTuneCommand(CLI::App* design, TuneOptions& o) {
   c->add_option("--searches", o.request.searches,
                 "COBYLA searches: from the scene's controller, then the scan's best")
       ->capture_default_str()
-      ->check(Within(1, 1000));
+      ->check(Within(1, 1000))
+      ->group(kSearch);
   c->add_option("--scan", o.request.scan_points, "Halton points scanned for the starts")
       ->capture_default_str()
-      ->check(Within(0, 1e6));
+      ->check(Within(0, 1e6))
+      ->group(kSearch);
   c->add_option("--evaluations", o.request.evaluations_per_search,
                 "Loop evaluations per search at most")
       ->capture_default_str()
-      ->check(Within(10, 1e6));
+      ->check(Within(10, 1e6))
+      ->group(kSearch);
   c->add_option("--front-points", o.request.front_points,
                 "Points of the trade-off front per relaxed spec, when the specs bind")
       ->capture_default_str()
-      ->check(Within(2, 100));
+      ->check(Within(2, 100))
+      ->group(kSearch);
   c->add_option("--front-relaxation", o.request.front_relaxation,
                 "The trade-off relaxes a spec's limit from 1x up to this x its bound")
       ->capture_default_str()
-      ->check(Within(1, 100, true));
+      ->check(Within(1, 100, true))
+      ->group(kSearch);
   c->add_option("--seed", o.request.seed, "Shifts the scan: the same seed, the same controller")
       ->capture_default_str()
-      ->check(Within(0, 2147483647));
+      ->check(Within(0, 2147483647))
+      ->group(kSearch);
   c->add_option("--span", o.request.span_decades,
                 "Gains searched within this many decades of the scene's")
       ->capture_default_str()
-      ->check(Within(0, 6, true));
+      ->check(Within(0, 6, true))
+      ->group(kSearch);
   c->add_flag("!--no-explain", o.request.explain,
               "When the specs cannot all be met, skip the binding specs and the trade-off");
   c->add_option("--write-scene", o.write_scene, "Write the tuned scene to FILE")
@@ -110,9 +122,12 @@ void AddTuneCommand(CLI::App* design, TuneOptions& o) {
                 "Motor-load play (deg) of the servo's hunting comparison in --verify; 0: none")
       ->capture_default_str()
       ->check(Within(0, 10));
+  return {c, [options] { return Tune(*options); }};
 }
 
-int TuneCommand(const TuneOptions& o) {
+namespace {
+
+int Tune(const TuneOptions& o) {
   return RunGuarded(
       [&] {
         sim::TuneRequest request = o.request;
@@ -147,4 +162,5 @@ int TuneCommand(const TuneOptions& o) {
       std::cerr);
 }
 
+}  // namespace
 }  // namespace gearsim::cli

@@ -234,4 +234,13 @@ DesignOutcome Design(const ScenarioConfig& base, const DesignRequest& request) {
   return DesignStateFeedback(base, request);
 }
 
+DesignRequest DefaultDesignRequest(DesignKind kind) {
+  DesignRequest r;
+  r.kind = kind;
+  const bool pid = kind == DesignKind::kPid;
+  r.settling_time_s = pid ? 0.3 : 0.15;
+  r.overshoot_pct = pid ? 5.0 : 10.0;
+  return r;
+}
+
 }  // namespace gearsim::sim

@@ -33,6 +33,10 @@ struct DesignRequest {
   double settling_band_pct = 0.0;  // 0: 1 % for the PID, 5 % for state feedback
 };
 
+/// The request `gearsim design KIND` starts from: the lab's specs for the kind (PID: t_s 0.3 s,
+/// overshoot 5 %; place and integral: t_s 0.15 s, overshoot 10 %), the rest as above.
+DesignRequest DefaultDesignRequest(DesignKind kind);
+
 struct DesignOutcome {
   std::string report;      // every intermediate, for a person
   std::string scene_yaml;  // the base scene with the designed controller and the specs

@@ -84,8 +84,8 @@ RunResult RunScenarioWithPictures(const ScenarioConfig& config, const ExportOpti
   PictureRequest request;
   request.video_settings = v;
   request.gl = options.gl;
-  request.samples = options.samples;
-  request.edge_filter = options.edge_filter;
+  request.samples = options.antialias == Antialias::kMsaa ? options.msaa_samples : 0;
+  request.edge_filter = options.antialias == Antialias::kEdge;
   if (options.video) {
     const std::filesystem::path folder = options.video->parent_path();
     if (!folder.empty()) std::filesystem::create_directories(folder);

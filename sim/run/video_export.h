@@ -9,6 +9,13 @@
 
 namespace gearsim::sim {
 
+/// How a frame's edges are smoothed (docs/video.md): one sample per pixel and an edge filter on
+/// the read-back frame, MSAA, or neither.
+enum class Antialias { kEdge, kMsaa, kNone };
+inline constexpr const char* kAntialiasNames[] = {"edge", "msaa", "none"};
+
+/// Every default of a run's pictures, for `gearsim run --video`, the study's worst-case video and
+/// the library alike.
 struct ExportOptions {
   std::optional<std::filesystem::path> video;   // MP4
   std::optional<std::filesystem::path> frames;  // folder for frame_000000.png, ...
@@ -17,8 +24,8 @@ struct ExportOptions {
   double slow_motion = 1.0;
   Camera camera;
   GlBackend gl = GlBackend::kOsMesa;  // the scene's render.gl, or --gl
-  int samples = 4;                    // MSAA samples per pixel (0: none)
-  bool edge_filter = false;           // one sample per pixel and the renderer's edge filter instead
+  Antialias antialias = Antialias::kEdge;
+  int msaa_samples = 4;  // samples per pixel with Antialias::kMsaa
   /// A video or frame folder of more frames than this is refused before the run starts.
   long max_frames = 100000;
 };

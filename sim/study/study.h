@@ -42,6 +42,7 @@ struct SweptKey {
 /// for motor_load, the sensor gear for load_sensor (the load gear is in both meshes).
 SweptKey SweptKeyOf(StudyQuantity quantity, const std::string& mesh);
 
+/// Every default of a study, for `gearsim study backlash` and the library alike.
 struct StudyOptions {
   std::vector<std::string> scenes;  // one per controller
   StudyQuantity quantity = StudyQuantity::kPlay;
@@ -51,8 +52,8 @@ struct StudyOptions {
   double kick_deg_s = 20.0;  // the kick's size: uniform in [0.5, 1] of this, random sign
   std::uint64_t seed = 1;
   double window_s = 1.5;  // the late window: the last window_s of each run
-  int jobs = 1;
-  std::filesystem::path out;
+  int jobs = DefaultJobs();
+  std::filesystem::path out = "out/backlash_study";
   bool video_worst = false;
   std::string command_line;  // for the report
   /// 2-D maps of the predicted cycle (cycle_maps.h): the swept values against these gain scales

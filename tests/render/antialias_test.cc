@@ -175,10 +175,10 @@ TEST(AntialiasTest, AnExportWithTheEdgeFilterWritesFilteredFrames) {
   sim::ExportOptions options;
   options.gl = kTestedGl;
   options.video_settings = {320, 240, 30, 23, "veryfast"};
-  options.samples = 0;
+  options.antialias = sim::Antialias::kNone;
   options.frames = scratch / "plain";
   sim::RunScenarioWithPictures(config, options);
-  options.edge_filter = true;
+  options.antialias = sim::Antialias::kEdge;
   options.frames = scratch / "filtered";
   options.video = scratch / "filtered.mp4";
   sim::RunScenarioWithPictures(config, options);
