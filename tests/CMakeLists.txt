@@ -92,6 +92,13 @@ if(GEARSIM_BUILD_TESTS)
                    --check ${PROJECT_SOURCE_DIR}/docs/cli.md)
 endif()
 
+# scenes/README.md's key tables are the schema's (`gearsim keys`, scripts/key_tables.py).
+if(GEARSIM_BUILD_TESTS)
+  add_test(NAME KeyTables
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/key_tables.py $<TARGET_FILE:gearsim> --check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 # The figures README.md and docs/ show that a command makes: remade and compared, one test per
 # document (scripts/doc_figures.py); each fails naming its stale figures.
 if(GEARSIM_BUILD_TESTS)

@@ -18,6 +18,7 @@ struct Command {
 Command AddRunCommand(CLI::App& app);
 Command AddPlotCommand(CLI::App& app);
 Command AddAnalyzeCommand(CLI::App& app);
+Command AddKeysCommand(CLI::App& app);
 /// design pid, place and integral (design_command.cc).
 std::vector<Command> AddDesignCommands(CLI::App& design);
 /// design tune (tune_command.cc).

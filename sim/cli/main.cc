@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   std::string command_line = "gearsim";
   for (int i = 1; i < argc; ++i) command_line += fmt::format(" {}", argv[i]);
   commands.push_back(AddBacklashStudyCommand(*study, command_line));
+  commands.push_back(AddKeysCommand(app));
 
   try {
     app.parse(argc, argv);

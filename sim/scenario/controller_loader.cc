@@ -32,10 +32,10 @@ controllers::TransferFunction ReadTransferFunction(YamlMap map, bool validate = 
     for (double z : map.NumberList("zeros", true)) zeros.emplace_back(z, 0.0);
     for (double p : map.NumberList("poles", true)) poles.emplace_back(p, 0.0);
     tf = controllers::TransferFunction::FromZerosPolesGain(
-        zeros, poles, map.Number("gain", 1.0, Closed(-kMaxControllerGain, kMaxControllerGain)));
+        zeros, poles, map.Number("gain", 1.0, map.Range("gain")));
   } else if (corners) {
-    const double gain = map.Number("gain", 1.0, Closed(-kMaxControllerGain, kMaxControllerGain));
-    const int integrators = map.Integer("integrators", 0, Closed(0, 3));
+    const double gain = map.Number("gain", 1.0, map.Range("gain"));
+    const int integrators = map.Integer("integrators", 0, map.Range("integrators"));
     const auto zeros = map.NumberList("zeros_rad_s", true);
     const auto poles = map.NumberList("poles_rad_s", true);
     ValidateAt(map, [&] {
@@ -83,9 +83,10 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
   }
   if (map.Has("design")) {
     YamlMap spec = map.Map("design");
-    const double settling_s = spec.Number("settling_time_s", std::nullopt, AboveUpTo(0.0, 1e4));
+    const double settling_s =
+        spec.Number("settling_time_s", std::nullopt, spec.Range("settling_time_s"));
     const double damping =
-        spec.Number("damping", controllers::kDefaultDominantDamping, {0.0, 1.0, true, true});
+        spec.Number("damping", controllers::kDefaultDominantDamping, spec.Range("damping"));
     spec.Finish();
     controllers::StateFeedbackDesign design;
     ValidateAt(map, [&] {
@@ -108,17 +109,18 @@ void ReadGains(YamlMap& map, bool integral, ControllerConfig& c) {
              fmt::format("expected {} entries, one per state (see scenes/README.md), got {}", n,
                          gain.size()));
   }
+  const Bounds entries = map.Range("gain");
   for (double g : gain) {
-    map.Require(std::abs(g) <= kMaxControllerGain, "gain",
-                fmt::format("entries in [-{0:g}, {0:g}]", kMaxControllerGain), g);
+    map.Require(entries.Contains(g), "gain",
+                fmt::format("entries in [{:g}, {:g}]", entries.low, entries.high), g);
   }
   sf.gain = Eigen::Map<const Eigen::RowVectorXd>(gain.data(), n);
-  const Bounds gains = Closed(-kMaxControllerGain, kMaxControllerGain);
   if (integral) {
-    sf.integral_gain = map.Number("integral_gain", std::nullopt, gains);
+    sf.integral_gain = map.Number("integral_gain", std::nullopt, map.Range("integral_gain"));
   } else {
     sf.reference_gain =
-        map.Number("reference_gain", controllers::ReferenceGain(m.a, m.b, m.c, sf.gain), gains);
+        map.Number("reference_gain", controllers::ReferenceGain(m.a, m.b, m.c, sf.gain),
+                   map.Range("reference_gain"));
   }
 }
 
@@ -137,9 +139,10 @@ void ReadEstimator(YamlMap map, ControllerConfig& c) {
   sf.estimator = type == "ideal_state"           ? controllers::Estimator::kIdealState
                  : type == "filtered_derivative" ? controllers::Estimator::kFilteredDerivative
                                                  : controllers::Estimator::kObserver;
-  sf.derivative_filter_s = map.Number("derivative_filter_s", 2e-3, Closed(0.0, 10.0));
+  sf.derivative_filter_s =
+      map.Number("derivative_filter_s", 2e-3, map.Range("derivative_filter_s"));
   const double speedup =
-      map.Number("speedup", controllers::kDefaultObserverSpeedup, AboveUpTo(0.0, 1e3));
+      map.Number("speedup", controllers::kDefaultObserverSpeedup, map.Range("speedup"));
   const std::vector<double> re = map.NumberList("poles_re", true);
   const std::vector<double> im = map.NumberList("poles_im", true);
   if (re.size() != im.size()) {
@@ -200,17 +203,18 @@ ControllerConfig ReadController(YamlMap map, double command_min, double command_
   if (kind == "pid") {
     controllers::PidParams& pid = c.pid;
     // Gains in V per loop unit (rad or m): a bench's amplifier saturates long before 1e8 V/unit.
-    pid.kp = map.Number("kp", std::nullopt, Closed(0.0, kMaxControllerGain));
-    pid.ki = map.Number("ki", 0.0, Closed(0.0, kMaxControllerGain));
-    pid.kd = map.Number("kd", 0.0, Closed(0.0, kMaxControllerGain));
-    pid.derivative_filter_s = map.Number("derivative_filter_s", 0.0, Closed(0.0, 10.0));
+    pid.kp = map.Number("kp", std::nullopt, map.Range("kp"));
+    pid.ki = map.Number("ki", 0.0, map.Range("ki"));
+    pid.kd = map.Number("kd", 0.0, map.Range("kd"));
+    pid.derivative_filter_s =
+        map.Number("derivative_filter_s", 0.0, map.Range("derivative_filter_s"));
     const std::string aw =
         map.Choice("anti_windup", {"back_calculation", "clamp", "none"}, "back_calculation");
     pid.anti_windup = aw == "none"    ? controllers::AntiWindup::kNone
                       : aw == "clamp" ? controllers::AntiWindup::kClamp
                                       : controllers::AntiWindup::kBackCalculation;
     pid.back_calculation_gain =
-        map.Number("back_calculation_gain", 0.0, Closed(0.0, kMaxControllerGain));
+        map.Number("back_calculation_gain", 0.0, map.Range("back_calculation_gain"));
     pid.integrator = DifferenceRuleOf(
         map.Choice("integrator_discretization", kDifferenceRules, "forward_euler"));
     pid.derivative = DifferenceRuleOf(

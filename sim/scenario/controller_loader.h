@@ -13,7 +13,4 @@ ControllerConfig ReadController(YamlMap map, double command_min, double command_
                                 const controllers::StateSpace& design_model,
                                 double control_period_s);
 
-/// The largest controller gain accepted (PID gains, state-feedback gains), in V per loop unit.
-inline constexpr double kMaxControllerGain = 1e8;
-
 }  // namespace gearsim::sim

@@ -23,9 +23,6 @@ namespace {
 
 using models::ContactLaw;
 
-// The largest play a mesh may have: gear meshes have well under a degree; beyond this the
-// gears would be loose, not in mesh.
-constexpr double kMaxBacklash_deg = 30.0;
 using models::GearSpec;
 using models::MeshSpec;
 
@@ -75,7 +72,7 @@ void ApplyOverride(YAML::Node& root, const std::string& text, YamlSource& source
 // The gearhead reads the same keys as a mesh, without the teeth law's centre distance.
 MeshSpec ReadMesh(YamlMap& map, bool* play_given = nullptr, bool gearhead = false) {
   MeshSpec mesh;
-  const auto backlash = map.Angle("backlash", Closed(0.0, kMaxBacklash_deg));
+  const auto backlash = map.Angle("backlash", map.Range("backlash"));
   mesh.backlash_rad = backlash.value_or(0.0);
   // 0 leaves a teeth mesh's play to its thinnings (a base scene's ideal mesh says 0).
   if (play_given) *play_given = backlash.value_or(0.0) != 0.0;
@@ -85,38 +82,39 @@ MeshSpec ReadMesh(YamlMap& map, bool* play_given = nullptr, bool gearhead = fals
                               : ContactLaw::kDeadZone;
   if (!gearhead) {
     mesh.centre_distance_error_m =
-        map.Length("centre_distance_error", Closed(-5.0, 5.0)).value_or(0.0);
+        map.Length("centre_distance_error", map.Range("centre_distance_error")).value_or(0.0);
   }
   if (mesh.law != ContactLaw::kTeeth && mesh.centre_distance_error_m != 0.0) {
     map.Fail(map.GivenAs("centre_distance_error_m"),
              "only the teeth law has a centre distance; the lumped laws take backlash_deg");
   }
-  mesh.restitution = map.Number("restitution", 0.0, Closed(0.0, 1.0));
+  mesh.restitution = map.Number("restitution", 0.0, map.Range("restitution"));
   const bool elastic = mesh.law == ContactLaw::kElastic;
   mesh.stiffness_Nm_per_rad =
       map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0),
                  elastic ? AboveUpTo(0.0, 1e9) : Closed(0.0, 1e9));
-  mesh.damping_Nm_s_per_rad = map.Number("damping_Nm_s_per_rad", 0.0, Closed(0.0, 1e6));
+  mesh.damping_Nm_s_per_rad =
+      map.Number("damping_Nm_s_per_rad", 0.0, map.Range("damping_Nm_s_per_rad"));
   map.Finish();
   return mesh;
 }
 
 GearSpec ReadGear(YamlMap map) {
   GearSpec gear;
-  gear.teeth = map.Integer("teeth", gear.teeth, Closed(6, 1000));
-  gear.module_m = map.Length("module", Closed(0.05, 50.0)).value_or(gear.module_m);
-  gear.face_width_m = map.Length("face_width", Closed(0.5, 500.0)).value_or(gear.face_width_m);
+  gear.teeth = map.Integer("teeth", gear.teeth, map.Range("teeth"));
+  gear.module_m = map.Length("module", map.Range("module")).value_or(gear.module_m);
+  gear.face_width_m = map.Length("face_width", map.Range("face_width")).value_or(gear.face_width_m);
   gear.pressure_angle_rad =
-      map.Angle("pressure_angle", Closed(10.0, 35.0)).value_or(gear.pressure_angle_rad);
-  gear.addendum_coefficient =
-      map.Number("addendum_coefficient", gear.addendum_coefficient, Closed(0.5, 1.5));
-  gear.dedendum_coefficient =
-      map.Number("dedendum_coefficient", gear.dedendum_coefficient, Closed(0.6, 2.0));
-  gear.profile_shift = map.Number("profile_shift", gear.profile_shift, Closed(-1.0, 1.0));
-  gear.thinning_m = map.Length("thinning", Closed(0.0, 10.0)).value_or(0.0);
-  gear.mass_kg = map.Number("mass_kg", gear.mass_kg, Closed(1e-4, 100.0));
+      map.Angle("pressure_angle", map.Range("pressure_angle")).value_or(gear.pressure_angle_rad);
+  gear.addendum_coefficient = map.Number("addendum_coefficient", gear.addendum_coefficient,
+                                         map.Range("addendum_coefficient"));
+  gear.dedendum_coefficient = map.Number("dedendum_coefficient", gear.dedendum_coefficient,
+                                         map.Range("dedendum_coefficient"));
+  gear.profile_shift = map.Number("profile_shift", gear.profile_shift, map.Range("profile_shift"));
+  gear.thinning_m = map.Length("thinning", map.Range("thinning")).value_or(0.0);
+  gear.mass_kg = map.Number("mass_kg", gear.mass_kg, map.Range("mass_kg"));
   if (map.Has("inertia_kg_m2")) {
-    gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt, Closed(1e-12, 10.0));
+    gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt, map.Range("inertia_kg_m2"));
   } else {
     map.Number("inertia_kg_m2", 0.0);  // known key
   }
@@ -125,11 +123,13 @@ GearSpec ReadGear(YamlMap map) {
 }
 
 void ReadToothContact(YamlMap map, models::ToothContactSettings& t) {
-  t.world_scale = map.Number("world_scale", t.world_scale, Closed(1.0, 1e4));
-  t.margin_m = map.Length("margin", AboveUpTo(0.0, 1e-2)).value_or(t.margin_m);
-  t.erp = map.Number("erp", t.erp, Closed(0.0, 1.0));
-  t.contact_band_m = map.Length("contact_band", AboveUpTo(0.0, 0.1)).value_or(t.contact_band_m);
-  t.solver_iterations = map.Integer("solver_iterations", t.solver_iterations, Closed(1, 1000));
+  t.world_scale = map.Number("world_scale", t.world_scale, map.Range("world_scale"));
+  t.margin_m = map.Length("margin", map.Range("margin")).value_or(t.margin_m);
+  t.erp = map.Number("erp", t.erp, map.Range("erp"));
+  t.contact_band_m =
+      map.Length("contact_band", map.Range("contact_band")).value_or(t.contact_band_m);
+  t.solver_iterations =
+      map.Integer("solver_iterations", t.solver_iterations, map.Range("solver_iterations"));
   map.Finish();
 }
 
@@ -249,19 +249,22 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
 
   YamlMap motor = plant.Map("motor");
   servo.motor.resistance_ohm =
-      motor.Number("resistance_ohm", servo.motor.resistance_ohm, Closed(1e-3, 1e3));
-  servo.motor.inductance_H = motor.Number("inductance_H", servo.motor.inductance_H, Closed(0, 1));
-  servo.motor.torque_constant_Nm_per_A = motor.Number(
-      "torque_constant_Nm_per_A", servo.motor.torque_constant_Nm_per_A, Closed(1e-5, 10.0));
+      motor.Number("resistance_ohm", servo.motor.resistance_ohm, motor.Range("resistance_ohm"));
+  servo.motor.inductance_H =
+      motor.Number("inductance_H", servo.motor.inductance_H, motor.Range("inductance_H"));
+  servo.motor.torque_constant_Nm_per_A =
+      motor.Number("torque_constant_Nm_per_A", servo.motor.torque_constant_Nm_per_A,
+                   motor.Range("torque_constant_Nm_per_A"));
   models::GearTrainParams& train = servo.train;
-  train.rotor_inertia_kg_m2 =
-      motor.Number("rotor_inertia_kg_m2", train.rotor_inertia_kg_m2, Closed(1e-10, 1.0));
+  train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", train.rotor_inertia_kg_m2,
+                                           motor.Range("rotor_inertia_kg_m2"));
   train.rotor_friction_Nm_s_per_rad =
-      motor.Number("friction_Nm_s_per_rad", train.rotor_friction_Nm_s_per_rad, Closed(0.0, 10.0));
+      motor.Number("friction_Nm_s_per_rad", train.rotor_friction_Nm_s_per_rad,
+                   motor.Range("friction_Nm_s_per_rad"));
   motor.Finish();
 
   YamlMap gearhead = plant.Map("gearhead");
-  train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio, Closed(0.1, 1000.0));
+  train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio, gearhead.Range("ratio"));
   train.gearhead = ReadMesh(gearhead, nullptr, /*gearhead=*/true);  // plus ratio
   if (train.gearhead.law == ContactLaw::kTeeth) {
     gearhead.Fail("law",
@@ -279,12 +282,13 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
       plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
   train.inertia_mode =
       mode == "per_wheel" ? models::InertiaMode::kPerWheel : models::InertiaMode::kReflectedTotal;
-  train.load_axis_inertia_kg_m2 =
-      plant.Number("load_inertia_kg_m2", train.load_axis_inertia_kg_m2, Closed(1e-10, 10.0));
-  train.load_friction_Nm_s_per_rad = plant.Number(
-      "load_friction_Nm_s_per_rad", train.load_friction_Nm_s_per_rad, Closed(0.0, 100.0));
+  train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", train.load_axis_inertia_kg_m2,
+                                               plant.Range("load_inertia_kg_m2"));
+  train.load_friction_Nm_s_per_rad =
+      plant.Number("load_friction_Nm_s_per_rad", train.load_friction_Nm_s_per_rad,
+                   plant.Range("load_friction_Nm_s_per_rad"));
   train.solver_iterations =
-      plant.Integer("solver_iterations", train.solver_iterations, Closed(1, 1000));
+      plant.Integer("solver_iterations", train.solver_iterations, plant.Range("solver_iterations"));
 
   YamlMap meshes = plant.Map("meshes");
   YamlMap motor_load = meshes.Map("motor_load");
@@ -299,19 +303,21 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
 
   YamlMap sensor = plant.Map("sensor");
   servo.sensor.gain_V_per_rad =
-      sensor.Number("gain_V_per_rad", servo.sensor.gain_V_per_rad, Closed(-1e3, 1e3));
-  servo.sensor.adc_bits = sensor.Integer("adc_bits", servo.sensor.adc_bits, Closed(0, 32));
+      sensor.Number("gain_V_per_rad", servo.sensor.gain_V_per_rad, sensor.Range("gain_V_per_rad"));
+  servo.sensor.adc_bits =
+      sensor.Integer("adc_bits", servo.sensor.adc_bits, sensor.Range("adc_bits"));
   servo.sensor.adc_range_V =
-      sensor.Number("adc_range_V", servo.sensor.adc_range_V, AboveUpTo(0.0, 1e3));
-  servo.sensor.noise_std_V = sensor.Number("noise_std_V", servo.sensor.noise_std_V, Closed(0, 10));
+      sensor.Number("adc_range_V", servo.sensor.adc_range_V, sensor.Range("adc_range_V"));
+  servo.sensor.noise_std_V =
+      sensor.Number("noise_std_V", servo.sensor.noise_std_V, sensor.Range("noise_std_V"));
   servo.sensor.seed = static_cast<std::uint64_t>(
-      sensor.Integer("seed", static_cast<int>(servo.sensor.seed), Closed(0, kMaxSeed)));
+      sensor.Integer("seed", static_cast<int>(servo.sensor.seed), sensor.Range("seed")));
   ValidateAt(sensor, [&] { servo.sensor.Validate(); });
   sensor.Finish();
 
   YamlMap amplifier = plant.Map("amplifier");
   servo.amplifier_limit_V =
-      amplifier.Number("limit_V", servo.amplifier_limit_V, AboveUpTo(0.0, 1e3));
+      amplifier.Number("limit_V", servo.amplifier_limit_V, amplifier.Range("limit_V"));
   amplifier.Finish();
 
   ValidateAt(plant, [&] { train.Validate(physics_step_s); });
@@ -335,12 +341,13 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
   }
   servo.load_kick.speed_rad_s =
       kick.Has("speed_rad_s")
-          ? kick.Number("speed_rad_s", std::nullopt, Closed(-DegToRad(1e5), DegToRad(1e5)))
-          : DegToRad(kick.Number("speed_deg_s", 0.0, Closed(-1e5, 1e5)));
+          ? kick.Number("speed_rad_s", std::nullopt,
+                        kick.Range("speed_deg_s").Scaled(DegToRad(1.0)))
+          : DegToRad(kick.Number("speed_deg_s", 0.0, kick.Range("speed_deg_s")));
   kick.Number("speed_rad_s", 0.0);  // known key
   kick.Finish();
   YamlMap error = plant.Map("model_error");
-  reading.a_scale = error.Number("a_scale", 1.0, AboveUpTo(0.0, 100.0));
+  reading.a_scale = error.Number("a_scale", 1.0, error.Range("a_scale"));
   // The friction the error adds must not be negative: s >= (N k)^2 / R / (b_eq + (N k)^2 / R).
   const models::ServoLinearModel m = models::LinearizeServo(servo);
   const double electrical = std::pow(m.total_ratio * servo.motor.torque_constant_Nm_per_A, 2) /
@@ -384,33 +391,34 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
 models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
   models::MaglevParams p;
   // the values of docs/model.md plus the per-student offsets alpha, beta, gamma.
-  p.mass_kg = plant.Number("mass_kg", p.mass_kg, Closed(1e-3, 10.0));
-  // A per-student offset moves its parameter; the sum must stay in the parameter's range.
-  auto with_offset = [&](const char* key, double value, const char* offset_key, Bounds bounds) {
-    // Each part within the parameter's span, so that no two huge values cancel.
-    const double span = std::max(std::abs(bounds.low), std::abs(bounds.high));
+  p.mass_kg = plant.Number("mass_kg", p.mass_kg, plant.Range("mass_kg"));
+  // A per-student offset moves its parameter (each within its own range, so that no two huge
+  // values cancel); the sum must stay in the parameter's range.
+  auto with_offset = [&](const char* key, double value, const char* offset_key) {
+    const Bounds bounds = plant.Range(key);
     const double sum =
-        plant.Number(key, value, bounds) + plant.Number(offset_key, 0.0, Closed(-span, span));
+        plant.Number(key, value, bounds) + plant.Number(offset_key, 0.0, plant.Range(offset_key));
     if (!bounds.Contains(sum)) {
       plant.Fail(plant.Has(offset_key) ? offset_key : key,
                  fmt::format("{} + {} must be in {}, got {}", key, offset_key, bounds.Text(), sum));
     }
     return sum;
   };
-  p.inductance_H = with_offset("inductance_H", p.inductance_H, "alpha_H", Closed(1e-4, 100.0));
-  p.resistance_ohm = with_offset("resistance_ohm", p.resistance_ohm, "beta_ohm", Closed(1e-3, 1e3));
+  p.inductance_H = with_offset("inductance_H", p.inductance_H, "alpha_H");
+  p.resistance_ohm = with_offset("resistance_ohm", p.resistance_ohm, "beta_ohm");
   p.force_constant_N_m2_per_A2 =
-      with_offset("force_constant_N_m2_per_A2", p.force_constant_N_m2_per_A2, "gamma_N_m2_per_A2",
-                  Closed(1e-6, 1e3));
-  p.damping_N_s_per_m = plant.Number("damping_N_s_per_m", p.damping_N_s_per_m, Closed(0, 1e3));
-  p.gravity_m_s2 = plant.Number("gravity_m_s2", p.gravity_m_s2, Closed(0.1, 30.0));
-  p.ball_radius_m = plant.Length("ball_radius", Closed(1.0, 100.0)).value_or(p.ball_radius_m);
-  p.floor_gap_m = plant.Length("floor_gap", AboveUpTo(0.0, 5000.0)).value_or(p.floor_gap_m);
-  p.min_gap_m = plant.Length("min_gap", Closed(1e-3, 10.0)).value_or(p.min_gap_m);
-  p.restitution = plant.Number("restitution", p.restitution, Closed(0.0, 1.0));
+      with_offset("force_constant_N_m2_per_A2", p.force_constant_N_m2_per_A2, "gamma_N_m2_per_A2");
+  p.damping_N_s_per_m =
+      plant.Number("damping_N_s_per_m", p.damping_N_s_per_m, plant.Range("damping_N_s_per_m"));
+  p.gravity_m_s2 = plant.Number("gravity_m_s2", p.gravity_m_s2, plant.Range("gravity_m_s2"));
+  p.ball_radius_m =
+      plant.Length("ball_radius", plant.Range("ball_radius")).value_or(p.ball_radius_m);
+  p.floor_gap_m = plant.Length("floor_gap", plant.Range("floor_gap")).value_or(p.floor_gap_m);
+  p.min_gap_m = plant.Length("min_gap", plant.Range("min_gap")).value_or(p.min_gap_m);
+  p.restitution = plant.Number("restitution", p.restitution, plant.Range("restitution"));
   YamlMap amplifier = plant.Map("amplifier");
-  p.amplifier_min_V = amplifier.Number("min_V", p.amplifier_min_V, Closed(-1e3, 1e3));
-  p.amplifier_max_V = amplifier.Number("max_V", p.amplifier_max_V, Closed(-1e3, 1e3));
+  p.amplifier_min_V = amplifier.Number("min_V", p.amplifier_min_V, amplifier.Range("min_V"));
+  p.amplifier_max_V = amplifier.Number("max_V", p.amplifier_max_V, amplifier.Range("max_V"));
   if (!(p.amplifier_min_V < p.amplifier_max_V)) {
     amplifier.Fail("max_V", fmt::format("must be above min_V = {}, got {}", p.amplifier_min_V,
                                         p.amplifier_max_V));
@@ -428,7 +436,7 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
                         : noise == "band_limited" ? NoiseKind::kBandLimited
                         : noise == "sine"         ? NoiseKind::kSine
                                                   : NoiseKind::kNone;
-  p.sensor_noise.level_m = sensor.Length("level", Closed(0.0, 100.0)).value_or(0.0);
+  p.sensor_noise.level_m = sensor.Length("level", sensor.Range("level")).value_or(0.0);
   // The sensor is sampled once a control period: a tone or band above its Nyquist frequency
   // would only alias.
   const Bounds below_nyquist = FromBelow(0.0, 0.5 / time.control_period_s);
@@ -443,16 +451,16 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
                    p.sensor_noise.cutoff_Hz);
   }
   p.sensor_noise.seed = static_cast<std::uint64_t>(
-      sensor.Integer("seed", static_cast<int>(p.sensor_noise.seed), Closed(0, kMaxSeed)));
+      sensor.Integer("seed", static_cast<int>(p.sensor_noise.seed), sensor.Range("seed")));
   sensor.Finish();
   YamlMap initial = plant.Map("initial");
-  const auto offset = initial.Length("offset", Closed(-5000.0, 5000.0));
-  const auto gap = initial.Length("gap", Closed(-5000.0, 5000.0));  // then inside the room below
+  const auto offset = initial.Length("offset", initial.Range("offset"));
+  const auto gap = initial.Length("gap", initial.Range("gap"));  // then inside the room below
   if (offset && gap)
     initial.Fail("gap_mm", "give either offset_mm (from h_eq) or gap_mm, not both");
-  p.initial_speed_m_s = initial.Number("speed_m_s", 0.0, Closed(-10.0, 10.0));
+  p.initial_speed_m_s = initial.Number("speed_m_s", 0.0, initial.Range("speed_m_s"));
   if (initial.Has("current_A")) {
-    p.initial_current_A = initial.Number("current_A", std::nullopt, Closed(0.0, 1e3));
+    p.initial_current_A = initial.Number("current_A", std::nullopt, initial.Range("current_A"));
   } else {
     initial.Number("current_A", 0.0);  // known key
   }
@@ -481,9 +489,11 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
 
 TimeConfig ReadTime(YamlMap map, PlantKind plant) {
   TimeConfig time;
-  time.duration_s = map.Number("duration_s", time.duration_s, AboveUpTo(0.0, kMaxDuration_s));
-  time.physics_step_s = map.Number("physics_step_s", time.physics_step_s, Closed(1e-7, 1e-2));
-  time.control_period_s = map.Number("control_period_s", time.control_period_s, Closed(1e-7, 1.0));
+  time.duration_s = map.Number("duration_s", time.duration_s, map.Range("duration_s"));
+  time.physics_step_s =
+      map.Number("physics_step_s", time.physics_step_s, map.Range("physics_step_s"));
+  time.control_period_s =
+      map.Number("control_period_s", time.control_period_s, map.Range("control_period_s"));
   // Whole multiples: the controller acts every `substeps` physics steps, and the run ends on a
   // control step, so the duration recorded is the duration run.
   auto multiple = [&](const char* key, double value, double unit, const char* unit_key) {
@@ -506,7 +516,7 @@ TimeConfig ReadTime(YamlMap map, PlantKind plant) {
                          time.duration_s));
   }
   time.max_physics_steps =
-      map.Number("max_physics_steps", time.max_physics_steps, Closed(1.0, kPhysicsStepsCeiling));
+      map.Number("max_physics_steps", time.max_physics_steps, map.Range("max_physics_steps"));
   // The servo's default is second order; the maglev has only Bullet's own scheme.
   const std::string scheme =
       map.Choice("step_scheme", {"symplectic_euler", "leapfrog"},
@@ -557,7 +567,7 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
   const std::string kind = map.Choice("type", {"step", "steps", "sine"}, std::nullopt);
   if (kind == "step") {
     r.kind = Reference::Kind::kStep;
-    const double time_s = map.Number("time_s", 1.0, Closed(0.0, kMaxDuration_s));
+    const double time_s = map.Number("time_s", 1.0, map.Range("time_s"));
     check_time(map, time_s);
     const auto amplitude = LoopQuantity(map, "amplitude", plant, LoopLevel(plant));
     if (!amplitude) MissingLoopQuantity(map, "amplitude", plant, "the step size");
@@ -570,7 +580,7 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
     }
     for (YamlMap& item : items) {
       Reference::Step step;
-      step.time_s = item.Number("time_s", std::nullopt, Closed(0.0, kMaxDuration_s));
+      step.time_s = item.Number("time_s", std::nullopt, item.Range("time_s"));
       check_time(item, step.time_s);
       const auto value = LoopQuantity(item, "value", plant, LoopLevel(plant));
       if (!value) MissingLoopQuantity(item, "value", plant, "the reference level");
@@ -595,7 +605,7 @@ Reference ReadReference(YamlMap map, PlantKind plant, const TimeConfig& time,
                 fmt::format("in (0, {:g}) (below the Nyquist frequency 1 / (2 control_period_s))",
                             nyquist_Hz),
                 r.frequency_Hz);
-    r.start_s = map.Number("time_s", 1.0, Closed(0.0, kMaxDuration_s));
+    r.start_s = map.Number("time_s", 1.0, map.Range("time_s"));
     check_time(map, r.start_s);
   }
   map.Finish();
@@ -608,10 +618,10 @@ models::Disturbance ReadDisturbance(YamlMap map, double default_start_s, const T
   d.kind = kind == "constant" ? models::Disturbance::Kind::kConstant
            : kind == "sine"   ? models::Disturbance::Kind::kSine
                               : models::Disturbance::Kind::kNone;
-  d.volts = map.Number("volts", 0.0, Closed(-1e3, 1e3));
+  d.volts = map.Number("volts", 0.0, map.Range("volts"));
   // A start after the end is allowed: a short run of a scene (a video's first 0.2 s) simply ends
   // before its disturbance begins, and no metric pretends otherwise.
-  d.start_s = map.Number("start_s", default_start_s, Closed(0.0, kMaxDuration_s));
+  d.start_s = map.Number("start_s", default_start_s, map.Range("start_s"));
   // Applied every physics step: below that rate's Nyquist frequency.
   const double nyquist_Hz = 0.5 / time.physics_step_s;
   d.frequency_Hz = map.Number("frequency_Hz", 0.0, FromBelow(0.0, nyquist_Hz));
@@ -629,7 +639,8 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   if (map.Has("settling_band_pct")) {
     if (band)
       map.Fail("settling_band_pct", "give either settling_band_pct or settling_band_deg, not both");
-    m.settling_band_pct = map.Number("settling_band_pct", std::nullopt, AboveUpTo(0.0, 100.0));
+    m.settling_band_pct =
+        map.Number("settling_band_pct", std::nullopt, map.Range("settling_band_pct"));
   } else {
     map.Number("settling_band_pct", 0.0);  // known key
     if (!band) m.settling_band_pct = 1.0;
@@ -638,24 +649,23 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   const Bounds inside = Closed(time.control_period_s, time.duration_s);
   m.steady_state_window_s = map.Number("steady_state_window_s", m.steady_state_window_s, inside);
   m.late_window_s = map.Number("late_window_s", m.late_window_s, inside);
-  m.resolution_of_step = map.Number("resolution_of_step", m.resolution_of_step, Closed(0.0, 1e-2));
+  m.resolution_of_step =
+      map.Number("resolution_of_step", m.resolution_of_step, map.Range("resolution_of_step"));
   m.record_raw_values = map.Choice("raw_values", {"omit", "record"}, "omit") == "record";
   YamlMap specs = map.Map("specs");
   // Every spec is an upper limit: a negative one could never be met.
-  auto optional_number = [&](const char* key, const Bounds& bounds) -> std::optional<double> {
+  auto optional_number = [&](const char* key) -> std::optional<double> {
     if (!specs.Has(key)) {
       specs.Number(key, 0.0);
       return std::nullopt;
     }
-    return specs.Number(key, std::nullopt, bounds);
+    return specs.Number(key, std::nullopt, specs.Range(key));
   };
-  const Bounds run_time = Closed(0.0, kMaxDuration_s);
-  m.specs.settling_time_s = optional_number("settling_time_s", run_time);
-  m.specs.overshoot_pct = optional_number("overshoot_pct", Closed(0.0, 1e4));
-  m.specs.rise_time_s = optional_number("rise_time_s", run_time);
-  // Output amplitude per V, or per unit of sensor noise: a loop amplifies by far less than 1e6.
-  m.specs.disturbance_attenuation = optional_number("disturbance_attenuation", Closed(0.0, 1e6));
-  m.specs.noise_attenuation = optional_number("noise_attenuation", Closed(0.0, 1e6));
+  m.specs.settling_time_s = optional_number("settling_time_s");
+  m.specs.overshoot_pct = optional_number("overshoot_pct");
+  m.specs.rise_time_s = optional_number("rise_time_s");
+  m.specs.disturbance_attenuation = optional_number("disturbance_attenuation");
+  m.specs.noise_attenuation = optional_number("noise_attenuation");
   m.specs.steady_state_error =
       LoopQuantity(specs, "steady_state_error", plant, LoopTolerance(plant, true));
   // The bands end below the control rate's Nyquist frequency, where the sampled loop ends.
@@ -699,7 +709,7 @@ Camera ReadCamera(YamlMap& map) {
     map.Fail("target_m", "must differ from eye_m: the camera needs a direction");
   }
   camera.field_of_view_deg =
-      map.Number("field_of_view_deg", camera.field_of_view_deg, {1.0, 150.0, true, true});
+      map.Number("field_of_view_deg", camera.field_of_view_deg, map.Range("field_of_view_deg"));
   return camera;
 }
 

@@ -7,6 +7,7 @@
 
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
+#include "sim/scenario/schema.h"
 
 namespace gearsim::sim {
 namespace {
@@ -190,6 +191,8 @@ void YamlMap::RequireWithin(const std::string& key, double value, const Bounds& 
                      : fmt::format("missing, and its default {} is outside {} here; give it", value,
                                    bounds.Text()));
 }
+
+Bounds YamlMap::Range(const std::string& key) const { return SchemaRange(PathOf(key)); }
 
 double YamlMap::Number(const std::string& key, std::optional<double> fallback,
                        const Bounds& bounds) {

@@ -93,6 +93,10 @@ class YamlMap {
   /// A child sequence of mappings.
   std::vector<YamlMap> MapList(const std::string& key);
 
+  /// The key's static range from the schema (schema.h): the one home of every range that does not
+  /// depend on other keys. For a pair (`module_mm`/`module_m`) give the base, `module`.
+  Bounds Range(const std::string& key) const;
+
   /// Throws ConfigError for the first key that no call above asked for.
   void Finish() const;
 

@@ -602,6 +602,7 @@ TEST(HostileCorpusTest, EveryNumericOptionRefusesNonFiniteAndHugeValues) {
       {"design tune", "design tune " + scene + " --out " + out},
       {"batch", "batch " + sweep + " --out " + out},
       {"merge", ""},  // no numbers
+      {"keys", ""},   // no numbers
       {"study backlash", "study backlash --out " + out},
   };
   auto subcommands = [](const std::string& help) {

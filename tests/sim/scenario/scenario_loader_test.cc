@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <complex>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
 #include "sim/core/units.h"
+#include "sim/scenario/schema.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
 
@@ -115,8 +117,9 @@ TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
   }
 }
 
-// Every key the loader accepts is documented in scenes/README.md (as `dotted.path`).
-TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
+// Every key the loader accepts is in the schema, whose tables scenes/README.md shows (the ctest
+// KeyTables holds the two together), and every key of the schema is one the loader reads.
+TEST(ScenarioLoaderTest, EveryAcceptedKeyIsInTheSchema) {
   std::set<std::string> keys;
   const std::vector<std::vector<std::string>> variants = {
       {},
@@ -153,10 +156,20 @@ TEST(ScenarioLoaderTest, EveryAcceptedKeyIsDocumented) {
     if (entry.path().extension() != ".yaml") continue;
     LoadScenarioText(testing::ReadFile(entry.path().string()), entry.path().string(), {}, &keys);
   }
-  const std::string readme = testing::ReadFile(testing::ScenePath("README.md"));
+  // The schema lists every key the loader reads, and the loader reads every key it lists.
   for (const std::string& key : keys) {
-    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos)
-        << key << " is not in scenes/README.md";
+    EXPECT_NE(RowOf(key), nullptr) << key << " is not in the schema (sim/scenario/schema.cc)";
+  }
+  std::set<std::string> listed;
+  for (const KeyRow& row : SchemaRows()) {
+    for (std::string_view name : row.keys) {
+      listed.insert(std::string(name));
+      // A block of a series list (controller.tf[].gain) is listed as its section's key.
+      const bool read = keys.count(std::string(name)) > 0 ||
+                        std::any_of(keys.begin(), keys.end(),
+                                    [&](const std::string& key) { return RowOf(key) == &row; });
+      EXPECT_TRUE(read) << name << " is in the schema but the loader never reads it";
+    }
   }
   EXPECT_GT(keys.size(), 50u);
 }
