@@ -57,10 +57,9 @@ std::string Seconds(const std::optional<double>& v) {
   return v ? fmt::format("{:.4f} s", *v) : std::string(kNever);
 }
 
-}  // namespace
-
-std::string AnalysisReport(const Analysis& a) {
-  std::string out = fmt::format("analysis of {} ({})\n", a.scenario_file, a.plant_type);
+// The plant: its operating point, the analytic and the measured model, poles and ranks.
+std::string PlantText(const Analysis& a) {
+  std::string out;
   if (a.plant.operating_point) {
     out += fmt::format("operating point  h_eq = {:.6g} m, i_eq = {:.6g} A, V = {:.4g} V\n",
                        a.plant.operating_point->gap_m, a.plant.operating_point->current_A,
@@ -84,9 +83,12 @@ std::string AnalysisReport(const Analysis& a) {
     out += fmt::format("velocity feedback v = K h' can stabilize it: {}\n  ({})\n",
                        a.velocity_feedback->can_stabilize ? "yes" : "no", a.velocity_feedback->why);
   }
-  if (a.loop) out += LoopText("loop", *a.loop);
-  if (a.inner_loop) out += LoopText("inner_loop", *a.inner_loop);
-  if (a.outer_loop) out += LoopText("outer_loop", *a.outer_loop);
+  return out;
+}
+
+// The loop as it runs, sampled at the control period.
+std::string SampledLoopText(const Analysis& a) {
+  std::string out;
   const SampledLoopAnalysis& s = a.sampled;
   out += fmt::format("sampled loop (as it runs, Ts = {:g} s):\n", s.period_s);
   if (s.margins) out += MarginText(*s.margins);
@@ -98,6 +100,12 @@ std::string AnalysisReport(const Analysis& a) {
       "rise {}\n",
       s.predicted_step.step.overshoot_pct, Seconds(s.predicted_step.step.settling_time_s),
       100.0 * s.band_fraction, Seconds(s.predicted_step.step.rise_time_s));
+  return out;
+}
+
+// The gains, the observer and the steady state of a state-feedback loop.
+std::string StateFeedbackText(const Analysis& a) {
+  std::string out;
   if (a.state_feedback) {
     const StateFeedbackAnalysis& sf = *a.state_feedback;
     out += fmt::format("state feedback: K = {}{}, estimator {}\n", MatrixText(sf.gain),
@@ -111,6 +119,12 @@ std::string AnalysisReport(const Analysis& a) {
     out += fmt::format("  steady state y_ss = {:.10g} r + {:.6g} d (d in V)\n",
                        sf.steady_state.alpha, sf.steady_state.beta);
   }
+  return out;
+}
+
+// The play's cycles: the describing function's, and the exact map's hunting cycles.
+std::string PlayText(const Analysis& a) {
+  std::string out;
   if (a.backlash) {
     out += fmt::format("backlash limit cycle (describing function): {}\n", a.backlash->note);
     if (a.backlash->available && a.backlash->cycles.empty())
@@ -143,11 +157,12 @@ std::string AnalysisReport(const Analysis& a) {
           kicks, a.hunting->kicks.size());
     }
   }
-  if (a.cascade) {
-    out += fmt::format("cascade closed loop: {}, poles {}\n",
-                       a.cascade->closed_loop_stable ? "stable" : "UNSTABLE",
-                       PoleText(a.cascade->closed_loop_poles));
-  }
+  return out;
+}
+
+// The scene's specs judged on the linear model.
+std::string SpecsText(const Analysis& a) {
+  std::string out;
   if (!a.specs.checks.empty() || !a.specs.not_judged.empty()) {
     out +=
         "the scene's specs on the linear model (sampled, no saturation), as a run judges them:\n";
@@ -167,6 +182,23 @@ std::string AnalysisReport(const Analysis& a) {
   }
   for (const std::string& why : a.specs.not_judged) out += fmt::format("  not judged: {}\n", why);
   return out;
+}
+
+}  // namespace
+
+std::string AnalysisReport(const Analysis& a) {
+  std::string out = fmt::format("analysis of {} ({})\n", a.scenario_file, a.plant_type);
+  out += PlantText(a);
+  if (a.loop) out += LoopText("loop", *a.loop);
+  if (a.inner_loop) out += LoopText("inner_loop", *a.inner_loop);
+  if (a.outer_loop) out += LoopText("outer_loop", *a.outer_loop);
+  out += SampledLoopText(a) + StateFeedbackText(a) + PlayText(a);
+  if (a.cascade) {
+    out += fmt::format("cascade closed loop: {}, poles {}\n",
+                       a.cascade->closed_loop_stable ? "stable" : "UNSTABLE",
+                       PoleText(a.cascade->closed_loop_poles));
+  }
+  return out + SpecsText(a);
 }
 
 }  // namespace gearsim::sim

@@ -268,27 +268,24 @@ double PointTimeout(const BatchOptions& options, const PointPlan& plan) {
 
 int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
-BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
-  const FolderLock lock(options.out);
-  const std::string definition = DefinitionOf(sweep);
-  RequireSameSweep(options.out, definition);
-  const fs::path runs = options.out / "runs";
-  fs::create_directories(runs);
-  const std::string started = Now();
-  // Every point's key (so every shard computes the same sweep identity), this shard's points.
-  std::vector<PointPlan> plans;
+namespace {
+
+// The manifest as the batch starts: the sweep, its identity (every point's key, so every shard
+// computes the same), this shard's points, the build; `finished` is filled in at the end.
+nlohmann::json StartManifest(const Sweep& sweep, const BatchOptions& options,
+                             const std::vector<PointPlan>& plans, const std::string& definition,
+                             const std::string& started) {
   std::string all_keys;
   nlohmann::json points = nlohmann::json::array();
   for (const SweepPoint& p : sweep.points) {
-    plans.push_back(PlanOf(sweep, p));
-    all_keys += plans.back().key + "\n";
+    all_keys += plans[p.index].key + "\n";
     if (!options.shard.Owns(p.index)) continue;
     nlohmann::json values = nlohmann::json::array();
     for (const auto& [key, value] : p.values) values.push_back({key, value});
     points.push_back({{"index", p.index},
                       {"values", values},
                       {"overrides", p.overrides},
-                      {"key", plans.back().key}});
+                      {"key", plans[p.index].key}});
   }
   nlohmann::json manifest;
   manifest["sweep"] = sweep.file;
@@ -309,21 +306,15 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
   manifest["started"] = started;
   manifest["finished"] = nullptr;
   manifest["jobs"] = options.jobs;
-  // Claimed before any point runs: an interrupted folder is still this sweep's.
-  WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
+  return manifest;
+}
 
-  BatchCounts counts;
-  std::vector<std::size_t> todo;
-  for (const nlohmann::json& p : points) {
-    ++counts.total;
-    if (Finished(ResultFile(options.out, p), options.save_runs)) {
-      ++counts.skipped;
-    } else {
-      todo.push_back(p["index"]);
-    }
-  }
-  // Worker processes, at most `jobs`; each writes one result file per point it runs. A result
-  // the parent cannot write (a full disk) ends the batch once the pool is down, naming the file.
+// Runs `todo` in worker processes, at most `jobs`; each writes one result file per point it
+// runs. A result the parent cannot write (a full disk) is said once the pool is down.
+std::string RunPoints(const Sweep& sweep, const BatchOptions& options,
+                      const std::vector<PointPlan>& plans, const std::vector<std::size_t>& todo,
+                      const BatchCounts& counts) {
+  const fs::path runs = options.out / "runs";
   std::size_t done = counts.skipped;
   std::string write_failure;
   if (options.progress) options.progress({done, counts.total, counts.skipped});
@@ -358,20 +349,55 @@ BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
                     done, counts.total, runs.string(), counts.total - done),
         done, counts.total, e.interrupted());
   }
+  return write_failure;
+}
+
+// Every point of the shard must have its result; those that do not are named, and the same
+// command runs only them.
+void RequireEveryResult(const fs::path& out, const nlohmann::json& points,
+                        const std::string& write_failure) {
   std::string unfinished;
   std::size_t missing = 0;
   for (const nlohmann::json& p : points) {
-    if (!ReadResult(ResultFile(options.out, p)).is_null()) continue;
-    if (++missing <= 5) unfinished += fmt::format(" {}", ResultFile(options.out, p).string());
+    if (!ReadResult(ResultFile(out, p)).is_null()) continue;
+    if (++missing <= 5) unfinished += fmt::format(" {}", ResultFile(out, p).string());
   }
-  if (missing > 0) {
-    throw UnfinishedError(
-        fmt::format("{}{} of {} points have no result ({}{}); free the space and rerun the same "
-                    "command: it runs only those",
-                    write_failure.empty() ? "" : write_failure + "; ", missing, points.size(),
-                    unfinished.substr(1), missing > 5 ? " ..." : ""),
-        points.size() - missing, points.size(), false);
+  if (missing == 0) return;
+  throw UnfinishedError(
+      fmt::format("{}{} of {} points have no result ({}{}); free the space and rerun the same "
+                  "command: it runs only those",
+                  write_failure.empty() ? "" : write_failure + "; ", missing, points.size(),
+                  unfinished.substr(1), missing > 5 ? " ..." : ""),
+      points.size() - missing, points.size(), false);
+}
+
+}  // namespace
+
+BatchCounts RunBatch(const Sweep& sweep, const BatchOptions& options) {
+  const FolderLock lock(options.out);
+  const std::string definition = DefinitionOf(sweep);
+  RequireSameSweep(options.out, definition);
+  fs::create_directories(options.out / "runs");
+  const std::string started = Now();
+  std::vector<PointPlan> plans;
+  for (const SweepPoint& p : sweep.points) plans.push_back(PlanOf(sweep, p));
+  nlohmann::json manifest = StartManifest(sweep, options, plans, definition, started);
+  // Claimed before any point runs: an interrupted folder is still this sweep's.
+  WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
+
+  const nlohmann::json points = manifest["points"];
+  BatchCounts counts;
+  std::vector<std::size_t> todo;
+  for (const nlohmann::json& p : points) {
+    ++counts.total;
+    if (Finished(ResultFile(options.out, p), options.save_runs)) {
+      ++counts.skipped;
+    } else {
+      todo.push_back(p["index"]);
+    }
   }
+  const std::string write_failure = RunPoints(sweep, options, plans, todo, counts);
+  RequireEveryResult(options.out, points, write_failure);
   manifest["finished"] = Now();
   nlohmann::json timings = nlohmann::json::array();
   for (const nlohmann::json& p : points) {

@@ -186,6 +186,65 @@ double InverseNormalCdf(double p) {
   return x - u / (1.0 + 0.5 * x * u);
 }
 
+namespace {
+
+// The points: every key once (zip keys move together), the Cartesian product of the groups with
+// the first varying slowest.
+void BuildPoints(const std::vector<std::vector<Axis>>& grid, Sweep& sweep) {
+  std::size_t total = 1;
+  std::map<std::string, std::string> axis_at;  // key -> the location of its axis
+  for (const auto& group : grid) {
+    for (const Axis& a : group) {
+      const auto [first, fresh] = axis_at.emplace(a.key, a.location);
+      if (!fresh) {
+        throw ConfigError(a.location, a.key,
+                          fmt::format("varied by two axes (the first at {}); a key may have one "
+                                      "axis (zip keys that move together)",
+                                      first->second));
+      }
+      sweep.keys.push_back(a.key);
+    }
+    total *= group[0].values.size();
+  }
+  for (std::size_t index = 0; index < total; ++index) {
+    SweepPoint point;
+    point.index = index;
+    std::size_t rest = index, stride = total;
+    for (const auto& group : grid) {
+      stride /= group[0].values.size();
+      const std::size_t i = rest / stride;
+      rest %= stride;
+      for (const Axis& a : group) {
+        point.values.emplace_back(a.key, a.values[i]);
+        point.overrides.push_back(fmt::format("{}={}", a.key, a.values[i]));
+      }
+    }
+    sweep.points.push_back(std::move(point));
+  }
+}
+
+// Every key must exist in the scenario: load the first point, and put the blame on the axis.
+void RequireKeysOfTheScene(const std::vector<std::vector<Axis>>& grid, const Sweep& sweep,
+                           const std::string& base_location) {
+  try {
+    LoadScenario(sweep.base_scene, sweep.points.front().overrides);
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    for (const auto& group : grid) {
+      for (const Axis& a : group) {
+        if (message.rfind("--set " + a.key + "=", 0) == 0) {
+          throw ConfigError(
+              a.location, a.key,
+              "not accepted by the base scene: " + message.substr(message.find(": ") + 2));
+        }
+      }
+    }
+    throw ConfigError(base_location, "base", "the base scene does not load: " + message);
+  }
+}
+
+}  // namespace
+
 Sweep LoadSweepText(const std::string& text, const std::string& file) {
   const YAML::Node root = ParseYamlDocument(text, {file, true});
   if (!root.IsMap()) {
@@ -227,53 +286,8 @@ Sweep LoadSweepText(const std::string& text, const std::string& file) {
                          "(raise it up to {})",
                          total_points, product, max_points, kMaxPointsCeiling));
   }
-  std::size_t total = 1;
-  std::map<std::string, std::string> axis_at;  // key -> the location of its axis
-  for (const auto& group : grid) {
-    for (const Axis& a : group) {
-      const auto [first, fresh] = axis_at.emplace(a.key, a.location);
-      if (!fresh) {
-        throw ConfigError(a.location, a.key,
-                          fmt::format("varied by two axes (the first at {}); a key may have one "
-                                      "axis (zip keys that move together)",
-                                      first->second));
-      }
-      sweep.keys.push_back(a.key);
-    }
-    total *= group[0].values.size();
-  }
-  // The Cartesian product, the first group varying slowest.
-  for (std::size_t index = 0; index < total; ++index) {
-    SweepPoint point;
-    point.index = index;
-    std::size_t rest = index, stride = total;
-    for (const auto& group : grid) {
-      stride /= group[0].values.size();
-      const std::size_t i = rest / stride;
-      rest %= stride;
-      for (const Axis& a : group) {
-        point.values.emplace_back(a.key, a.values[i]);
-        point.overrides.push_back(fmt::format("{}={}", a.key, a.values[i]));
-      }
-    }
-    sweep.points.push_back(std::move(point));
-  }
-  // Every key must exist in the scenario: load the first point, and put the blame on the axis.
-  try {
-    LoadScenario(sweep.base_scene, sweep.points.front().overrides);
-  } catch (const ConfigError& e) {
-    const std::string message = e.what();
-    for (const auto& group : grid) {
-      for (const Axis& a : group) {
-        if (message.rfind("--set " + a.key + "=", 0) == 0) {
-          throw ConfigError(
-              a.location, a.key,
-              "not accepted by the base scene: " + message.substr(message.find(": ") + 2));
-        }
-      }
-    }
-    throw ConfigError(base_location, "base", "the base scene does not load: " + message);
-  }
+  BuildPoints(grid, sweep);
+  RequireKeysOfTheScene(grid, sweep, base_location);
   return sweep;
 }
 

@@ -37,12 +37,50 @@ void ShowSearch(const sim::TuneProgress& p) {
       p.evaluations, p.search_worst, p.best_worst, p.best_met ? "  (all held)" : "");
 }
 
+// The search's knobs, for an expert: how many starts and evaluations, the trade-off front, the
+// seed and the span of the gains.
+void AddSearchOptions(CLI::App* c, sim::TuneRequest& request) {
+  const std::string kSearch = "Search (expert)";
+  c->add_option("--searches", request.searches,
+                "COBYLA searches: from the scene's controller, then the scan's best")
+      ->capture_default_str()
+      ->check(Within(1, 1000))
+      ->group(kSearch);
+  c->add_option("--scan", request.scan_points, "Halton points scanned for the starts")
+      ->capture_default_str()
+      ->check(Within(0, 1e6))
+      ->group(kSearch);
+  c->add_option("--evaluations", request.evaluations_per_search,
+                "Loop evaluations per search at most")
+      ->capture_default_str()
+      ->check(Within(10, 1e6))
+      ->group(kSearch);
+  c->add_option("--front-points", request.front_points,
+                "Points of the trade-off front per relaxed spec, when the specs bind")
+      ->capture_default_str()
+      ->check(Within(2, 100))
+      ->group(kSearch);
+  c->add_option("--front-relaxation", request.front_relaxation,
+                "The trade-off relaxes a spec's limit from 1x up to this x its bound")
+      ->capture_default_str()
+      ->check(Within(1, 100, true))
+      ->group(kSearch);
+  c->add_option("--seed", request.seed, "Shifts the scan: the same seed, the same controller")
+      ->capture_default_str()
+      ->check(Within(0, 2147483647))
+      ->group(kSearch);
+  c->add_option("--span", request.span_decades,
+                "Gains searched within this many decades of the scene's")
+      ->capture_default_str()
+      ->check(Within(0, 6, true))
+      ->group(kSearch);
+}
+
 int Tune(const TuneOptions& o);
 
 }  // namespace
 
 Command AddTuneCommand(CLI::App& design) {
-  const std::string kSearch = "Search (expert)";
   auto options = std::make_shared<TuneOptions>();
   TuneOptions& o = *options;
   CLI::App* c = design.add_subcommand(
@@ -74,39 +112,7 @@ Command AddTuneCommand(CLI::App& design) {
                 "With least-energy: each spec held to limit / this (1.25: 20 % inside)")
       ->capture_default_str()
       ->check(Within(1, 100));
-  c->add_option("--searches", o.request.searches,
-                "COBYLA searches: from the scene's controller, then the scan's best")
-      ->capture_default_str()
-      ->check(Within(1, 1000))
-      ->group(kSearch);
-  c->add_option("--scan", o.request.scan_points, "Halton points scanned for the starts")
-      ->capture_default_str()
-      ->check(Within(0, 1e6))
-      ->group(kSearch);
-  c->add_option("--evaluations", o.request.evaluations_per_search,
-                "Loop evaluations per search at most")
-      ->capture_default_str()
-      ->check(Within(10, 1e6))
-      ->group(kSearch);
-  c->add_option("--front-points", o.request.front_points,
-                "Points of the trade-off front per relaxed spec, when the specs bind")
-      ->capture_default_str()
-      ->check(Within(2, 100))
-      ->group(kSearch);
-  c->add_option("--front-relaxation", o.request.front_relaxation,
-                "The trade-off relaxes a spec's limit from 1x up to this x its bound")
-      ->capture_default_str()
-      ->check(Within(1, 100, true))
-      ->group(kSearch);
-  c->add_option("--seed", o.request.seed, "Shifts the scan: the same seed, the same controller")
-      ->capture_default_str()
-      ->check(Within(0, 2147483647))
-      ->group(kSearch);
-  c->add_option("--span", o.request.span_decades,
-                "Gains searched within this many decades of the scene's")
-      ->capture_default_str()
-      ->check(Within(0, 6, true))
-      ->group(kSearch);
+  AddSearchOptions(c, o.request);
   c->add_flag("!--no-explain", o.request.explain,
               "When the specs cannot all be met, skip the binding specs and the trade-off");
   c->add_option("--write-scene", o.write_scene, "Write the tuned scene to FILE")

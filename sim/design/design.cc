@@ -140,6 +140,28 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
                        "# Written by `gearsim design pid`.\n" + Commented(t))};
 }
 
+// The designed controller's section of the scene: the explicit gains, the observer, clamping.
+YAML::Node StateFeedbackSection(const controllers::StateFeedbackDesign& d, bool integral,
+                                double observer_speedup) {
+  YAML::Node c(YAML::NodeType::Map);
+  c["type"] = integral ? "integral_state_feedback" : "state_feedback";
+  YAML::Node gain(YAML::NodeType::Sequence);
+  gain.SetStyle(YAML::EmitterStyle::Flow);
+  for (long i = 0; i < d.gain.size(); ++i) gain.push_back(Exact(d.gain[i]));
+  c["gain"] = gain;
+  if (integral) {
+    c["integral_gain"] = Exact(d.integral_gain);
+  } else {
+    c["reference_gain"] = Exact(d.reference_gain);
+  }
+  YAML::Node estimator(YAML::NodeType::Map);
+  estimator["type"] = "observer";
+  estimator["speedup"] = Exact(observer_speedup);
+  c["estimator"] = estimator;
+  c["anti_windup"] = "clamp";
+  return c;
+}
+
 DesignOutcome DesignStateFeedback(const ScenarioConfig& base, const DesignRequest& r) {
   const bool integral = r.kind == DesignKind::kIntegral;
   const controllers::StateSpace model = DescriptorOf(base).LoopModel(base);
@@ -179,22 +201,7 @@ DesignOutcome DesignStateFeedback(const ScenarioConfig& base, const DesignReques
   if (!integral)
     t += fmt::format("Nbar       {:.10g}  = 1 / (-C (A - B K)^-1 B)\n", d.reference_gain);
 
-  YAML::Node c(YAML::NodeType::Map);
-  c["type"] = integral ? "integral_state_feedback" : "state_feedback";
-  YAML::Node gain(YAML::NodeType::Sequence);
-  gain.SetStyle(YAML::EmitterStyle::Flow);
-  for (long i = 0; i < d.gain.size(); ++i) gain.push_back(Exact(d.gain[i]));
-  c["gain"] = gain;
-  if (integral) {
-    c["integral_gain"] = Exact(d.integral_gain);
-  } else {
-    c["reference_gain"] = Exact(d.reference_gain);
-  }
-  YAML::Node estimator(YAML::NodeType::Map);
-  estimator["type"] = "observer";
-  estimator["speedup"] = Exact(r.observer_speedup);
-  c["estimator"] = estimator;
-  c["anti_windup"] = "clamp";
+  const YAML::Node c = StateFeedbackSection(d, integral, r.observer_speedup);
   t += fmt::format("observer   poles {} x the {} slowest closed-loop poles\n", r.observer_speedup,
                    model.a.rows());
   // The scene as the loader reads it back: the observer it builds and the steady state under a

@@ -78,51 +78,61 @@ TunableController::TunableController(const ScenarioConfig& base, const std::stri
     : base_(base), kind_(base.controller.kind) {
   Demand(span_decades > 0.0 && span_decades <= 6.0,
          fmt::format("the search span must be in (0, 6] decades, got {}", span_decades));
-  const double span = std::pow(10.0, span_decades);
-  const double period = base.time.control_period_s;
-  const double w_max = kPi / period;
-  const double w_min = 10.0 * DescriptorOf(base).lowest_frequency_rad_s();
-  auto add = [&](std::string name, std::string meaning, double start, double low, double high) {
-    parameters_.push_back(
-        {std::move(name), std::move(meaning), std::clamp(start, low, high), low, high});
-    return static_cast<int>(parameters_.size()) - 1;
-  };
-  auto add_gain = [&](const std::string& name, const std::string& meaning, double start) {
-    return add(name, meaning, start, start / span, start * span);
-  };
-
+  span_ = std::pow(10.0, span_decades);
+  w_max_ = kPi / base.time.control_period_s;
+  w_min_ = 10.0 * DescriptorOf(base).lowest_frequency_rad_s();
   if (kind_ == ControllerConfig::Kind::kPid) {
-    const controllers::PidParams& p = base.controller.pid;
-    const std::string shape = text.empty() ? "pid" : text;
-    Demand(shape == "pid" || shape == "pi" || shape == "pd" || shape == "p",
-           fmt::format("a PID scene takes pid, pi, pd or p, got '{}'", shape));
-    const LoopUnits units = UnitsOf(base.plant);
-    // A term the scene leaves at 0 starts where the textbook puts it relative to kp.
-    const double kp = p.kp > 0.0 ? p.kp : 1.0;
-    kp_ = add_gain("kp", fmt::format("proportional gain (V/{})", units.si), kp);
-    if (shape == "pid" || shape == "pi") {
-      ki_ = add_gain("ki", fmt::format("integral gain (V/({} s))", units.si),
-                     p.ki > 0.0 ? p.ki : kp * 10.0);
-    }
-    if (shape == "pid" || shape == "pd") {
-      kd_ = add_gain("kd", fmt::format("derivative gain (V s/{})", units.si),
-                     p.kd > 0.0 ? p.kd : kp * 0.01);
-      const double tau = p.derivative_filter_s > 0.0 ? p.derivative_filter_s : 2.0 * period;
-      tau_ = add("derivative_filter_s", "tau_L, the D term's filter (s)", tau, 0.6 * period, 1.0);
-    }
-    if (p.anti_windup == controllers::AntiWindup::kBackCalculation && ki_ >= 0) {
-      const double ka = p.back_calculation_gain > 0.0 ? p.back_calculation_gain : 1.0 / kp;
-      ka_ = add_gain("back_calculation_gain", "Ka, the anti-windup's back-calculation gain", ka);
-    }
-    description_ =
-        fmt::format("{} (kp{}{}{}{})", shape, ki_ >= 0 ? ", ki" : "", kd_ >= 0 ? ", kd, tau_L" : "",
-                    ka_ >= 0 ? ", Ka" : "", ", the scene's difference rules and limits");
+    SetUpPid(text.empty() ? "pid" : text);
     return;
   }
   Demand(kind_ == ControllerConfig::Kind::kCascade,
          "the tuner takes a PID or a cascade scene (controller.type pid or cascade)");
-  Corners c1 = CornersOf(base.controller.inner, "C1 (controller.inner)");
-  Corners c2 = CornersOf(base.controller.outer, "C2 (controller.outer)");
+  SetUpCascade(text);
+}
+
+int TunableController::Add(std::string name, std::string meaning, double start, double low,
+                           double high) {
+  parameters_.push_back(
+      {std::move(name), std::move(meaning), std::clamp(start, low, high), low, high});
+  return static_cast<int>(parameters_.size()) - 1;
+}
+
+int TunableController::AddGain(const std::string& name, const std::string& meaning, double start) {
+  return Add(name, meaning, start, start / span_, start * span_);
+}
+
+void TunableController::SetUpPid(const std::string& shape) {
+  const controllers::PidParams& p = base_.controller.pid;
+  Demand(shape == "pid" || shape == "pi" || shape == "pd" || shape == "p",
+         fmt::format("a PID scene takes pid, pi, pd or p, got '{}'", shape));
+  const LoopUnits units = UnitsOf(base_.plant);
+  // A term the scene leaves at 0 starts where the textbook puts it relative to kp.
+  const double kp = p.kp > 0.0 ? p.kp : 1.0;
+  kp_ = AddGain("kp", fmt::format("proportional gain (V/{})", units.si), kp);
+  if (shape == "pid" || shape == "pi") {
+    ki_ = AddGain("ki", fmt::format("integral gain (V/({} s))", units.si),
+                  p.ki > 0.0 ? p.ki : kp * 10.0);
+  }
+  if (shape == "pid" || shape == "pd") {
+    kd_ = AddGain("kd", fmt::format("derivative gain (V s/{})", units.si),
+                  p.kd > 0.0 ? p.kd : kp * 0.01);
+    const double tau =
+        p.derivative_filter_s > 0.0 ? p.derivative_filter_s : 2.0 * base_.time.control_period_s;
+    tau_ = Add("derivative_filter_s", "tau_L, the D term's filter (s)", tau,
+               0.6 * base_.time.control_period_s, 1.0);
+  }
+  if (p.anti_windup == controllers::AntiWindup::kBackCalculation && ki_ >= 0) {
+    const double ka = p.back_calculation_gain > 0.0 ? p.back_calculation_gain : 1.0 / kp;
+    ka_ = AddGain("back_calculation_gain", "Ka, the anti-windup's back-calculation gain", ka);
+  }
+  description_ =
+      fmt::format("{} (kp{}{}{}{})", shape, ki_ >= 0 ? ", ki" : "", kd_ >= 0 ? ", kd, tau_L" : "",
+                  ka_ >= 0 ? ", Ka" : "", ", the scene's difference rules and limits");
+}
+
+void TunableController::SetUpCascade(const std::string& text) {
+  Corners c1 = CornersOf(base_.controller.inner, "C1 (controller.inner)");
+  Corners c2 = CornersOf(base_.controller.outer, "C2 (controller.outer)");
   if (!text.empty() && text != "cascade") {
     int z1 = 0, p1 = 0, z2 = 0, p2 = 0;
     char tail = 0;
@@ -135,9 +145,9 @@ TunableController::TunableController(const ScenarioConfig& base, const std::stri
     auto resize = [&](Corners& c, int zeros, int poles, const char* block) {
       c.scene_zeros = std::min<int>(zeros, static_cast<int>(c.zeros.size()));
       c.scene_poles = std::min<int>(poles, static_cast<int>(c.poles.size()));
-      const double lowest = c.zeros.empty() ? w_min : c.zeros.front();
+      const double lowest = c.zeros.empty() ? w_min_ : c.zeros.front();
       c.zeros.resize(zeros, lowest);
-      c.poles.resize(poles, 0.3 * w_max);
+      c.poles.resize(poles, 0.3 * w_max_);
       Demand(zeros <= poles + c.integrators,
              fmt::format("{} with {} and {} would be improper", block, Plural(zeros, "zero"),
                          Plural(poles + c.integrators, "pole")));
@@ -151,16 +161,16 @@ TunableController::TunableController(const ScenarioConfig& base, const std::stri
     block.zeros = static_cast<int>(c.zeros.size());
     block.poles = static_cast<int>(c.poles.size());
     block.integrators = c.integrators;
-    block.first = add_gain(key + ".gain", label + "'s gain (magnitude; its sign is the scene's)",
-                           std::abs(c.gain));
+    block.first = AddGain(key + ".gain", label + "'s gain (magnitude; its sign is the scene's)",
+                          std::abs(c.gain));
     for (std::size_t i = 0; i < c.zeros.size(); ++i) {
-      add(fmt::format("{}.zeros_rad_s[{}]", key, i), label + "'s zero corner (rad/s)", c.zeros[i],
-          w_min, w_max);
+      Add(fmt::format("{}.zeros_rad_s[{}]", key, i), label + "'s zero corner (rad/s)", c.zeros[i],
+          w_min_, w_max_);
       parameters_.back().added = static_cast<int>(i) >= c.scene_zeros;
     }
     for (std::size_t i = 0; i < c.poles.size(); ++i) {
-      add(fmt::format("{}.poles_rad_s[{}]", key, i), label + "'s pole corner (rad/s)", c.poles[i],
-          w_min, w_max);
+      Add(fmt::format("{}.poles_rad_s[{}]", key, i), label + "'s pole corner (rad/s)", c.poles[i],
+          w_min_, w_max_);
       parameters_.back().added = static_cast<int>(i) >= c.scene_poles;
     }
   };

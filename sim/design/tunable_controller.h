@@ -54,11 +54,18 @@ class TunableController {
     int zeros = 0, integrators = 0, poles = 0;
     int first = 0;  // index of its gain in parameters_, then zeros, then poles
   };
+  // The constructor's two structures: the PID's terms, the cascade's blocks and their corners.
+  void SetUpPid(const std::string& shape);
+  void SetUpCascade(const std::string& text);
+  int Add(std::string name, std::string meaning, double start, double low, double high);
+  int AddGain(const std::string& name, const std::string& meaning, double start);
   controllers::TransferFunction BlockOf(const Block& block, std::span<const double> values) const;
   YAML::Node BlockNode(const Block& block, std::span<const double> values) const;
 
   ScenarioConfig base_;
   ControllerConfig::Kind kind_;
+  double span_ = 1.0;                 // a gain is searched within start / span_ .. start * span_
+  double w_min_ = 0.0, w_max_ = 0.0;  // corners within these (rad/s)
   std::vector<TunedParameter> parameters_;
   std::string description_;
   // PID: which parameter index each term has (-1: fixed at 0 or not tuned).

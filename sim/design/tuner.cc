@@ -69,10 +69,58 @@ double Excess(const TuneTarget& t, double available_s) {
 
 }  // namespace
 
+namespace {
+
+// Each target's value on a stable loop: the sampled step's metrics, the bands' worst gains, the
+// distance from -1.
+void ValueTargets(const ScenarioConfig& config, const ScenarioLoop& loop, LoopEvaluation& e) {
+  const Specs& specs = config.metrics.specs;
+  const PlantDescriptor& plant = DescriptorOf(config);
+  const double nyquist = kPi / config.time.control_period_s;
+  const auto& dist = plant.InputDisturbance(config);
+  const std::optional<SensorTone> tone = plant.SensorToneOf(config);
+  for (TuneTarget& t : e.targets) {
+    FrequencyPeak peak;
+    if (t.name == "settling_time_s") {
+      t.value = e.metrics.settling_time_s.value_or(kInf);
+    } else if (t.name == "overshoot_pct") {
+      t.value = e.metrics.overshoot_pct;
+    } else if (t.name == "rise_time_s") {
+      t.value = e.metrics.rise_time_s.value_or(kInf);
+    } else if (t.name == "steady_state_error") {
+      t.value = std::abs(e.metrics.steady_state_error);
+    } else if (t.name == "disturbance_attenuation") {
+      const Eigen::VectorXd input = loop.sampled_closed_loop.g.col(1);
+      peak = specs.disturbance_below_Hz
+                 ? LargestSampledGain(loop, input, plant.lowest_frequency_rad_s(),
+                                      2.0 * kPi * *specs.disturbance_below_Hz)
+                 : FrequencyPeak{SampledGain(loop, input, 2.0 * kPi * dist.frequency_Hz),
+                                 2.0 * kPi * dist.frequency_Hz};
+      t.value = peak.value;
+      t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+    } else if (t.name == "noise_attenuation") {
+      const Eigen::VectorXd& input = loop.noise_input.value();
+      peak = specs.noise_above_Hz
+                 ? LargestSampledGain(loop, input, 2.0 * kPi * *specs.noise_above_Hz, nyquist)
+                 : FrequencyPeak{SampledGain(loop, input, 2.0 * kPi * tone->frequency_Hz),
+                                 2.0 * kPi * tone->frequency_Hz};
+      t.value = peak.value;
+      t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+    } else if (t.name == kEnergy) {
+      t.value = e.metrics.control_energy_V2_s;
+    } else {
+      peak = ModulusMargin(loop, plant.lowest_frequency_rad_s());
+      t.value = peak.value;
+      t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+    }
+  }
+}
+
+}  // namespace
+
 LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& request) {
   LoopEvaluation e;
   const Specs& specs = config.metrics.specs;
-  const PlantDescriptor& plant = DescriptorOf(config);
   const Judgeable judgeable = WhatCanBeJudged(config);
   const double available = config.time.duration_s - config.reference.step_time_s();
   auto add = [&](const char* name, const std::optional<double>& limit) {
@@ -98,46 +146,7 @@ LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& req
                              [](double y) { return std::isfinite(y); });
       if (e.stable) e.metrics = SampledRunMetrics(config, run);
     }
-    if (e.stable) {
-      const double nyquist = kPi / config.time.control_period_s;
-      const auto& dist = plant.InputDisturbance(config);
-      const std::optional<SensorTone> tone = plant.SensorToneOf(config);
-      for (TuneTarget& t : e.targets) {
-        FrequencyPeak peak;
-        if (t.name == "settling_time_s") {
-          t.value = e.metrics.settling_time_s.value_or(kInf);
-        } else if (t.name == "overshoot_pct") {
-          t.value = e.metrics.overshoot_pct;
-        } else if (t.name == "rise_time_s") {
-          t.value = e.metrics.rise_time_s.value_or(kInf);
-        } else if (t.name == "steady_state_error") {
-          t.value = std::abs(e.metrics.steady_state_error);
-        } else if (t.name == "disturbance_attenuation") {
-          const Eigen::VectorXd input = loop.sampled_closed_loop.g.col(1);
-          peak = specs.disturbance_below_Hz
-                     ? LargestSampledGain(loop, input, plant.lowest_frequency_rad_s(),
-                                          2.0 * kPi * *specs.disturbance_below_Hz)
-                     : FrequencyPeak{SampledGain(loop, input, 2.0 * kPi * dist.frequency_Hz),
-                                     2.0 * kPi * dist.frequency_Hz};
-          t.value = peak.value;
-          t.at_Hz = peak.w_rad_s / (2.0 * kPi);
-        } else if (t.name == "noise_attenuation") {
-          const Eigen::VectorXd& input = loop.noise_input.value();
-          peak = specs.noise_above_Hz
-                     ? LargestSampledGain(loop, input, 2.0 * kPi * *specs.noise_above_Hz, nyquist)
-                     : FrequencyPeak{SampledGain(loop, input, 2.0 * kPi * tone->frequency_Hz),
-                                     2.0 * kPi * tone->frequency_Hz};
-          t.value = peak.value;
-          t.at_Hz = peak.w_rad_s / (2.0 * kPi);
-        } else if (t.name == kEnergy) {
-          t.value = e.metrics.control_energy_V2_s;
-        } else {
-          peak = ModulusMargin(loop, plant.lowest_frequency_rad_s());
-          t.value = peak.value;
-          t.at_Hz = peak.w_rad_s / (2.0 * kPi);
-        }
-      }
-    }
+    if (e.stable) ValueTargets(config, loop, e);
   } catch (const std::exception&) {
     e.stable = false;  // a controller the loop cannot realize counts as the worst there is
   }
@@ -361,8 +370,9 @@ std::vector<std::vector<double>> BestStarts(const std::vector<ScanPoint>& scan, 
 
 }  // namespace
 
-TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
-                 const std::function<void(const TuneProgress&)>& progress) {
+namespace {
+
+void CheckTuneRequest(const TuneRequest& request) {
   Demand(request.min_distance > 0.0 && request.min_distance < 1.0, "--min-distance",
          fmt::format("in (0, 1), got {}", request.min_distance));
   Demand(request.searches >= 1 && request.searches <= 1000, "--searches", "in [1, 1000]");
@@ -373,6 +383,185 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
   Demand(request.headroom >= 1.0 && request.headroom <= 100.0, "--headroom", "in [1, 100]");
   Demand(request.front_relaxation > 1.0 && request.front_relaxation <= 100.0, "--front-relaxation",
          "in (1, 100]");
+}
+
+std::vector<ScanPoint> HaltonScan(Evaluator& evaluator, const TuneRequest& request) {
+  std::vector<ScanPoint> scan;
+  const Scan halton(evaluator.dimension(), request.seed);
+  for (int i = 0; i < request.scan_points; ++i) {
+    const std::vector<double> u = halton.Point(static_cast<std::uint64_t>(i));
+    std::vector<double> x(u.size());
+    for (std::size_t d = 0; d < u.size(); ++d) {
+      x[d] = evaluator.low()[d] + u[d] * (evaluator.high()[d] - evaluator.low()[d]);
+    }
+    scan.push_back({x, evaluator.At(x.data()).evaluation.excess});
+  }
+  return scan;
+}
+
+// Searches of one phase, from the starts given and from the scan's best for the problem; the
+// best found, each search said to `progress`.
+class Searches {
+ public:
+  Searches(Evaluator& evaluator, const std::vector<ScanPoint>& scan, int specs,
+           const std::function<void(const TuneProgress&)>& progress)
+      : evaluator_(evaluator), scan_(scan), specs_(specs), progress_(progress) {}
+
+  Found operator()(const std::string& phase, const Problem& p,
+                   std::vector<std::vector<double>> starts, int count, int evaluations) {
+    for (std::vector<double>& s : BestStarts(scan_, p, count)) starts.push_back(std::move(s));
+    starts.resize(std::min<std::size_t>(starts.size(), count));
+    // A search is a function of its start: the same start twice would only repeat its work.
+    for (std::size_t k = 1; k < starts.size();) {
+      if (std::find(starts.begin(), starts.begin() + k, starts[k]) != starts.begin() + k) {
+        starts.erase(starts.begin() + k);
+      } else {
+        ++k;
+      }
+    }
+    Found best;
+    bool any = false;
+    // The energy has no limit: with it minimized, holding means the hard limits hold.
+    const bool energy = std::find(p.soft.begin(), p.soft.end(), specs_ + 1) != p.soft.end();
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      const Found found = Search(evaluator_, p, starts[k], evaluations);
+      if (!any || Better(found.score, best.score)) best = found, any = true;
+      if (progress_) {
+        progress_({phase, static_cast<int>(k) + 1, static_cast<int>(starts.size()),
+                   evaluator_.evaluations(), found.score.worst, best.score.worst,
+                   best.score.hard <= 1e-9 && (energy || best.score.worst <= 0.0)});
+      }
+    }
+    return best;
+  }
+
+ private:
+  Evaluator& evaluator_;
+  const std::vector<ScanPoint>& scan_;
+  int specs_;
+  const std::function<void(const TuneProgress&)>& progress_;
+};
+
+// What a failed tuning explains: which specs bind (without which the rest are met, the distance
+// always held), each one's best with the others at their limits, and the trade-off as each
+// other spec's limit is relaxed.
+class Explanation {
+ public:
+  Explanation(Searches& search, const TuneRequest& request, int specs, const Problem& all,
+              const Found& tuned, TuneOutcome& out)
+      : search_(search),
+        request_(request),
+        specs_(specs),
+        all_(all),
+        tuned_(tuned),
+        out_(out),
+        targets_(out.start.evaluation.targets),
+        without_(specs) {}
+
+  void FindBindingSpecs() {
+    const int few = std::max(2, request_.searches / 3);
+    for (int i = 0; i < specs_; ++i) {
+      Problem p;
+      for (int j = 0; j < specs_; ++j) {
+        if (j != i) p.soft.push_back(j);
+      }
+      p.hard = all_.hard;
+      without_[i] = search_("without " + targets_[i].name, p, {LogOf(out_.best.values)}, few,
+                            request_.evaluations_per_search);
+      if (without_[i].score.hard > 1e-9 || without_[i].score.worst > 0.0) continue;
+      // Its best with every other spec held at its limit, searched from where the others are
+      // met and from phase 1's compromise: a point that never settles (or never rises) is on a
+      // plateau of its time spec, which a search from there cannot leave.
+      Problem alone{{i}, {{specs_, 0.0}}};
+      for (int j : p.soft) alone.hard.push_back({j, 0.0});
+      const Found f = search_("best " + targets_[i].name, alone,
+                              {LogOf(without_[i].point.values), LogOf(tuned_.point.values)}, 2,
+                              request_.evaluations_per_search);
+      BindingSpec b{targets_[i].name, targets_[i].limit, std::nullopt, std::nullopt};
+      if (f.score.hard <= 1e-9) {
+        b.best = f.point.evaluation.targets[i].value;
+        b.point = f.point;
+      }
+      out_.binding.push_back(b);
+    }
+    // Meeting all but one spec beats missing every one a little: the binding spec that comes
+    // closest to its limit gives the tuned controller.
+    const BindingSpec* closest = nullptr;
+    for (const BindingSpec& b : out_.binding) {
+      if (b.point && (!closest || *b.best / b.limit < *closest->best / closest->limit)) {
+        closest = &b;
+      }
+    }
+    if (closest) out_.best = *closest->point;
+  }
+
+  // With no single spec binding, the pairs without which the rest are met.
+  void FindBindingPairs() {
+    for (int i = 0; i < specs_; ++i) {
+      for (int j = i + 1; j < specs_; ++j) {
+        Problem p;
+        for (int k = 0; k < specs_; ++k) {
+          if (k != i && k != j) p.soft.push_back(k);
+        }
+        p.hard = all_.hard;
+        const Found f = search_("without " + targets_[i].name + " and " + targets_[j].name, p,
+                                {LogOf(without_[i].point.values), LogOf(without_[j].point.values)},
+                                2, request_.evaluations_per_search);
+        if (f.score.hard <= 1e-9 && f.score.worst <= 0.0) {
+          out_.binding_pairs.push_back({targets_[i].name, targets_[j].name});
+        }
+      }
+    }
+  }
+
+  // Each binding spec's best value as each other spec's limit is relaxed.
+  void TraceTradeOff() {
+    for (const BindingSpec& b : out_.binding) {
+      const int bi =
+          static_cast<int>(std::find_if(targets_.begin(), targets_.end(),
+                                        [&](const TuneTarget& t) { return t.name == b.name; }) -
+                           targets_.begin());
+      for (int a = 0; a < specs_; ++a) {
+        if (a != bi) TraceFront(b, bi, a);
+      }
+    }
+  }
+
+ private:
+  void TraceFront(const BindingSpec& b, int bi, int a) {
+    // From the binding spec's best (every other spec held), else from where they are met.
+    std::vector<double> x = LogOf(b.point ? b.point->values : without_[bi].point.values);
+    for (int k = 0; k < request_.front_points; ++k) {
+      const double factor = std::pow(request_.front_relaxation, k / (request_.front_points - 1.0));
+      Problem p{{bi}, {{specs_, 0.0}}};
+      for (int j = 0; j < specs_; ++j) {
+        if (j != bi) p.hard.push_back({j, j == a ? std::log(factor) : 0.0});
+      }
+      const Found f =
+          search_(fmt::format("trade-off {} vs {} x{:.3g}", b.name, targets_[a].name, factor), p,
+                  {x}, 1, request_.evaluations_per_search);
+      x = LogOf(f.point.values);
+      out_.front.push_back({targets_[a].name, b.name, targets_[a].limit * factor,
+                            f.point.evaluation.targets[bi].value, b.limit, f.score.hard <= 1e-9,
+                            f.point.values});
+    }
+  }
+
+  Searches& search_;
+  const TuneRequest& request_;
+  int specs_;
+  const Problem& all_;
+  const Found& tuned_;
+  TuneOutcome& out_;
+  const std::vector<TuneTarget> targets_;
+  std::vector<Found> without_;
+};
+
+}  // namespace
+
+TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
+                 const std::function<void(const TuneProgress&)>& progress) {
+  CheckTuneRequest(request);
   TuneOutcome out{TunableController(base, request.structure, request.span_decades),
                   EvaluateLoop(base, request),
                   {},
@@ -393,49 +582,11 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
   Problem all;
   for (int i = 0; i < specs; ++i) all.soft.push_back(i);
   all.hard = {{specs, 0.0}};
-
-  std::vector<ScanPoint> scan;
-  const Scan halton(evaluator.dimension(), request.seed);
-  for (int i = 0; i < request.scan_points; ++i) {
-    const std::vector<double> u = halton.Point(static_cast<std::uint64_t>(i));
-    std::vector<double> x(u.size());
-    for (std::size_t d = 0; d < u.size(); ++d) {
-      x[d] = evaluator.low()[d] + u[d] * (evaluator.high()[d] - evaluator.low()[d]);
-    }
-    scan.push_back({x, evaluator.At(x.data()).evaluation.excess});
-  }
-
-  // Searches from the scene's controller and from the scan's best for `p`; the best found.
-  auto searches = [&](const std::string& phase, const Problem& p,
-                      std::vector<std::vector<double>> starts, int count, int evaluations) {
-    for (std::vector<double>& s : BestStarts(scan, p, count)) starts.push_back(std::move(s));
-    starts.resize(std::min<std::size_t>(starts.size(), count));
-    // A search is a function of its start: the same start twice would only repeat its work.
-    for (std::size_t k = 1; k < starts.size();) {
-      if (std::find(starts.begin(), starts.begin() + k, starts[k]) != starts.begin() + k) {
-        starts.erase(starts.begin() + k);
-      } else {
-        ++k;
-      }
-    }
-    Found best;
-    bool any = false;
-    // The energy has no limit: with it minimized, holding means the hard limits hold.
-    const bool energy = std::find(p.soft.begin(), p.soft.end(), specs + 1) != p.soft.end();
-    for (std::size_t k = 0; k < starts.size(); ++k) {
-      const Found found = Search(evaluator, p, starts[k], evaluations);
-      if (!any || Better(found.score, best.score)) best = found, any = true;
-      if (progress) {
-        progress({phase, static_cast<int>(k) + 1, static_cast<int>(starts.size()),
-                  evaluator.evaluations(), found.score.worst, best.score.worst,
-                  best.score.hard <= 1e-9 && (energy || best.score.worst <= 0.0)});
-      }
-    }
-    return best;
-  };
+  const std::vector<ScanPoint> scan = HaltonScan(evaluator, request);
+  Searches search(evaluator, scan, specs, progress);
 
   const Found tuned =
-      searches("tune", all, {x_start}, request.searches, request.evaluations_per_search);
+      search("tune", all, {x_start}, request.searches, request.evaluations_per_search);
   out.best = tuned.point;
   if (out.best.met && request.least_energy) {
     // Among the controllers that keep every spec at least as far inside as the headroom asks
@@ -443,92 +594,15 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
     Problem gentle{{specs + 1}, {{specs, 0.0}}};
     const double allowed = std::max(tuned.score.worst, -std::log(request.headroom));
     for (int i = 0; i < specs; ++i) gentle.hard.push_back({i, allowed});
-    const Found least = searches("least energy", gentle, {LogOf(out.best.values)}, 2,
-                                 request.evaluations_per_search);
+    const Found least =
+        search("least energy", gentle, {LogOf(out.best.values)}, 2, request.evaluations_per_search);
     if (least.score.hard <= 1e-9) out.best = least.point;
   }
-  if (out.best.met || !request.explain) {
-    out.evaluations = evaluator.evaluations();
-    return out;
-  }
-
-  // Which specs bind: those without which the rest are met (the distance always held).
-  const int few = std::max(2, request.searches / 3);
-  const int budget = request.evaluations_per_search;
-  std::vector<Found> without(specs);
-  for (int i = 0; i < specs; ++i) {
-    Problem p;
-    for (int j = 0; j < specs; ++j) {
-      if (j != i) p.soft.push_back(j);
-    }
-    p.hard = all.hard;
-    without[i] = searches("without " + targets[i].name, p, {LogOf(out.best.values)}, few, budget);
-    if (without[i].score.hard > 1e-9 || without[i].score.worst > 0.0) continue;
-    // Its best with every other spec held at its limit, searched from where the others are met
-    // and from phase 1's compromise: a point that never settles (or never rises) is on a plateau
-    // of its time spec, which a search from there cannot leave.
-    Problem alone{{i}, {{specs, 0.0}}};
-    for (int j : p.soft) alone.hard.push_back({j, 0.0});
-    const Found f =
-        searches("best " + targets[i].name, alone,
-                 {LogOf(without[i].point.values), LogOf(tuned.point.values)}, 2, budget);
-    BindingSpec b{targets[i].name, targets[i].limit, std::nullopt, std::nullopt};
-    if (f.score.hard <= 1e-9) {
-      b.best = f.point.evaluation.targets[i].value;
-      b.point = f.point;
-    }
-    out.binding.push_back(b);
-  }
-  // Meeting all but one spec beats missing every one a little: the binding spec that comes
-  // closest to its limit gives the tuned controller.
-  const BindingSpec* closest = nullptr;
-  for (const BindingSpec& b : out.binding) {
-    if (b.point && (!closest || *b.best / b.limit < *closest->best / closest->limit)) closest = &b;
-  }
-  if (closest) out.best = *closest->point;
-  if (out.binding.empty()) {
-    for (int i = 0; i < specs; ++i) {
-      for (int j = i + 1; j < specs; ++j) {
-        Problem p;
-        for (int k = 0; k < specs; ++k) {
-          if (k != i && k != j) p.soft.push_back(k);
-        }
-        p.hard = all.hard;
-        const Found f =
-            searches("without " + targets[i].name + " and " + targets[j].name, p,
-                     {LogOf(without[i].point.values), LogOf(without[j].point.values)}, 2, budget);
-        if (f.score.hard <= 1e-9 && f.score.worst <= 0.0) {
-          out.binding_pairs.push_back({targets[i].name, targets[j].name});
-        }
-      }
-    }
-  }
-
-  // The trade-off: each binding spec's best value as each other spec's limit is relaxed.
-  for (const BindingSpec& b : out.binding) {
-    const int bi =
-        static_cast<int>(std::find_if(targets.begin(), targets.end(),
-                                      [&](const TuneTarget& t) { return t.name == b.name; }) -
-                         targets.begin());
-    for (int a = 0; a < specs; ++a) {
-      if (a == bi) continue;
-      // From the binding spec's best (every other spec held), else from where they are met.
-      std::vector<double> x = LogOf(b.point ? b.point->values : without[bi].point.values);
-      for (int k = 0; k < request.front_points; ++k) {
-        const double factor = std::pow(request.front_relaxation, k / (request.front_points - 1.0));
-        Problem p{{bi}, {{specs, 0.0}}};
-        for (int j = 0; j < specs; ++j) {
-          if (j != bi) p.hard.push_back({j, j == a ? std::log(factor) : 0.0});
-        }
-        const Found f =
-            searches(fmt::format("trade-off {} vs {} x{:.3g}", b.name, targets[a].name, factor), p,
-                     {x}, 1, budget);
-        x = LogOf(f.point.values);
-        out.front.push_back({targets[a].name, b.name, targets[a].limit * factor,
-                             f.point.evaluation.targets[bi].value, b.limit, f.score.hard <= 1e-9,
-                             f.point.values});
-      }
-    }
+  if (!out.best.met && request.explain) {
+    Explanation explain(search, request, specs, all, tuned, out);
+    explain.FindBindingSpecs();
+    if (out.binding.empty()) explain.FindBindingPairs();
+    explain.TraceTradeOff();
   }
   out.evaluations = evaluator.evaluations();
   return out;

@@ -84,6 +84,34 @@ constexpr const char* kStyle =
     "figure{margin:1em 0}figure svg{max-width:100%;height:auto}"
     "figcaption{font-size:0.9em;color:#555}";
 
+// A paragraph that holds nothing but figure marks becomes one paragraph per mark: a figure
+// cannot sit in a paragraph.
+void SplitFigureParagraphs(const std::vector<cmark_node*>& alone) {
+  for (cmark_node* paragraph : alone) {
+    bool only_marks = cmark_node_get_type(paragraph) == CMARK_NODE_PARAGRAPH;
+    for (cmark_node* c = cmark_node_first_child(paragraph); c && only_marks;
+         c = cmark_node_next(c)) {
+      const cmark_node_type type = cmark_node_get_type(c);
+      const char* literal = cmark_node_get_literal(c);
+      only_marks = type == CMARK_NODE_SOFTBREAK || type == CMARK_NODE_LINEBREAK ||
+                   (type == CMARK_NODE_TEXT && literal && literal[0] == '\x01');
+    }
+    if (!only_marks) continue;
+    while (cmark_node* c = cmark_node_first_child(paragraph)) {
+      cmark_node_unlink(c);
+      if (cmark_node_get_type(c) != CMARK_NODE_TEXT) {
+        cmark_node_free(c);
+        continue;
+      }
+      cmark_node* own = cmark_node_new(CMARK_NODE_PARAGRAPH);
+      cmark_node_append_child(own, c);
+      cmark_node_insert_before(paragraph, own);
+    }
+    cmark_node_unlink(paragraph);
+    cmark_node_free(paragraph);
+  }
+}
+
 }  // namespace
 
 std::string HtmlReport(const std::string& markdown, const fs::path& folder,
@@ -128,29 +156,7 @@ std::string HtmlReport(const std::string& markdown, const fs::path& folder,
     cmark_node* paragraph = cmark_node_parent(mark);
     if (std::find(alone.begin(), alone.end(), paragraph) == alone.end()) alone.push_back(paragraph);
   }
-  for (cmark_node* paragraph : alone) {
-    bool only_marks = cmark_node_get_type(paragraph) == CMARK_NODE_PARAGRAPH;
-    for (cmark_node* c = cmark_node_first_child(paragraph); c && only_marks;
-         c = cmark_node_next(c)) {
-      const cmark_node_type type = cmark_node_get_type(c);
-      const char* literal = cmark_node_get_literal(c);
-      only_marks = type == CMARK_NODE_SOFTBREAK || type == CMARK_NODE_LINEBREAK ||
-                   (type == CMARK_NODE_TEXT && literal && literal[0] == '\x01');
-    }
-    if (!only_marks) continue;
-    while (cmark_node* c = cmark_node_first_child(paragraph)) {
-      cmark_node_unlink(c);
-      if (cmark_node_get_type(c) != CMARK_NODE_TEXT) {
-        cmark_node_free(c);
-        continue;
-      }
-      cmark_node* own = cmark_node_new(CMARK_NODE_PARAGRAPH);
-      cmark_node_append_child(own, c);
-      cmark_node_insert_before(paragraph, own);
-    }
-    cmark_node_unlink(paragraph);
-    cmark_node_free(paragraph);
-  }
+  SplitFigureParagraphs(alone);
 
   char* rendered = cmark_render_html(doc.root, CMARK_OPT_DEFAULT,
                                      cmark_parser_get_syntax_extensions(doc.parser));

@@ -266,7 +266,9 @@ std::vector<double> ParseSweepRange(const std::string& text, const std::string& 
   return values;
 }
 
-StudyResult RunBacklashStudy(const StudyOptions& o) {
+namespace {
+
+void CheckStudyOptions(const StudyOptions& o) {
   if (o.scenes.empty()) throw ConfigError("study backlash", "scenes", "expected a scene");
   if (o.values.empty()) throw ConfigError("study backlash", "values", "expected values to sweep");
   if (!(o.kick_deg_s > 0.0)) throw ConfigError("--kick-deg-s", "kick_deg_s", "expected > 0");
@@ -285,6 +287,136 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     throw ConfigError("--max-cycle-deg", "max_cycle_deg",
                       "expected a peak to peak > 0 deg (of load angle)");
   }
+}
+
+// Where the study's runs stand, over every controller, for its progress and its messages.
+struct StudyCount {
+  std::size_t total = 0, before = 0, already_before = 0;
+};
+
+// One controller's runs: a batch folder under OUT/runs/, its errors said as the study's.
+std::vector<nlohmann::json> RunPlan(const StudyOptions& o, const ControllerPlan& plan,
+                                    StudyCount& count) {
+  std::size_t plan_already_done = 0;
+  BatchOptions batch;
+  batch.out = o.out / "runs" / plan.name;
+  batch.report = false;
+  batch.jobs = o.jobs;
+  batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
+    return ToJson(MeasureStudyRun(config, run, o.window_s, o.mesh));
+  };
+  if (o.progress) {
+    batch.progress = [&](const Progress& p) {
+      plan_already_done = p.already_done;
+      o.progress({count.before + p.done, count.total, count.already_before + p.already_done});
+    };
+  }
+  try {
+    RunBatch(plan.sweep, batch);
+  } catch (const ConfigError& e) {
+    if (e.key() != "--out") throw;
+    // The folder the user named, not the batch inside it.
+    if (e.problem().rfind("holds the batch of another sweep", 0) != 0) {
+      throw ConfigError(o.out.string(), "--out", e.problem());
+    }
+    throw ConfigError(
+        o.out.string(), "--out",
+        fmt::format("holds a study of other points or controllers ({} has other "
+                    "runs than this study's {}); give another --out, or remove "
+                    "the folder to start over",
+                    (fs::path("runs") / plan.name).string(), plan.sweep.points.size()));
+  } catch (const UnfinishedError& e) {
+    // The study's own folder and count, not the inner batch's.
+    throw UnfinishedError(
+        fmt::format("{} of {} runs of the study done (kept in {}); the same command resumes "
+                    "with the other {}",
+                    count.before + e.done(), count.total, o.out.string(),
+                    count.total - count.before - e.done()),
+        count.before + e.done(), count.total, e.interrupted());
+  }
+  count.before += plan.sweep.points.size();
+  count.already_before += plan_already_done;
+  return ReadBatchResults(batch.out);
+}
+
+// The rows of one controller: each value's two runs beside its predictions (the kick does not
+// change the loop: one prediction per value, from the point as it ran).
+void AddRows(const StudyOptions& o, const ControllerPlan& plan,
+             const std::vector<nlohmann::json>& runs, std::vector<StudyRow>& rows) {
+  for (std::size_t i = 0; i < o.values.size(); ++i) {
+    StudyRow row;
+    row.controller = plan.name;
+    row.scene = plan.scene;
+    row.value = o.values[i];
+    row.overrides = plan.sweep.points[2 * i].overrides;
+    row.nominal = StudyRunFromResult(runs[2 * i]);
+    row.perturbed = StudyRunFromResult(runs[2 * i + 1]);
+    row.kick_deg_s = plan.kicks[i];
+    const ScenarioConfig config = LoadScenario(plan.scene, row.overrides);
+    row.mesh = SweptMesh(config, o.mesh);
+    // A tolerance's play is computed from the teeth; a swept play is the value as given.
+    row.play_deg = o.quantity == StudyQuantity::kPlay ? row.value : RadToDeg(row.mesh.backlash_rad);
+    row.prediction = PredictBacklashCycle(config);
+    HuntingSearch search;
+    search.kicks_rad_s = DefaultKicks_rad_s();
+    search.kicks_rad_s.insert(search.kicks_rad_s.begin(), DegToRad(row.kick_deg_s));
+    row.hunting = PredictHuntingCycles(config, search);
+    rows.push_back(row);
+  }
+}
+
+struct WorstCase {
+  const StudyRow* row = nullptr;
+  bool perturbed = false;
+  std::string text;
+};
+
+// The largest hunting cycle (peak to peak), or without one the slowest to settle.
+WorstCase FindWorstCase(const StudyOptions& o, const std::vector<StudyRow>& rows) {
+  WorstCase w;
+  double worst_pp = 0.0;
+  for (const StudyRow& row : rows) {
+    for (const bool kicked : {false, true}) {
+      const double pp = CyclePeakToPeak(kicked ? row.perturbed : row.nominal);
+      if (pp > worst_pp) {
+        worst_pp = pp;
+        w.row = &row;
+        w.perturbed = kicked;
+      }
+    }
+  }
+  if (w.row) {
+    w.text = fmt::format("{} at {}{}: a limit cycle of {:.4g} deg peak to peak", w.row->controller,
+                         PointText(o, *w.row), w.perturbed ? " after the kick" : "", worst_pp);
+    return w;
+  }
+  for (const StudyRow& row : rows) {
+    if (!w.row || SettlingOrWorst(row.nominal) > SettlingOrWorst(w.row->nominal)) w.row = &row;
+  }
+  w.text = fmt::format("{} at {}: the slowest to settle (no limit cycle anywhere)",
+                       w.row->controller, PointText(o, *w.row));
+  return w;
+}
+
+// OUT/worst.mp4, with `gearsim run --video`'s settings.
+fs::path ExportWorstVideo(const StudyOptions& o, const WorstCase& w, double kick_time_s) {
+  std::vector<std::string> overrides = w.row->overrides;
+  if (w.perturbed) {
+    overrides.push_back(fmt::format("plant.load_kick.time_s={}", kick_time_s));
+    overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", w.row->kick_deg_s));
+  }
+  const ScenarioConfig config = LoadScenario(w.row->scene, overrides);
+  ExportOptions video;
+  video.video = o.out / "worst.mp4";
+  video.camera = config.camera;
+  RunScenarioWithPictures(config, video);
+  return *video.video;
+}
+
+}  // namespace
+
+StudyResult RunBacklashStudy(const StudyOptions& o) {
+  CheckStudyOptions(o);
   std::vector<ControllerPlan> plans;
   double kick_time_s = 0.0;
   for (std::size_t i = 0; i < o.scenes.size(); ++i) plans.push_back(PlanFor(o, i, &kick_time_s));
@@ -294,110 +426,12 @@ StudyResult RunBacklashStudy(const StudyOptions& o) {
     }
   }
   StudyResult result;
-  std::size_t total_runs = 0, runs_before = 0, already_before = 0;  // over every controller
-  for (const ControllerPlan& plan : plans) total_runs += plan.sweep.points.size();
-  for (const ControllerPlan& plan : plans) {
-    std::size_t plan_already_done = 0;
-    BatchOptions batch;
-    batch.out = o.out / "runs" / plan.name;
-    batch.report = false;
-    batch.jobs = o.jobs;
-    batch.extra = [&](const ScenarioConfig& config, const RunResult& run) {
-      return ToJson(MeasureStudyRun(config, run, o.window_s, o.mesh));
-    };
-    if (o.progress) {
-      batch.progress = [&](const Progress& p) {
-        plan_already_done = p.already_done;
-        o.progress({runs_before + p.done, total_runs, already_before + p.already_done});
-      };
-    }
-    try {
-      RunBatch(plan.sweep, batch);
-    } catch (const ConfigError& e) {
-      if (e.key() != "--out") throw;
-      // The folder the user named, not the batch inside it.
-      if (e.problem().rfind("holds the batch of another sweep", 0) != 0) {
-        throw ConfigError(o.out.string(), "--out", e.problem());
-      }
-      throw ConfigError(
-          o.out.string(), "--out",
-          fmt::format("holds a study of other points or controllers ({} has other "
-                      "runs than this study's {}); give another --out, or remove "
-                      "the folder to start over",
-                      (fs::path("runs") / plan.name).string(), plan.sweep.points.size()));
-    } catch (const UnfinishedError& e) {
-      // The study's own folder and count, not the inner batch's.
-      throw UnfinishedError(
-          fmt::format("{} of {} runs of the study done (kept in {}); the same command resumes "
-                      "with the other {}",
-                      runs_before + e.done(), total_runs, o.out.string(),
-                      total_runs - runs_before - e.done()),
-          runs_before + e.done(), total_runs, e.interrupted());
-    }
-    runs_before += plan.sweep.points.size();
-    already_before += plan_already_done;
-    const std::vector<nlohmann::json> runs = ReadBatchResults(batch.out);
-    for (std::size_t i = 0; i < o.values.size(); ++i) {
-      StudyRow row;
-      row.controller = plan.name;
-      row.scene = plan.scene;
-      row.value = o.values[i];
-      row.overrides = plan.sweep.points[2 * i].overrides;
-      row.nominal = StudyRunFromResult(runs[2 * i]);
-      row.perturbed = StudyRunFromResult(runs[2 * i + 1]);
-      row.kick_deg_s = plan.kicks[i];
-      // The kick does not change the loop: one prediction per value, from the point as it ran.
-      const ScenarioConfig config = LoadScenario(plan.scene, row.overrides);
-      row.mesh = SweptMesh(config, o.mesh);
-      // A tolerance's play is computed from the teeth; a swept play is the value as given.
-      row.play_deg =
-          o.quantity == StudyQuantity::kPlay ? row.value : RadToDeg(row.mesh.backlash_rad);
-      row.prediction = PredictBacklashCycle(config);
-      HuntingSearch search;
-      search.kicks_rad_s = DefaultKicks_rad_s();
-      search.kicks_rad_s.insert(search.kicks_rad_s.begin(), DegToRad(row.kick_deg_s));
-      row.hunting = PredictHuntingCycles(config, search);
-      result.rows.push_back(row);
-    }
-  }
-  // The worst case: the largest hunting cycle (peak to peak), or without one the slowest to settle.
-  const StudyRow* worst = nullptr;
-  bool perturbed = false;
-  double worst_pp = 0.0;
-  for (const StudyRow& row : result.rows) {
-    for (const bool kicked : {false, true}) {
-      const double pp = CyclePeakToPeak(kicked ? row.perturbed : row.nominal);
-      if (pp > worst_pp) {
-        worst_pp = pp;
-        worst = &row;
-        perturbed = kicked;
-      }
-    }
-  }
-  if (worst) {
-    result.worst_case =
-        fmt::format("{} at {}{}: a limit cycle of {:.4g} deg peak to peak", worst->controller,
-                    PointText(o, *worst), perturbed ? " after the kick" : "", worst_pp);
-  } else {
-    for (const StudyRow& row : result.rows) {
-      if (!worst || SettlingOrWorst(row.nominal) > SettlingOrWorst(worst->nominal)) worst = &row;
-    }
-    result.worst_case = fmt::format("{} at {}: the slowest to settle (no limit cycle anywhere)",
-                                    worst->controller, PointText(o, *worst));
-  }
-  if (o.video_worst) {
-    std::vector<std::string> overrides = worst->overrides;
-    if (perturbed) {
-      overrides.push_back(fmt::format("plant.load_kick.time_s={}", kick_time_s));
-      overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", worst->kick_deg_s));
-    }
-    const ScenarioConfig config = LoadScenario(worst->scene, overrides);
-    ExportOptions video;
-    video.video = o.out / "worst.mp4";
-    video.camera = config.camera;
-    RunScenarioWithPictures(config, video);
-    result.worst_video = *video.video;
-  }
+  StudyCount count;
+  for (const ControllerPlan& plan : plans) count.total += plan.sweep.points.size();
+  for (const ControllerPlan& plan : plans) AddRows(o, plan, RunPlan(o, plan, count), result.rows);
+  const WorstCase worst = FindWorstCase(o, result.rows);
+  result.worst_case = worst.text;
+  if (o.video_worst) result.worst_video = ExportWorstVideo(o, worst, kick_time_s);
   result.maps = ComputeCycleMaps(o, result.rows);
   result.tolerances = AnswerTolerance(o, result.rows, kick_time_s);
   WriteStudyReport(o, result, kick_time_s);

@@ -152,35 +152,70 @@ std::string PlayAxis(const SweptKey& swept, const ByController& g) {
 
 // The files of plots/: per controller a .dat with one line per swept value, step traces, and the
 // .gp scripts that draw them (file name -> content; scripts are the entries ending in .gp).
+// One controller's points, a line each: the metrics, the cycles and the DF's prediction.
+std::string PlotData(const SweptKey& swept, const std::vector<const StudyRow*>& rows) {
+  std::string dat = fmt::format(
+      "# {} settling_s overshoot_pct sse_deg cycle_fh_deg kicked_fh_deg df_fh_deg cycle_Hz "
+      "kicked_Hz df_Hz play_deg\n",
+      swept.column);
+  for (const StudyRow* row : rows) {
+    const DfComparison d = CompareWithPrediction(*row);
+    auto fh = [](const StudyRun& run) {
+      return run.hunts() ? fmt::format("{:.6g}", run.measured->cycle.first_harmonic)
+                         : std::string("0");
+    };
+    auto hz = [](const StudyRun& run) {
+      return run.hunts() ? fmt::format("{:.6g}", FrequencyOf(run.measured->cycle))
+                         : std::string("?");
+    };
+    const std::optional<double> sse = row->nominal.steady_state_error_deg;
+    dat += fmt::format("{} {} {} {} {} {} {} {} {} {} {}\n", row->value,
+                       Num(row->nominal.settling_time_s, "?"), Num(row->nominal.overshoot_pct, "?"),
+                       sse ? fmt::format("{:.6g}", std::abs(*sse)) : std::string("?"),
+                       fh(row->nominal), fh(row->perturbed),
+                       d.predicted ? fmt::format("{:.6g}", d.df_first_harmonic_deg) : "0",
+                       hz(row->nominal), hz(row->perturbed),
+                       d.predicted ? fmt::format("{:.6g}", d.df_frequency_Hz) : "?", row->play_deg);
+  }
+  return dat;
+}
+
+// Step overlays: a handful of swept values per controller.
+void AddStepOverlays(const SweptKey& swept, const ByController& g, const std::string& vs,
+                     std::map<std::string, std::string>& files) {
+  for (const std::string& name : g.names) {
+    const auto& rows = g.rows.at(name);
+    std::vector<std::size_t> picks;
+    for (std::size_t k = 0; k < 5; ++k) {
+      const std::size_t i = rows.size() == 1 ? 0 : k * (rows.size() - 1) / 4;
+      if (picks.empty() || picks.back() != i) picks.push_back(i);
+    }
+    std::string plot;
+    for (std::size_t i : picks) {
+      const StudyRow& row = *rows[i];
+      if (!row.nominal.measured) continue;
+      std::string trace;
+      for (const auto& [t, y] : row.nominal.measured->step_trace) {
+        trace += fmt::format("{:.6g} {:.9g}\n", t, y);
+      }
+      const std::string file = fmt::format("step_{}_{}.dat", name, row.value);
+      files[file] = trace;
+      plot += fmt::format("{}'{}' using 1:2 with lines lw 1.5 title '{} {}'",
+                          plot.empty() ? "plot " : ", \\\n     ", file, row.value, swept.unit);
+    }
+    if (plot.empty()) continue;
+    files["step_" + name + ".gp"] = GnuplotScript(
+        "step_" + name, fmt::format("Step response of {} for several values of {}", name, vs),
+        "time after the step (s)", "load angle (deg)", plot, "");
+  }
+}
+
 std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByController& g) {
   std::map<std::string, std::string> files;
   std::string settling, overshoot, error, amplitude, frequency;
   int color = 1;
   for (const std::string& name : g.names) {
-    std::string dat = fmt::format(
-        "# {} settling_s overshoot_pct sse_deg cycle_fh_deg kicked_fh_deg df_fh_deg cycle_Hz "
-        "kicked_Hz df_Hz play_deg\n",
-        swept.column);
-    for (const StudyRow* row : g.rows.at(name)) {
-      const DfComparison d = CompareWithPrediction(*row);
-      auto fh = [](const StudyRun& run) {
-        return run.hunts() ? fmt::format("{:.6g}", run.measured->cycle.first_harmonic)
-                           : std::string("0");
-      };
-      auto hz = [](const StudyRun& run) {
-        return run.hunts() ? fmt::format("{:.6g}", FrequencyOf(run.measured->cycle))
-                           : std::string("?");
-      };
-      const std::optional<double> sse = row->nominal.steady_state_error_deg;
-      dat += fmt::format(
-          "{} {} {} {} {} {} {} {} {} {} {}\n", row->value, Num(row->nominal.settling_time_s, "?"),
-          Num(row->nominal.overshoot_pct, "?"),
-          sse ? fmt::format("{:.6g}", std::abs(*sse)) : std::string("?"), fh(row->nominal),
-          fh(row->perturbed), d.predicted ? fmt::format("{:.6g}", d.df_first_harmonic_deg) : "0",
-          hz(row->nominal), hz(row->perturbed),
-          d.predicted ? fmt::format("{:.6g}", d.df_frequency_Hz) : "?", row->play_deg);
-    }
-    files[name + ".dat"] = dat;
+    files[name + ".dat"] = PlotData(swept, g.rows.at(name));
     const std::string sep = settling.empty() ? "plot " : ", \\\n     ";
     auto line = [&](int column, const std::string& title, const std::string& style) {
       return fmt::format("'{}.dat' using 1:{} with {} lc {} title '{}'", name, column, style, color,
@@ -214,32 +249,7 @@ std::map<std::string, std::string> PlotFiles(const SweptKey& swept, const ByCont
       GnuplotScript("limit_cycle_frequency", "Limit cycle frequency, simulated and DF", x,
                     "frequency (Hz)", frequency, axes, true);
   AddKickScanPlots(g.names, g.rows, files);
-  // Step overlays: a handful of swept values per controller.
-  for (const std::string& name : g.names) {
-    const auto& rows = g.rows.at(name);
-    std::vector<std::size_t> picks;
-    for (std::size_t k = 0; k < 5; ++k) {
-      const std::size_t i = rows.size() == 1 ? 0 : k * (rows.size() - 1) / 4;
-      if (picks.empty() || picks.back() != i) picks.push_back(i);
-    }
-    std::string plot;
-    for (std::size_t i : picks) {
-      const StudyRow& row = *rows[i];
-      if (!row.nominal.measured) continue;
-      std::string trace;
-      for (const auto& [t, y] : row.nominal.measured->step_trace) {
-        trace += fmt::format("{:.6g} {:.9g}\n", t, y);
-      }
-      const std::string file = fmt::format("step_{}_{}.dat", name, row.value);
-      files[file] = trace;
-      plot += fmt::format("{}'{}' using 1:2 with lines lw 1.5 title '{} {}'",
-                          plot.empty() ? "plot " : ", \\\n     ", file, row.value, swept.unit);
-    }
-    if (plot.empty()) continue;
-    files["step_" + name + ".gp"] = GnuplotScript(
-        "step_" + name, fmt::format("Step response of {} for several values of {}", name, vs),
-        "time after the step (s)", "load angle (deg)", plot, "");
-  }
+  AddStepOverlays(swept, g, vs, files);
   return files;
 }
 

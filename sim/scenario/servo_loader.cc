@@ -1,0 +1,323 @@
+#include "sim/scenario/servo_loader.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "models/servo_linear_model.h"
+#include "sim/core/gear_geometry.h"
+#include "sim/core/units.h"
+
+namespace gearsim::sim {
+namespace {
+
+using models::ContactLaw;
+using models::GearSpec;
+using models::MeshSpec;
+
+// `play_given`: whether the file gave a backlash_deg (or _rad) other than 0, which the teeth law
+// turns into a thinning.
+// The gearhead reads the same keys as a mesh, without the teeth law's centre distance.
+MeshSpec ReadMesh(YamlMap& map, bool* play_given = nullptr, bool gearhead = false) {
+  MeshSpec mesh;
+  const auto backlash = map.Angle("backlash", map.Range("backlash"));
+  mesh.backlash_rad = backlash.value_or(0.0);
+  // 0 leaves a teeth mesh's play to its thinnings (a base scene's ideal mesh says 0).
+  if (play_given) *play_given = backlash.value_or(0.0) != 0.0;
+  const std::string law = map.Choice("law", {"dead_zone", "elastic", "teeth"}, "dead_zone");
+  mesh.law = law == "elastic" ? ContactLaw::kElastic
+             : law == "teeth" ? ContactLaw::kTeeth
+                              : ContactLaw::kDeadZone;
+  if (!gearhead) {
+    mesh.centre_distance_error_m =
+        map.Length("centre_distance_error", map.Range("centre_distance_error")).value_or(0.0);
+  }
+  if (mesh.law != ContactLaw::kTeeth && mesh.centre_distance_error_m != 0.0) {
+    map.Fail(map.GivenAs("centre_distance_error_m"),
+             "only the teeth law has a centre distance; the lumped laws take backlash_deg");
+  }
+  mesh.restitution = map.Number("restitution", 0.0, map.Range("restitution"));
+  const bool elastic = mesh.law == ContactLaw::kElastic;
+  mesh.stiffness_Nm_per_rad =
+      map.Number("stiffness_Nm_per_rad", elastic ? std::nullopt : std::optional(0.0),
+                 elastic ? AboveUpTo(0.0, 1e9) : Closed(0.0, 1e9));
+  mesh.damping_Nm_s_per_rad =
+      map.Number("damping_Nm_s_per_rad", 0.0, map.Range("damping_Nm_s_per_rad"));
+  map.Finish();
+  return mesh;
+}
+
+GearSpec ReadGear(YamlMap map) {
+  GearSpec gear;
+  gear.teeth = map.Integer("teeth", gear.teeth, map.Range("teeth"));
+  gear.module_m = map.Length("module", map.Range("module")).value_or(gear.module_m);
+  gear.face_width_m = map.Length("face_width", map.Range("face_width")).value_or(gear.face_width_m);
+  gear.pressure_angle_rad =
+      map.Angle("pressure_angle", map.Range("pressure_angle")).value_or(gear.pressure_angle_rad);
+  gear.addendum_coefficient = map.Number("addendum_coefficient", gear.addendum_coefficient,
+                                         map.Range("addendum_coefficient"));
+  gear.dedendum_coefficient = map.Number("dedendum_coefficient", gear.dedendum_coefficient,
+                                         map.Range("dedendum_coefficient"));
+  gear.profile_shift = map.Number("profile_shift", gear.profile_shift, map.Range("profile_shift"));
+  gear.thinning_m = map.Length("thinning", map.Range("thinning")).value_or(0.0);
+  gear.mass_kg = map.Number("mass_kg", gear.mass_kg, map.Range("mass_kg"));
+  if (map.Has("inertia_kg_m2")) {
+    gear.inertia_kg_m2 = map.Number("inertia_kg_m2", std::nullopt, map.Range("inertia_kg_m2"));
+  } else {
+    map.Number("inertia_kg_m2", 0.0);  // known key
+  }
+  map.Finish();
+  return gear;
+}
+
+void ReadToothContact(YamlMap map, models::ToothContactSettings& t) {
+  t.world_scale = map.Number("world_scale", t.world_scale, map.Range("world_scale"));
+  t.margin_m = map.Length("margin", map.Range("margin")).value_or(t.margin_m);
+  t.erp = map.Number("erp", t.erp, map.Range("erp"));
+  t.contact_band_m =
+      map.Length("contact_band", map.Range("contact_band")).value_or(t.contact_band_m);
+  t.solver_iterations =
+      map.Integer("solver_iterations", t.solver_iterations, map.Range("solver_iterations"));
+  map.Finish();
+}
+
+// The teeth law's play follows from the geometry. backlash_deg (not 0) may stand in for the
+// thinning of the mesh's outer wheel (the motor gear for motor_load, the sensor gear for
+// load_sensor: the load gear is in both meshes); without it the thinnings given are used. Either
+// way the mesh's backlash_rad becomes the computed play. A thinning on a wheel no tooth mesh uses
+// is refused.
+void ResolveToothPlay(YamlMap& plant, YamlMap& mesh_map, bool play_given, models::Mesh mesh,
+                      models::GearTrainParams& train) {
+  YamlMap gears = plant.Map("gears");
+  const bool motor_load = mesh == models::Mesh::kMotorLoad;
+  MeshSpec& spec = motor_load ? train.motor_load : train.load_sensor;
+  GearSpec& outer = motor_load ? train.motor_gear : train.sensor_gear;
+  const char* outer_name = motor_load ? "motor" : "sensor";
+  YamlMap outer_map = gears.Map(outer_name);
+  const bool teeth = spec.law == ContactLaw::kTeeth;
+  const bool load_in_teeth = train.has_tooth_contact();
+  if (!teeth && outer.thinning_m != 0.0) {
+    outer_map.Fail(outer_map.GivenAs("thinning_m"),
+                   fmt::format("only the teeth law thins teeth; meshes.{} has law dead_zone or "
+                               "elastic and takes backlash_deg",
+                               models::kMeshNames[static_cast<int>(mesh)]));
+  }
+  if (!motor_load && !load_in_teeth && train.load_gear.thinning_m != 0.0) {
+    YamlMap load_map = gears.Map("load");
+    load_map.Fail(load_map.GivenAs("thinning_m"),
+                  "only the teeth law thins teeth, and no mesh of the load gear uses it");
+  }
+  if (!teeth) return;
+  if (play_given && outer.thinning_m != 0.0) {
+    mesh_map.Fail(mesh_map.GivenAs("backlash_rad"),
+                  fmt::format("with law teeth the play comes from the teeth: give backlash_deg or "
+                              "gears.{}.thinning_mm, not both",
+                              outer_name));
+  }
+  if (play_given) {
+    const double wanted = spec.backlash_rad;
+    outer.thinning_m = 0.0;
+    ValidateAt(mesh_map, [&] {
+      outer.thinning_m = gearsim::ThinningForPlay(motor_load ? train.motor_gear : train.load_gear,
+                                                  motor_load ? train.load_gear : train.sensor_gear,
+                                                  spec.centre_distance_error_m, wanted,
+                                                  /*thin_the_driver=*/motor_load);
+      if (outer.thinning_m < 0.0) {
+        throw std::invalid_argument(fmt::format(
+            "backlash_rad: {:g} deg is less than the centre distance error alone gives; a thinning "
+            "cannot be negative",
+            RadToDeg(wanted)));
+      }
+    });
+  }
+  ValidateAt(plant, [&] {
+    outer.Validate(std::string("gears.") + outer_name);
+    spec.backlash_rad = models::MeshGeometryOf(train, mesh).play_at_driven_rad;
+  });
+}
+
+}  // namespace
+
+models::ServoParams WithModelError(const models::ServoParams& nominal, double a_scale) {
+  const models::ServoLinearModel m = models::LinearizeServo(nominal);
+  models::ServoParams actual = nominal;
+  actual.train.load_friction_Nm_s_per_rad += (a_scale - 1.0) * -m.a_per_s * m.j_eq_kg_m2;
+  return actual;
+}
+
+namespace {
+
+void ReadMotor(YamlMap motor, models::ServoParams& servo) {
+  servo.motor.resistance_ohm =
+      motor.Number("resistance_ohm", servo.motor.resistance_ohm, motor.Range("resistance_ohm"));
+  servo.motor.inductance_H =
+      motor.Number("inductance_H", servo.motor.inductance_H, motor.Range("inductance_H"));
+  servo.motor.torque_constant_Nm_per_A =
+      motor.Number("torque_constant_Nm_per_A", servo.motor.torque_constant_Nm_per_A,
+                   motor.Range("torque_constant_Nm_per_A"));
+  models::GearTrainParams& train = servo.train;
+  train.rotor_inertia_kg_m2 = motor.Number("rotor_inertia_kg_m2", train.rotor_inertia_kg_m2,
+                                           motor.Range("rotor_inertia_kg_m2"));
+  train.rotor_friction_Nm_s_per_rad =
+      motor.Number("friction_Nm_s_per_rad", train.rotor_friction_Nm_s_per_rad,
+                   motor.Range("friction_Nm_s_per_rad"));
+  motor.Finish();
+}
+
+// The sections of the external meshes, kept for the messages about them that come later.
+struct MeshMaps {
+  YamlMap motor_load, load_sensor;
+};
+
+// The gearhead, the wheels, the load axis and the meshes (the teeth law's play resolved).
+MeshMaps ReadTrain(YamlMap& plant, models::GearTrainParams& train) {
+  YamlMap gearhead = plant.Map("gearhead");
+  train.gearhead_ratio = gearhead.Number("ratio", train.gearhead_ratio, gearhead.Range("ratio"));
+  train.gearhead = ReadMesh(gearhead, nullptr, /*gearhead=*/true);  // plus ratio
+  if (train.gearhead.law == ContactLaw::kTeeth) {
+    gearhead.Fail("law",
+                  "the gearhead is inside the motor and has no teeth here; expected "
+                  "dead_zone or elastic");
+  }
+
+  YamlMap gears = plant.Map("gears");
+  train.motor_gear = ReadGear(gears.Map("motor"));
+  train.load_gear = ReadGear(gears.Map("load"));
+  train.sensor_gear = ReadGear(gears.Map("sensor"));
+  gears.Finish();
+
+  const std::string mode =
+      plant.Choice("inertia_mode", {"reflected_total", "per_wheel"}, "reflected_total");
+  train.inertia_mode =
+      mode == "per_wheel" ? models::InertiaMode::kPerWheel : models::InertiaMode::kReflectedTotal;
+  train.load_axis_inertia_kg_m2 = plant.Number("load_inertia_kg_m2", train.load_axis_inertia_kg_m2,
+                                               plant.Range("load_inertia_kg_m2"));
+  train.load_friction_Nm_s_per_rad =
+      plant.Number("load_friction_Nm_s_per_rad", train.load_friction_Nm_s_per_rad,
+                   plant.Range("load_friction_Nm_s_per_rad"));
+  train.solver_iterations =
+      plant.Integer("solver_iterations", train.solver_iterations, plant.Range("solver_iterations"));
+
+  YamlMap meshes = plant.Map("meshes");
+  MeshMaps maps{meshes.Map("motor_load"), meshes.Map("load_sensor")};
+  bool motor_load_play = false, load_sensor_play = false;
+  train.motor_load = ReadMesh(maps.motor_load, &motor_load_play);
+  train.load_sensor = ReadMesh(maps.load_sensor, &load_sensor_play);
+  meshes.Finish();
+  ReadToothContact(plant.Map("tooth_contact"), train.tooth_contact);
+  ResolveToothPlay(plant, maps.motor_load, motor_load_play, models::Mesh::kMotorLoad, train);
+  ResolveToothPlay(plant, maps.load_sensor, load_sensor_play, models::Mesh::kLoadSensor, train);
+  return maps;
+}
+
+void ReadPotentiometer(YamlMap sensor, models::PotentiometerParams& p) {
+  p.gain_V_per_rad =
+      sensor.Number("gain_V_per_rad", p.gain_V_per_rad, sensor.Range("gain_V_per_rad"));
+  p.adc_bits = sensor.Integer("adc_bits", p.adc_bits, sensor.Range("adc_bits"));
+  p.adc_range_V = sensor.Number("adc_range_V", p.adc_range_V, sensor.Range("adc_range_V"));
+  p.noise_std_V = sensor.Number("noise_std_V", p.noise_std_V, sensor.Range("noise_std_V"));
+  p.seed = static_cast<std::uint64_t>(
+      sensor.Integer("seed", static_cast<int>(p.seed), sensor.Range("seed")));
+  ValidateAt(sensor, [&] { p.Validate(); });
+  sensor.Finish();
+}
+
+// An elastic mesh stiff for its physics step: stable, but its cycles off by more than 0.1 %.
+std::vector<std::string> ElasticAccuracyWarnings(const models::GearTrainParams& train,
+                                                 const MeshMaps& maps, double physics_step_s) {
+  std::vector<std::string> warnings;
+  for (auto [mesh, map] : {std::pair{models::Mesh::kMotorLoad, &maps.motor_load},
+                           std::pair{models::Mesh::kLoadSensor, &maps.load_sensor}}) {
+    const double wn_dt = train.ElasticWnDt(mesh, physics_step_s);
+    if (wn_dt <= models::kAccurateElasticWnDt) continue;
+    const std::string key = "stiffness_Nm_per_rad";
+    warnings.push_back(fmt::format(
+        "{}: {}: w_n dt = {:.3g} at physics_step_s = {:g} is stable (below 1) but not accurate: "
+        "a hunting period within about 0.1 % needs w_n dt <= {} (physics_step_s <= {:.2g} s, or "
+        "a softer contact; docs/model.md section 4)",
+        map->LocationOf(key), map->PathOf(key), wn_dt, physics_step_s, models::kAccurateElasticWnDt,
+        physics_step_s * models::kAccurateElasticWnDt / wn_dt));
+  }
+  return warnings;
+}
+
+models::LoadKick ReadLoadKick(YamlMap kick, double duration_s) {
+  models::LoadKick k;
+  k.time_s = kick.Number("time_s", 0.0, FromBelow(0.0, duration_s));
+  // deg/s, or rad/s (the recorded scenario's key: a record must load back bit for bit).
+  if (kick.Has("speed_deg_s") && kick.Has("speed_rad_s")) {
+    kick.Fail("speed_rad_s", "give either speed_deg_s or speed_rad_s, not both");
+  }
+  k.speed_rad_s = kick.Has("speed_rad_s")
+                      ? kick.Number("speed_rad_s", std::nullopt,
+                                    kick.Range("speed_deg_s").Scaled(DegToRad(1.0)))
+                      : DegToRad(kick.Number("speed_deg_s", 0.0, kick.Range("speed_deg_s")));
+  kick.Number("speed_rad_s", 0.0);  // known key
+  kick.Finish();
+  return k;
+}
+
+// The model error's scale s: the friction it adds must not be negative, and must be one the
+// physics step can integrate (the range's top is then the largest scale it can, found by
+// bisection; the nominal train passed its check before).
+double ReadModelError(YamlMap error, const models::ServoParams& servo, double physics_step_s) {
+  const double a_scale = error.Number("a_scale", 1.0, error.Range("a_scale"));
+  // s >= (N k)^2 / R / (b_eq + (N k)^2 / R).
+  const models::ServoLinearModel m = models::LinearizeServo(servo);
+  const double electrical = std::pow(m.total_ratio * servo.motor.torque_constant_Nm_per_A, 2) /
+                            servo.motor.resistance_ohm;
+  const double lowest = electrical / (m.b_eq_Nm_s_per_rad + electrical);
+  error.Require(a_scale >= lowest && a_scale <= 100.0, "a_scale",
+                fmt::format("in [{:.6g}, 100] (below, the friction it stands for would be "
+                            "negative)",
+                            lowest),
+                a_scale);
+  auto integrable = [&](double scale) {
+    try {
+      WithModelError(servo, scale).train.Validate(physics_step_s);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  if (!integrable(a_scale)) {
+    double ok = std::min(1.0, lowest), bad = a_scale;
+    for (int i = 0; i < 100 && bad - ok > 1e-12 * ok; ++i) {
+      const double mid = 0.5 * (ok + bad);
+      (integrable(mid) ? ok : bad) = mid;
+    }
+    // Six digits, rounded down: the top as printed is accepted.
+    const double digit = std::pow(10.0, std::floor(std::log10(ok)) - 5.0);
+    ok = std::floor(ok / digit) * digit;
+    error.Fail("a_scale",
+               fmt::format("must be in [{:.6g}, {:.6g}] with physics_step_s = {:g}: beyond, the "
+                           "load friction it adds is more than one physics step can integrate "
+                           "(b dt / J <= 1, docs/model.md section 4); got {:g}",
+                           lowest, ok, physics_step_s, a_scale));
+  }
+  error.Finish();
+  return a_scale;
+}
+
+}  // namespace
+
+ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
+  ServoReading reading;
+  models::ServoParams& servo = reading.nominal;
+  ReadMotor(plant.Map("motor"), servo);
+  const MeshMaps meshes = ReadTrain(plant, servo.train);
+  ReadPotentiometer(plant.Map("sensor"), servo.sensor);
+  YamlMap amplifier = plant.Map("amplifier");
+  servo.amplifier_limit_V =
+      amplifier.Number("limit_V", servo.amplifier_limit_V, amplifier.Range("limit_V"));
+  amplifier.Finish();
+  ValidateAt(plant, [&] { servo.train.Validate(time.physics_step_s); });
+  reading.warnings = ElasticAccuracyWarnings(servo.train, meshes, time.physics_step_s);
+  servo.load_kick = ReadLoadKick(plant.Map("load_kick"), time.duration_s);
+  reading.a_scale = ReadModelError(plant.Map("model_error"), servo, time.physics_step_s);
+  plant.Finish();
+  return reading;
+}
+
+}  // namespace gearsim::sim

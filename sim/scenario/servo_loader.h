@@ -1,0 +1,27 @@
+#pragma once
+// Reading a servo scene's `plant:` section: motor, gearhead, wheels, meshes (the teeth law's play
+// from its geometry), sensor, amplifier, load kick and model error.
+
+#include <string>
+#include <vector>
+
+#include "models/servo_plant.h"
+#include "sim/scenario/scenario.h"
+#include "sim/scenario/yaml_reader.h"
+
+namespace gearsim::sim {
+
+/// The servo as the scene describes it, and the model error to apply to the simulated one.
+struct ServoReading {
+  models::ServoParams nominal;
+  double a_scale = 1.0;
+  std::vector<std::string> warnings;
+};
+
+ServoReading ReadServo(YamlMap plant, const TimeConfig& time);
+
+/// Model error a = s a_nom (a = A[1][1] = -(b_eq + (N k)^2 / R) / J_eq) with B unchanged: extra
+/// viscous friction (s - 1) |a_nom| J_eq on the load axis.
+models::ServoParams WithModelError(const models::ServoParams& nominal, double a_scale);
+
+}  // namespace gearsim::sim
