@@ -405,15 +405,18 @@ def teeth_summary(gearsim):
 
 def hostile_counts(gearsim):
     """The hostile corpus's and the analyze variants' tallies, as their tests print them."""
-    tests = Path(gearsim).parent / "tests" / "sim_test"
-    done = subprocess.run([str(tests), "--gtest_filter=HostileCorpus*:*AnalyzeVariantsTest."
-                           "TheSceneAndItsCommonVariants*"], capture_output=True, text=True)
+    tests = Path(gearsim).parent / "tests"
+    printed = ""
+    for binary, pattern in (("cli_test", "HostileCorpus*"),
+                            ("analysis_test", "*AnalyzeVariantsTest.TheSceneAndItsCommonVariants*")):
+        printed += subprocess.run([str(tests / binary), f"--gtest_filter={pattern}"],
+                                  capture_output=True, text=True).stdout
     tally = {}
-    for line in done.stdout.splitlines():
+    for line in printed.splitlines():
         if ": " in line and line.endswith("diverged") and " inputs, " in line:
             name, counts = line.split(": ", 1)
             tally[name] = [int(part.split()[0]) for part in counts.split(", ")]
-    analysed = sum(int(line.split("analysed ")[1].split()[0]) for line in done.stdout.splitlines()
+    analysed = sum(int(line.split("analysed ")[1].split()[0]) for line in printed.splitlines()
                    if ": analysed " in line)
     corpus = [v for k, v in tally.items() if k != "numeric options"]
     inputs, refused, ran, diverged = (sum(v[i] for v in corpus) for i in range(4))

@@ -13,26 +13,44 @@ gearsim_add_test(models_test
           models/small_mlcp_solver_test.cc models/maglev_ball_test.cc
           models/tooth_contact_test.cc
   DEPS gearsim_models)
-gearsim_add_test(sim_test
-  SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/reference_test.cc
-          sim/scenario/scenario_record_test.cc
-          sim/run/closed_loop_test.cc sim/run/metrics_test.cc sim/run/maglev_loop_test.cc
-          sim/run/run_plot_test.cc sim/run/html_report_test.cc sim/run/reported_values_test.cc sim/batch/batch_report_test.cc
-          sim/run/state_feedback_loop_test.cc sim/run/teeth_cross_validation_test.cc
-          sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
-          sim/design/design_test.cc sim/design/tuner_test.cc sim/design/tune_report_test.cc
-          sim/analysis/sampled_run_test.cc
-          sim/analysis/numeric_linearization_test.cc sim/analysis/backlash_prediction_test.cc
-          sim/analysis/hunting_cycles_test.cc
-          sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
-          sim/analysis/limit_cycle_test.cc sim/study/study_test.cc sim/study/cycle_maps_test.cc
-          sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/hostile/hostile_corpus_test.cc
-  DEPS gearsim_scenario gearsim_run gearsim_analysis gearsim_design gearsim_batch gearsim_study
-       gearsim_cli gearsim_render)
+# One test target per stage, each linking only its stage and those below it (the Layering ctest
+# holds each test's includes to its folder's stage, as the product's).
+gearsim_add_test(scenario_test
+  SOURCES sim/scenario/scenario_loader_test.cc
+  DEPS gearsim_scenario)
+gearsim_add_test(run_test
+  SOURCES sim/run/scenario_record_test.cc sim/run/reference_test.cc sim/run/closed_loop_test.cc
+          sim/run/metrics_test.cc
+          sim/run/maglev_loop_test.cc sim/run/run_plot_test.cc sim/run/html_report_test.cc
+          sim/run/reported_values_test.cc sim/run/state_feedback_loop_test.cc
+  DEPS gearsim_run gearsim_render)
+gearsim_add_test(analysis_test
+  SOURCES sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
+          sim/analysis/sampled_run_test.cc sim/analysis/numeric_linearization_test.cc
+          sim/analysis/backlash_prediction_test.cc sim/analysis/hunting_cycles_test.cc
+          sim/analysis/limit_cycle_test.cc sim/analysis/teeth_cross_validation_test.cc
+  DEPS gearsim_analysis)
+gearsim_add_test(batch_test
+  SOURCES sim/batch/sweep_test.cc sim/batch/batch_test.cc sim/batch/worker_pool_test.cc
+          sim/batch/batch_report_test.cc
+  DEPS gearsim_batch gearsim_render)
+gearsim_add_test(design_test
+  SOURCES sim/design/design_test.cc sim/design/tuner_test.cc sim/design/tune_report_test.cc
+  DEPS gearsim_design)
+gearsim_add_test(study_test
+  SOURCES sim/study/study_test.cc sim/study/cycle_maps_test.cc
+  DEPS gearsim_study)
+# The command line end to end, and the hostile corpus through it and through the loaders.
+gearsim_add_test(cli_test
+  SOURCES sim/cli/cli_test.cc sim/cli/exit_codes_test.cc sim/cli/hostile_corpus_test.cc
+  DEPS gearsim_cli gearsim_batch gearsim_run gearsim_scenario)
 option(GEARSIM_REQUIRE_BROWSER "Fail the report's Chromium check instead of skipping it (CI)" OFF)
 if(GEARSIM_BUILD_TESTS)
-  add_dependencies(sim_test gearsim)
-  target_compile_definitions(sim_test PRIVATE
+  # The tests that run the gearsim executable (or open its picture module) build it first.
+  foreach(test run_test analysis_test batch_test design_test study_test cli_test)
+    add_dependencies(${test} gearsim)
+  endforeach()
+  target_compile_definitions(batch_test PRIVATE
                              GEARSIM_REQUIRE_BROWSER=$<BOOL:${GEARSIM_REQUIRE_BROWSER}>)
 endif()
 
@@ -53,15 +71,16 @@ else()
   message(STATUS "octave not found: the Octave cross-check is not part of this build")
 endif()
 
+# The pictures of runs (golden images, video, anti-aliasing) and the render stage's own meshes.
 gearsim_add_test(render_test
-  SOURCES render/meshes_test.cc render/render_test.cc render/drawn_teeth_test.cc
-          render/antialias_test.cc
+  SOURCES render/meshes_test.cc sim/run/render_test.cc sim/run/drawn_teeth_test.cc
+          sim/run/antialias_test.cc
   DEPS gearsim_run gearsim_render gearsim_gl_osmesa)
 # The same golden images, determinism, pointer, video and edge-filter exports drawn through EGL.
 if(GEARSIM_BUILD_TESTS)
   target_compile_definitions(render_test PRIVATE GEARSIM_TEST_GL=kOsMesa
                              GEARSIM_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-  add_executable(render_test_egl render/render_test.cc render/antialias_test.cc)
+  add_executable(render_test_egl sim/run/render_test.cc sim/run/antialias_test.cc)
   gearsim_target_defaults(render_test_egl)
   target_link_libraries(render_test_egl PRIVATE gearsim_run gearsim_render gearsim_gl_egl
                                                 GTest::gtest_main)
@@ -133,7 +152,7 @@ if(GEARSIM_BUILD_TESTS)
            COMMAND layering_check ${PROJECT_SOURCE_DIR}/tests/data/layering_violations
                    ${GEARSIM_LAYERS})
   set_tests_properties(LayeringCheckFindsViolations PROPERTIES PASS_REGULAR_EXPRESSION
-    "sim/core/a\\.h:3: includes \"sim/run/b\\.h\" of stage sim/run \\(level 3\\) from stage sim/core \\(level 0\\).*sim/stray\\.h:1: is in no stage.*sim/run/b\\.h:3: includes stage sim/core but sim/run/CMakeLists\\.txt does not link gearsim_core.*3 layering violation\\(s\\)")
+    "sim/core/a\\.h:3: includes \"sim/run/b\\.h\" of stage sim/run \\(level 3\\) from stage sim/core \\(level 0\\).*sim/stray\\.h:1: is in no stage.*sim/run/b\\.h:3: includes stage sim/core but sim/run/CMakeLists\\.txt does not link gearsim_core.*tests/sim/core/reaching_up_test\\.cc:2: includes stage sim/run \\(level 3\\) from a test of stage sim/core.*4 layering violation\\(s\\)")
 endif()
 
 # The Python module against the command line (tests/sim/python/, pytest): Debian's interpreter

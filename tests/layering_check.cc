@@ -1,7 +1,10 @@
 // The layering check: every #include "..." of the product must name a header of the file's own
 // stage or of a stage on a lower level, and each stage's CMakeLists.txt must link (DEPS) every
-// stage it includes. The levels come from the command line, bottom first, one argument per level
-// with its stages separated by spaces (CMake passes GEARSIM_LAYERS).
+// stage it includes. The tests are held to the same levels: a test under tests/<stage folder>/
+// may include its stage, its peers and lower levels, never a stage above; a helper of
+// tests/support/ counts as the highest stage it includes. The levels come from the command line,
+// bottom first, one argument per level with its stages separated by spaces (CMake passes
+// GEARSIM_LAYERS).
 //
 //   layering_check ROOT "sim/core" "controllers models render" "sim/scenario" ...
 //
@@ -88,6 +91,32 @@ std::optional<std::string> QuotedInclude(const std::string& line) {
   return line.substr(i + 1, end - i - 1);
 }
 
+// The files under `dir` with the given extensions, sorted.
+std::vector<fs::path> SourcesUnder(const fs::path& dir) {
+  std::vector<fs::path> sources;
+  if (!fs::is_directory(dir)) return sources;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string ext = entry.path().extension().string();
+    if (entry.is_regular_file() && (ext == ".h" || ext == ".cc")) sources.push_back(entry.path());
+  }
+  std::sort(sources.begin(), sources.end());
+  return sources;
+}
+
+// The quoted includes of a file, with their line numbers.
+std::vector<std::pair<int, std::string>> IncludesOf(const fs::path& file) {
+  std::vector<std::pair<int, std::string>> found;
+  std::ifstream in(file);
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (const std::optional<std::string> included = QuotedInclude(line)) {
+      found.emplace_back(number, *included);
+    }
+  }
+  return found;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -157,6 +186,37 @@ int main(int argc, char** argv) {
         report(where, "includes stage " + dependency + " but " + folder +
                           "/CMakeLists.txt does not link " + TargetOf(stage));
       }
+    }
+  }
+  // The tests: each under the stage of its folder; a support helper at its highest include.
+  auto highest = [&](const fs::path& helper) {
+    std::optional<Stage> top;
+    for (const auto& [number, target] : IncludesOf(helper)) {
+      const std::optional<Stage> s = StageOf(stages, target);
+      if (s && (!top || s->level > top->level)) top = s;
+    }
+    return top;
+  };
+  for (const fs::path& file : SourcesUnder(root / "tests")) {
+    const std::string relative = fs::relative(file, root).generic_string();
+    const std::optional<Stage> own = StageOf(stages, relative.substr(std::string("tests/").size()));
+    if (!own) continue;  // tests/support, the layering check itself, data
+    ++files;
+    for (const auto& [number, target] : IncludesOf(file)) {
+      ++includes;
+      const std::string where = relative + ":" + std::to_string(number);
+      std::optional<Stage> theirs = StageOf(stages, target);
+      std::string via;
+      if (!theirs && target.rfind("tests/support/", 0) == 0) {
+        theirs = highest(root / target);
+        via = " (through " + target + ")";
+      }
+      // A test may use its stage's peers (a controller checked on a model's plant): never above.
+      if (!theirs || theirs->level <= own->level) continue;
+      report(where, "includes stage " + theirs->folder + " (level " +
+                        std::to_string(theirs->level) + ")" + via + " from a test of stage " +
+                        own->folder + " (level " + std::to_string(own->level) +
+                        "): a test may include only its stage's level and lower ones");
     }
   }
   std::cout << files << " files, " << includes << " includes, " << violations

@@ -4,7 +4,6 @@
 #include <string>
 #include <vector>
 
-#include "sim/run/run_outputs.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::testing {

@@ -10,6 +10,7 @@
 #include "controllers/linear_analysis.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/run/simulator.h"
 #include "tests/support/files.h"

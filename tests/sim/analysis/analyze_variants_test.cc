@@ -19,6 +19,7 @@
 #include "sim/analysis/analysis.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/core/errors.h"
+#include "sim/run/run_outputs.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"

@@ -13,6 +13,7 @@
 #include "sim/analysis/hunting_map.h"
 #include "sim/analysis/limit_cycle.h"
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/run/simulator.h"
 #include "tests/support/scenes.h"

@@ -6,6 +6,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "sim/run/run_outputs.h"
 #include "sim/scenario/loop_model.h"
 #include "tests/support/scenes.h"
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "sim/analysis/loop_response.h"
+#include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "tests/support/scenes.h"
 

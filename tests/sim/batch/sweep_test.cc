@@ -1,12 +1,14 @@
 #include "sim/batch/sweep.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 #include "sim/core/errors.h"
+#include "tests/support/files.h"
 
 namespace gearsim::sim {
 namespace {
@@ -156,6 +158,22 @@ TEST(SweepTest, LabTablesCoverSpecsCases) {
     const std::vector<std::pair<double, double>> expected = {
         {10, volts}, {10, -volts}, {50, volts}, {50, -volts}, {120, volts}, {120, -volts}};
     EXPECT_EQ(cases, expected) << table;
+  }
+}
+
+// Only a regular file is read as a sweep: a FIFO would be read forever.
+TEST(SweepTest, ReadsOnlyRegularFiles) {
+  const testing::ScratchDir scratch;
+  const std::string fifo = (scratch / "fifo.yaml").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    LoadSweep(fifo);
+    ADD_FAILURE() << "a FIFO loaded as a sweep";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              fifo +
+                  ": (file): the sweep file is not a regular file (a FIFO, a device or a "
+                  "folder)");
   }
 }
 

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "sim/core/errors.h"
+#include "sim/run/run_outputs.h"
 #include "tests/support/scenes.h"
 
 namespace gearsim::sim {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "sim/run/run_outputs.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
 

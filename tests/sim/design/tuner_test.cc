@@ -8,6 +8,7 @@
 #include "sim/analysis/loop_response.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "tests/support/scenes.h"
 
 namespace gearsim::sim {

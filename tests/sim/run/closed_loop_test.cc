@@ -7,6 +7,7 @@
 #include "models/servo_linear_model.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "sim/run/simulator.h"
 #include "tests/support/sampled_pid_loop.h"
 #include "tests/support/scenes.h"

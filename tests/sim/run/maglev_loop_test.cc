@@ -11,6 +11,7 @@
 #include "controllers/linear_analysis.h"
 #include "models/maglev_ball.h"
 #include "sim/core/errors.h"
+#include "sim/run/run_outputs.h"
 #include "tests/support/scenes.h"
 
 namespace gearsim::sim {

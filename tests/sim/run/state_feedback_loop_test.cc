@@ -8,6 +8,7 @@
 
 #include "controllers/state_feedback.h"
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "sim/scenario/loop_model.h"
 #include "tests/support/scenes.h"
 

@@ -11,7 +11,6 @@
 #include <set>
 #include <sstream>
 
-#include "sim/batch/sweep.h"
 #include "sim/core/errors.h"
 #include "sim/core/files.h"
 #include "sim/core/units.h"
@@ -218,13 +217,6 @@ TEST(ScenarioLoaderTest, ReadsOnlyRegularFilesOfBoundedSize) {
     out << "name: x\nextends: /dev/zero\n";
   }
   EXPECT_EQ(LoadError(scene), scene + ":2:10: extends: '/dev/zero' " + not_regular);
-  // And for a sweep file.
-  try {
-    LoadSweep(fifo);
-    ADD_FAILURE() << "a FIFO loaded as a sweep";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), fifo + ": (file): the sweep file " + not_regular);
-  }
 }
 
 }  // namespace

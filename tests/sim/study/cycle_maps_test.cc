@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "sim/study/cycle_map_report.h"
 #include "sim/study/study.h"
 #include "tests/support/files.h"

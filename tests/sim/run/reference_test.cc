@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 #include "sim/scenario/scenario.h"
 #include "tests/support/scenes.h"
 

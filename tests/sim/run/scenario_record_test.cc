@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"
 #include "tests/support/scenes.h"
