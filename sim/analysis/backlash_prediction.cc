@@ -11,6 +11,7 @@
 #include "controllers/state_feedback.h"
 #include "sim/analysis/cut_open_servo.h"
 #include "sim/core/units.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
@@ -36,7 +37,7 @@ Complex DiscreteResponse(const StateSpace& s, double w, double period_s) {
 
 BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
   BacklashPrediction p;
-  if (config.plant != PlantKind::kServo) {
+  if (!DescriptorOf(config).has_gear_train()) {
     p.note = "the prediction is for the servo's gear play";
     return p;
   }

@@ -9,6 +9,7 @@
 #include "controllers/pid.h"
 #include "controllers/state_feedback.h"
 #include "sim/analysis/cut_open_servo.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
@@ -52,8 +53,9 @@ double ConstantDisturbance_V(const ScenarioConfig& config) {
 }  // namespace
 
 std::string HuntingMapUnavailable(const ScenarioConfig& config) {
-  if (config.plant != PlantKind::kServo) return "the hunting map is for the servo's gear play";
-  const models::GearTrainParams& train = config.servo.train;
+  const models::GearTrainParams* gears = DescriptorOf(config).GearTrain(config);
+  if (!gears) return "the hunting map is for the servo's gear play";
+  const models::GearTrainParams& train = *gears;
   if (train.gearhead.backlash_rad > 0.0 || train.load_sensor.backlash_rad > 0.0)
     return "the hunting map covers play in the motor-load mesh only";
   if (!(train.motor_load.backlash_rad > 0.0)) return "no play in the motor-load mesh";

@@ -23,6 +23,7 @@
 #include "sim/core/units.h"
 #include "sim/core/version.h"
 #include "sim/run/run_outputs.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::sim {
@@ -176,9 +177,9 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
     for (const char* key : kMetrics) {
       if (m.contains(key)) r["metrics"][key] = m[key];
     }
-    if (config.plant == PlantKind::kServo) {
+    if (const models::GearTrainParams* train = DescriptorOf(config).GearTrain(config)) {
       for (const models::Mesh mesh : kPlayMeshes) {
-        r["plays"][PlayColumn(mesh)] = RadToDeg(config.servo.train.mesh(mesh).backlash_rad);
+        r["plays"][PlayColumn(mesh)] = RadToDeg(train->mesh(mesh).backlash_rad);
       }
       if (m.contains("tooth_meshes")) r["tooth_meshes"] = m["tooth_meshes"];
     }

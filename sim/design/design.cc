@@ -67,7 +67,7 @@ void Demand(bool ok, const std::string& option, const std::string& problem) {
 }
 
 DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
-  Demand(base.plant == PlantKind::kServo, "scene",
+  Demand(DescriptorOf(base).has_gear_train(), "scene",
          "the frequency method needs the servo (the maglev's open loop is unstable)");
   Demand(r.overshoot_pct > 0.0 && r.overshoot_pct < 100.0, "--overshoot", "in (0, 100) %");
   Demand(r.alpha >= 0.1 - 1e-12 && r.alpha <= 1.0 / 3.0 + 1e-12, "--alpha",

@@ -97,7 +97,7 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
     const TuneTarget* t = Target(outcome, "noise_attenuation");
     // A run measures a tone with at least 4 samples per period of its record.
     const double highest = 0.25 / base.time.control_period_s;
-    if (base.plant != PlantKind::kMaglev) {
+    if (!DescriptorOf(base).takes_sensor_tones()) {
       v.not_verified.push_back(
           "noise_attenuation: the servo's sensor has no sine noise for a run to inject");
     } else if (t && t->at_Hz) {
@@ -111,8 +111,8 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
           ToneOverrides(base, outcome, tone, f, "noise_attenuation", *specs.noise_attenuation)));
     }
   }
-  if (base.plant == PlantKind::kServo && play_deg > 0.0 &&
-      base.servo.train.mesh(models::Mesh::kMotorLoad).backlash_rad == 0.0) {
+  const models::GearTrainParams* train = DescriptorOf(base).GearTrain(base);
+  if (train && play_deg > 0.0 && train->mesh(models::Mesh::kMotorLoad).backlash_rad == 0.0) {
     VerifyPair pair = RunPair(
         base, tuned_yaml, tuned_label, fmt::format("step with {} deg of motor-load play", play_deg),
         {fmt::format("plant.meshes.motor_load.backlash_deg={}", play_deg),

@@ -10,6 +10,7 @@
 #include "sim/core/hash.h"
 #include "sim/core/units.h"
 #include "sim/core/version.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_record.h"
 
 namespace gearsim::sim {
@@ -160,9 +161,9 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
       u.si, m.ise, u.si, m.saturation_time_s, m.peak_current_A);
   for (const auto& e : result.events)
     out += fmt::format("event      {} at t = {:.5f} s\n", e.what, e.time_s);
-  if (config.plant == PlantKind::kServo) {
+  if (const models::GearTrainParams* train = DescriptorOf(config).GearTrain(config)) {
     for (models::Mesh mesh : {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor}) {
-      const double wn_dt = config.servo.train.ElasticWnDt(mesh, config.time.physics_step_s);
+      const double wn_dt = train->ElasticWnDt(mesh, config.time.physics_step_s);
       if (wn_dt == 0.0) continue;
       out += fmt::format(
           "elastic    {}: w_n dt = {:.3g} (accurate to about 0.1 % of a hunting period up to {}, "

@@ -43,8 +43,9 @@ RunResult RunScenario(const ScenarioConfig& config) {
 
 std::vector<ToothMeshReport> ReportToothMeshes(const ScenarioConfig& config) {
   std::vector<ToothMeshReport> reports;
-  if (config.plant != PlantKind::kServo) return reports;
-  const models::GearTrainParams& train = config.servo.train;
+  const models::GearTrainParams* gears = DescriptorOf(config).GearTrain(config);
+  if (!gears) return reports;
+  const models::GearTrainParams& train = *gears;
   for (models::Mesh mesh : {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor}) {
     if (train.mesh(mesh).law != models::ContactLaw::kTeeth) continue;
     reports.push_back({mesh, models::MeshGeometryOf(train, mesh),

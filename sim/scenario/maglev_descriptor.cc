@@ -35,6 +35,19 @@ class Maglev final : public PlantDescriptor {
     return MaglevLoopModel(config.maglev);
   }
   double lowest_frequency_rad_s() const override { return 1e-1; }
+  bool has_gear_train() const override { return false; }
+  const models::GearTrainParams* GearTrain(const ScenarioConfig&) const override { return nullptr; }
+  bool takes_sensor_tones() const override { return true; }
+  // The longest floor gap.
+  double loop_limit() const override { return 5000.0; }
+  const char* loop_quantity() const override { return "a length"; }
+  std::optional<double> ReadLoopQuantity(YamlMap& map, const std::string& base,
+                                         const Bounds& edge_bounds) const override {
+    return map.Length(base, edge_bounds);
+  }
+  // Bullet's own scheme only: leapfrog is the servo's (its motor torque depends on the speed).
+  const char* default_step_scheme() const override { return "symplectic_euler"; }
+  bool runs_leapfrog() const override { return false; }
 };
 
 }  // namespace

@@ -15,4 +15,9 @@ const PlantDescriptor& DescriptorOf(PlantKind plant) {
   return ServoDescriptor();
 }
 
+std::span<const PlantDescriptor* const> AllDescriptors() {
+  static const PlantDescriptor* const all[] = {&ServoDescriptor(), &MaglevDescriptor()};
+  return all;
+}
+
 }  // namespace gearsim::sim

@@ -11,8 +11,10 @@
 
 #include "controllers/transfer_function.h"
 #include "models/disturbance.h"
+#include "models/gear_train.h"
 #include "models/plant.h"
 #include "sim/scenario/scenario.h"
+#include "sim/scenario/yaml_reader.h"
 
 namespace gearsim::sim {
 
@@ -49,6 +51,25 @@ class PlantDescriptor {
   /// significant bit); 0 for a continuous one.
   virtual double SensorQuantum(const ScenarioConfig& config) const = 0;
 
+  /// Whether the plant is a gear train (meshes, play, hunting cycles: the servo), and the scene's
+  /// train, or nullptr for a plant without one.
+  virtual bool has_gear_train() const = 0;
+  virtual const models::GearTrainParams* GearTrain(const ScenarioConfig& config) const = 0;
+  /// Whether its sensor can carry a sine noise, whose attenuation a run measures.
+  virtual bool takes_sensor_tones() const = 0;
+
+  /// The largest loop quantity a key may give, in the edge unit; what a loop quantity is ("an
+  /// angle"), for messages; and a key's loop quantity (`base`_deg/_rad or _mm/_m) in SI, with
+  /// `edge_bounds` checked in the unit given.
+  virtual double loop_limit() const = 0;
+  virtual const char* loop_quantity() const = 0;
+  virtual std::optional<double> ReadLoopQuantity(YamlMap& map, const std::string& base,
+                                                 const Bounds& edge_bounds) const = 0;
+  /// The step scheme a scene runs by default, and whether it may run leapfrog (docs/model.md,
+  /// section 7a).
+  virtual const char* default_step_scheme() const = 0;
+  virtual bool runs_leapfrog() const = 0;
+
   /// The simulated plant's linear model in loop units (x, u in V, y the loop output; D = 0).
   virtual controllers::StateSpace LoopModel(const ScenarioConfig& config) const = 0;
   /// Lowest frequency (rad/s) of margins, Bode tables and sampled-loop scans: below the plant's
@@ -61,7 +82,8 @@ inline const PlantDescriptor& DescriptorOf(const ScenarioConfig& config) {
   return DescriptorOf(config.plant);
 }
 
-/// Each plant's descriptor, in its own file.
+/// Every plant's descriptor, and each in its own file.
+std::span<const PlantDescriptor* const> AllDescriptors();
 const PlantDescriptor& ServoDescriptor();
 const PlantDescriptor& MaglevDescriptor();
 

@@ -5,43 +5,46 @@
 #include <cmath>
 
 #include "sim/core/units.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
 
-// The largest loop quantity a key may give, in the edge unit: ten turns of the load gear (its
-// potentiometer reads less than one), or the maglev's longest floor gap.
-double LoopLimit(PlantKind plant) { return plant == PlantKind::kServo ? 3600.0 : 5000.0; }
 // A level or step of the loop's output, either sign; and a tolerance or band, above 0 (or from
-// 0 when `zero_ok`), each within LoopLimit.
-Bounds LoopLevel(PlantKind plant) { return Closed(-LoopLimit(plant), LoopLimit(plant)); }
+// 0 when `zero_ok`), each within the plant's loop limit.
+Bounds LoopLevel(PlantKind plant) {
+  const double limit = DescriptorOf(plant).loop_limit();
+  return Closed(-limit, limit);
+}
 Bounds LoopTolerance(PlantKind plant, bool zero_ok) {
-  return zero_ok ? Closed(0.0, LoopLimit(plant)) : AboveUpTo(0.0, LoopLimit(plant));
+  const double limit = DescriptorOf(plant).loop_limit();
+  return zero_ok ? Closed(0.0, limit) : AboveUpTo(0.0, limit);
 }
 
 // The loop's output quantity in a key: an angle for the servo, a length for the maglev.
 std::optional<double> LoopQuantity(YamlMap& map, const std::string& base, PlantKind plant,
                                    const Bounds& edge_bounds) {
-  return plant == PlantKind::kServo ? map.Angle(base, edge_bounds) : map.Length(base, edge_bounds);
+  return DescriptorOf(plant).ReadLoopQuantity(map, base, edge_bounds);
 }
 
 std::string LoopKey(const std::string& base, PlantKind plant) {
   return base + "_" + UnitsOf(plant).edge;
 }
 
-// A missing loop quantity, with a hint when it was given in the other plant's unit.
+// A missing loop quantity, with a hint when it was given in another plant's unit.
 [[noreturn]] void MissingLoopQuantity(const YamlMap& map, const std::string& base, PlantKind plant,
                                       const std::string& what) {
-  const bool servo = plant == PlantKind::kServo;
-  const LoopUnits u = UnitsOf(plant);
+  const PlantDescriptor& own = DescriptorOf(plant);
+  const LoopUnits u = own.units();
   std::string problem = fmt::format("missing; expected {} in {} ({}_{} or {}_{})", what, u.edge,
                                     base, u.edge, base, u.si);
-  for (const char* other :
-       servo ? std::vector<const char*>{"_mm", "_m"} : std::vector<const char*>{"_deg", "_rad"}) {
-    if (map.Has(base + other)) {
-      problem += fmt::format("; {}{} is {}, for the {}", base, other,
-                             servo ? "a length" : "an angle", servo ? "maglev" : "servo");
-      break;
+  for (const PlantDescriptor* other : AllDescriptors()) {
+    if (other == &own) continue;
+    for (const std::string unit : {other->units().edge, other->units().si}) {
+      if (!map.Has(base + "_" + unit)) continue;
+      problem += fmt::format("; {}_{} is {}, for the {}", base, unit, other->loop_quantity(),
+                             other->type());
+      map.Fail(LoopKey(base, plant), problem);
     }
   }
   map.Fail(LoopKey(base, plant), problem);
@@ -79,18 +82,17 @@ TimeConfig ReadTime(YamlMap map, PlantKind plant) {
   }
   time.max_physics_steps =
       map.Number("max_physics_steps", time.max_physics_steps, map.Range("max_physics_steps"));
-  // The servo's default is second order; the maglev has only Bullet's own scheme.
+  const PlantDescriptor& d = DescriptorOf(plant);
   const std::string scheme =
-      map.Choice("step_scheme", {"symplectic_euler", "leapfrog"},
-                 plant == PlantKind::kMaglev ? "symplectic_euler" : "leapfrog");
-  if (scheme == "leapfrog" && plant == PlantKind::kMaglev) {
-    map.Fail("step_scheme",
-             "leapfrog is the servo's (its motor torque depends on the speed); the maglev runs "
-             "symplectic_euler");
+      map.Choice("step_scheme", {"symplectic_euler", "leapfrog"}, d.default_step_scheme());
+  if (scheme == "leapfrog" && !d.runs_leapfrog()) {
+    map.Fail("step_scheme", fmt::format("leapfrog is the servo's (its motor torque depends on the "
+                                        "speed); the {} runs {}",
+                                        d.type(), d.default_step_scheme()));
   }
   time.step_scheme =
       scheme == "leapfrog" ? models::StepScheme::kLeapfrog : models::StepScheme::kSymplecticEuler;
-  if (plant == PlantKind::kServo) {
+  if (d.has_gear_train()) {
     time.merge_rigid_ratios = map.Choice("rigid_ratios", {"merged", "rows"}, "merged") == "merged";
   }
   const double physics_steps = static_cast<double>(periods) * time.substeps;

@@ -38,6 +38,21 @@ class Servo final : public PlantDescriptor {
     return ServoLoopModel(config.servo);
   }
   double lowest_frequency_rad_s() const override { return 1e-2; }
+  bool has_gear_train() const override { return true; }
+  const models::GearTrainParams* GearTrain(const ScenarioConfig& config) const override {
+    return &config.servo.train;
+  }
+  bool takes_sensor_tones() const override { return false; }  // its noise is white only
+  // Ten turns of the load gear (its potentiometer reads less than one).
+  double loop_limit() const override { return 3600.0; }
+  const char* loop_quantity() const override { return "an angle"; }
+  std::optional<double> ReadLoopQuantity(YamlMap& map, const std::string& base,
+                                         const Bounds& edge_bounds) const override {
+    return map.Angle(base, edge_bounds);
+  }
+  // Second order; the motor torque depends on the speed, which leapfrog takes at the midpoint.
+  const char* default_step_scheme() const override { return "leapfrog"; }
+  bool runs_leapfrog() const override { return true; }
 };
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "sim/core/exit_codes.h"
 #include "sim/core/units.h"
 #include "sim/run/video_export.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
 #include "sim/study/study_report.h"
 
@@ -120,7 +121,7 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
   ControllerPlan plan;
   plan.scene = o.scenes[index];
   const ScenarioConfig base = LoadScenario(plan.scene, o.overrides);
-  if (base.plant != PlantKind::kServo) {
+  if (!DescriptorOf(base).has_gear_train()) {
     throw ConfigError(plan.scene, "plant.type", "the backlash study needs a servo scene");
   }
   plan.name = base.name.empty() ? fs::path(plan.scene).stem().string() : base.name;
