@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <map>
-#include <regex>
 #include <tuple>
 
 #include "sim/core/errors.h"
@@ -359,18 +359,27 @@ const std::vector<KeyRow> kRows = {
 // clang-format on
 
 // A bound as a person writes it: 1e8 and 1e-4 rather than 100000000 and 0.0001.
+// (By hand: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.)
 std::string BoundText(double value) {
-  std::string text =
-      std::regex_replace(fmt::format("{}", value), std::regex("e\\+?(-?)0*([0-9])"), "e$1$2");
+  std::string text = fmt::format("{}", value);
+  // An exponent without its + and leading zeros: 1e-05 -> 1e-5.
+  if (const std::size_t e = text.find('e'); e != std::string::npos) {
+    std::string exponent = text.substr(e + 1);
+    const bool minus = !exponent.empty() && exponent[0] == '-';
+    if (!exponent.empty() && (exponent[0] == '-' || exponent[0] == '+')) exponent.erase(0, 1);
+    while (exponent.size() > 1 && exponent[0] == '0') exponent.erase(0, 1);
+    text = text.substr(0, e + 1) + (minus ? "-" : "") + exponent;
+  }
   const bool negative = text[0] == '-';
   const std::string digits = negative ? text.substr(1) : text;
-  std::smatch m;
-  static const std::regex big("1(0{4,})"), small("0\\.(0{3,})1");
-  if (std::regex_match(digits, m, big)) {
-    text = fmt::format("{}1e{}", negative ? "-" : "", m[1].length());
-  } else if (std::regex_match(digits, m, small)) {
-    text = fmt::format("{}1e-{}", negative ? "-" : "", m[1].length() + 1);
-  }
+  const std::string sign = negative ? "-" : "";
+  // 10000 and more, or 0.0001 and less, as a power of ten.
+  const bool big = digits.size() >= 5 && digits[0] == '1' &&
+                   digits.find_first_not_of('0', 1) == std::string::npos;
+  const bool small = digits.size() >= 6 && digits.rfind("0.000", 0) == 0 && digits.back() == '1' &&
+                     digits.find_first_not_of('0', 2) == digits.size() - 1;
+  if (big) return fmt::format("{}1e{}", sign, digits.size() - 1);
+  if (small) return fmt::format("{}1e-{}", sign, digits.size() - 2);
   return text;
 }
 
@@ -387,8 +396,15 @@ std::string RangeText(const KeyRow& row) {
 
 // "reference.steps[3].time_s" -> "reference.steps[].time_s".
 std::string WithoutIndices(std::string_view path) {
-  static const std::regex index("\\[[0-9]+\\]");
-  return std::regex_replace(std::string(path), index, "[]");
+  std::string plain;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    plain += path[i];
+    if (path[i] != '[') continue;
+    std::size_t close = i + 1;
+    while (close < path.size() && std::isdigit(static_cast<unsigned char>(path[close]))) ++close;
+    if (close < path.size() && path[close] == ']') i = close - 1;  // drop the digits
+  }
+  return plain;
 }
 
 }  // namespace
