@@ -10,6 +10,7 @@ namespace {
 class Maglev final : public PlantDescriptor {
  public:
   const char* type() const override { return "maglev"; }
+  PlantKind kind() const override { return PlantKind::kMaglev; }
   LoopUnits units() const override { return {"m", "mm", MToMm(1.0)}; }
   std::unique_ptr<models::Plant> MakePlant(const ScenarioConfig& config) const override {
     return std::make_unique<models::MaglevBall>(config.maglev);

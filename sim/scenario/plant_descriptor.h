@@ -27,8 +27,9 @@ struct SensorTone {
 class PlantDescriptor {
  public:
   virtual ~PlantDescriptor() = default;
-  /// The value of plant.type.
+  /// The value of plant.type, and the kind it stands for.
   virtual const char* type() const = 0;
+  virtual PlantKind kind() const = 0;
   virtual LoopUnits units() const = 0;
 
   /// A fresh plant in its own Bullet world, at the scene's initial state.

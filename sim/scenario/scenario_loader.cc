@@ -15,6 +15,7 @@
 #include "sim/scenario/controller_loader.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/maglev_loader.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/section_loaders.h"
 #include "sim/scenario/servo_loader.h"
 #include "sim/scenario/yaml_document.h"
@@ -155,8 +156,12 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   YamlMap top(root, "", source);
   config.name = top.Text("name", "");
   YamlMap plant = top.Map("plant");
-  const std::string plant_type = plant.Choice("type", {"servo", "maglev"}, std::nullopt);
-  config.plant = plant_type == "maglev" ? PlantKind::kMaglev : PlantKind::kServo;
+  std::vector<std::string> types;
+  for (const PlantDescriptor* d : AllDescriptors()) types.push_back(d->type());
+  const std::string plant_type = plant.Choice("type", types, std::nullopt);
+  for (const PlantDescriptor* d : AllDescriptors()) {
+    if (plant_type == d->type()) config.plant = d->kind();
+  }
   config.time = ReadTime(top.Map("simulation"), config.plant);
   config.metrics = ReadMetrics(top.Map("metrics"), config.plant, config.time);
   config.reference = ReadReference(top.Map("reference"), config.plant, config.time,

@@ -12,6 +12,7 @@ namespace {
 class Servo final : public PlantDescriptor {
  public:
   const char* type() const override { return "servo"; }
+  PlantKind kind() const override { return PlantKind::kServo; }
   LoopUnits units() const override { return {"rad", "deg", RadToDeg(1.0)}; }
   std::unique_ptr<models::Plant> MakePlant(const ScenarioConfig& config) const override {
     return std::make_unique<models::ServoPlant>(config.servo);
