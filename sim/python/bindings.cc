@@ -22,6 +22,7 @@
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"
+#include "sim/scenario/schema.h"
 
 namespace py = pybind11;
 
@@ -148,5 +149,19 @@ PYBIND11_MODULE(_gearsim, m) {
   m.def("analyze", &Analyze, py::arg("scene"), py::arg("overrides"));
   m.def("batch", &Batch, py::arg("sweep"), py::arg("out"), py::arg("jobs"), py::arg("shard"),
         py::arg("save_runs"), py::arg("point_timeout_s"), py::arg("progress"));
+  m.def("keys", [] {
+    py::list rows;
+    for (const gearsim::sim::KeyDoc& d : gearsim::sim::KeyDocs()) {
+      py::dict row;
+      row["table"] = d.table;
+      row["names"] = d.names;
+      row["unit"] = d.unit;
+      row["default"] = d.default_text;
+      row["range"] = d.range_text;
+      row["meaning"] = d.meaning;
+      rows.append(row);
+    }
+    return rows;
+  });
   m.attr("version") = gearsim::Version();
 }

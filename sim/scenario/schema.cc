@@ -498,19 +498,31 @@ std::string RecordedDefault(const KeyRow& row) {
 
 }  // namespace
 
+std::vector<KeyDoc> KeyDocs() {
+  std::vector<KeyDoc> docs;
+  for (const KeyRow& row : kRows) {
+    KeyDoc d{std::string(row.table),
+             {row.keys.begin(), row.keys.end()},
+             std::string(row.unit),
+             row.default_text.empty() ? RecordedDefault(row) : std::string(row.default_text),
+             RangeText(row),
+             std::string(row.meaning)};
+    docs.push_back(std::move(d));
+  }
+  return docs;
+}
+
 std::string KeyTable(std::string_view table) {
   std::string text = "| key | unit | default | meaning |\n|---|---|---|---|\n";
-  for (const KeyRow& row : kRows) {
-    if (row.table != table) continue;
+  for (const KeyDoc& d : KeyDocs()) {
+    if (d.table != table) continue;
     std::string names;
-    for (std::string_view key : row.keys)
+    for (const std::string& key : d.names) {
       names += fmt::format("{}`{}`", names.empty() ? "" : ", ", key);
-    std::string meaning(row.meaning);
-    const std::string range = RangeText(row);
-    if (!range.empty()) meaning += (meaning.empty() ? "range " : "; range ") + range;
-    const std::string given =
-        row.default_text.empty() ? RecordedDefault(row) : std::string(row.default_text);
-    text += fmt::format("| {} | {} | {} | {} |\n", names, row.unit, given, meaning);
+    }
+    std::string meaning = d.meaning;
+    if (!d.range_text.empty()) meaning += (meaning.empty() ? "range " : "; range ") + d.range_text;
+    text += fmt::format("| {} | {} | {} | {} |\n", names, d.unit, d.default_text, meaning);
   }
   return text;
 }

@@ -37,6 +37,15 @@ const KeyRow* RowOf(std::string_view path);
 /// (InternalError), found by the tests, which load every key.
 Bounds SchemaRange(std::string_view path);
 
+/// A row as a person reads it: its default (the record's, where the schema leaves it to the
+/// structs) and its range in words.
+struct KeyDoc {
+  std::string table;
+  std::vector<std::string> names;
+  std::string unit, default_text, range_text, meaning;
+};
+std::vector<KeyDoc> KeyDocs();
+
 /// The tables, in order ("top", "simulation", ...), and each as scenes/README.md shows it.
 std::vector<std::string_view> KeyTables();
 std::string KeyTable(std::string_view table);

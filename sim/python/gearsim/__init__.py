@@ -34,6 +34,7 @@ __all__ = [
     "RunResult",
     "analyze",
     "batch",
+    "keys",
     "load",
     "run",
 ]
@@ -172,6 +173,13 @@ def load(scene: str | os.PathLike, set: Mapping[str, Any] | Iterable[str] | None
     """Validates a scene and returns what would run: every key resolved, in SI keys (metrics.json's
     `scenario`)."""
     return json.loads(_gearsim.load(os.fspath(scene), _overrides(set)))
+
+
+def keys() -> list[dict]:
+    """Every scenario key, from the schema the loader checks: one dict per row of scenes/README.md's
+    tables (`gearsim keys`), with `table`, `names` (every name the key may be given by), `unit`,
+    `default`, `range` (in words, "" if none) and `meaning`."""
+    return list(_gearsim.keys())
 
 
 def analyze(

@@ -96,6 +96,33 @@ def test_overrides_as_a_dict_or_a_list_are_the_cli_set():
         gearsim.run("scenes/servo_pid.yaml", set="controller.kp=1")
 
 
+def test_keys_are_the_cli_key_tables():
+    """gearsim.keys() is the schema the CLI prints (`gearsim keys TABLE`) row for row, and every
+    key of a recorded scenario is one of its names."""
+    rows = gearsim.keys()
+    for table in dict.fromkeys(r["table"] for r in rows):
+        made = "| key | unit | default | meaning |\n|---|---|---|---|\n"
+        for r in (r for r in rows if r["table"] == table):
+            names = ", ".join(f"`{n}`" for n in r["names"])
+            meaning = r["meaning"]
+            if r["range"]:
+                meaning += ("; range " if meaning else "range ") + r["range"]
+            made += f"| {names} | {r['unit']} | {r['default']} | {meaning} |\n"
+        assert made == cli("keys", table).stdout
+    names = {n for r in rows for n in r["names"]}
+
+    def leaves(tree, prefix=""):
+        for key, value in tree.items():
+            path = f"{prefix}{key}"
+            if isinstance(value, dict):
+                yield from leaves(value, path + ".")
+            else:
+                yield path
+
+    recorded = set(leaves(gearsim.load("scenes/servo_pid_teeth.yaml")))
+    assert recorded - names == set()
+
+
 def test_load_returns_what_would_run_in_si_keys():
     scenario = gearsim.load("scenes/servo_pid.yaml", set={"plant.meshes.motor_load.backlash_deg": 1})
     mesh = scenario["plant"]["meshes"]["motor_load"]
