@@ -91,7 +91,7 @@ std::optional<std::string> QuotedInclude(const std::string& line) {
   return line.substr(i + 1, end - i - 1);
 }
 
-// The files under `dir` with the given extensions, sorted.
+// The .h and .cc files under `dir`, sorted.
 std::vector<fs::path> SourcesUnder(const fs::path& dir) {
   std::vector<fs::path> sources;
   if (!fs::is_directory(dir)) return sources;
@@ -137,11 +137,7 @@ int main(int argc, char** argv) {
   for (const Stage& s : stages) top_folders.insert(fs::path(s.folder).begin()->string());
   std::vector<fs::path> sources;
   for (const std::string& top : top_folders) {
-    if (!fs::is_directory(root / top)) continue;
-    for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
-      const std::string ext = entry.path().extension().string();
-      if (entry.is_regular_file() && (ext == ".h" || ext == ".cc")) sources.push_back(entry.path());
-    }
+    for (const fs::path& file : SourcesUnder(root / top)) sources.push_back(file);
   }
   std::sort(sources.begin(), sources.end());
   for (const fs::path& file : sources) {
@@ -152,14 +148,8 @@ int main(int argc, char** argv) {
       continue;
     }
     ++files;
-    std::ifstream in(file);
-    int number = 0;
-    for (std::string line; std::getline(in, line);) {
-      ++number;
-      const std::optional<std::string> included = QuotedInclude(line);
-      if (!included) continue;
+    for (const auto& [number, target] : IncludesOf(file)) {
       ++includes;
-      const std::string target = *included;
       const std::string where = relative + ":" + std::to_string(number);
       const std::optional<Stage> theirs = StageOf(stages, target);
       if (!theirs) {

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <map>
 #include <tuple>
+#include <utility>
 
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
@@ -394,19 +394,6 @@ std::string RangeText(const KeyRow& row) {
   return std::string(row.range_text);
 }
 
-// "reference.steps[3].time_s" -> "reference.steps[].time_s".
-std::string WithoutIndices(std::string_view path) {
-  std::string plain;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    plain += path[i];
-    if (path[i] != '[') continue;
-    std::size_t close = i + 1;
-    while (close < path.size() && std::isdigit(static_cast<unsigned char>(path[close]))) ++close;
-    if (close < path.size() && path[close] == ']') i = close - 1;  // drop the digits
-  }
-  return plain;
-}
-
 }  // namespace
 
 const std::vector<KeyRow>& SchemaRows() { return kRows; }
@@ -480,16 +467,16 @@ std::string RecordedDefault(const KeyRow& row) {
     }
   }
   const bool tooth_contact = name.starts_with("plant.tooth_contact.");
-  YAML::Node node = YAML::Clone(row.table == "plant.maglev" ? maglev
-                                : tooth_contact             ? teeth
-                                                            : servo);
+  const YAML::Node& tree = row.table == "plant.maglev" ? maglev : tooth_contact ? teeth : servo;
+  YAML::Node node;
+  node.reset(tree);  // a handle on the tree; reset rebinds it, assigning would write into it
   std::size_t start = 0;
   for (std::size_t dot; start != std::string::npos;
        start = dot == std::string::npos ? dot : dot + 1) {
     dot = name.find('.', start);
-    const YAML::Node next = node[name.substr(start, dot - start)];
+    const YAML::Node next = std::as_const(node)[name.substr(start, dot - start)];
     if (!next.IsDefined()) throw std::runtime_error("no record of " + name);
-    node.reset(next);  // rebinds the handle (assigning would write into the tree)
+    node.reset(next);
   }
   const double value = node.as<double>() * factor;
   return BoundText(factor == 1.0 ? value : std::stod(fmt::format("{:.9g}", value))) +

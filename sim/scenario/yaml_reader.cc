@@ -78,14 +78,17 @@ YamlMap::YamlMap(const YAML::Node& node, std::string path, const YamlSource& sou
   }
 }
 
+std::string WithoutIndices(std::string_view path) {
+  std::string plain(path);
+  for (auto open = plain.find('['); open != std::string::npos; open = plain.find('[', open + 1)) {
+    plain.erase(open + 1, plain.find(']', open) - open - 1);
+  }
+  return plain;
+}
+
 void YamlMap::Use(const std::string& key) {
   used_.insert(key);
-  if (!source_->queried_keys) return;
-  std::string path = PathOf(key);
-  for (auto open = path.find('['); open != std::string::npos; open = path.find('[', open + 1)) {
-    path.erase(open + 1, path.find(']', open) - open - 1);
-  }
-  source_->queried_keys->insert(path);
+  if (source_->queried_keys) source_->queried_keys->insert(WithoutIndices(PathOf(key)));
 }
 
 bool YamlMap::Has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gearsim::sim {
@@ -33,6 +34,10 @@ struct YamlSource {
   /// Records that `path` and everything below it now comes from `origin`.
   void Attribute(const std::string& path, YamlOrigin origin);
 };
+
+/// A key path with its list indices left out, as the schema lists it:
+/// "reference.steps[3].time_s" -> "reference.steps[].time_s".
+std::string WithoutIndices(std::string_view path);
 
 /// The interval a value must lie in: what a real bench can have (scenes/README.md gives each
 /// key's).
