@@ -16,7 +16,7 @@ gearsim_add_test(models_test
 # One test target per stage, each linking only its stage and those below it (the Layering ctest
 # holds each test's includes to its folder's stage, as the product's).
 gearsim_add_test(scenario_test
-  SOURCES sim/scenario/scenario_loader_test.cc
+  SOURCES sim/scenario/scenario_loader_test.cc sim/scenario/controller_descriptor_test.cc
   DEPS gearsim_scenario)
 gearsim_add_test(run_test
   SOURCES sim/run/scenario_record_test.cc sim/run/reference_test.cc sim/run/closed_loop_test.cc

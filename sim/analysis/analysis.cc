@@ -8,6 +8,7 @@
 #include "controllers/state_feedback.h"
 #include "models/servo_linear_model.h"
 #include "sim/core/units.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -88,23 +89,25 @@ void AnalyzeMaglev(const ScenarioConfig& config, Analysis& a) {
       "(the linear model has no back-EMF from the ball), so no current record reveals h";
   a.velocity_feedback = AnalyzeVelocityFeedback(plant);
 
-  const ControllerConfig& c = config.controller;
   const double w_min = DescriptorOf(config).lowest_frequency_rad_s();
   const double w_max = kPi / config.time.control_period_s;
-  if (c.kind == ControllerConfig::Kind::kTransferFunction) {
-    a.loop = AnalyzeLoop({Multiply(c.transfer_function.num, plant.num),
-                          Multiply(c.transfer_function.den, plant.den)},
+  const std::vector<TransferFunction> blocks =
+      DescriptorOf(config.controller).Blocks(config.controller);
+  if (blocks.size() == 1) {
+    a.loop = AnalyzeLoop({Multiply(blocks[0].num, plant.num), Multiply(blocks[0].den, plant.den)},
                          w_min, w_max);
-  } else if (c.kind == ControllerConfig::Kind::kCascade) {
-    const Polynomial n1 = Multiply(c.inner.num, plant.num), d1 = Multiply(c.inner.den, plant.den);
+  } else if (blocks.size() == 2) {  // a cascade, inner block then outer
+    const TransferFunction &inner = blocks[0], &outer_block = blocks[1];
+    const Polynomial n1 = Multiply(inner.num, plant.num), d1 = Multiply(inner.den, plant.den);
     a.inner_loop = AnalyzeLoop({n1, d1}, w_min, w_max);
     // Outer loop: C2 T1 with T1 = n1 / (d1 + n1).
-    const TransferFunction outer{Multiply(c.outer.num, n1), Multiply(c.outer.den, Add(d1, n1))};
+    const TransferFunction outer{Multiply(outer_block.num, n1),
+                                 Multiply(outer_block.den, Add(d1, n1))};
     a.outer_loop = AnalyzeLoop(outer, w_min, w_max);
     // The whole loop seen by y: v = C1 C2 r - C1 (1 + C2) y_m, so L = C1 (1 + C2) P.
-    const Polynomial one_plus_c2 = Add(c.outer.den, c.outer.num);
-    const TransferFunction total{Multiply(Multiply(c.inner.num, one_plus_c2), plant.num),
-                                 Multiply(Multiply(c.inner.den, c.outer.den), plant.den)};
+    const Polynomial one_plus_c2 = Add(outer_block.den, outer_block.num);
+    const TransferFunction total{Multiply(Multiply(inner.num, one_plus_c2), plant.num),
+                                 Multiply(Multiply(inner.den, outer_block.den), plant.den)};
     const Polynomial closed = Add(total.den, total.num);
     a.cascade = CascadeAnalysis{Sorted(controllers::Roots(closed)), controllers::IsHurwitz(closed)};
   }
@@ -128,12 +131,11 @@ void AnalyzeServo(const ScenarioConfig& config, Analysis& a) {
   a.open_loop_poles = Sorted(controllers::Roots(plant.den));
   a.reachability_rank = controllers::NumericalRank(controllers::ReachabilityMatrix(matrix_a, b));
   a.observability_ranks = {{"potentiometer", ObservabilityRankWith(matrix_a, c)}};
-  const ControllerConfig& ctl = config.controller;
-  TransferFunction controller;
-  if (ctl.kind == ControllerConfig::Kind::kPid)
-    controller = controllers::PidTransferFunction(ctl.pid);
-  if (ctl.kind == ControllerConfig::Kind::kTransferFunction) controller = ctl.transfer_function;
-  if (!controller.den.empty()) {
+  // A single block on e = r - y (a PID, a transfer function); the servo has no cascade analysis.
+  const std::vector<TransferFunction> blocks =
+      DescriptorOf(config.controller).Blocks(config.controller);
+  if (blocks.size() == 1) {
+    const TransferFunction& controller = blocks[0];
     a.controller = controller;
     a.loop = AnalyzeLoop({Multiply(controller.num, plant.num), Multiply(controller.den, plant.den)},
                          DescriptorOf(config).lowest_frequency_rad_s(),
@@ -219,7 +221,7 @@ Analysis AnalyzeScenario(const ScenarioConfig& config) {
   const ScenarioLoop loop = LoopOf(config);
   a.sampled = AnalyzeSampled(config, loop);
   a.specs = JudgeSpecsOnLinearModel(config, loop, a.sampled.predicted_step);
-  if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
+  if (DescriptorOf(config.controller).StateFeedback(config.controller)) {
     a.state_feedback = AnalyzeStateFeedback(config, loop);
     a.loop = AnalyzeLoop(controllers::ToTransferFunction(loop.open_loop),
                          DescriptorOf(config).lowest_frequency_rad_s(),

@@ -11,6 +11,7 @@
 #include "controllers/state_feedback.h"
 #include "sim/analysis/cut_open_servo.h"
 #include "sim/core/units.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -54,19 +55,13 @@ BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
   }
   const double period = config.time.control_period_s;
   // The controller from the measured load angle to the command, as it runs.
-  StateSpace controller;
-  const ControllerConfig& c = config.controller;
-  if (c.kind == ControllerConfig::Kind::kPid) {
-    controller = controllers::DiscretePidModel(c.pid, period);
-    controller.b = -controller.b;  // e = r - y with r = 0
-    controller.d = -controller.d;
-  } else if (c.kind == ControllerConfig::Kind::kStateFeedback &&
-             c.state_feedback.estimator != controllers::Estimator::kIdealState) {
-    controller = controllers::MeasurementToCommand(c.state_feedback, period);
-  } else {
+  const std::optional<StateSpace> at_rest =
+      DescriptorOf(config.controller).AtRest(config.controller, period);
+  if (!at_rest) {
     p.note = "the prediction covers PID and measured-output state-feedback controllers";
     return p;
   }
+  const StateSpace& controller = *at_rest;
   const StateSpace plant = CutOpenServo(config.servo);
   auto loop = [&](double w) {
     const Eigen::Matrix2cd g = ResponseAt(plant, w);

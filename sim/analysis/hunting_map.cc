@@ -9,6 +9,7 @@
 #include "controllers/pid.h"
 #include "controllers/state_feedback.h"
 #include "sim/analysis/cut_open_servo.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -30,19 +31,10 @@ Eigen::MatrixXd Augmented(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
 }
 
 // The command's range as the loop clips it: the controller's own limits, then the amplifier's.
-std::pair<double, double> CommandRange(const ScenarioConfig& config) {
-  const controllers::CommandLimits* limits = nullptr;
-  const ControllerConfig& c = config.controller;
-  double low = -config.servo.amplifier_limit_V, high = config.servo.amplifier_limit_V;
-  if (c.kind == ControllerConfig::Kind::kPid) {
-    low = std::max(low, c.pid.command_min);
-    high = std::min(high, c.pid.command_max);
-  } else {
-    limits = &c.state_feedback.limits;
-    low = std::max(low, limits->min);
-    high = std::min(high, limits->max);
-  }
-  return {low, high};
+std::pair<double, double> ClippedRange(const ScenarioConfig& config) {
+  const CommandRange limits = DescriptorOf(config.controller).Limits(config.controller);
+  return {std::max(-config.servo.amplifier_limit_V, limits.min),
+          std::min(config.servo.amplifier_limit_V, limits.max)};
 }
 
 double ConstantDisturbance_V(const ScenarioConfig& config) {
@@ -61,11 +53,7 @@ std::string HuntingMapUnavailable(const ScenarioConfig& config) {
   if (!(train.motor_load.backlash_rad > 0.0)) return "no play in the motor-load mesh";
   if (train.motor_load.law == models::ContactLaw::kElastic)
     return "the hunting map covers rigid contact (law dead_zone or teeth), not the elastic law";
-  const ControllerConfig& c = config.controller;
-  const bool measured_state_feedback =
-      c.kind == ControllerConfig::Kind::kStateFeedback &&
-      c.state_feedback.estimator != controllers::Estimator::kIdealState;
-  if (c.kind != ControllerConfig::Kind::kPid && !measured_state_feedback)
+  if (!DescriptorOf(config.controller).AtRest(config.controller, config.time.control_period_s))
     return "the hunting map covers PID and measured-output state-feedback controllers";
   if (config.servo.sensor.noise_std_V > 0.0 || config.servo.sensor.adc_bits > 0)
     return "the hunting map has no sensor noise or quantization (plant.sensor)";
@@ -73,7 +61,7 @@ std::string HuntingMapUnavailable(const ScenarioConfig& config) {
     return "the hunting map needs a constant disturbance, not a sine";
   if (config.reference.kind == Reference::Kind::kSine)
     return "the hunting map needs a constant reference after the step, not a sine";
-  const auto [low, high] = CommandRange(config);
+  const auto [low, high] = ClippedRange(config);
   const double rest = -ConstantDisturbance_V(config);
   if (!(rest > low && rest < high))
     return "the disturbance needs a command outside the amplifier's range: there is no rest";
@@ -86,7 +74,7 @@ HuntingMap::HuntingMap(const ScenarioConfig& config) {
   substep_ = period_ / kSubsteps;
   half_play_ = 0.5 * mesh.backlash_rad;
   restitution_ = mesh.restitution;
-  const auto [low, high] = CommandRange(config);
+  const auto [low, high] = ClippedRange(config);
   const double rest = -ConstantDisturbance_V(config);
   low_V_ = low - rest;
   high_V_ = high - rest;
@@ -117,18 +105,14 @@ HuntingMap::HuntingMap(const ScenarioConfig& config) {
   torque_.head(n) = torque_x;
   torque_(n) = torque_u;
 
-  const ControllerConfig& c = config.controller;
-  controllers::StateSpace k;
-  if (c.kind == ControllerConfig::Kind::kPid) {
-    pid_ = c.pid;
-    pid_low_V_ = c.pid.command_min - rest;
-    pid_high_V_ = c.pid.command_max - rest;
-    k = controllers::DiscretePidModel(c.pid, period_);
-    k.b = -k.b;  // e = r - y, at rest r = 0
-    k.d = -k.d;
-  } else {
-    k = controllers::MeasurementToCommand(c.state_feedback, period_);
+  const ControllerDescriptor& controller = DescriptorOf(config.controller);
+  // A PID's integrator winds back by its own rule; its limits are in CommandRange already.
+  if (const controllers::PidParams* pid = controller.Pid(config.controller)) {
+    pid_ = *pid;
+    pid_low_V_ = pid->command_min - rest;
+    pid_high_V_ = pid->command_max - rest;
   }
+  const controllers::StateSpace k = *controller.AtRest(config.controller, period_);
   ac_ = k.a;
   bc_ = k.b;
   cc_ = k.c;

@@ -10,6 +10,7 @@
 #include "controllers/state_feedback.h"
 #include "sim/core/files.h"
 #include "sim/core/units.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -18,75 +19,8 @@ namespace {
 using controllers::StateSpace;
 using controllers::TransferFunction;
 
-StateSpace Continuous(const TransferFunction& tf) { return controllers::Realize(tf); }
-
-// 1 + H: the same model with D + 1.
-StateSpace PlusOne(StateSpace s) {
-  s.d(0, 0) += 1.0;
-  return s;
-}
-
-// L = C P for a PID. With derivative_filter_s = 0 the derivative is ideal and C has no
-// realization, but L does, P being strictly proper: L = (kp + ki/s) P + kd s P, and
-// s P = (A, B, C A, C B) since y' = C x' when D = 0.
-StateSpace PidOpenLoop(const controllers::PidParams& pid, const StateSpace& plant) {
-  if (pid.derivative_filter_s > 0.0 || pid.kd == 0.0) {
-    return controllers::Series(Continuous(controllers::PidTransferFunction(pid)), plant);
-  }
-  if (plant.d.norm() != 0.0) {
-    throw std::invalid_argument("an ideal derivative on a plant with direct feedthrough");
-  }
-  controllers::PidParams pi = pid;
-  pi.kd = 0.0;
-  const StateSpace rate{plant.a, plant.b, pid.kd * plant.c * plant.a, pid.kd * plant.c * plant.b};
-  return controllers::Parallel(
-      controllers::Series(Continuous(controllers::PidTransferFunction(pi)), plant), rate);
-}
-
-// The controller as it runs: states driven by r (b_r, d_r) and by -y (b_y, d_y), and the
-// continuous open loop L from -y through the plant.
-struct SampledController {
-  StateSpace from_minus_y;  // a, c shared; b, d for the input -y
-  Eigen::MatrixXd b_r, d_r;
-};
-
-void Controllers(const ScenarioConfig& config, const StateSpace& plant, StateSpace& open_loop,
-                 SampledController& sampled) {
-  const ControllerConfig& c = config.controller;
-  const double t = config.time.control_period_s;
-  switch (c.kind) {
-    case ControllerConfig::Kind::kPid:
-      open_loop = PidOpenLoop(c.pid, plant);
-      sampled.from_minus_y = controllers::DiscretePidModel(c.pid, t);
-      break;
-    case ControllerConfig::Kind::kTransferFunction: {
-      const StateSpace continuous = Continuous(c.transfer_function);
-      open_loop = controllers::Series(continuous, plant);
-      sampled.from_minus_y = controllers::Discretize(continuous, t, c.discretization);
-      break;
-    }
-    case ControllerConfig::Kind::kCascade: {
-      // v = C1 (C2 (r - y) - y): from -y it is C1 (1 + C2), from r it is C1 C2; each block is
-      // discretized on its own, and the two series connections share A and C.
-      const StateSpace inner = Continuous(c.inner), outer = Continuous(c.outer);
-      open_loop = controllers::Series(controllers::Series(PlusOne(outer), inner), plant);
-      const StateSpace inner_d = controllers::Discretize(inner, t, c.discretization);
-      const StateSpace outer_d = controllers::Discretize(outer, t, c.discretization);
-      sampled.from_minus_y = controllers::Series(PlusOne(outer_d), inner_d);
-      const StateSpace from_r = controllers::Series(outer_d, inner_d);
-      sampled.b_r = from_r.b;
-      sampled.d_r = from_r.d;
-      return;
-    }
-    case ControllerConfig::Kind::kStateFeedback:
-      return;
-  }
-  sampled.b_r = sampled.from_minus_y.b;  // a single block acts on e = r - y
-  sampled.d_r = sampled.from_minus_y.d;
-}
-
 // The sampled plant (D = 0) and controller in the loop.
-controllers::SampledLoop ClosedLoop(const StateSpace& plant, const SampledController& sampled) {
+controllers::SampledLoop ClosedLoop(const StateSpace& plant, const LinearController& sampled) {
   const StateSpace& k = sampled.from_minus_y;
   const int n = plant.order(), m = k.order();
   controllers::SampledLoop loop;
@@ -105,7 +39,7 @@ controllers::SampledLoop ClosedLoop(const StateSpace& plant, const SampledContro
 }
 
 // Noise n on the measurement enters as y does, through the controller's -y input.
-Eigen::VectorXd NoiseInput(const StateSpace& plant, const SampledController& sampled) {
+Eigen::VectorXd NoiseInput(const StateSpace& plant, const LinearController& sampled) {
   const StateSpace& k = sampled.from_minus_y;
   Eigen::VectorXd column(plant.order() + k.order());
   column.head(plant.order()) = -plant.b * k.d;
@@ -121,17 +55,16 @@ ScenarioLoop LoopOf(const ScenarioConfig& config) {
   loop.plant = DescriptorOf(config).LoopModel(config);
   const StateSpace held =
       controllers::Discretize(loop.plant, loop.period_s, {controllers::Discretization::kZoh, 0.0});
-  if (config.controller.kind == ControllerConfig::Kind::kStateFeedback) {
-    const controllers::StateFeedbackParams& sf = config.controller.state_feedback;
-    loop.open_loop = controllers::LoopAtPlantInput(sf, loop.plant);
-    loop.sampled_closed_loop = controllers::SampledClosedLoop(sf, loop.plant, loop.period_s);
+  const LinearController controller =
+      DescriptorOf(config.controller).Linear(config.controller, loop.plant, loop.period_s);
+  loop.open_loop = controller.open_loop;
+  if (controller.closed_loop) {  // the controller closes the loop on the state itself
+    loop.sampled_closed_loop = *controller.closed_loop;
     return loop;
   }
-  SampledController sampled;
-  Controllers(config, loop.plant, loop.open_loop, sampled);
-  loop.sampled_open_loop = controllers::Series(sampled.from_minus_y, held);
-  loop.sampled_closed_loop = ClosedLoop(held, sampled);
-  loop.noise_input = NoiseInput(held, sampled);
+  loop.sampled_open_loop = controllers::Series(controller.from_minus_y, held);
+  loop.sampled_closed_loop = ClosedLoop(held, controller);
+  loop.noise_input = NoiseInput(held, controller);
   return loop;
 }
 

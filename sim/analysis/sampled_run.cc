@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "sim/run/simulator.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -23,8 +24,8 @@ class CommandTap final : public SignalSink {
 }  // namespace
 
 SampledRun RunSampledLoop(const ScenarioConfig& config) {
-  const ControllerConfig& c = config.controller;
-  if (c.kind == ControllerConfig::Kind::kStateFeedback) {
+  const ControllerDescriptor& kind = DescriptorOf(config.controller);
+  if (kind.StateFeedback(config.controller)) {
     throw std::invalid_argument(
         "the sampled loop runs a PID, a transfer function or a cascade, not state feedback");
   }
@@ -36,9 +37,9 @@ SampledRun RunSampledLoop(const ScenarioConfig& config) {
   const std::unique_ptr<controllers::Controller> controller = MakeController(config);
 
   SampledRun run;
-  const bool pid = c.kind == ControllerConfig::Kind::kPid;
-  run.command_min = pid ? c.pid.command_min : c.limits.min;
-  run.command_max = pid ? c.pid.command_max : c.limits.max;
+  const CommandRange limits = kind.Limits(config.controller);
+  run.command_min = limits.min;
+  run.command_max = limits.max;
   const long steps = std::lround(config.time.duration_s / period);
   for (auto* v : {&run.time_s, &run.reference, &run.output, &run.command}) v->reserve(steps + 1);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(held.order());

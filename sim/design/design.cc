@@ -14,6 +14,7 @@
 #include "sim/core/errors.h"
 #include "sim/core/text.h"
 #include "sim/core/units.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
@@ -129,11 +130,9 @@ DesignOutcome DesignPid(const ScenarioConfig& base, const DesignRequest& r) {
   c["back_calculation_gain"] = Exact(ka);
   // The base scene's difference rules, when it runs a PID: the design is its gains, not a
   // change of how the lab's tool discretizes them.
-  if (base.controller.kind == ControllerConfig::Kind::kPid) {
-    c["derivative_discretization"] =
-        controllers::DifferenceRuleName(base.controller.pid.derivative);
-    c["integrator_discretization"] =
-        controllers::DifferenceRuleName(base.controller.pid.integrator);
+  if (const controllers::PidParams* pid = DescriptorOf(base.controller).Pid(base.controller)) {
+    c["derivative_discretization"] = controllers::DifferenceRuleName(pid->derivative);
+    c["integrator_discretization"] = controllers::DifferenceRuleName(pid->integrator);
   }
   const double band = r.settling_band_pct > 0.0 ? r.settling_band_pct : 1.0;
   return {t, SceneWith(base, "designed_pid", c, band, r,

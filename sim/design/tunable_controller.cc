@@ -9,6 +9,7 @@
 #include "controllers/linear_analysis.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -75,17 +76,17 @@ std::string Plural(int n, const char* one) {
 
 TunableController::TunableController(const ScenarioConfig& base, const std::string& text,
                                      double span_decades)
-    : base_(base), kind_(base.controller.kind) {
+    : base_(base) {
   Demand(span_decades > 0.0 && span_decades <= 6.0,
          fmt::format("the search span must be in (0, 6] decades, got {}", span_decades));
   span_ = std::pow(10.0, span_decades);
   w_max_ = kPi / base.time.control_period_s;
   w_min_ = 10.0 * DescriptorOf(base).lowest_frequency_rad_s();
-  if (kind_ == ControllerConfig::Kind::kPid) {
+  if (DescriptorOf(base.controller).Pid(base.controller)) {
     SetUpPid(text.empty() ? "pid" : text);
     return;
   }
-  Demand(kind_ == ControllerConfig::Kind::kCascade,
+  Demand(base.controller.kind == ControllerConfig::Kind::kCascade,
          "the tuner takes a PID or a cascade scene (controller.type pid or cascade)");
   SetUpCascade(text);
 }
@@ -204,7 +205,7 @@ controllers::TransferFunction TunableController::BlockOf(const Block& block,
 ScenarioConfig TunableController::Apply(std::span<const double> values) const {
   ScenarioConfig config = base_;
   ControllerConfig& c = config.controller;
-  if (kind_ == ControllerConfig::Kind::kPid) {
+  if (tunes_pid()) {
     c.pid.kp = values[kp_];
     c.pid.ki = ki_ >= 0 ? values[ki_] : 0.0;
     c.pid.kd = kd_ >= 0 ? values[kd_] : 0.0;
@@ -232,7 +233,7 @@ YAML::Node TunableController::BlockNode(const Block& block, std::span<const doub
 
 YAML::Node TunableController::SceneNode(std::span<const double> values) const {
   YAML::Node controller = YAML::Clone((*base_.resolved_tree)["controller"]);
-  if (kind_ == ControllerConfig::Kind::kPid) {
+  if (tunes_pid()) {
     const ScenarioConfig tuned = Apply(values);
     const controllers::PidParams& p = tuned.controller.pid;
     controller["kp"] = Exact(p.kp);

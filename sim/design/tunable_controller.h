@@ -62,13 +62,14 @@ class TunableController {
   controllers::TransferFunction BlockOf(const Block& block, std::span<const double> values) const;
   YAML::Node BlockNode(const Block& block, std::span<const double> values) const;
 
+  bool tunes_pid() const { return kp_ >= 0; }  // else the cascade's blocks
+
   ScenarioConfig base_;
-  ControllerConfig::Kind kind_;
   double span_ = 1.0;                 // a gain is searched within start / span_ .. start * span_
   double w_min_ = 0.0, w_max_ = 0.0;  // corners within these (rad/s)
   std::vector<TunedParameter> parameters_;
   std::string description_;
-  // PID: which parameter index each term has (-1: fixed at 0 or not tuned).
+  // PID: which parameter index each term has (-1: fixed at 0 or not tuned; kp is always tuned).
   int kp_ = -1, ki_ = -1, kd_ = -1, tau_ = -1, ka_ = -1;
   Block inner_, outer_;
 };

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sim/run/simulator.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
@@ -73,12 +74,9 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   response.step_time_s = config.reference.step_time_s();
   response.final_reference = config.reference.At(response.step_time_s);
   response.initial = response.final_reference - config.reference.step_size();
-  response.command_min = config.controller.kind == ControllerConfig::Kind::kPid
-                             ? config.controller.pid.command_min
-                             : config.controller.limits.min;
-  response.command_max = config.controller.kind == ControllerConfig::Kind::kPid
-                             ? config.controller.pid.command_max
-                             : config.controller.limits.max;
+  const CommandRange limits = DescriptorOf(config.controller).Limits(config.controller);
+  response.command_min = limits.min;
+  response.command_max = limits.max;
   response.sensor_quantum = DescriptorOf(config).SensorQuantum(config);
   result.metrics = ComputeMetrics(response, config.metrics);
   MeasureTones(config, result);

@@ -2,31 +2,14 @@
 
 #include <cmath>
 
-#include "controllers/lti_controller.h"
-#include "controllers/pid.h"
-#include "controllers/state_feedback.h"
 #include "sim/core/errors.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 
 std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& config) {
-  const ControllerConfig& c = config.controller;
-  const double period_s = config.time.control_period_s;
-  switch (c.kind) {
-    case ControllerConfig::Kind::kPid:
-      return std::make_unique<controllers::Pid>(c.pid);
-    case ControllerConfig::Kind::kTransferFunction:
-      return std::make_unique<controllers::LtiController>(c.transfer_function, period_s,
-                                                          c.discretization, c.limits);
-    case ControllerConfig::Kind::kCascade:
-      return std::make_unique<controllers::CascadeController>(c.inner, c.outer, period_s,
-                                                              c.discretization, c.limits);
-    case ControllerConfig::Kind::kStateFeedback:
-      return std::make_unique<controllers::StateFeedbackController>(c.state_feedback, period_s);
-  }
-  GEARSIM_DEMAND(false);
-  return nullptr;
+  return DescriptorOf(config.controller).Make(config.controller, config.time.control_period_s);
 }
 
 Simulator::Simulator(const ScenarioConfig& config)

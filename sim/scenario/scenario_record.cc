@@ -5,31 +5,14 @@
 
 #include <vector>
 
+#include "sim/scenario/controller_descriptor.h"
+#include "sim/scenario/record_values.h"
+
 namespace gearsim::sim {
 namespace {
 
-// The shortest decimal that reads back as the same double (fmt's default), as the loader's
-// from_chars reads it.
-std::string Number(double value) { return fmt::format("{}", value); }
-
-YAML::Node List(const std::vector<double>& values) {
-  YAML::Node list(YAML::NodeType::Sequence);
-  for (double v : values) list.push_back(Number(v));
-  list.SetStyle(YAML::EmitterStyle::Flow);
-  return list;
-}
-
-const char* AntiWindupName(controllers::AntiWindup a) {
-  switch (a) {
-    case controllers::AntiWindup::kNone:
-      return "none";
-    case controllers::AntiWindup::kClamp:
-      return "clamp";
-    case controllers::AntiWindup::kBackCalculation:
-      return "back_calculation";
-  }
-  return "";
-}
+using record::List;
+using record::Number;
 
 YAML::Node Mesh(const models::MeshSpec& mesh) {
   YAML::Node m;
@@ -173,75 +156,6 @@ YAML::Node DisturbanceSection(const models::Disturbance& d) {
   return n;
 }
 
-YAML::Node Block(const controllers::TransferFunction& tf) {
-  YAML::Node b;
-  b["num"] = List(tf.num);
-  b["den"] = List(tf.den);
-  return b;
-}
-
-YAML::Node StateFeedbackSection(const controllers::StateFeedbackParams& sf) {
-  YAML::Node c;
-  c["type"] = sf.integral_gain ? "integral_state_feedback" : "state_feedback";
-  c["gain"] = List({sf.gain.data(), sf.gain.data() + sf.gain.size()});
-  if (sf.integral_gain) {
-    c["integral_gain"] = Number(*sf.integral_gain);
-  } else {
-    c["reference_gain"] = Number(sf.reference_gain);
-  }
-  c["anti_windup"] = AntiWindupName(sf.limits.anti_windup);
-  YAML::Node e;
-  using controllers::Estimator;
-  e["type"] = sf.estimator == Estimator::kIdealState           ? "ideal_state"
-              : sf.estimator == Estimator::kFilteredDerivative ? "filtered_derivative"
-                                                               : "observer";
-  e["derivative_filter_s"] = Number(sf.derivative_filter_s);
-  if (sf.estimator == Estimator::kObserver) {
-    std::vector<double> re, im;
-    for (const auto& p : sf.observer_poles) {
-      re.push_back(p.real());
-      im.push_back(p.imag());
-    }
-    e["poles_re"] = List(re);
-    e["poles_im"] = List(im);
-  }
-  c["estimator"] = e;
-  return c;
-}
-
-YAML::Node ControllerSection(const ControllerConfig& c) {
-  YAML::Node n;
-  switch (c.kind) {
-    case ControllerConfig::Kind::kPid:
-      n["type"] = "pid";
-      n["kp"] = Number(c.pid.kp);
-      n["ki"] = Number(c.pid.ki);
-      n["kd"] = Number(c.pid.kd);
-      n["derivative_filter_s"] = Number(c.pid.derivative_filter_s);
-      n["anti_windup"] = AntiWindupName(c.pid.anti_windup);
-      n["back_calculation_gain"] = Number(c.pid.back_calculation_gain);
-      n["integrator_discretization"] = controllers::DifferenceRuleName(c.pid.integrator);
-      n["derivative_discretization"] = controllers::DifferenceRuleName(c.pid.derivative);
-      return n;
-    case ControllerConfig::Kind::kStateFeedback:
-      return StateFeedbackSection(c.state_feedback);
-    case ControllerConfig::Kind::kTransferFunction:
-      n["type"] = "transfer_function";
-      n["tf"] = Block(c.transfer_function);
-      break;
-    case ControllerConfig::Kind::kCascade:
-      n["type"] = "cascade";
-      n["inner"] = Block(c.inner);
-      n["outer"] = Block(c.outer);
-      break;
-  }
-  n["discretization"] =
-      c.discretization.method == controllers::Discretization::kZoh ? "zoh" : "tustin";
-  n["prewarp_rad_s"] = Number(c.discretization.prewarp_rad_s);
-  n["anti_windup"] = AntiWindupName(c.limits.anti_windup);
-  return n;
-}
-
 YAML::Node MetricsSection(const MetricsConfig& m, const std::string& si) {
   YAML::Node n;
   if (m.settling_band) {
@@ -300,7 +214,7 @@ YAML::Node RecordScenarioTree(const ScenarioConfig& config) {
   root["reference"] = ReferenceSection(config.reference, si);
   root["disturbance"] =
       DisturbanceSection(servo ? config.servo.disturbance : config.maglev.disturbance);
-  root["controller"] = ControllerSection(config.controller);
+  root["controller"] = DescriptorOf(config.controller).Record(config.controller);
   root["metrics"] = MetricsSection(config.metrics, si);
   root["render"] = RenderSection(config.camera, config.gl);
   return root;

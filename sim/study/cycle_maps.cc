@@ -13,6 +13,7 @@
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/run/run_scenario.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/scenario_loader.h"
 #include "sim/study/study.h"
 
@@ -67,7 +68,7 @@ ScenarioConfig CellConfig(const StudyOptions& o, const StudyRow& row, MapAxis ax
   if (axis == MapAxis::kRestitution)
     overrides.push_back(fmt::format("plant.meshes.{}.restitution={:.17g}", o.mesh, y));
   ScenarioConfig config = LoadScenario(row.scene, overrides);
-  if (axis == MapAxis::kGainScale) ScaleControllerGains(config.controller, y);
+  if (axis == MapAxis::kGainScale) DescriptorOf(config.controller).ScaleGains(config.controller, y);
   return config;
 }
 
@@ -200,28 +201,6 @@ ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRo
 }
 
 }  // namespace
-
-void ScaleControllerGains(ControllerConfig& c, double g) {
-  switch (c.kind) {
-    case ControllerConfig::Kind::kPid:
-      c.pid.kp *= g;
-      c.pid.ki *= g;
-      c.pid.kd *= g;
-      return;
-    case ControllerConfig::Kind::kStateFeedback:
-      c.state_feedback.gain *= g;
-      c.state_feedback.reference_gain *= g;
-      if (c.state_feedback.integral_gain) *c.state_feedback.integral_gain *= g;
-      return;
-    case ControllerConfig::Kind::kTransferFunction:
-      for (double& coefficient : c.transfer_function.num) coefficient *= g;
-      return;
-    case ControllerConfig::Kind::kCascade:  // v = inner(outer(r - y) - y): inner's gain is the
-                                            // loop's
-      for (double& coefficient : c.inner.num) coefficient *= g;
-      return;
-  }
-}
 
 std::vector<double> MapKicks_rad_s() {
   std::vector<double> kicks;

@@ -17,12 +17,6 @@ namespace gearsim::sim {
 struct StudyOptions;
 struct StudyRow;
 
-/// The loop gain times g: every gain from the measurement or the reference to the command. PID:
-/// kp, ki, kd (filter, limits and back-calculation gain kept). State feedback: K, Nbar and K_I
-/// (observer kept). A transfer function's numerator; a cascade's inner numerator (it acts on
-/// both paths).
-void ScaleControllerGains(ControllerConfig& controller, double g);
-
 /// The kicks of a map's cell: +- 0.1, 1, 10, 100, 1000 deg/s (one per decade of the study's scan).
 std::vector<double> MapKicks_rad_s();
 

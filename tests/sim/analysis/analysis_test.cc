@@ -13,6 +13,7 @@
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/run/simulator.h"
+#include "sim/scenario/scenario_loader.h"
 #include "tests/support/files.h"
 #include "tests/support/scenes.h"
 
@@ -167,6 +168,29 @@ TEST(AnalysisTest, AProportionalLoopIsStableAsTheTextbookSays) {
 
 // The sampled closed loop (F, G, H) is the scene's controller object as it runs around the
 // plant's exact ZOH model: a reference step and an input offset, sample by sample.
+// Every single-block controller gets the classic loop analysis, on either plant: a PD on the
+// maglev closes 1 + C P = 0, whose roots are the eigenvalues of the state-space loop with unity
+// feedback, A_L - B_L C_L (D_L = 0, the plant being strictly proper).
+TEST(AnalysisTest, APidOnTheMaglevHasItsClassicLoop) {
+  std::string text = testing::ReadFile(testing::ScenePath("maglev_cascade.yaml"));
+  const std::size_t from = text.find("controller:\n"), to = text.find("metrics:\n");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  text.replace(from, to - from,
+               "controller: {type: pid, kp: 3000, kd: 50, derivative_filter_s: 0.0005}\n");
+  const ScenarioConfig config = LoadScenarioText(text, "maglev_pd.yaml");
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_TRUE(a.loop);
+  const controllers::StateSpace l = LoopOf(config).open_loop;
+  ASSERT_EQ(l.d.norm(), 0.0);
+  const Eigen::VectorXcd eig = (l.a - l.b * l.c).eigenvalues();
+  ASSERT_EQ(a.loop->closed_loop_poles.size(), static_cast<std::size_t>(eig.size()));
+  for (const std::complex<double> p : eig) {
+    EXPECT_LT(Nearest(a.loop->closed_loop_poles, p), 1e-6 * std::abs(p)) << p;
+  }
+  EXPECT_EQ(a.loop->closed_loop_stable, a.sampled.stable);
+}
+
 TEST(AnalysisTest, SampledLoopIsTheControllerAsItRuns) {
   for (const char* scene : {"servo_pid.yaml", "maglev_cascade.yaml", "maglev_lead.yaml"}) {
     ScenarioConfig config = testing::LoadScene(scene);

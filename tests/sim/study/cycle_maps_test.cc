@@ -14,6 +14,7 @@
 
 #include "sim/core/units.h"
 #include "sim/run/run_outputs.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/study/cycle_map_report.h"
 #include "sim/study/study.h"
 #include "tests/support/files.h"
@@ -31,7 +32,7 @@ TEST(CycleMapsTest, AGainScaleIsTheSceneWithItsGainsScaled) {
   constexpr double kScale = 1.75;
   const ScenarioConfig base = LoadScene("servo_pid_backlash.yaml");
   ScenarioConfig scaled = base;
-  ScaleControllerGains(scaled.controller, kScale);
+  DescriptorOf(scaled.controller).ScaleGains(scaled.controller, kScale);
   const controllers::PidParams& pid = base.controller.pid;
   const ScenarioConfig keyed =
       LoadScene("servo_pid_backlash.yaml", {fmt::format("controller.kp={:.17g}", kScale * pid.kp),
