@@ -6,7 +6,6 @@
 
 #include "controllers/linear_analysis.h"
 #include "controllers/state_feedback.h"
-#include "models/servo_linear_model.h"
 #include "sim/core/units.h"
 #include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
@@ -31,6 +30,16 @@ Poles Eigenvalues(const Eigen::MatrixXd& m) {
   return Sorted({e.data(), e.data() + e.size()});
 }
 
+// Poles of P in the open right half plane, relative to the largest pole's size.
+int OpenLoopRhpPoles(const TransferFunction& plant) {
+  const Poles open = controllers::Roots(plant.den);
+  double scale = 1.0;
+  for (const auto& p : open) scale = std::max(scale, std::abs(p));
+  int count = 0;
+  for (const auto& p : open) count += p.real() > 1e-9 * scale;
+  return count;
+}
+
 LoopAnalysis AnalyzeLoop(const TransferFunction& loop, double w_min, double w_max) {
   LoopAnalysis a;
   a.loop = loop;
@@ -38,10 +47,7 @@ LoopAnalysis AnalyzeLoop(const TransferFunction& loop, double w_min, double w_ma
   const Polynomial closed = Add(loop.den, loop.num);
   a.closed_loop_poles = Sorted(controllers::Roots(closed));
   a.closed_loop_stable = controllers::IsHurwitz(closed);
-  const Poles open = controllers::Roots(loop.den);
-  double scale = 1.0;
-  for (const auto& p : open) scale = std::max(scale, std::abs(p));
-  for (const auto& p : open) a.open_loop_rhp_poles += p.real() > 1e-9 * scale;
+  a.open_loop_rhp_poles = OpenLoopRhpPoles(loop);
   a.nyquist_encirclements = controllers::NyquistEncirclements(loop);
   a.stable_gain_bands = controllers::StableGainBands(loop, 1e-4, 1e4);
   return a;
@@ -51,12 +57,12 @@ int ObservabilityRankWith(const Eigen::MatrixXd& a, const Eigen::MatrixXd& c) {
   return controllers::NumericalRank(controllers::ObservabilityMatrix(a, c));
 }
 
-// Pure velocity feedback v = K h': the loop K s P(s). For any K the closed loop keeps the
-// negative constant term of the plant's denominator, so no K stabilizes it; the Nyquist count
-// shows the same (N != P).
+// An unstable plant under pure velocity feedback v = K h': the loop K s P(s). For any K the closed
+// loop keeps the negative constant term of the plant's denominator, so no K stabilizes it; the
+// Nyquist count shows the same (N != P).
 VelocityFeedback AnalyzeVelocityFeedback(const TransferFunction& plant) {
   VelocityFeedback v;
-  v.open_loop_rhp_poles = 1;
+  v.open_loop_rhp_poles = OpenLoopRhpPoles(plant);
   for (double k : {-100.0, -10.0, -1.0, -0.1, 0.1, 1.0, 10.0, 100.0}) {
     const TransferFunction loop{Multiply({k, 0.0}, plant.num), plant.den};
     const bool stable = controllers::IsHurwitz(Add(loop.den, loop.num));
@@ -69,31 +75,25 @@ VelocityFeedback AnalyzeVelocityFeedback(const TransferFunction& plant) {
   return v;
 }
 
-void AnalyzeMaglev(const ScenarioConfig& config, Analysis& a) {
-  const models::MaglevLinearModel m = models::LinearizeMaglev(config.maglev);
-  a.plant.operating_point = models::OperatingPoint(config.maglev);
-  a.plant.state = {"h - h_eq (m)", "h' (m/s)", "i - i_eq (A)"};
-  a.plant.a = m.a;
-  a.plant.b = m.b;
-  // y = h: P(s) = A[1][2] B[2] / ((s - A[2][2]) (s^2 - A[1][1] s - A[1][0])).
-  const TransferFunction plant{{m.a(1, 2) * m.b[2]},
-                               Multiply({1.0, -m.a(2, 2)}, {1.0, -m.a(1, 1), -m.a(1, 0)})};
-  a.plant.model = plant;
-  a.plant.model_key = "tf";
+// The plant's model and structure (the descriptor's description), and the classic loops of a
+// controller made of transfer-function blocks.
+void AnalyzePlant(const ScenarioConfig& config, Analysis& a) {
+  a.plant = DescriptorOf(config).Describe(config);
+  const TransferFunction& plant = a.plant.model;
   a.open_loop_poles = Sorted(controllers::Roots(plant.den));
-  a.reachability_rank = controllers::NumericalRank(controllers::ReachabilityMatrix(m.a, m.b));
-  a.observability_ranks = {{"h", ObservabilityRankWith(m.a, Eigen::RowVector3d(1, 0, 0))},
-                           {"i", ObservabilityRankWith(m.a, Eigen::RowVector3d(0, 0, 1))}};
-  a.observability_note =
-      "with i alone the rank is 1: the coil current obeys L di/dt + R i = v whatever the ball does "
-      "(the linear model has no back-EMF from the ball), so no current record reveals h";
-  a.velocity_feedback = AnalyzeVelocityFeedback(plant);
+  a.reachability_rank =
+      controllers::NumericalRank(controllers::ReachabilityMatrix(a.plant.a, a.plant.b));
+  for (const auto& [sensor, row] : a.plant.sensors)
+    a.observability_ranks.push_back({sensor, ObservabilityRankWith(a.plant.a, row)});
+  a.observability_note = a.plant.observability_note;
+  if (OpenLoopRhpPoles(plant) > 0) a.velocity_feedback = AnalyzeVelocityFeedback(plant);
 
   const double w_min = DescriptorOf(config).lowest_frequency_rad_s();
   const double w_max = kPi / config.time.control_period_s;
   const std::vector<TransferFunction> blocks =
       DescriptorOf(config.controller).Blocks(config.controller);
-  if (blocks.size() == 1) {
+  if (blocks.size() == 1) {  // a single block on e = r - y (a PID, a transfer function)
+    a.controller = blocks[0];
     a.loop = AnalyzeLoop({Multiply(blocks[0].num, plant.num), Multiply(blocks[0].den, plant.den)},
                          w_min, w_max);
   } else if (blocks.size() == 2) {  // a cascade, inner block then outer
@@ -110,36 +110,6 @@ void AnalyzeMaglev(const ScenarioConfig& config, Analysis& a) {
                                  Multiply(Multiply(inner.den, outer_block.den), plant.den)};
     const Polynomial closed = Add(total.den, total.num);
     a.cascade = CascadeAnalysis{Sorted(controllers::Roots(closed)), controllers::IsHurwitz(closed)};
-  }
-}
-
-void AnalyzeServo(const ScenarioConfig& config, Analysis& a) {
-  const models::ServoLinearModel m = models::LinearizeServo(config.servo);
-  Eigen::Matrix2d matrix_a;
-  matrix_a << 0.0, 1.0, 0.0, m.a_per_s;
-  const Eigen::Vector2d b(0.0, m.b_rad_per_V_s2);
-  const Eigen::RowVector2d c(m.sensor_gain_V_per_rad, 0.0);
-  a.plant.state = {"theta_l (rad)", "w_l (rad/s)"};
-  a.plant.a = matrix_a;
-  a.plant.b = b;
-  a.plant.c = c;
-  const TransferFunction plant{{m.numerator},
-                               {m.denominator[0], m.denominator[1], m.denominator[2]}};
-  a.plant.model = plant;
-  a.plant.model_key = "tf_rad_per_V";
-  a.plant.j_eq_kg_m2 = m.j_eq_kg_m2;
-  a.open_loop_poles = Sorted(controllers::Roots(plant.den));
-  a.reachability_rank = controllers::NumericalRank(controllers::ReachabilityMatrix(matrix_a, b));
-  a.observability_ranks = {{"potentiometer", ObservabilityRankWith(matrix_a, c)}};
-  // A single block on e = r - y (a PID, a transfer function); the servo has no cascade analysis.
-  const std::vector<TransferFunction> blocks =
-      DescriptorOf(config.controller).Blocks(config.controller);
-  if (blocks.size() == 1) {
-    const TransferFunction& controller = blocks[0];
-    a.controller = controller;
-    a.loop = AnalyzeLoop({Multiply(controller.num, plant.num), Multiply(controller.den, plant.den)},
-                         DescriptorOf(config).lowest_frequency_rad_s(),
-                         kPi / config.time.control_period_s);
   }
 }
 
@@ -211,12 +181,7 @@ Analysis AnalyzeScenario(const ScenarioConfig& config) {
   a.scenario_file = config.source_file;
   a.plant_type = DescriptorOf(config).type();
   a.units = DescriptorOf(config).units();
-  // The plant's own questions (its model, structure and classic loops) are the plant's.
-  if (config.plant == PlantKind::kServo) {
-    AnalyzeServo(config, a);
-  } else {
-    AnalyzeMaglev(config, a);
-  }
+  AnalyzePlant(config, a);
   a.numeric = AnalyzeNumerically(config);
   const ScenarioLoop loop = LoopOf(config);
   a.sampled = AnalyzeSampled(config, loop);

@@ -18,6 +18,7 @@
 #include "sim/analysis/linear_specs.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/analysis/numeric_linearization.h"
+#include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -50,15 +51,8 @@ struct SampledLoopAnalysis {
   PredictedStep predicted_step;
 };
 
-struct PlantAnalysis {
-  std::vector<std::string> state;  // names with units
-  Eigen::MatrixXd a, b;
-  std::optional<Eigen::MatrixXd> c;     // the servo's sensor row
-  controllers::TransferFunction model;  // y / v
-  std::string model_key;                // its JSON key, with the unit where there is one
-  std::optional<double> j_eq_kg_m2;     // the servo's reflected inertia
-  std::optional<models::MaglevOperatingPoint> operating_point;
-};
+/// The plant's model as its descriptor describes it.
+using PlantAnalysis = PlantDescription;
 
 struct ObservabilityRank {
   std::string sensor;

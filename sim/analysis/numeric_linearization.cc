@@ -7,16 +7,11 @@
 #include <memory>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "models/gear_train.h"
-#include "models/maglev_ball.h"
-#include "models/servo_plant.h"
-#include "sim/core/errors.h"
+#include "models/plant.h"
+#include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
-
-using models::Body;
-using models::Mesh;
 
 // One plant placed at the operating point plus dx, ready to be driven with u for a period.
 using PerturbedPlant = std::function<std::unique_ptr<models::Plant>(const Eigen::VectorXd& dx)>;
@@ -63,82 +58,14 @@ NumericLinearization Differentiate(const PerturbedPlant& make, const Eigen::Vect
   return m;
 }
 
-NumericLinearization Servo(const ScenarioConfig& config) {
-  models::ServoParams params = config.servo;
-  params.disturbance = {};
-  params.sensor.noise_std_V = 0.0;
-  params.load_kick = {};
-  // The rigid chain is measured with every play closed: plastic flanks close it in the warm-up
-  // (bouncing ones, e > 0, could still rattle at its end), and in contact e plays no part.
-  for (Mesh mesh : {Mesh::kGearhead, Mesh::kMotorLoad, Mesh::kLoadSensor})
-    params.train.mesh(mesh).restitution = 0.0;
-  constexpr double kBias_V = 1.0, kWarmUp_s = 0.03;
-  const auto ratios = models::RatiosToLoad(params.train);
-  const TimeConfig& time = config.time;
-  const int warm_steps = static_cast<int>(std::lround(kWarmUp_s / time.physics_step_s));
-  auto make = [&](const Eigen::VectorXd& dx) {
-    auto plant = std::make_unique<models::ServoPlant>(params);
-    Propagate(*plant, kBias_V, 0, time.physics_step_s, warm_steps, 2);
-    // Along the rigid chain: every wheel moves by its ratio, so no gap changes. Read before any
-    // is set: wheels on one link (gear_train.h) move together.
-    std::array<std::array<double, 2>, 4> state{};
-    for (std::size_t i = 0; i < ratios.size(); ++i) {
-      const Body body = static_cast<Body>(i);
-      state[i] = {plant->train().angle_rad(body), plant->train().speed_rad_s(body)};
-    }
-    for (std::size_t i = 0; i < ratios.size(); ++i) {
-      plant->train().SetState(static_cast<Body>(i), state[i][0] + ratios[i] * dx[0],
-                              state[i][1] + ratios[i] * dx[1]);
-    }
-    return plant;
-  };
-  auto engaged = [&](const models::Plant& p) {
-    const auto& train = dynamic_cast<const models::ServoPlant&>(p).train();
-    for (Mesh mesh : {Mesh::kGearhead, Mesh::kMotorLoad, Mesh::kLoadSensor}) {
-      // A mesh without play is a rigid ratio: it cannot open, whatever torque it carries (none,
-      // once a heavily braked train runs at its steady speed).
-      const models::MeshSpec& spec = params.train.mesh(mesh);
-      if (spec.backlash_rad == 0.0 && spec.law != models::ContactLaw::kTeeth) continue;
-      if (train.contact_state(mesh) == models::ContactState::kFree) {
-        throw SimulationError(kWarmUp_s,
-                              std::string(models::kMeshNames[static_cast<int>(mesh)]) + ".contact",
-                              "the play opened during the numeric linearization");
-      }
-    }
-  };
-  NumericLinearization m =
-      Differentiate(make, Eigen::Vector2d(1e-3, 1e-2), kBias_V, 0.05, warm_steps, time, engaged);
-  m.operating_point = fmt::format(
-      "after {} s at +{} V from rest (every play closed on its driving flank, plastic), perturbed "
-      "by "
-      "1e-3 rad, 1e-2 rad/s along the rigid chain and +-0.05 V",
-      kWarmUp_s, kBias_V);
-  return m;
-}
-
-NumericLinearization Maglev(const ScenarioConfig& config) {
-  models::MaglevParams params = config.maglev;
-  params.disturbance = {};
-  params.sensor_noise = {};
-  const models::MaglevOperatingPoint op = models::OperatingPoint(params);
-  auto make = [&](const Eigen::VectorXd& dx) {
-    auto plant = std::make_unique<models::MaglevBall>(params);
-    plant->SetState(op.gap_m + dx[0], dx[1], op.current_A + dx[2]);
-    return plant;
-  };
-  NumericLinearization m = Differentiate(make, Eigen::Vector3d(1e-6, 1e-5, 1e-5), 0.0, 1e-3, 0,
-                                         config.time, [](const models::Plant&) {});
-  m.operating_point = fmt::format(
-      "at h_eq = {:.6g} m, h' = 0, i_eq = {:.6g} A, V = {:.4g} V, perturbed by 1e-6 m, 1e-5 m/s, "
-      "1e-5 A and +-1e-3 V",
-      op.gap_m, op.current_A, op.voltage_V);
-  return m;
-}
-
 }  // namespace
 
 NumericLinearization LinearizeNumerically(const ScenarioConfig& config) {
-  return config.plant == PlantKind::kServo ? Servo(config) : Maglev(config);
+  const NumericProbe probe = DescriptorOf(config).Probe(config);
+  NumericLinearization m = Differentiate(probe.make, probe.dx_size, probe.u0, probe.du,
+                                         probe.start_step, config.time, probe.check);
+  m.operating_point = probe.operating_point;
+  return m;
 }
 
 }  // namespace gearsim::sim

@@ -1,17 +1,70 @@
 // The magnetically levitated ball (docs/model.md, section 2).
 
+#include <fmt/format.h>
+
 #include "models/maglev_ball.h"
 #include "sim/scenario/loop_model.h"
+#include "sim/scenario/maglev_loader.h"
 #include "sim/scenario/plant_descriptor.h"
 
 namespace gearsim::sim {
 namespace {
+
+// The model of docs/model.md section 2 about the operating point; the gap and the coil current
+// are each a sensor.
+PlantDescription DescribeMaglev(const models::MaglevParams& maglev) {
+  const models::MaglevLinearModel m = models::LinearizeMaglev(maglev);
+  PlantDescription d;
+  d.operating_point = models::OperatingPoint(maglev);
+  d.state = {"h - h_eq (m)", "h' (m/s)", "i - i_eq (A)"};
+  d.a = m.a;
+  d.b = m.b;
+  // y = h: P(s) = A[1][2] B[2] / ((s - A[2][2]) (s^2 - A[1][1] s - A[1][0])).
+  d.model = {{m.a(1, 2) * m.b[2]},
+             controllers::Multiply({1.0, -m.a(2, 2)}, {1.0, -m.a(1, 1), -m.a(1, 0)})};
+  d.model_key = "tf";
+  d.sensors = {{"h", Eigen::RowVector3d(1, 0, 0)}, {"i", Eigen::RowVector3d(0, 0, 1)}};
+  d.observability_note =
+      "with i alone the rank is 1: the coil current obeys L di/dt + R i = v whatever the ball does "
+      "(the linear model has no back-EMF from the ball), so no current record reveals h";
+  return d;
+}
+
+// At (h_eq, 0, i_eq) with the operating point's voltage held.
+NumericProbe ProbeMaglev(const ScenarioConfig& config) {
+  models::MaglevParams params = config.maglev;
+  params.disturbance = {};
+  params.sensor_noise = {};
+  const models::MaglevOperatingPoint op = models::OperatingPoint(params);
+  NumericProbe probe;
+  probe.make = [params, op](const Eigen::VectorXd& dx) {
+    auto plant = std::make_unique<models::MaglevBall>(params);
+    plant->SetState(op.gap_m + dx[0], dx[1], op.current_A + dx[2]);
+    return plant;
+  };
+  probe.dx_size = Eigen::Vector3d(1e-6, 1e-5, 1e-5);
+  probe.u0 = 0.0;
+  probe.du = 1e-3;
+  probe.start_step = 0;
+  probe.operating_point = fmt::format(
+      "at h_eq = {:.6g} m, h' = 0, i_eq = {:.6g} A, V = {:.4g} V, perturbed by 1e-6 m, 1e-5 m/s, "
+      "1e-5 A and +-1e-3 V",
+      op.gap_m, op.current_A, op.voltage_V);
+  return probe;
+}
 
 class Maglev final : public PlantDescriptor {
  public:
   const char* type() const override { return "maglev"; }
   PlantKind kind() const override { return PlantKind::kMaglev; }
   LoopUnits units() const override { return {"m", "mm", MToMm(1.0)}; }
+  ControllerContext ReadSection(YamlMap& plant, const models::Disturbance& disturbance,
+                                ScenarioConfig& config) const override {
+    return ReadMaglevSection(plant, disturbance, config);
+  }
+  YAML::Node RecordSection(const ScenarioConfig& config) const override {
+    return RecordMaglevSection(config);
+  }
   std::unique_ptr<models::Plant> MakePlant(const ScenarioConfig& config) const override {
     return std::make_unique<models::MaglevBall>(config.maglev);
   }
@@ -35,6 +88,10 @@ class Maglev final : public PlantDescriptor {
   controllers::StateSpace LoopModel(const ScenarioConfig& config) const override {
     return MaglevLoopModel(config.maglev);
   }
+  PlantDescription Describe(const ScenarioConfig& config) const override {
+    return DescribeMaglev(config.maglev);
+  }
+  NumericProbe Probe(const ScenarioConfig& config) const override { return ProbeMaglev(config); }
   double lowest_frequency_rad_s() const override { return 1e-1; }
   bool has_gear_train() const override { return false; }
   const models::GearTrainParams* GearTrain(const ScenarioConfig&) const override { return nullptr; }

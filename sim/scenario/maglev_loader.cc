@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "sim/core/units.h"
+#include "sim/scenario/loop_model.h"
+#include "sim/scenario/record_values.h"
 
 namespace gearsim::sim {
 namespace {
@@ -122,6 +124,61 @@ models::MaglevParams ReadMaglev(YamlMap plant, const TimeConfig& time) {
   ReadInitialState(plant, p);
   plant.Finish();
   return p;
+}
+
+namespace {
+
+using record::Number;
+
+YAML::Node MaglevSection(const models::MaglevParams& m) {
+  YAML::Node p;
+  p["type"] = "maglev";
+  p["mass_kg"] = Number(m.mass_kg);
+  // The per-student offsets are in these sums already (alpha_H, beta_ohm, gamma_... = 0).
+  p["inductance_H"] = Number(m.inductance_H);
+  p["resistance_ohm"] = Number(m.resistance_ohm);
+  p["force_constant_N_m2_per_A2"] = Number(m.force_constant_N_m2_per_A2);
+  p["damping_N_s_per_m"] = Number(m.damping_N_s_per_m);
+  p["gravity_m_s2"] = Number(m.gravity_m_s2);
+  p["nominal_voltage_V"] = Number(m.nominal_voltage_V);
+  p["ball_radius_m"] = Number(m.ball_radius_m);
+  p["floor_gap_m"] = Number(m.floor_gap_m);
+  p["min_gap_m"] = Number(m.min_gap_m);
+  p["restitution"] = Number(m.restitution);
+  p["amplifier"]["min_V"] = Number(m.amplifier_min_V);
+  p["amplifier"]["max_V"] = Number(m.amplifier_max_V);
+  using Kind = models::PositionNoiseParams::Kind;
+  const Kind noise = m.sensor_noise.kind;
+  p["sensor"]["noise"] = noise == Kind::kWhite         ? "white"
+                         : noise == Kind::kBandLimited ? "band_limited"
+                         : noise == Kind::kSine        ? "sine"
+                                                       : "none";
+  p["sensor"]["level_m"] = Number(m.sensor_noise.level_m);
+  p["sensor"]["frequency_Hz"] = Number(m.sensor_noise.frequency_Hz);
+  p["sensor"]["cutoff_Hz"] = Number(m.sensor_noise.cutoff_Hz);
+  p["sensor"]["seed"] = m.sensor_noise.seed;
+  // initial_gap_m 0 and initial_current_A < 0 mean the operating point: no key.
+  if (m.initial_gap_m != 0.0) p["initial"]["gap_m"] = Number(m.initial_gap_m);
+  p["initial"]["speed_m_s"] = Number(m.initial_speed_m_s);
+  if (m.initial_current_A >= 0.0) p["initial"]["current_A"] = Number(m.initial_current_A);
+  return p;
+}
+
+}  // namespace
+
+YAML::Node RecordMaglevSection(const ScenarioConfig& config) {
+  return MaglevSection(config.maglev);
+}
+
+ControllerContext ReadMaglevSection(YamlMap& plant, const models::Disturbance& disturbance,
+                                    ScenarioConfig& config) {
+  config.maglev = ReadMaglev(plant, config.time);
+  config.maglev.sample_period_s = config.time.control_period_s;
+  config.maglev.disturbance = disturbance;
+  // The controller works on deviations from the operating point's voltage.
+  const double v_eq = config.maglev.nominal_voltage_V;
+  return {config.maglev.amplifier_min_V - v_eq, config.maglev.amplifier_max_V - v_eq,
+          MaglevLoopModel(config.maglev), config.time.control_period_s};
 }
 
 }  // namespace gearsim::sim

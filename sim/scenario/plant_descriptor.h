@@ -1,18 +1,26 @@
 #pragma once
-// What differs between the plants, said once per plant: its Bullet model, its sensor and loop
-// units, what the metrics read from its record, its disturbance and sensor tone, and its linear
-// model. The simulator, the metrics, the analysis and the video ask the descriptor instead of
-// switching on the plant type. A new plant is a new descriptor file (servo_descriptor.cc,
-// maglev_descriptor.cc), its parameters in ScenarioConfig and its section of the loader.
+// What differs between the plants, said once per plant: its scene section (read and recorded),
+// its Bullet model, its sensor and loop units, what the metrics read from its record, its
+// disturbance and sensor tone, its linear model and how the simulated one is measured. The
+// loader, the record, the simulator, the metrics, the analysis and the video ask the descriptor
+// instead of switching on the plant type. A new plant is a new descriptor file
+// (servo_descriptor.cc, maglev_descriptor.cc), its parameters in ScenarioConfig and its section
+// reader (servo_loader.cc, maglev_loader.cc).
 
+#include <Eigen/Dense>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "controllers/transfer_function.h"
 #include "models/disturbance.h"
 #include "models/gear_train.h"
 #include "models/plant.h"
+#include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/yaml_reader.h"
 
@@ -24,6 +32,34 @@ struct SensorTone {
   double amplitude = 0.0;
 };
 
+/// The plant's linear model as `analyze` reports it (docs/model.md sections 1 and 2).
+struct PlantDescription {
+  std::vector<std::string> state;  // names with units
+  Eigen::MatrixXd a, b;
+  std::optional<Eigen::MatrixXd> c;     // the servo's sensor row
+  controllers::TransferFunction model;  // y / v
+  std::string model_key;                // its JSON key, with the unit where there is one
+  std::optional<double> j_eq_kg_m2;     // the servo's reflected inertia
+  std::optional<models::MaglevOperatingPoint> operating_point;
+  /// Each sensor's output row, whose observability rank the analysis reports, and why a rank is
+  /// what it is where that needs saying.
+  std::vector<std::pair<std::string, Eigen::RowVectorXd>> sensors;
+  std::string observability_note;
+};
+
+/// How the numeric linearization holds the simulated plant (sim/analysis/numeric_linearization.h):
+/// a fresh plant at the operating point plus dx, driven by u0 from physics step `start_step` on,
+/// the perturbation sizes, and a check of each propagated plant (throws when a run left the
+/// operating point's regime).
+struct NumericProbe {
+  std::function<std::unique_ptr<models::Plant>(const Eigen::VectorXd& dx)> make;
+  Eigen::VectorXd dx_size;
+  double u0 = 0.0, du = 0.0;
+  long start_step = 0;
+  std::function<void(const models::Plant&)> check = [](const models::Plant&) {};
+  std::string operating_point;  // how it was held, for the report
+};
+
 class PlantDescriptor {
  public:
   virtual ~PlantDescriptor() = default;
@@ -31,6 +67,13 @@ class PlantDescriptor {
   virtual const char* type() const = 0;
   virtual PlantKind kind() const = 0;
   virtual LoopUnits units() const = 0;
+
+  /// Reads the scene's plant section into `config` and returns what the controller section is
+  /// read against; the section and the plant's keys of `simulation` as RecordScenario writes them.
+  virtual ControllerContext ReadSection(YamlMap& plant, const models::Disturbance& disturbance,
+                                        ScenarioConfig& config) const = 0;
+  virtual YAML::Node RecordSection(const ScenarioConfig& config) const = 0;
+  virtual void RecordSimulation(const ScenarioConfig&, YAML::Node&) const {}
 
   /// A fresh plant in its own Bullet world, at the scene's initial state.
   virtual std::unique_ptr<models::Plant> MakePlant(const ScenarioConfig& config) const = 0;
@@ -73,6 +116,10 @@ class PlantDescriptor {
 
   /// The simulated plant's linear model in loop units (x, u in V, y the loop output; D = 0).
   virtual controllers::StateSpace LoopModel(const ScenarioConfig& config) const = 0;
+  /// The analytic model with its sensors, and how the simulated one is measured around the
+  /// operating point.
+  virtual PlantDescription Describe(const ScenarioConfig& config) const = 0;
+  virtual NumericProbe Probe(const ScenarioConfig& config) const = 0;
   /// Lowest frequency (rad/s) of margins, Bode tables and sampled-loop scans: below the plant's
   /// slowest dynamics, above where the integrators make the scan meaningless.
   virtual double lowest_frequency_rad_s() const = 0;

@@ -13,11 +13,8 @@
 #include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/scenario/controller_loader.h"
-#include "sim/scenario/loop_model.h"
-#include "sim/scenario/maglev_loader.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/section_loaders.h"
-#include "sim/scenario/servo_loader.h"
 #include "sim/scenario/yaml_document.h"
 #include "sim/scenario/yaml_reader.h"
 
@@ -168,32 +165,8 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
                                    config.metrics.steady_state_window_s);
   const models::Disturbance disturbance =
       ReadDisturbance(top.Map("disturbance"), config.reference.step_time_s(), config.time);
-  double command_min = 0.0, command_max = 0.0;
-  controllers::StateSpace design_model;
-  if (config.plant == PlantKind::kServo) {
-    const ServoReading servo = ReadServo(plant, config.time);
-    config.warnings = servo.warnings;
-    design_model = ServoLoopModel(servo.nominal);
-    config.servo_nominal = servo.nominal;
-    config.servo = WithModelError(servo.nominal, servo.a_scale);
-    config.servo_a_scale = servo.a_scale;
-    config.servo.disturbance = disturbance;
-    config.servo.train.step_scheme = config.time.step_scheme;
-    config.servo.train.merge_rigid_ratios = config.time.merge_rigid_ratios;
-    command_min = -config.servo.amplifier_limit_V;
-    command_max = config.servo.amplifier_limit_V;
-  } else {
-    config.maglev = ReadMaglev(plant, config.time);
-    config.maglev.sample_period_s = config.time.control_period_s;
-    config.maglev.disturbance = disturbance;
-    design_model = MaglevLoopModel(config.maglev);
-    // The controller works on deviations from the operating point's voltage.
-    const double v_eq = config.maglev.nominal_voltage_V;
-    command_min = config.maglev.amplifier_min_V - v_eq;
-    command_max = config.maglev.amplifier_max_V - v_eq;
-  }
-  config.controller = ReadController(top.Map("controller"), command_min, command_max, design_model,
-                                     config.time.control_period_s);
+  const ControllerContext context = DescriptorOf(config).ReadSection(plant, disturbance, config);
+  config.controller = ReadController(top.Map("controller"), context);
   YamlMap render = top.Map("render");
   config.camera = ReadCamera(render);
   config.gl = render.Choice("gl", {"osmesa", "egl"}, "osmesa") == "egl" ? GlBackend::kEgl

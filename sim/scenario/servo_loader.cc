@@ -8,6 +8,8 @@
 #include "models/servo_linear_model.h"
 #include "sim/core/gear_geometry.h"
 #include "sim/core/units.h"
+#include "sim/scenario/loop_model.h"
+#include "sim/scenario/record_values.h"
 
 namespace gearsim::sim {
 namespace {
@@ -318,6 +320,100 @@ ServoReading ReadServo(YamlMap plant, const TimeConfig& time) {
   reading.a_scale = ReadModelError(plant.Map("model_error"), servo, time.physics_step_s);
   plant.Finish();
   return reading;
+}
+
+namespace {
+
+using record::List;
+using record::Number;
+
+YAML::Node Mesh(const models::MeshSpec& mesh) {
+  YAML::Node m;
+  const bool teeth = mesh.law == models::ContactLaw::kTeeth;
+  // A teeth mesh's play follows from its wheels' thinning and its centre distance error.
+  if (!teeth) m["backlash_rad"] = Number(mesh.backlash_rad);
+  m["law"] = teeth ? "teeth" : mesh.law == models::ContactLaw::kElastic ? "elastic" : "dead_zone";
+  if (teeth) m["centre_distance_error_m"] = Number(mesh.centre_distance_error_m);
+  m["restitution"] = Number(mesh.restitution);
+  m["stiffness_Nm_per_rad"] = Number(mesh.stiffness_Nm_per_rad);
+  m["damping_Nm_s_per_rad"] = Number(mesh.damping_Nm_s_per_rad);
+  return m;
+}
+
+YAML::Node Gear(const models::GearSpec& gear) {
+  YAML::Node g;
+  g["teeth"] = gear.teeth;
+  g["module_m"] = Number(gear.module_m);
+  g["face_width_m"] = Number(gear.face_width_m);
+  g["pressure_angle_rad"] = Number(gear.pressure_angle_rad);
+  g["addendum_coefficient"] = Number(gear.addendum_coefficient);
+  g["dedendum_coefficient"] = Number(gear.dedendum_coefficient);
+  g["profile_shift"] = Number(gear.profile_shift);
+  g["thinning_m"] = Number(gear.thinning_m);
+  g["mass_kg"] = Number(gear.mass_kg);
+  if (gear.inertia_kg_m2) g["inertia_kg_m2"] = Number(*gear.inertia_kg_m2);
+  return g;
+}
+
+YAML::Node ServoSection(const models::ServoParams& s, double a_scale) {
+  YAML::Node p;
+  p["type"] = "servo";
+  p["motor"]["resistance_ohm"] = Number(s.motor.resistance_ohm);
+  p["motor"]["inductance_H"] = Number(s.motor.inductance_H);
+  p["motor"]["torque_constant_Nm_per_A"] = Number(s.motor.torque_constant_Nm_per_A);
+  p["motor"]["rotor_inertia_kg_m2"] = Number(s.train.rotor_inertia_kg_m2);
+  p["motor"]["friction_Nm_s_per_rad"] = Number(s.train.rotor_friction_Nm_s_per_rad);
+  YAML::Node gearhead = Mesh(s.train.gearhead);
+  gearhead["ratio"] = Number(s.train.gearhead_ratio);
+  p["gearhead"] = gearhead;
+  p["gears"]["motor"] = Gear(s.train.motor_gear);
+  p["gears"]["load"] = Gear(s.train.load_gear);
+  p["gears"]["sensor"] = Gear(s.train.sensor_gear);
+  p["inertia_mode"] =
+      s.train.inertia_mode == models::InertiaMode::kPerWheel ? "per_wheel" : "reflected_total";
+  p["load_inertia_kg_m2"] = Number(s.train.load_axis_inertia_kg_m2);
+  p["load_friction_Nm_s_per_rad"] = Number(s.train.load_friction_Nm_s_per_rad);
+  p["solver_iterations"] = s.train.solver_iterations;
+  p["meshes"]["motor_load"] = Mesh(s.train.motor_load);
+  p["meshes"]["load_sensor"] = Mesh(s.train.load_sensor);
+  if (s.train.has_tooth_contact()) {
+    const models::ToothContactSettings& t = s.train.tooth_contact;
+    p["tooth_contact"]["world_scale"] = Number(t.world_scale);
+    p["tooth_contact"]["margin_m"] = Number(t.margin_m);
+    p["tooth_contact"]["erp"] = Number(t.erp);
+    p["tooth_contact"]["contact_band_m"] = Number(t.contact_band_m);
+    p["tooth_contact"]["solver_iterations"] = t.solver_iterations;
+  }
+  p["sensor"]["gain_V_per_rad"] = Number(s.sensor.gain_V_per_rad);
+  p["sensor"]["adc_bits"] = s.sensor.adc_bits;
+  p["sensor"]["adc_range_V"] = Number(s.sensor.adc_range_V);
+  p["sensor"]["noise_std_V"] = Number(s.sensor.noise_std_V);
+  p["sensor"]["seed"] = s.sensor.seed;
+  p["amplifier"]["limit_V"] = Number(s.amplifier_limit_V);
+  p["load_kick"]["time_s"] = Number(s.load_kick.time_s);
+  p["load_kick"]["speed_rad_s"] = Number(s.load_kick.speed_rad_s);
+  p["model_error"]["a_scale"] = Number(a_scale);
+  return p;
+}
+
+}  // namespace
+
+YAML::Node RecordServoSection(const ScenarioConfig& config) {
+  return ServoSection(config.servo_nominal, config.servo_a_scale);
+}
+
+ControllerContext ReadServoSection(YamlMap& plant, const models::Disturbance& disturbance,
+                                   ScenarioConfig& config) {
+  const ServoReading servo = ReadServo(plant, config.time);
+  config.warnings = servo.warnings;
+  config.servo_nominal = servo.nominal;
+  config.servo = WithModelError(servo.nominal, servo.a_scale);
+  config.servo_a_scale = servo.a_scale;
+  config.servo.disturbance = disturbance;
+  config.servo.train.step_scheme = config.time.step_scheme;
+  config.servo.train.merge_rigid_ratios = config.time.merge_rigid_ratios;
+  return {-config.servo.amplifier_limit_V, config.servo.amplifier_limit_V,
+          ServoLoopModel(servo.nominal), config.time.control_period_s};
 }
 
 }  // namespace gearsim::sim
