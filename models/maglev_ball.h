@@ -58,12 +58,6 @@ struct MaglevLinearModel {
 };
 MaglevLinearModel LinearizeMaglev(const MaglevParams& params);
 
-/// A contact event of the ball, for the run's report.
-struct MaglevEvent {
-  double time_s = 0.0;
-  std::string what;  // "ball touched the magnet", "ball hit the floor"
-};
-
 /// The ball is a Bullet rigid sphere that moves only vertically (linear factor z, no rotation);
 /// the magnet face and the floor are static Bullet boxes, so touching either is a real contact.
 /// h is the gap between the magnet face and the top of the ball (positive down), so the ball's
@@ -95,7 +89,8 @@ class MaglevBall final : public Plant {
   /// Sets the coil voltage directly (bypassing the controller's deviation convention).
   void SetVoltage(double volts) { commanded_V_ = volts; }
   const MaglevOperatingPoint& operating_point() const { return operating_point_; }
-  const std::vector<MaglevEvent>& events() const { return events_; }
+  /// The ball's contacts: "ball touched the magnet", "ball hit the floor".
+  std::span<const PlantEvent> events() const override { return events_; }
 
  private:
   struct Impl;
@@ -111,7 +106,7 @@ class MaglevBall final : public Plant {
   double force_N_ = 0.0;
   bool touching_magnet_ = false;
   bool touching_floor_ = false;
-  std::vector<MaglevEvent> events_;
+  std::vector<PlantEvent> events_;
 };
 
 }  // namespace gearsim::models

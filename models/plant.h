@@ -2,11 +2,19 @@
 // Something the simulator can drive, sense and record. Bullet stays behind this interface.
 
 #include <span>
+#include <string>
+#include <vector>
 
 #include "sim/core/signal_sink.h"
 #include "sim/core/snapshot.h"
 
 namespace gearsim::models {
+
+/// Something that happened to the plant, for the run's report ("ball hit the floor").
+struct PlantEvent {
+  double time_s = 0.0;
+  std::string what;
+};
 
 class Plant {
  public:
@@ -27,6 +35,8 @@ class Plant {
   virtual void Record(SignalSink& sink) const = 0;
   /// Adds the plant's shapes in their current poses (metres, y up) and the camera's focus.
   virtual void AddShapes(Snapshot& snapshot) const = 0;
+  /// What happened so far, in time order; none for a plant without events.
+  virtual std::span<const PlantEvent> events() const { return {}; }
 };
 
 /// Physics step k of a plant, over [k dt, (k + 1) dt): its own ODEs and forces (PreStep), one

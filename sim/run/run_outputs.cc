@@ -61,6 +61,29 @@ nlohmann::json ScenarioJson(const ScenarioConfig& config) {
   return ToJson(RecordScenarioTree(config));
 }
 
+YAML::Node ScenarioTreeOf(const nlohmann::json& scenario) {
+  if (scenario.is_object()) {
+    YAML::Node map(YAML::NodeType::Map);
+    for (const auto& [key, value] : scenario.items()) map[key] = ScenarioTreeOf(value);
+    return map;
+  }
+  if (scenario.is_array()) {
+    YAML::Node list(YAML::NodeType::Sequence);
+    for (const nlohmann::json& item : scenario) list.push_back(ScenarioTreeOf(item));
+    return list;
+  }
+  if (scenario.is_number()) {
+    // ToJson made every number a double; an integer key (a seed, a tooth count) reads an integer.
+    constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+    const double value = scenario.get<double>();
+    if (value == std::trunc(value) && std::abs(value) < kExactIntegers)
+      return YAML::Node(fmt::format("{}", static_cast<long long>(value)));
+    return YAML::Node(fmt::format("{}", value));
+  }
+  if (scenario.is_string()) return YAML::Node(scenario.get<std::string>());
+  return YAML::Node(scenario.dump());  // true, false, null: as JSON spells them
+}
+
 std::string InputHash(const ScenarioConfig& config) { return HashOfRecord(ScenarioJson(config)); }
 
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result) {

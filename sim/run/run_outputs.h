@@ -1,6 +1,8 @@
 #pragma once
 // What a run leaves behind: DIR/timeseries.csv, DIR/metrics.json and a summary for a person.
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -18,6 +20,10 @@ std::string InputHash(const ScenarioConfig& config);
 /// The recorded scenario (RecordScenarioTree) as JSON: metrics.json's `scenario`, numbers as
 /// numbers.
 nlohmann::json ScenarioJson(const ScenarioConfig& config);
+
+/// The inverse of ScenarioJson: metrics.json's `scenario` as the tree RecordScenarioTree wrote
+/// (an integral number as an integer, any other as its shortest exact decimal), to load back.
+YAML::Node ScenarioTreeOf(const nlohmann::json& scenario);
 
 /// metrics.json: every metric, pass/fail per spec, the resolved scenario, version and hash.
 nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result);

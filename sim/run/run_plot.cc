@@ -16,6 +16,9 @@
 #include "sim/core/text.h"
 #include "sim/core/units.h"
 #include "sim/run/gnuplot.h"
+#include "sim/run/run_outputs.h"
+#include "sim/scenario/plant_descriptor.h"
+#include "sim/scenario/scenario_loader.h"
 
 namespace gearsim::sim {
 namespace {
@@ -23,7 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kWidth = 1200, kPanelHeight = 250;
-constexpr const char* kMeshes[] = {"gearhead", "motor_load", "load_sensor"};
 
 struct SpecLine {
   std::string metric;
@@ -36,12 +38,12 @@ struct SpecLine {
 struct RunFolder {
   fs::path csv;  // as the script reads it
   std::string label;
-  std::string plant;  // "servo" or "maglev"
+  std::string plant;  // its descriptor's type
+  std::string edge;   // the loop's unit in the record's columns
   std::optional<double> step_time_s, band;
   std::vector<SpecLine> specs;
-  double amplifier_low_V = 0.0, amplifier_high_V = 0.0;
-  double nominal_V = 0.0, weight_N = 0.0;  // maglev
-  std::set<std::string> meshes_with_play;  // servo
+  std::vector<PlotPanel> panels;           // as its plant draws them
+  std::set<std::string> meshes_with_play;  // a gear train's
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;
 
@@ -91,20 +93,10 @@ class MetricsDocument {
     const double value = j->get<double>();
     return std::isfinite(value) ? std::optional<double>(value) : std::nullopt;
   }
-  double Required(const std::string& dotted) const {
-    const std::optional<double> value = Number(dotted);
-    if (!value) Fail(dotted, "missing or not a finite number");
-    return *value;
-  }
-  std::string Text(const std::string& dotted) const {
-    const nlohmann::json* j = Find(dotted);
-    return j && j->is_string() ? j->get<std::string>() : "";
-  }
   [[noreturn]] void Fail(const std::string& dotted, const std::string& problem) const {
     throw ConfigError(file_.string(), dotted,
                       problem + " (not the metrics.json of a gearsim run?)");
   }
-  const nlohmann::json& json() const { return json_; }
 
  private:
   nlohmann::json json_;
@@ -131,10 +123,27 @@ std::vector<SpecLine> SpecsOf(const MetricsDocument& doc) {
 
 // A mesh with play as the run's scenario gives it: a dead-zone or elastic play, or teeth (whose
 // play follows from the geometry). A rigid mesh's recorded gap is rounding noise, not drawn.
-bool HasPlay(const MetricsDocument& doc, const std::string& mesh) {
-  const std::string at =
-      mesh == "gearhead" ? "scenario.plant.gearhead" : "scenario.plant.meshes." + mesh;
-  return doc.Text(at + ".law") == "teeth" || doc.Number(at + ".backlash_rad").value_or(0.0) > 0;
+bool HasPlay(const models::MeshSpec& mesh) {
+  return mesh.law == models::ContactLaw::kTeeth || mesh.backlash_rad > 0.0;
+}
+
+// The recorded columns a plant's panels draw.
+std::vector<std::string> SignalsOf(const std::vector<PlotPanel>& panels, const std::string& edge) {
+  std::vector<std::string> signals;
+  for (const PlotPanel& panel : panels) {
+    switch (panel.kind) {
+      case PlotPanel::Kind::kResponse:
+        signals.insert(signals.end(), {"r_" + edge, "y_" + edge});
+        break;
+      case PlotPanel::Kind::kCommand:
+        signals.insert(signals.end(), {"controller.u_V", "amplifier.u_sat_V"});
+        break;
+      case PlotPanel::Kind::kSignal:
+        signals.push_back(panel.signal);
+        break;
+    }
+  }
+  return signals;
 }
 
 // The record: its header, then rows of as many numbers, at least two rows.
@@ -169,53 +178,39 @@ void ReadColumns(const std::string& text, const std::string& file, RunFolder& ru
   }
 }
 
-// The signals each plant's panels draw.
-const std::vector<std::string>& SignalsOf(const std::string& plant) {
-  static const std::vector<std::string> servo = {"r_deg", "y_deg", "controller.u_V",
-                                                 "amplifier.u_sat_V", "motor.current_A"};
-  static const std::vector<std::string> maglev = {
-      "r_mm", "y_mm", "controller.u_V", "amplifier.u_sat_V", "coil.current_A", "magnet.force_N"};
-  return plant == "maglev" ? maglev : servo;
-}
-
 RunFolder ParseRunFolder(const std::string& metrics_text, const std::string& csv_text,
                          const fs::path& dir) {
   RunFolder run;
   run.csv = dir / "timeseries.csv";
   run.label = dir.lexically_normal().string();
   const MetricsDocument doc(metrics_text, dir / "metrics.json");
-  run.plant = doc.Text("scenario.plant.type");
-  if (run.plant != "servo" && run.plant != "maglev") {
-    doc.Fail("scenario.plant.type", "expected servo or maglev");
-  }
-  const bool maglev = run.plant == "maglev";
-  run.step_time_s = doc.Number("scenario.reference.time_s");
-  run.band = doc.Number(maglev ? "settling_band_mm" : "settling_band_deg");
+  // The scenario that ran, read back by the loader that reads scene files: its plant draws it.
+  const nlohmann::json* recorded = doc.Find("scenario");
+  if (!recorded || !recorded->is_object()) doc.Fail("scenario", "missing or not an object");
+  const ScenarioConfig config =
+      LoadRecordedScenario(ScenarioTreeOf(*recorded), (dir / "metrics.json").string());
+  const PlantDescriptor& plant = DescriptorOf(config);
+  run.plant = plant.type();
+  run.edge = plant.units().edge;
+  // Where the specs' times count from (a staircase's are not drawn).
+  if (config.reference.kind != Reference::Kind::kSteps)
+    run.step_time_s = config.reference.step_time_s();
+  run.band = doc.Number("settling_band_" + run.edge);
   run.specs = SpecsOf(doc);
-  if (maglev) {
-    run.amplifier_low_V = doc.Required("scenario.plant.amplifier.min_V");
-    run.amplifier_high_V = doc.Required("scenario.plant.amplifier.max_V");
-    run.nominal_V = doc.Required("scenario.plant.nominal_voltage_V");
-    run.weight_N =
-        doc.Required("scenario.plant.mass_kg") * doc.Required("scenario.plant.gravity_m_s2");
-  } else {
-    run.amplifier_high_V = doc.Required("scenario.plant.amplifier.limit_V");
-    run.amplifier_low_V = -run.amplifier_high_V;
-  }
-  if (!(run.amplifier_high_V > run.amplifier_low_V)) {
-    doc.Fail("scenario.plant.amplifier", "expected an amplifier range of positive width");
-  }
+  run.panels = plant.PlotPanels(config);
   ReadColumns(csv_text, run.csv.string(), run);
-  for (const std::string& signal : SignalsOf(run.plant)) {
+  for (const std::string& signal : SignalsOf(run.panels, run.edge)) {
     if (!run.Column(signal)) {
       throw ConfigError(run.csv.string() + ":1", signal, "missing: not a run of this plant");
     }
   }
-  for (const char* mesh : kMeshes) {
-    const std::string name = mesh;
-    if (!maglev && HasPlay(doc, name) && run.Column(name + ".gap_rad") &&
-        run.Column(name + ".contact"))
-      run.meshes_with_play.insert(name);
+  if (const models::GearTrainParams* train = plant.GearTrain(config)) {
+    for (std::size_t i = 0; i < models::kMeshNames.size(); ++i) {
+      const std::string name = models::kMeshNames[i];
+      if (HasPlay(train->mesh(static_cast<models::Mesh>(i))) && run.Column(name + ".gap_rad") &&
+          run.Column(name + ".contact"))
+        run.meshes_with_play.insert(name);
+    }
   }
   return run;
 }
@@ -373,30 +368,32 @@ Panel GapPanel(const std::vector<RunFolder>& runs, const std::string& mesh) {
   return p;
 }
 
-std::vector<Panel> ServoPanels(const std::vector<RunFolder>& runs) {
+// The first run's plant's panels, then a gap panel for each mesh with play in any run.
+std::vector<Panel> PanelsOf(const std::vector<RunFolder>& runs) {
   const RunFolder& first = runs.front();
-  std::vector<Panel> panels = {
-      ResponsePanel(runs, "deg", "load angle"),
-      CommandPanel(runs, first.amplifier_low_V, first.amplifier_high_V, 0.0),
-      SignalPanel(runs, "motor current", "current (A)", "motor.current_A")};
-  for (const char* mesh : kMeshes) {
+  std::vector<Panel> panels;
+  for (const PlotPanel& panel : first.panels) {
+    switch (panel.kind) {
+      case PlotPanel::Kind::kResponse:
+        panels.push_back(ResponsePanel(runs, first.edge, panel.title));
+        break;
+      case PlotPanel::Kind::kCommand:
+        panels.push_back(CommandPanel(runs, panel.low_V, panel.high_V, panel.offset_V));
+        break;
+      case PlotPanel::Kind::kSignal:
+        panels.push_back(SignalPanel(runs, panel.title, panel.axis, panel.signal));
+        if (panel.level) {
+          panels.back().guides.Horizontal(*panel.level, "dt 2 lw 1 lc rgb 'gray30'",
+                                          panel.level_title);
+        }
+        break;
+    }
+  }
+  for (const char* mesh : models::kMeshNames) {
     if (std::any_of(runs.begin(), runs.end(),
                     [&](const RunFolder& r) { return r.meshes_with_play.count(mesh) > 0; }))
       panels.push_back(GapPanel(runs, mesh));
   }
-  return panels;
-}
-
-std::vector<Panel> MaglevPanels(const std::vector<RunFolder>& runs) {
-  const RunFolder& first = runs.front();
-  std::vector<Panel> panels = {
-      ResponsePanel(runs, "mm", "gap from the operating point"),
-      CommandPanel(runs, first.amplifier_low_V, first.amplifier_high_V, first.nominal_V),
-      SignalPanel(runs, "coil current", "current (A)", "coil.current_A"),
-      SignalPanel(runs, "magnet force", "force (N)", "magnet.force_N")};
-  const double weight = first.weight_N;
-  panels.back().guides.Horizontal(weight, "dt 2 lw 1 lc rgb 'gray30'",
-                                  fmt::format("ball's weight m g = {:.4g} N", weight));
   return panels;
 }
 
@@ -432,10 +429,6 @@ std::string Script(const std::vector<RunFolder>& runs, const std::vector<Panel>&
       fmt::arg("body", body),
       fmt::arg("from", window.from_s ? fmt::format("{:.12g}", *window.from_s) : "*"),
       fmt::arg("to", window.to_s ? fmt::format("{:.12g}", *window.to_s) : "*"));
-}
-
-std::vector<Panel> PanelsOf(const std::vector<RunFolder>& runs) {
-  return runs.front().plant == "maglev" ? MaglevPanels(runs) : ServoPanels(runs);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   RunResult result;
   result.recorder = simulator.recorder();
   result.physics_steps = simulator.physics_steps();
-  result.events = simulator.events();
+  result.events.assign(simulator.events().begin(), simulator.events().end());
   const Recorder& rec = result.recorder;
   const LoopUnits units = UnitsOf(config.plant);
   const auto time = rec.times();

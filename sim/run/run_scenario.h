@@ -21,7 +21,7 @@ struct ToothMeshReport {
 struct RunResult {
   Recorder recorder;
   std::vector<ToothMeshReport> tooth_meshes;
-  std::vector<models::MaglevEvent> events;
+  std::vector<models::PlantEvent> events;
   Metrics metrics;
   long physics_steps = 0;
 };

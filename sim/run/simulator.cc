@@ -15,7 +15,6 @@ std::unique_ptr<controllers::Controller> MakeController(const ScenarioConfig& co
 Simulator::Simulator(const ScenarioConfig& config)
     : config_(config), descriptor_(DescriptorOf(config)), units_(descriptor_.units()) {
   plant_ = descriptor_.MakePlant(config_);
-  maglev_ = dynamic_cast<const models::MaglevBall*>(plant_.get());
   measurement_.resize(descriptor_.measurements());
   controller_ = MakeController(config_);
   // A controller that asks for more than one measurement gets the plant's true state.
@@ -24,11 +23,6 @@ Simulator::Simulator(const ScenarioConfig& config)
   output_si_ = std::string("y_") + units_.si;
   reference_edge_ = std::string("r_") + units_.edge;
   output_edge_ = std::string("y_") + units_.edge;
-}
-
-const std::vector<models::MaglevEvent>& Simulator::events() const {
-  static const std::vector<models::MaglevEvent> kNone;
-  return maglev_ ? maglev_->events() : kNone;
 }
 
 double Simulator::LoopOutput() const { return descriptor_.LoopOutput(config_, measurement_); }

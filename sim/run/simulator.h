@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "controllers/controller.h"
-#include "models/maglev_ball.h"
 #include "models/plant.h"
 #include "sim/run/recorder.h"
 #include "sim/scenario/plant_descriptor.h"
@@ -36,7 +35,7 @@ class Simulator {
   const Recorder& recorder() const { return recorder_; }
   long physics_steps() const { return physics_steps_; }
   /// Contact events of the run ("ball touched the magnet", ...), in time order.
-  const std::vector<models::MaglevEvent>& events() const;
+  std::span<const models::PlantEvent> events() const { return plant_->events(); }
 
  private:
   void RecordRow(double time_s, double reference, double output);
@@ -44,8 +43,7 @@ class Simulator {
 
   const ScenarioConfig config_;  // a copy: the simulator may outlive the caller's config
   std::unique_ptr<models::Plant> plant_;
-  const PlantDescriptor& descriptor_;           // what differs between the plants
-  const models::MaglevBall* maglev_ = nullptr;  // plant_ when it is the maglev
+  const PlantDescriptor& descriptor_;  // what differs between the plants
   std::unique_ptr<controllers::Controller> controller_;
   Recorder recorder_;
   LoopUnits units_;

@@ -92,6 +92,16 @@ class Maglev final : public PlantDescriptor {
     return DescribeMaglev(config.maglev);
   }
   NumericProbe Probe(const ScenarioConfig& config) const override { return ProbeMaglev(config); }
+  std::vector<PlotPanel> PlotPanels(const ScenarioConfig& config) const override {
+    const models::MaglevParams& m = config.maglev;
+    const double weight = m.mass_kg * m.gravity_m_s2;
+    PlotPanel force = PlotPanel::Signal("magnet force", "force (N)", "magnet.force_N");
+    force.level = weight;
+    force.level_title = fmt::format("ball's weight m g = {:.4g} N", weight);
+    return {PlotPanel::Response("gap from the operating point"),
+            PlotPanel::Command(m.amplifier_min_V, m.amplifier_max_V, m.nominal_voltage_V),
+            PlotPanel::Signal("coil current", "current (A)", "coil.current_A"), force};
+  }
   double lowest_frequency_rad_s() const override { return 1e-1; }
   bool has_gear_train() const override { return false; }
   const models::GearTrainParams* GearTrain(const ScenarioConfig&) const override { return nullptr; }

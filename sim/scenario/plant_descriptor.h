@@ -60,6 +60,44 @@ struct NumericProbe {
   std::string operating_point;  // how it was held, for the report
 };
 
+/// A panel of a run's plot (sim/run/run_plot.cc draws it): the reference and the output, the
+/// command with the amplifier's range, or one recorded signal.
+struct PlotPanel {
+  enum class Kind { kResponse, kCommand, kSignal };
+  Kind kind = Kind::kSignal;
+  std::string title;   // kResponse: the loop quantity ("load angle"); else the panel's title
+  std::string axis;    // kSignal: the y label
+  std::string signal;  // kSignal: the recorded column
+  /// kCommand: the amplifier's range, and what the plant adds to the controller's output before
+  /// it saturates (the maglev's controller works on deviations from the nominal voltage).
+  double low_V = 0.0, high_V = 0.0, offset_V = 0.0;
+  /// kSignal: a level drawn across, and its key entry.
+  std::optional<double> level;
+  std::string level_title;
+
+  static PlotPanel Response(std::string quantity) {
+    PlotPanel p;
+    p.kind = Kind::kResponse;
+    p.title = std::move(quantity);
+    return p;
+  }
+  static PlotPanel Command(double low_V, double high_V, double offset_V) {
+    PlotPanel p;
+    p.kind = Kind::kCommand;
+    p.low_V = low_V;
+    p.high_V = high_V;
+    p.offset_V = offset_V;
+    return p;
+  }
+  static PlotPanel Signal(std::string title, std::string axis, std::string signal) {
+    PlotPanel p;
+    p.title = std::move(title);
+    p.axis = std::move(axis);
+    p.signal = std::move(signal);
+    return p;
+  }
+};
+
 class PlantDescriptor {
  public:
   virtual ~PlantDescriptor() = default;
@@ -116,6 +154,8 @@ class PlantDescriptor {
 
   /// The simulated plant's linear model in loop units (x, u in V, y the loop output; D = 0).
   virtual controllers::StateSpace LoopModel(const ScenarioConfig& config) const = 0;
+  /// The panels of a run's plot, top to bottom (a gear train's meshes with play add theirs).
+  virtual std::vector<PlotPanel> PlotPanels(const ScenarioConfig& config) const = 0;
   /// The analytic model with its sensors, and how the simulated one is measured around the
   /// operating point.
   virtual PlantDescription Describe(const ScenarioConfig& config) const = 0;

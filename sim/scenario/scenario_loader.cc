@@ -130,6 +130,9 @@ YAML::Node ResolveExtends(const YAML::Node& root, const std::string& file, YamlS
   return base;
 }
 
+// The configuration of a scene's tree once its extends and overrides are applied.
+ScenarioConfig LoadResolved(YAML::Node& root, const std::string& file, YamlSource& source);
+
 }  // namespace
 
 ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file,
@@ -145,7 +148,23 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
                       "expected a mapping with plant, reference, controller, ...");
   }
   for (const std::string& o : overrides) ApplyOverride(root, o, source);
+  return LoadResolved(root, file, source);
+}
 
+ScenarioConfig LoadRecordedScenario(const YAML::Node& recorded, const std::string& label) {
+  YamlSource source;
+  source.Attribute("", {label, false});
+  if (!recorded.IsMap()) throw ConfigError(label, "(top level)", "expected a mapping");
+  // A record is whole: it extends nothing (and a planted extends would read another file).
+  if (recorded["extends"])
+    throw ConfigError(label, "extends", "a recorded scenario extends nothing");
+  YAML::Node root = YAML::Clone(recorded);
+  return LoadResolved(root, label, source);
+}
+
+namespace {
+
+ScenarioConfig LoadResolved(YAML::Node& root, const std::string& file, YamlSource& source) {
   ScenarioConfig config;
   config.source_file = file;
   config.resolved_tree = std::make_shared<const YAML::Node>(YAML::Clone(root));
@@ -175,6 +194,8 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
   top.Finish();
   return config;
 }
+
+}  // namespace
 
 ScenarioConfig LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   RequireText(path, "(scenario file name)");

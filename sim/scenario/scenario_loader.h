@@ -19,4 +19,8 @@ ScenarioConfig LoadScenarioText(const std::string& text, const std::string& file
                                 const std::vector<std::string>& overrides = {},
                                 std::set<std::string>* queried_keys = nullptr);
 
+/// A scenario a run recorded (RecordScenarioTree, as metrics.json holds it), loaded and checked
+/// as a scene file is; messages name `label` and the key (the tree has no lines).
+ScenarioConfig LoadRecordedScenario(const YAML::Node& recorded, const std::string& label);
+
 }  // namespace gearsim::sim

@@ -139,6 +139,11 @@ class Servo final : public PlantDescriptor {
     return DescribeServo(config.servo);
   }
   NumericProbe Probe(const ScenarioConfig& config) const override { return ProbeServo(config); }
+  std::vector<PlotPanel> PlotPanels(const ScenarioConfig& config) const override {
+    const double limit = config.servo.amplifier_limit_V;
+    return {PlotPanel::Response("load angle"), PlotPanel::Command(-limit, limit, 0.0),
+            PlotPanel::Signal("motor current", "current (A)", "motor.current_A")};
+  }
   double lowest_frequency_rad_s() const override { return 1e-2; }
   bool has_gear_train() const override { return true; }
   const models::GearTrainParams* GearTrain(const ScenarioConfig& config) const override {

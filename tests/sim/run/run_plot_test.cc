@@ -166,15 +166,20 @@ TEST(RunPlotTest, TheReaderNamesWhatIsMissingOrWrong) {
   };
   std::string no_limit = metrics;
   no_limit.replace(no_limit.find("\"limit_V\""), std::string("\"limit_V\"").size(), "\"limit\"");
-  EXPECT_EQ(
-      refusal(no_limit, csv).rfind("r/metrics.json: scenario.plant.amplifier.limit_V: missing", 0),
-      0u)
+  // The recorded scenario is read back by the scene loader: its refusals, naming the file.
+  EXPECT_EQ(refusal(no_limit, csv).rfind("r/metrics.json: plant.amplifier.limit: unknown key", 0),
+            0u)
       << refusal(no_limit, csv);
   std::string other = metrics;
   const std::string servo = "\"type\": \"servo\"";
   other.replace(other.find(servo), servo.size(), "\"type\": \"robot\"");
-  EXPECT_NE(refusal(other, csv).find("scenario.plant.type: expected servo or maglev"),
-            std::string::npos);
+  EXPECT_EQ(refusal(other, csv),
+            "r/metrics.json: plant.type: unknown value 'robot'; expected one of servo, maglev")
+      << refusal(other, csv);
+  std::string planted = metrics;
+  planted.replace(planted.find("\"scenario\": {"), std::string("\"scenario\": {").size(),
+                  "\"scenario\": {\"extends\": \"/etc/passwd\", ");
+  EXPECT_EQ(refusal(planted, csv), "r/metrics.json: extends: a recorded scenario extends nothing");
   EXPECT_NE(refusal("{", csv).find("r/metrics.json: (file): not JSON"), std::string::npos);
   std::string infinite = csv;
   const std::size_t row3 = infinite.find('\n', infinite.find('\n') + 1) + 1;
