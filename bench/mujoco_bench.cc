@@ -46,7 +46,7 @@
 #include <vector>
 
 #include "controllers/pid.h"
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 #include "sim/core/units.h"
 #include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"

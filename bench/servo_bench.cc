@@ -18,7 +18,7 @@
 
 #include <string>
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 #include "sim/run/run_outputs.h"
 #include "sim/scenario/scenario_loader.h"
 

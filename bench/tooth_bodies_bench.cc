@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "models/bullet_world.h"
-#include "models/tooth_contact.h"
+#include "models/servo/tooth_contact.h"
 #include "sim/scenario/scenario_loader.h"
 
 namespace {

@@ -1,6 +1,9 @@
+# The plants and the Bullet adapters: what both plants share here, each plant in its folder.
 gearsim_add_library(gearsim_models
-  SOURCES bullet_world.cc dc_motor.cc disturbance.cc gear_train.cc gear_train_params.cc mesh_constraint.cc plant.cc sensor.cc small_mlcp_solver.cc
-          play_probe.cc tooth_contact.cc
-          maglev_ball.cc maglev_shapes.cc position_noise.cc servo_linear_model.cc servo_plant.cc
-          servo_shapes.cc
+  SOURCES bullet_world.cc disturbance.cc plant.cc
+          servo/dc_motor.cc servo/gear_train.cc servo/gear_train_params.cc
+          servo/mesh_constraint.cc servo/play_probe.cc servo/sensor.cc
+          servo/servo_linear_model.cc servo/servo_plant.cc servo/servo_shapes.cc
+          servo/small_mlcp_solver.cc servo/tooth_contact.cc
+          maglev/maglev_ball.cc maglev/maglev_shapes.cc maglev/position_noise.cc
   DEPS gearsim_core PkgConfig::BULLET Eigen3::Eigen)

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "models/small_mlcp_solver.h"
+#include "models/servo/small_mlcp_solver.h"
 
 namespace gearsim::models {
 

@@ -8,10 +8,10 @@ gearsim_add_test(core_test
   SOURCES sim/core/gear_geometry_test.cc sim/core/text_test.cc
   DEPS gearsim_core)
 gearsim_add_test(models_test
-  SOURCES models/dc_motor_test.cc models/servo_linear_model_test.cc models/gear_train_test.cc
-          models/backlash_test.cc models/sensor_test.cc models/impact_conservation_test.cc
-          models/small_mlcp_solver_test.cc models/maglev_ball_test.cc
-          models/tooth_contact_test.cc
+  SOURCES models/servo/dc_motor_test.cc models/servo/servo_linear_model_test.cc models/servo/gear_train_test.cc
+          models/servo/backlash_test.cc models/servo/sensor_test.cc models/servo/impact_conservation_test.cc
+          models/servo/small_mlcp_solver_test.cc models/maglev/maglev_ball_test.cc
+          models/servo/tooth_contact_test.cc
   DEPS gearsim_models)
 # One test target per stage, each linking only its stage and those below it (the Layering ctest
 # holds each test's includes to its folder's stage, as the product's).

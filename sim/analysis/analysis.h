@@ -12,7 +12,7 @@
 #include "controllers/linear_analysis.h"
 #include "controllers/state_feedback.h"
 #include "controllers/transfer_function.h"
-#include "models/maglev_ball.h"
+#include "models/maglev/maglev_ball.h"
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/analysis/hunting_cycles.h"
 #include "sim/analysis/linear_specs.h"

@@ -2,7 +2,7 @@
 
 #include <Eigen/Dense>
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 
 namespace gearsim::sim {
 

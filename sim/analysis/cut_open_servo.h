@@ -1,10 +1,11 @@
 #pragma once
 // The servo with its motor-load mesh cut open: the one linear model of the two sides of the play
 // that the describing function and the exact hunting map both start from, built from the same
-// inertias, ratios and motor model as the Bullet plant (models/gear_train.h, docs/model.md 1).
+// inertias, ratios and motor model as the Bullet plant (models/servo/gear_train.h, docs/model.md
+// 1).
 
 #include "controllers/transfer_function.h"
-#include "models/servo_plant.h"
+#include "models/servo/servo_plant.h"
 
 namespace gearsim::sim {
 

@@ -10,7 +10,7 @@
 #include "controllers/pid_design.h"
 #include "controllers/pole_placement.h"
 #include "controllers/state_feedback.h"
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 #include "sim/core/errors.h"
 #include "sim/core/text.h"
 #include "sim/core/units.h"

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "models/maglev_ball.h"
-#include "models/play_probe.h"
+#include "models/maglev/maglev_ball.h"
+#include "models/servo/play_probe.h"
 #include "sim/run/metrics.h"
 #include "sim/run/recorder.h"
 #include "sim/scenario/scenario.h"

@@ -1,6 +1,6 @@
 #include "sim/scenario/loop_model.h"
 
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 
 namespace gearsim::sim {
 

@@ -2,8 +2,8 @@
 // The linear model a scene's state-feedback controller is designed on, in loop units.
 
 #include "controllers/transfer_function.h"
-#include "models/maglev_ball.h"
-#include "models/servo_plant.h"
+#include "models/maglev/maglev_ball.h"
+#include "models/servo/servo_plant.h"
 
 namespace gearsim::sim {
 

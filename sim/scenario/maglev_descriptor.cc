@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "models/maglev_ball.h"
+#include "models/maglev/maglev_ball.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/maglev_loader.h"
 #include "sim/scenario/plant_descriptor.h"

@@ -18,8 +18,8 @@
 
 #include "controllers/transfer_function.h"
 #include "models/disturbance.h"
-#include "models/gear_train.h"
 #include "models/plant.h"
+#include "models/servo/gear_train.h"
 #include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/yaml_reader.h"

@@ -11,8 +11,8 @@
 #include "controllers/pid.h"
 #include "controllers/pole_placement.h"
 #include "controllers/state_feedback.h"
-#include "models/maglev_ball.h"
-#include "models/servo_plant.h"
+#include "models/maglev/maglev_ball.h"
+#include "models/servo/servo_plant.h"
 #include "sim/core/pictures.h"
 #include "sim/core/snapshot.h"
 

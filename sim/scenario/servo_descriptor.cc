@@ -5,8 +5,8 @@
 #include <array>
 #include <cmath>
 
-#include "models/servo_linear_model.h"
-#include "models/servo_plant.h"
+#include "models/servo/servo_linear_model.h"
+#include "models/servo/servo_plant.h"
 #include "sim/core/errors.h"
 #include "sim/scenario/loop_model.h"
 #include "sim/scenario/plant_descriptor.h"

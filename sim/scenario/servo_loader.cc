@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 #include "sim/core/gear_geometry.h"
 #include "sim/core/units.h"
 #include "sim/scenario/loop_model.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "models/servo_plant.h"
+#include "models/servo/servo_plant.h"
 #include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/yaml_reader.h"

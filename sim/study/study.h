@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/analysis/hunting_cycles.h"
 #include "sim/analysis/limit_cycle.h"

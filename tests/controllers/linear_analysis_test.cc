@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "models/maglev_ball.h"
+#include "models/maglev/maglev_ball.h"
 
 namespace gearsim::controllers {
 namespace {

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 
 namespace gearsim::controllers {
 namespace {

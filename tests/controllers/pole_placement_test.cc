@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "models/maglev_ball.h"
-#include "models/servo_linear_model.h"
+#include "models/maglev/maglev_ball.h"
+#include "models/servo/servo_linear_model.h"
 
 namespace gearsim::controllers {
 namespace {

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <vector>
 
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::testing {

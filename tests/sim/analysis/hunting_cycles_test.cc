@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 #include "sim/analysis/hunting_map.h"
 #include "sim/analysis/limit_cycle.h"
 #include "sim/core/units.h"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/run/run_outputs.h"

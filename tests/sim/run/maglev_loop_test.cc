@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "controllers/linear_analysis.h"
-#include "models/maglev_ball.h"
+#include "models/maglev/maglev_ball.h"
 #include "sim/core/errors.h"
 #include "sim/run/run_outputs.h"
 #include "tests/support/scenes.h"

@@ -1,4 +1,4 @@
-#include "models/servo_plant.h"
+#include "models/servo/servo_plant.h"
 
 #include <fmt/format.h>
 

@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 #include "sim/core/units.h"
 
 namespace gearsim::models {

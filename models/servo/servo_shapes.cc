@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "models/servo_plant.h"
+#include "models/servo/servo_plant.h"
 #include "sim/core/units.h"
 
 namespace gearsim::models {

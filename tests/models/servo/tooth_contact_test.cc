@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "models/play_probe.h"
-#include "models/servo_plant.h"
+#include "models/servo/play_probe.h"
+#include "models/servo/servo_plant.h"
 #include "sim/core/units.h"
 
 namespace gearsim::models {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "models/disturbance.h"
+#include "models/maglev/position_noise.h"
 #include "models/plant.h"
-#include "models/position_noise.h"
 
 namespace gearsim::models {
 

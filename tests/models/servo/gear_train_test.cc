@@ -1,11 +1,11 @@
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "models/servo_linear_model.h"
-#include "models/servo_plant.h"
+#include "models/servo/servo_linear_model.h"
+#include "models/servo/servo_plant.h"
 
 namespace gearsim::models {
 namespace {

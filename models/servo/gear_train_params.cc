@@ -8,10 +8,10 @@
 #include <utility>
 #include <vector>
 
-#include "models/gear_train.h"
-#include "models/gear_train_indices.h"
-#include "models/mesh_constraint.h"
-#include "models/tooth_contact.h"
+#include "models/servo/gear_train.h"
+#include "models/servo/gear_train_indices.h"
+#include "models/servo/mesh_constraint.h"
+#include "models/servo/tooth_contact.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 

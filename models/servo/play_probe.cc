@@ -1,4 +1,4 @@
-#include "models/play_probe.h"
+#include "models/servo/play_probe.h"
 
 #include <algorithm>
 #include <cmath>

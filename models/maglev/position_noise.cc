@@ -1,4 +1,4 @@
-#include "models/position_noise.h"
+#include "models/maglev/position_noise.h"
 
 #include <cmath>
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "models/maglev_ball.h"
+#include "models/maglev/maglev_ball.h"
 #include "sim/core/units.h"
 
 namespace gearsim::models {

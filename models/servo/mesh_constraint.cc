@@ -1,4 +1,4 @@
-#include "models/mesh_constraint.h"
+#include "models/servo/mesh_constraint.h"
 
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 

@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "models/servo_plant.h"
+#include "models/servo/servo_plant.h"
 
 namespace gearsim::models {
 

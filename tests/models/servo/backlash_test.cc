@@ -18,8 +18,8 @@
 #include <functional>
 #include <vector>
 
-#include "models/servo_linear_model.h"
-#include "models/servo_plant.h"
+#include "models/servo/servo_linear_model.h"
+#include "models/servo/servo_plant.h"
 #include "sim/core/units.h"
 
 namespace gearsim::models {

@@ -20,7 +20,7 @@
 #include <memory>
 #include <vector>
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 
 namespace gearsim::models {
 

@@ -1,4 +1,4 @@
-#include "models/servo_linear_model.h"
+#include "models/servo/servo_linear_model.h"
 
 namespace gearsim::models {
 

@@ -1,4 +1,4 @@
-#include "models/small_mlcp_solver.h"
+#include "models/servo/small_mlcp_solver.h"
 
 #include <gtest/gtest.h>
 

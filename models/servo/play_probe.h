@@ -2,7 +2,7 @@
 // The play of a mesh as the simulation sees it: hold the driven wheel, turn the driver slowly one
 // way until its flank stops it, then the other way, and read the gap at both stops.
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 
 namespace gearsim::models {
 

@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 
 namespace gearsim::models::train_indices {
 

@@ -1,4 +1,4 @@
-#include "models/tooth_contact.h"
+#include "models/servo/tooth_contact.h"
 
 #include <BulletCollision/CollisionShapes/btConvexInternalShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>

@@ -1,10 +1,10 @@
 #pragma once
 
-#include "models/dc_motor.h"
 #include "models/disturbance.h"
-#include "models/gear_train.h"
 #include "models/plant.h"
-#include "models/sensor.h"
+#include "models/servo/dc_motor.h"
+#include "models/servo/gear_train.h"
+#include "models/servo/sensor.h"
 
 namespace gearsim::models {
 

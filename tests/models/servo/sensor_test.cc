@@ -1,4 +1,4 @@
-#include "models/sensor.h"
+#include "models/servo/sensor.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "models/dc_motor.h"
+#include "models/servo/dc_motor.h"
 
 #include <fmt/format.h>
 

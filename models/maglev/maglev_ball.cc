@@ -1,4 +1,4 @@
-#include "models/maglev_ball.h"
+#include "models/maglev/maglev_ball.h"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>

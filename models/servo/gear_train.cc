@@ -1,4 +1,4 @@
-#include "models/gear_train.h"
+#include "models/servo/gear_train.h"
 
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "models/bullet_world.h"
-#include "models/gear_train_indices.h"
-#include "models/mesh_constraint.h"
-#include "models/tooth_contact.h"
+#include "models/servo/gear_train_indices.h"
+#include "models/servo/mesh_constraint.h"
+#include "models/servo/tooth_contact.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 
