@@ -1,5 +1,5 @@
-#include <BulletCollision/CollisionShapes/btCylinderShape.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include "models/servo/gear_train_params.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,10 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "models/servo/gear_train.h"
 #include "models/servo/gear_train_indices.h"
-#include "models/servo/mesh_constraint.h"
-#include "models/servo/tooth_contact.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 

@@ -20,7 +20,7 @@
 #include <memory>
 #include <vector>
 
-#include "models/servo/gear_train.h"
+#include "models/servo/gear_train_params.h"
 
 namespace gearsim::models {
 
