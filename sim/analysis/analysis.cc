@@ -1,5 +1,7 @@
 #include "sim/analysis/analysis.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -57,9 +59,10 @@ int ObservabilityRankWith(const Eigen::MatrixXd& a, const Eigen::MatrixXd& c) {
   return controllers::NumericalRank(controllers::ObservabilityMatrix(a, c));
 }
 
-// An unstable plant under pure velocity feedback v = K h': the loop K s P(s). For any K the closed
-// loop keeps the negative constant term of the plant's denominator, so no K stabilizes it; the
-// Nyquist count shows the same (N != P).
+// An unstable plant under pure velocity feedback v = K h': the loop K s P(s), tried for K of
+// both signs over four decades. The closed loop keeps the constant term of the plant's
+// denominator, so a real right-half-plane pole (that term of the other sign) stays whatever K
+// (the maglev's); the Nyquist count shows the same (N != P).
 VelocityFeedback AnalyzeVelocityFeedback(const TransferFunction& plant) {
   VelocityFeedback v;
   v.open_loop_rhp_poles = OpenLoopRhpPoles(plant);
@@ -69,9 +72,18 @@ VelocityFeedback AnalyzeVelocityFeedback(const TransferFunction& plant) {
     v.can_stabilize = v.can_stabilize || stable;
     v.trials.push_back({k, controllers::NyquistEncirclements(loop), stable});
   }
-  v.why =
-      "closed-loop stability needs N = P = 1 counter-clockwise encirclement of -1; K s P(s) has "
-      "L(0) = 0 and the constant term of den + K s num stays negative";
+  const int p = v.open_loop_rhp_poles;
+  const std::string needs =
+      fmt::format("closed-loop stability needs N = P = {} counter-clockwise encirclement{} of -1",
+                  p, p == 1 ? "" : "s");
+  // den's constant term of the other sign than its leading one: a real pole in the right half
+  // plane that no K s num can move, since it adds nothing to the constant term.
+  if (plant.den.front() * plant.den.back() < 0.0) {
+    v.why = needs + "; K s P(s) has L(0) = 0 and the constant term of den + K s num stays negative";
+  } else {
+    v.why = needs + (v.can_stabilize ? "; a K among the trials gives it"
+                                     : "; no K among the trials gives it");
+  }
   return v;
 }
 

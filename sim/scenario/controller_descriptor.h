@@ -80,9 +80,9 @@ class ControllerDescriptor {
   virtual LinearController Linear(const ControllerConfig& c, const controllers::StateSpace& plant,
                                   double period_s) const = 0;
   /// The controller as it runs, from the measured loop output to the command at rest (r = 0,
-  /// no saturation), a discrete model at the period; nullopt for a controller whose command is
-  /// not a function of that one measurement (a block acting on r - y through a transfer function
-  /// is, but the backlash maps do not cover it; an ideal-state feedback is not).
+  /// no saturation), a discrete model at the period, for the backlash predictions and maps;
+  /// nullopt for the kinds they do not cover: transfer functions and cascades, and a state
+  /// feedback on the ideal state (its input is the whole state, not the measurement).
   virtual std::optional<controllers::StateSpace> AtRest(const ControllerConfig& c,
                                                         double period_s) const = 0;
 

@@ -19,7 +19,7 @@
 #include "controllers/transfer_function.h"
 #include "models/disturbance.h"
 #include "models/plant.h"
-#include "models/servo/gear_train.h"
+#include "models/servo/gear_train_params.h"
 #include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/yaml_reader.h"
