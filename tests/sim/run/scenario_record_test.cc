@@ -14,9 +14,9 @@
 namespace gearsim::sim {
 namespace {
 
-// The record of a scene, loaded back, records the same text and runs the same time series, bit
-// for bit: nothing of the configuration is
-// lost or rounded on the way (the shipped scenes, and variants that reach every form the record
+// The record of a scene, loaded back (from its text, and from metrics.json's JSON of it), records
+// the same text and runs the same time series, bit for bit: nothing of the configuration is lost
+// or rounded on the way (the shipped scenes, and variants that reach every form the record
 // writes: elastic meshes, explicit wheel inertias, steps and sine references, noise, prewarp,
 // filtered-derivative state feedback, a load kick, an explicit camera, the maglev's initial
 // state and offsets).
@@ -58,6 +58,11 @@ TEST(ScenarioRecordTest, ARecordLoadsBackToTheSameRecord) {
     const std::string record = RecordScenario(config);
     const ScenarioConfig loaded = LoadScenarioText(record, "recorded.yaml");
     EXPECT_EQ(RecordScenario(loaded), record) << scene << " with " << sets.size() << " overrides";
+    // The same from metrics.json's JSON of it, where every number became a double (the plot
+    // reader's way back).
+    const ScenarioConfig from_json =
+        LoadRecordedScenario(ScenarioTreeOf(ScenarioJson(config)), "metrics.json");
+    EXPECT_EQ(RecordScenario(from_json), record) << scene << " from its JSON";
     // And it runs as the original did, bit for bit: the time series are the same bytes.
     std::ostringstream original, again;
     RunScenario(config).recorder.WriteCsv(original);
