@@ -100,52 +100,69 @@ struct GearTrain::Impl {
     return coefficient_driver[m] * SpeedNow(Index(kMeshEnds[m].driver)) +
            coefficient_driven[m] * SpeedNow(Index(kMeshEnds[m].driven));
   }
+
+  // The constructor's steps: which link each body rides on, the multibody of those links, the
+  // teeth law's colliders or the lumped laws' row colliders, and one row per rigid mesh.
+  void LinkBodies(const GearTrainParams& params, const std::array<double, 4>& inertia);
+  void BuildMultiBody(const GearTrainParams& params, const std::array<double, 4>& inertia);
+  void AddTeeth(const GearTrainParams& params);
+  void AddRowColliders(const GearTrainParams& params);
+  void AddMeshRows(const GearTrainParams& params);
+  // Each link's own body, whose angle is the joint's (factor 1) and whose pose it takes: its
+  // first wheel (the motor gear for a merged rotor, the load gear for a merged sensor gear), else
+  // the rotor.
+  std::array<int, 4> OwnBodies() const {
+    std::array<int, 4> own = {0, -1, -1, -1};
+    for (int i = kBodies - 1; i >= 1; --i) own[link[i]] = i;
+    return own;
+  }
+  int links() const { return link.back() + 1; }
 };
 
-GearTrain::GearTrain(const GearTrainParams& params)
-    : params_(params), impl_(std::make_unique<Impl>(params.has_tooth_contact())) {
-  Impl& s = *impl_;
-  s.leapfrog = params_.step_scheme == StepScheme::kLeapfrog;
-  s.ratio = RatiosToLoad(params_);
-  const auto inertia = ResolveInertias(params_);
-  const std::array<const GearSpec*, 4> gear = {&params_.motor_gear, &params_.motor_gear,
-                                               &params_.load_gear, &params_.sensor_gear};
-  // The rotor rides on the motor gear's link (turned N times as far) when the gearhead is a rigid
-  // ratio, the sensor gear on the load gear's (turned by their physical ratio) when the
-  // load-sensor mesh is; the teeth law keeps the sensor gear's own link for its colliders.
+namespace {
+
+// The wheel each body is (the rotor's size stands in for the motor gear's: it has no wheel).
+std::array<const GearSpec*, 4> WheelsOf(const GearTrainParams& p) {
+  return {&p.motor_gear, &p.motor_gear, &p.load_gear, &p.sensor_gear};
+}
+
+}  // namespace
+
+// The rotor rides on the motor gear's link (turned N times as far) when the gearhead is a rigid
+// ratio, the sensor gear on the load gear's (turned by their physical ratio) when the load-sensor
+// mesh is; the teeth law keeps the sensor gear's own link for its colliders.
+void GearTrain::Impl::LinkBodies(const GearTrainParams& params,
+                                 const std::array<double, 4>& inertia) {
   auto rigid = [](const MeshSpec& spec) {
     return spec.backlash_rad == 0.0 && spec.law != ContactLaw::kTeeth;
   };
-  const bool merge = params_.merge_rigid_ratios;
-  const bool rotor_rides = s.teeth || (merge && rigid(params_.gearhead));
-  const bool sensor_rides = !s.teeth && merge && rigid(params_.load_sensor);
+  const bool merge = params.merge_rigid_ratios;
+  const bool rotor_rides = teeth || (merge && rigid(params.gearhead));
+  const bool sensor_rides = !teeth && merge && rigid(params.load_sensor);
   const int motor_link = rotor_rides ? 0 : 1;
-  s.link = {0, motor_link, motor_link + 1, sensor_rides ? motor_link + 1 : motor_link + 2};
+  link = {0, motor_link, motor_link + 1, sensor_rides ? motor_link + 1 : motor_link + 2};
   const int sensor = Index(Body::kSensorGear), load = Index(Body::kLoadGear);
-  s.factor = {
-      rotor_rides ? params_.gearhead_ratio : 1.0, 1.0, 1.0,
-      sensor_rides ? s.ratio[sensor] / s.ratio[load] * s.sense[load] / s.sense[sensor] : 1.0};
-  s.sensor_inertia_kg_m2 = inertia[sensor];
-  const int links = s.link.back() + 1;
-  // Each link's own body, whose angle is the joint's (factor 1) and whose pose it takes: its first
-  // wheel (the motor gear for a merged rotor, the load gear for a merged sensor gear), else the
-  // rotor.
-  std::array<int, 4> own = {0, -1, -1, -1};
-  for (int i = kBodies - 1; i >= 1; --i) own[s.link[i]] = i;
+  factor = {rotor_rides ? params.gearhead_ratio : 1.0, 1.0, 1.0,
+            sensor_rides ? ratio[sensor] / ratio[load] * sense[load] / sense[sensor] : 1.0};
+  sensor_inertia_kg_m2 = inertia[sensor];
+}
 
-  // The wheels stand where the renderer draws them (LayoutOf), in Bullet's world: scaled for the
-  // teeth law's contact shapes; the lumped laws' joints do not depend on it (every axis is z,
-  // every centre of mass on its axis), and the rotor sits behind the motor gear.
+// The wheels stand where the renderer draws them (LayoutOf), in Bullet's world: scaled for the
+// teeth law's contact shapes; the lumped laws' joints do not depend on it (every axis is z, every
+// centre of mass on its axis), and the rotor sits behind the motor gear.
+void GearTrain::Impl::BuildMultiBody(const GearTrainParams& params,
+                                     const std::array<double, 4>& inertia) {
+  const std::array<const GearSpec*, 4> gear = WheelsOf(params);
+  const std::array<int, 4> own = OwnBodies();
   std::array<btVector3, 4> centre;
-  const TrainLayout layout = LayoutOf(params_);
-  const double scale = s.teeth ? params_.tooth_contact.world_scale : 1.0;
+  const TrainLayout layout = LayoutOf(params);
+  const double scale = teeth ? params.tooth_contact.world_scale : 1.0;
   for (int i = 0; i < kBodies; ++i) {
     centre[i] = btVector3(layout.centre_m[i][0], layout.centre_m[i][1], i == 0 ? -0.03 : 0) * scale;
   }
-
-  s.body = new btMultiBody(links, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
-                           /*canSleep=*/false);
-  for (int l = 0; l < links; ++l) {
+  body = new btMultiBody(links(), 0.0, btVector3(0, 0, 0), /*fixedBase=*/true,
+                         /*canSleep=*/false);
+  for (int l = 0; l < links(); ++l) {
     const int i = own[l];
     const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
     const double mass = i == 0 ? 0.05 : gear[i]->mass_kg;
@@ -153,63 +170,87 @@ GearTrain::GearTrain(const GearTrainParams& params)
     // A link's inertia about its joint: every body on it reflected, e.g. J_mg + N^2 J_m.
     double axial = 0.0;
     for (int b = 0; b < kBodies; ++b) {
-      if (s.link[b] == l) axial += s.factor[b] * s.factor[b] * inertia[b];
+      if (link[b] == l) axial += factor[b] * factor[b] * inertia[b];
     }
-    s.body->setupRevolute(l, mass, btVector3(transverse, transverse, axial), -1,
-                          btQuaternion::getIdentity(), btVector3(0, 0, 1), centre[i],
-                          btVector3(0, 0, 0), true);
+    body->setupRevolute(l, mass, btVector3(transverse, transverse, axial), -1,
+                        btQuaternion::getIdentity(), btVector3(0, 0, 1), centre[i],
+                        btVector3(0, 0, 0), true);
   }
-  s.body->finalizeMultiDof();
-  s.body->setLinearDamping(0.0);
-  s.body->setAngularDamping(0.0);
-  s.body->setMaxCoordinateVelocity(kMaxJointSpeed_rad_s);
-  s.body->setHasSelfCollision(s.teeth);
-  s.body->setUseGyroTerm(false);  // every wheel spins about its principal axis
-  s.bullet.world->addMultiBody(s.body);
-  btContactSolverInfo& solver = s.bullet.world->getSolverInfo();
-  solver.m_numIterations =
-      s.teeth ? params_.tooth_contact.solver_iterations : params_.solver_iterations;
+  body->finalizeMultiDof();
+  body->setLinearDamping(0.0);
+  body->setAngularDamping(0.0);
+  body->setMaxCoordinateVelocity(kMaxJointSpeed_rad_s);
+  body->setHasSelfCollision(teeth);
+  body->setUseGyroTerm(false);  // every wheel spins about its principal axis
+  bullet.world->addMultiBody(body);
+  bullet.world->getSolverInfo().m_numIterations =
+      teeth ? params.tooth_contact.solver_iterations : params.solver_iterations;
+}
 
-  if (s.teeth) {
-    solver.m_erp2 = params_.tooth_contact.erp;
-    solver.m_restitutionVelocityThreshold = 0.0;  // in world units: the scaled speeds
-    s.tooth_contact = std::make_unique<ToothContact>(params_, LayoutOf(params_),
-                                                     s.bullet.world.get(), s.body, s.link);
-    s.SyncColliders();
-  } else {
-    // Bullet solves multibody constraint rows only on links that have a collider; group and
-    // mask 0 keep them out of collision detection.
-    for (int l = 0; l < links; ++l) {
-      const int i = own[l];
-      const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
-      s.shapes.push_back(std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, 0.002)));
-      auto collider = std::make_unique<btMultiBodyLinkCollider>(s.body, l);
-      collider->setCollisionShape(s.shapes.back().get());
-      collider->setWorldTransform(s.body->getLink(l).m_cachedWorldTransform);
-      collider->setActivationState(DISABLE_DEACTIVATION);
-      s.bullet.world->addCollisionObject(collider.get(), 0, 0);
-      s.body->getLink(l).m_collider = collider.get();
-      s.colliders.push_back(std::move(collider));
-    }
+void GearTrain::Impl::AddTeeth(const GearTrainParams& params) {
+  btContactSolverInfo& solver = bullet.world->getSolverInfo();
+  solver.m_erp2 = params.tooth_contact.erp;
+  solver.m_restitutionVelocityThreshold = 0.0;  // in world units: the scaled speeds
+  tooth_contact =
+      std::make_unique<ToothContact>(params, LayoutOf(params), bullet.world.get(), body, link);
+  SyncColliders();
+}
+
+// Bullet solves multibody constraint rows only on links that have a collider; group and mask 0
+// keep them out of collision detection.
+void GearTrain::Impl::AddRowColliders(const GearTrainParams& params) {
+  const std::array<const GearSpec*, 4> gear = WheelsOf(params);
+  const std::array<int, 4> own = OwnBodies();
+  for (int l = 0; l < links(); ++l) {
+    const int i = own[l];
+    const double radius = i == 0 ? 0.01 : gear[i]->pitch_radius_m();
+    shapes.push_back(std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, 0.002)));
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body, l);
+    collider->setCollisionShape(shapes.back().get());
+    collider->setWorldTransform(body->getLink(l).m_cachedWorldTransform);
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    bullet.world->addCollisionObject(collider.get(), 0, 0);
+    body->getLink(l).m_collider = collider.get();
+    colliders.push_back(std::move(collider));
   }
+}
 
+// The gap's coefficients of every mesh, and a row for each rigid one whose wheels are on two
+// links (an elastic mesh with play pushes in PreStep; the teeth touch through their colliders).
+void GearTrain::Impl::AddMeshRows(const GearTrainParams& params) {
   for (int m = 0; m < kMeshes; ++m) {
     const int a = Index(kMeshEnds[m].driver);
     const int b = Index(kMeshEnds[m].driven);
     // delta = theta_b - (r_b / r_a) theta_a in signal angles, theta = sense * q.
-    s.coefficient_driven[m] = s.sense[b];
-    s.coefficient_driver[m] = -(s.ratio[b] / s.ratio[a]) * s.sense[a];
-    const MeshSpec& spec = params_.mesh(static_cast<Mesh>(m));
+    coefficient_driven[m] = sense[b];
+    coefficient_driver[m] = -(ratio[b] / ratio[a]) * sense[a];
+    const MeshSpec& spec = params.mesh(static_cast<Mesh>(m));
     if (spec.law == ContactLaw::kElastic && spec.backlash_rad > 0.0) continue;
-    if (spec.law == ContactLaw::kTeeth || s.link[a] == s.link[b]) continue;
+    if (spec.law == ContactLaw::kTeeth || link[a] == link[b]) continue;
     // The row acts on the links: d(delta)/d(q_link) = coefficient * factor.
     auto constraint = std::make_unique<MeshConstraint>(
-        s.body, s.link[a], s.link[b], s.coefficient_driver[m] * s.factor[a],
-        s.coefficient_driven[m] * s.factor[b], spec.backlash_rad, spec.restitution);
-    s.bullet.world->addMultiBodyConstraint(constraint.get());
-    s.rigid_mesh[m] = constraint.get();
-    s.constraints.push_back(std::move(constraint));
+        body, link[a], link[b], coefficient_driver[m] * factor[a],
+        coefficient_driven[m] * factor[b], spec.backlash_rad, spec.restitution);
+    bullet.world->addMultiBodyConstraint(constraint.get());
+    rigid_mesh[m] = constraint.get();
+    constraints.push_back(std::move(constraint));
   }
+}
+
+GearTrain::GearTrain(const GearTrainParams& params)
+    : params_(params), impl_(std::make_unique<Impl>(params.has_tooth_contact())) {
+  Impl& s = *impl_;
+  s.leapfrog = params_.step_scheme == StepScheme::kLeapfrog;
+  s.ratio = RatiosToLoad(params_);
+  const std::array<double, 4> inertia = ResolveInertias(params_);
+  s.LinkBodies(params_, inertia);
+  s.BuildMultiBody(params_, inertia);
+  if (s.teeth) {
+    s.AddTeeth(params_);
+  } else {
+    s.AddRowColliders(params_);
+  }
+  s.AddMeshRows(params_);
 }
 
 GearTrain::~GearTrain() = default;
