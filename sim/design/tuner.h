@@ -116,5 +116,7 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
 
 /// The targets of one controller (exposed for tests and the report).
 LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& request);
+/// The scene's attenuation specs no loop evaluation can judge (no band, no tone), each with why.
+std::vector<std::string> SpecsTheLoopCannotJudge(const ScenarioConfig& config);
 
 }  // namespace gearsim::sim
