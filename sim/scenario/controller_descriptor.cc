@@ -11,6 +11,12 @@ std::span<const ControllerDescriptor* const> AllControllerDescriptors() {
   return all;
 }
 
+controllers::CommandLimits ReadClampedRange(YamlMap& map, const ControllerContext& context) {
+  const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
+  return {context.command_min, context.command_max,
+          aw == "none" ? controllers::AntiWindup::kNone : controllers::AntiWindup::kClamp};
+}
+
 const ControllerDescriptor& DescriptorOf(const ControllerConfig& c) {
   const auto all = AllControllerDescriptors();
   return **std::find_if(all.begin(), all.end(),

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "controllers/controller.h"
+#include "controllers/lti_controller.h"
 #include "controllers/state_feedback.h"
 #include "controllers/transfer_function.h"
 #include "sim/scenario/scenario.h"
@@ -92,6 +93,10 @@ class ControllerDescriptor {
     return nullptr;
   }
 };
+
+/// The amplifier's range with the `anti_windup` key the clamping kinds share (clamp | none):
+/// what a transfer function, a cascade and a state feedback clip their command to.
+controllers::CommandLimits ReadClampedRange(YamlMap& map, const ControllerContext& context);
 
 const ControllerDescriptor& DescriptorOf(const ControllerConfig& c);
 /// The descriptor that reads controller.type `type`, or nullptr.

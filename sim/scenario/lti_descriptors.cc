@@ -94,9 +94,7 @@ class LtiKind : public ControllerDescriptor {
             ? map.Number("prewarp_rad_s", std::nullopt, FromBelow(0.0, 2.0 * kPi * nyquist_Hz))
             : 2.0 * kPi * map.Number("prewarp_Hz", 0.0, FromBelow(0.0, nyquist_Hz));
     map.Number("prewarp_rad_s", 0.0);  // known key
-    const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
-    c.limits = {context.command_min, context.command_max,
-                aw == "none" ? controllers::AntiWindup::kNone : controllers::AntiWindup::kClamp};
+    c.limits = ReadClampedRange(map, context);
   }
   YAML::Node Record(const ControllerConfig& c) const override {
     YAML::Node n;

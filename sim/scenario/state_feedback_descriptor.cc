@@ -168,9 +168,7 @@ class StateFeedbackKind final : public ControllerDescriptor {
   void Read(YamlMap& map, const std::string& type, const ControllerContext& context,
             ControllerConfig& c) const override {
     c.kind = kind();
-    const std::string aw = map.Choice("anti_windup", {"clamp", "none"}, "clamp");
-    c.limits = {context.command_min, context.command_max,
-                aw == "none" ? controllers::AntiWindup::kNone : controllers::AntiWindup::kClamp};
+    c.limits = ReadClampedRange(map, context);
     ReadStateFeedback(map, type == "integral_state_feedback", context.design_model, c);
   }
   YAML::Node Record(const ControllerConfig& c) const override {
