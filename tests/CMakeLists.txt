@@ -5,7 +5,8 @@ gearsim_add_test(controllers_test
           controllers/state_feedback_test.cc controllers/describing_function_test.cc
   DEPS gearsim_controllers gearsim_models)
 gearsim_add_test(core_test
-  SOURCES sim/core/gear_geometry_test.cc sim/core/gear_errors_test.cc sim/core/text_test.cc
+  SOURCES sim/core/gear_geometry_test.cc sim/core/gear_errors_test.cc
+          sim/core/gear_mechanics_test.cc sim/core/text_test.cc
   DEPS gearsim_core)
 gearsim_add_test(models_test
   SOURCES models/servo/dc_motor_test.cc models/servo/servo_linear_model_test.cc models/servo/gear_train_test.cc

@@ -1,5 +1,5 @@
 gearsim_add_library(gearsim_core
-  SOURCES errors.cc files.cc gear_errors.cc gear_geometry.cc hash.cc memory.cc text.cc version.cc
+  SOURCES errors.cc files.cc gear_errors.cc gear_geometry.cc gear_mechanics.cc hash.cc memory.cc text.cc version.cc
   DEPS fmt::fmt)
 
 # How this binary was built, for result files and batch manifests (sim/core/version.h).

@@ -323,6 +323,11 @@ MeshGeometry MeshOf(const InvoluteWheel& a, const InvoluteWheel& b, double centr
   }
   const double base_pitch = kPi * a.module_m * std::cos(a.pressure_angle_rad);
   g.contact_ratio = (TipRoll(a) + TipRoll(b) - aw * std::sin(alpha_w)) / base_pitch;
+  g.base_pitch_m = base_pitch;
+  for (int i = 0; i < 2; ++i) {
+    g.addendum_contact_ratio[i] =
+        (TipRoll(*wheel[i]) - wheel[i]->base_radius_m() * std::tan(alpha_w)) / base_pitch;
+  }
   if (!(g.contact_ratio >= 1.0)) {
     fail("centre_distance_error_m",
          fmt::format("the contact ratio would be {:.4g}: below 1 the teeth lose contact between "

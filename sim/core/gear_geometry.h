@@ -124,6 +124,11 @@ struct MeshGeometry {
   double play_at_driven_rad = 0.0;          // j_wt / r_w2: the play as an angle of wheel 2
   double contact_ratio =
       0.0;  // (sqrt(r_a1^2 - r_b1^2) + sqrt(r_a2^2 - r_b2^2) - a sin(alpha_w)) / p_b
+  double base_pitch_m = 0.0;  // p_b = pi m cos(alpha)
+  // The addendum contact ratios: the path of contact from the pitch point to wheel i's tip
+  // circle, in base pitches, (sqrt(r_ai^2 - r_bi^2) - r_bi tan(alpha_w)) / p_b; they add up to
+  // the contact ratio.
+  std::array<double, 2> addendum_contact_ratio{};
 };
 
 /// `name` (e.g. "meshes.motor_load") prefixes the errors: different modules or pressure angles,
