@@ -23,8 +23,10 @@ BulletWorld::BulletWorld(bool detect_collisions)
       broadphase(std::make_unique<btDbvtBroadphase>()) {
   if (detect_collisions) {
     solver = std::make_unique<btMultiBodyConstraintSolver>();
-    world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                       solver.get(), configuration.get());
+    auto contacts = std::make_unique<ContactMultiBodyWorld>(dispatcher.get(), broadphase.get(),
+                                                            solver.get(), configuration.get());
+    contact_world = contacts.get();
+    world = std::move(contacts);
   } else {
     lcp = std::make_unique<SmallMlcpSolver>();
     auto exact = std::make_unique<btMultiBodyMLCPConstraintSolver>(lcp.get());

@@ -8,6 +8,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
 
+#include <functional>
 #include <memory>
 
 #include "models/servo/small_mlcp_solver.h"
@@ -24,6 +25,18 @@ class CollisionFreeMultiBodyWorld final : public btMultiBodyDynamicsWorld {
 
  protected:
   void predictUnconstraintMotion(btScalar) override {}
+};
+
+/// A multibody world that detects collisions and lets its owner adjust the contact points between
+/// collision detection and the solve (the teeth law's compliance and friction per contact).
+class ContactMultiBodyWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  std::function<void()> before_solve;
+  void solveConstraints(btContactSolverInfo& info) override {
+    if (before_solve) before_solve();
+    btMultiBodyDynamicsWorld::solveConstraints(info);
+  }
 };
 
 /// Without collision detection (the lumped mesh laws): our exact row solver inside Bullet's MLCP
@@ -48,6 +61,7 @@ struct BulletWorld {
   std::unique_ptr<btMultiBodyConstraintSolver> solver;
   btMultiBodyMLCPConstraintSolver* mlcp = nullptr;  // solver, when it is the exact one
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  ContactMultiBodyWorld* contact_world = nullptr;  // world, when it detects collisions
 };
 
 }  // namespace gearsim::models

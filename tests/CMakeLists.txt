@@ -12,7 +12,7 @@ gearsim_add_test(models_test
   SOURCES models/servo/dc_motor_test.cc models/servo/servo_linear_model_test.cc models/servo/gear_train_test.cc
           models/servo/backlash_test.cc models/servo/sensor_test.cc models/servo/impact_conservation_test.cc
           models/servo/small_mlcp_solver_test.cc models/maglev/maglev_ball_test.cc
-          models/servo/tooth_contact_test.cc
+          models/servo/tooth_contact_test.cc models/servo/tooth_compliance_test.cc
   DEPS gearsim_models)
 # One test target per stage, each linking only its stage and those below it (the Layering ctest
 # holds each test's includes to its folder's stage, as the product's).

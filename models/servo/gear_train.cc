@@ -41,6 +41,7 @@ struct GearTrain::Impl {
   ~Impl() {
     for (auto& law : laws) law.reset();
     for (auto& c : colliders) bullet.world->removeCollisionObject(c.get());
+    if (bullet.contact_world) bullet.contact_world->before_solve = nullptr;
     tooth_contact.reset();
     if (links.body) {
       bullet.world->removeMultiBody(links.body);
@@ -149,6 +150,9 @@ void GearTrain::Impl::AddTeeth(const GearTrainParams& params) {
   solver.m_restitutionVelocityThreshold = 0.0;  // in world units: the scaled speeds
   tooth_contact = std::make_unique<ToothContact>(params, LayoutOf(params), bullet.world.get(),
                                                  links.body, links.link);
+  bullet.contact_world->before_solve = [contact = tooth_contact.get()] {
+    contact->ApplyContactLaws();
+  };
   SyncColliders();
 }
 
@@ -293,6 +297,12 @@ double GearTrain::penetration_m(Mesh mesh) const {
 double GearTrain::normal_force_N(Mesh mesh) const {
   const ToothMeshReading* reading = impl_->laws[Index(mesh)]->tooth_reading();
   return reading ? reading->normal_force_N : 0.0;
+}
+
+double GearTrain::driver_torque_Nm(Mesh mesh) const {
+  const ToothMeshReading* reading = impl_->laws[Index(mesh)]->tooth_reading();
+  const int driver = Index(kMeshEnds[Index(mesh)].driver);
+  return reading ? impl_->links.sense[driver] * reading->driver_torque_Nm : 0.0;
 }
 
 void GearTrain::SetState(Body body, double angle_rad, double speed_rad_s) {

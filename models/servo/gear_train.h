@@ -42,6 +42,9 @@ class GearTrain {
   /// and the sum of the contact normal forces (N, real units). 0 for the lumped laws.
   int tooth_pairs_in_contact(Mesh mesh) const;
   double normal_force_N(Mesh mesh) const;
+  /// Teeth law: the torque the contacts put on the mesh's driver (signal sense, N m), which with
+  /// friction on the flanks differs from the ratio times mesh_torque_Nm; 0 for the lumped laws.
+  double driver_torque_Nm(Mesh mesh) const;
   /// Teeth law: the deepest overlap of the tooth hulls at the last step (m, real), what the rigid
   /// contact leaves; 0 for the lumped laws.
   double penetration_m(Mesh mesh) const;

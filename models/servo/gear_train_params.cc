@@ -25,6 +25,34 @@ void ValidateGear(const char* name, const GearSpec& g) {
     throw std::invalid_argument(
         fmt::format("{}.inertia_kg_m2: must be > 0, got {}", name, *g.inertia_kg_m2));
   }
+  if (!(g.youngs_modulus_Pa >= 1e8 && g.youngs_modulus_Pa <= 1e12)) {
+    throw std::invalid_argument(
+        fmt::format("{}.youngs_modulus_Pa: must be in [0.1, 1000] GPa, got {:g} GPa", name,
+                    g.youngs_modulus_Pa * 1e-9));
+  }
+}
+
+// A compliant mesh's impacts follow from its stiffness and damping: a restitution on top would
+// be a second, invented law of the same impact.
+void ValidateToothMechanics(const MeshSpec& s, const std::string& name) {
+  if (s.law != ContactLaw::kTeeth) return;
+  auto require = [&](bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument(name + "." + message);
+  };
+  require(s.tooth_friction >= 0.0 && s.tooth_friction <= 1.0,
+          fmt::format("tooth_friction: must be in [0, 1], got {:g}", s.tooth_friction));
+  if (!s.compliant()) return;
+  require(
+      s.tooth_stiffness != ToothStiffness::kGiven || (s.tooth_single_stiffness_N_per_mm_um > 0.0 &&
+                                                      s.tooth_single_stiffness_N_per_mm_um <= 1e3),
+      fmt::format("tooth_stiffness_N_per_mm_um: must be in (0, 1000], got {:g}",
+                  s.tooth_single_stiffness_N_per_mm_um));
+  require(s.tooth_damping_ratio >= 0.0 && s.tooth_damping_ratio <= 1.0,
+          fmt::format("tooth_damping_ratio: must be in [0, 1], got {:g}", s.tooth_damping_ratio));
+  require(s.restitution == 0.0,
+          fmt::format("restitution: must be 0 for compliant teeth, whose impacts follow from their "
+                      "stiffness and tooth_damping_ratio; got {:g}",
+                      s.restitution));
 }
 
 void ValidateToothContact(const GearTrainParams& p) {
@@ -43,6 +71,7 @@ void ValidateToothContact(const GearTrainParams& p) {
   }
   for (Mesh mesh : {Mesh::kMotorLoad, Mesh::kLoadSensor}) {
     if (p.mesh(mesh).law == ContactLaw::kTeeth) MeshGeometryOf(p, mesh);  // throws
+    ValidateToothMechanics(p.mesh(mesh), std::string("meshes.") + kMeshNames[Index(mesh)]);
   }
   const ToothContactSettings& t = p.tooth_contact;
   const double module =

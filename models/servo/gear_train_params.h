@@ -11,6 +11,7 @@
 #include "models/step_scheme.h"
 #include "sim/core/gear_errors.h"
 #include "sim/core/gear_geometry.h"
+#include "sim/core/gear_mechanics.h"
 
 namespace gearsim::models {
 
@@ -34,6 +35,8 @@ struct GearSpec : InvoluteWheel {
   double pitch_deviation_m = 0.0;
   std::uint64_t error_seed = 1;
   bool has_errors() const { return runout_m > 0.0 || pitch_deviation_m > 0.0; }
+  /// The wheel's modulus of elasticity, for the ISO 6336 tooth stiffness (steel by default).
+  double youngs_modulus_Pa = kIso6336SteelModulus_Pa;
 
   double pitch_radius_m() const { return reference_radius_m(); }
   double inertia() const;
@@ -45,6 +48,11 @@ enum class ContactLaw {
   kTeeth,     // the involute teeth as Bullet collision shapes, real contacts (tooth_contact.h)
 };
 
+/// A teeth mesh's contacts: rigid (Bullet's rows with ERP), or compliant teeth whose pairs carry
+/// ISO 6336-1's stiffness (computed from the wheels, or its single stiffness c' given) along the
+/// path of contact (docs/model.md, "Tooth compliance").
+enum class ToothStiffness { kRigid, kIso6336, kGiven };
+
 /// The lumped laws reduce to the same exact bilateral ratio row when backlash_rad is 0. For the
 /// teeth law the play follows from the wheels' thinning and the centre distance error, and
 /// backlash_rad holds that computed play (MeshOf in gear_geometry.h).
@@ -55,6 +63,15 @@ struct MeshSpec {
   double stiffness_Nm_per_rad = 0.0;     // elastic: k (torque at the driven wheel)
   double damping_Nm_s_per_rad = 0.0;     // elastic: d
   double centre_distance_error_m = 0.0;  // teeth: a - a_0
+  ToothStiffness tooth_stiffness = ToothStiffness::kRigid;  // teeth
+  double tooth_single_stiffness_N_per_mm_um = 0.0;          // kGiven: c'
+  // Compliant teeth: zeta of the mesh's own mode; 0.1, within the 0.03 to 0.17 reported for
+  // spur meshes.
+  double tooth_damping_ratio = 0.1;
+  double tooth_friction = 0.0;  // teeth: Coulomb's mu on the flanks
+  bool compliant() const {
+    return law == ContactLaw::kTeeth && tooth_stiffness != ToothStiffness::kRigid;
+  }
 };
 
 /// How the teeth law sets up Bullet (docs/model.md, "Tooth contact", has the measurements that

@@ -27,6 +27,9 @@ PlayMeasurement MeasurePlay(const GearTrainParams& params, Mesh mesh, double phy
   p.gear(static_cast<Body>(driven)).inertia_kg_m2 = inertia[driven] * kHeavier;
   p.rotor_friction_Nm_s_per_rad = p.load_friction_Nm_s_per_rad = 0.0;
   p.mesh(mesh).restitution = 0.0;
+  // The play is the geometry's: where the flanks first touch, not how far they give.
+  p.mesh(mesh).tooth_stiffness = ToothStiffness::kRigid;
+  p.mesh(mesh).tooth_friction = 0.0;
   GearTrain train(p);
 
   const auto ratio = RatiosToLoad(params);

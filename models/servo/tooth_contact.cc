@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "models/servo/tooth_compliance.h"
+
 namespace gearsim::models {
 namespace {
 
@@ -125,6 +127,15 @@ ToothContact::ToothContact(const GearTrainParams& params, const TrainLayout& lay
         MeshGeometryOf(params, static_cast<Mesh>(m)), params.gear(driver), params.gear(driven),
         {centre_world_[static_cast<int>(driver)], centre_world_[static_cast<int>(driven)]}, scale_,
         params.tooth_contact.contact_band_m);
+    const MeshSpec& spec = params.mesh(static_cast<Mesh>(m));
+    law_[m].friction = spec.tooth_friction;
+    if (const auto c = ComplianceOf(params, static_cast<Mesh>(m))) {
+      law_[m].compliant = true;
+      law_[m].pair_N_per_m = c->pair_N_per_m;
+      law_[m].damping_time_s = c->damping_time_s;
+      law_[m].contact_ratio = c->contact_ratio;
+    }
+    shapes_contacts_ = shapes_contacts_ || law_[m].compliant || law_[m].friction > 0.0;
   }
 }
 
@@ -137,7 +148,9 @@ ContactPath::ContactPath(const MeshGeometry& mesh, const InvoluteWheel& driver,
       // Exact involutes touch on the line of action; the band allows for a pair about to engage.
       width_(band_m * world_scale),
       // Rings off their axes (runout) carry the lines of action with them by up to e_1 + e_2.
-      slack_((driver.eccentricity_m() + driven.eccentricity_m()) * world_scale) {
+      slack_((driver.eccentricity_m() + driven.eccentricity_m()) * world_scale),
+      base_pitch_(mesh.base_pitch_m * world_scale),
+      driven_tip_(mesh.addendum_contact_ratio[1]) {
   const btVector3 e = (centre_[1] - centre_[0]).normalized(), n(-e.y(), e.x(), 0.0);
   const double a = mesh.operating_pressure_angle_rad;
   pitch_point_ = centre_[0] + e * (mesh.operating_radius_m[0] * world_scale);
@@ -153,6 +166,14 @@ bool ContactPath::Contains(const btVector3& x) const {
   const double reach = width_ + slack_;
   return off <= reach && (flat - centre_[0]).length() <= tip_driver_ + reach &&
          (flat - centre_[1]).length() <= tip_driven_ + reach;
+}
+
+double ContactPath::PathPosition(const btVector3& x) const {
+  // Both lines of action run from the driver's base tangent point towards the driven wheel's;
+  // the driven wheel's tip circle crosses them epsilon_2 base pitches before the pitch point.
+  const btVector3 r = x - pitch_point_;
+  const bool upper = std::abs(r.cross(along_upper_).z()) <= std::abs(r.cross(along_lower_).z());
+  return r.dot(upper ? along_upper_ : along_lower_) / base_pitch_ + driven_tip_;
 }
 
 double SpeculationThreshold(const btPersistentManifold& pair, const ContactPath& path,
@@ -201,6 +222,32 @@ void ToothContact::LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s
   }
 }
 
+void ToothContact::ApplyContactLaws() {
+  if (!shapes_contacts_) return;
+  // Bullet's impulses and lengths are in world units: a real stiffness k acts as k / scale^2
+  // (the real force is impulse * scale / dt and the real deflection distance / scale), and so
+  // does a damping coefficient.
+  const double to_world = 1.0 / (scale_ * scale_);
+  btDispatcher* dispatcher = world_->getDispatcher();
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
+    const int m = PairingOf(*manifold).mesh;
+    if (m == 0) continue;
+    const ToothContactLaw& law = law_[m];
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      btManifoldPoint& point = manifold->getContactPoint(j);
+      point.m_combinedFriction = law.friction;
+      if (!law.compliant) continue;
+      const double s =
+          path_[m].PathPosition(0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
+      const double k = law.pair_N_per_m * PairStiffnessShare(s, law.contact_ratio) * to_world;
+      point.m_combinedContactStiffness1 = k;
+      point.m_combinedContactDamping1 = law.damping_time_s * k;
+      point.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
+    }
+  }
+}
+
 void ToothContact::Read(double dt_s) {
   const auto before = reading_;
   reading_ = {};
@@ -211,6 +258,8 @@ void ToothContact::Read(double dt_s) {
     const auto [m, driven_is_a] = PairingOf(*manifold);
     if (m == 0) continue;
     const int driven = static_cast<int>(kMeshWheels[m][1]);
+    const int driver = static_cast<int>(kMeshWheels[m][0]);
+    const bool friction = law_[m].friction > 0.0;
     bool on_path = false;
     for (int j = 0; j < manifold->getNumContacts(); ++j) {
       const btManifoldPoint& point = manifold->getContactPoint(j);
@@ -223,12 +272,18 @@ void ToothContact::Read(double dt_s) {
           std::max(reading_[m].penetration_m, -point.getDistance() / scale_);
       const double impulse = point.getAppliedImpulse();
       if (!(impulse > 0.0)) continue;
-      // The normal on B points from B to A: the impulse pushes A along it and B against it.
-      const btVector3 push = point.m_normalWorldOnB * (driven_is_a ? impulse : -impulse);
+      // The normal on B points from B to A: the impulse pushes A along it and B against it, and
+      // so does the friction row's along its direction.
+      btVector3 on_a = point.m_normalWorldOnB * impulse;
+      if (friction) on_a += point.m_lateralFrictionDir1 * point.m_appliedImpulseLateral1;
+      const btVector3 push = driven_is_a ? on_a : -on_a;
       const btVector3 at = driven_is_a ? point.getPositionWorldOnA() : point.getPositionWorldOnB();
+      const btVector3 at_driver =
+          driven_is_a ? point.getPositionWorldOnB() : point.getPositionWorldOnA();
       // Joint angles and inertias are not scaled: the generalized impulse, lever (world) x
       // impulse (world), is the real angular impulse; the real force is impulse * scale / dt.
       reading_[m].driven_torque_Nm += (at - centre_world_[driven]).cross(push).z() / dt_s;
+      reading_[m].driver_torque_Nm -= (at_driver - centre_world_[driver]).cross(push).z() / dt_s;
       reading_[m].normal_force_N += impulse * scale_ / dt_s;
     }
     if (on_path) ++reading_[m].pairs_in_contact;

@@ -27,6 +27,8 @@ namespace gearsim::models {
 /// What the contacts of one tooth mesh did in the last step.
 struct ToothMeshReading {
   double driven_torque_Nm = 0.0;  // about the driven wheel's axis, physical sense (+z)
+  double driver_torque_Nm = 0.0;  // about the driver's axis, physical sense: with friction on
+                                  // the flanks, more than the ratio of the driven torque
   double normal_force_N = 0.0;    // sum over the contact points, real newtons
   // Touching: a pair's flanks within the contact band (settings.contact_band_m): rigid contacts
   // hand the load between pairs and leave sub-micrometre gaps that are not the teeth leaving.
@@ -53,6 +55,10 @@ class ContactPath {
   ContactPath(const MeshGeometry& mesh, const InvoluteWheel& driver, const InvoluteWheel& driven,
               const std::array<btVector3, 2>& centre_world, double world_scale, double band_m);
   bool Contains(const btVector3& point) const;
+  /// Where along its path of contact a point lies, in base pitches from the driven wheel's tip
+  /// (0) to the driver's (the contact ratio), on the nearer line of action: for the pair
+  /// stiffness along the path (gear_mechanics.h: PairStiffnessShare).
+  double PathPosition(const btVector3& point) const;
   double band() const { return width_; }                    // world units
   double driven_tip_radius() const { return tip_driven_; }  // world units
 
@@ -60,6 +66,19 @@ class ContactPath {
   std::array<btVector3, 2> centre_;
   btVector3 pitch_point_, along_upper_, along_lower_;
   double tip_driver_ = 0.0, tip_driven_ = 0.0, width_ = 0.0, slack_ = 0.0;
+  double base_pitch_ = 0.0, driven_tip_ = 0.0;  // world units; base pitches
+};
+
+/// What a teeth mesh's contact points carry besides the rigid contact (docs/model.md, "Tooth
+/// compliance"): each pair's stiffness c' b PairStiffnessShare(s) with a damping of
+/// damping_time_s times it, through Bullet's contact stiffness and damping (an implicit
+/// spring-damper: F = k delta_(n+1) - c v_(n+1)), and Coulomb's mu on the flanks.
+struct ToothContactLaw {
+  bool compliant = false;
+  double pair_N_per_m = 0.0;  // real units
+  double damping_time_s = 0.0;
+  double contact_ratio = 1.0;
+  double friction = 0.0;
 };
 
 /// The contact processing threshold of one tooth pair (its manifold) for a step of dt_s: what
@@ -86,6 +105,9 @@ class ToothContact {
   /// Before a step: sets every tooth pair's SpeculationThreshold. `gap_speed_rad_s[m]` per mesh,
   /// driven-wheel rad/s.
   void LimitSpeculation(const std::array<double, 3>& gap_speed_rad_s, double dt_s);
+  /// Between collision detection and the solve (ContactMultiBodyWorld::before_solve): gives each
+  /// contact point of a mesh its ToothContactLaw.
+  void ApplyContactLaws();
   /// Reads the contact manifolds after a step of dt_s.
   void Read(double dt_s);
   const ToothMeshReading& reading(Mesh mesh) const { return reading_[static_cast<int>(mesh)]; }
@@ -102,6 +124,8 @@ class ToothContact {
   std::array<btVector3, 4> centre_world_;
   std::array<bool, 3> tooth_mesh_{};
   std::array<ContactPath, 3> path_{};  // per tooth mesh
+  std::array<ToothContactLaw, 3> law_{};
+  bool shapes_contacts_ = false;  // some mesh is compliant or has friction
   // Which tooth mesh a manifold belongs to (0: none) and whether its body A is the driven wheel.
   struct Pairing {
     int mesh = 0;

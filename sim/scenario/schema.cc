@@ -112,6 +112,8 @@ const std::vector<KeyRow> kRowsBeforeToothContact = {
      "teeth law only: the limit of the single pitch deviations f_pt; each tooth is moved along the reference circle by a seeded pattern within it that closes the circle"},
     {"plant.servo", {"plant.gears.motor.error_seed", "plant.gears.load.error_seed", "plant.gears.sensor.error_seed"}, "-", "1", Bounds{0, 2147483647, false, false}, "", "", "",
      "seed of the single pitch deviations' pattern: the same seed gives the same wheel"},
+    {"plant.servo", {"plant.gears.motor.youngs_modulus_GPa", "plant.gears.motor.youngs_modulus_Pa", "plant.gears.load.youngs_modulus_GPa", "plant.gears.load.youngs_modulus_Pa", "plant.gears.sensor.youngs_modulus_GPa", "plant.gears.sensor.youngs_modulus_Pa"}, "GPa / Pa", "206 (steel, ISO 6336's reference)", Bounds{0.1, 1000, false, false}, "GPa", "", "",
+     "modulus of elasticity E of the wheel, for `tooth_stiffness: iso6336`: the stiffness scales with E_r = (2 E_1 E_2 / (E_1 + E_2)) / 206 GPa (polyamide about 3, brass 100)"},
     {"plant.servo", {"plant.gears.motor.mass_kg", "plant.gears.load.mass_kg", "plant.gears.sensor.mass_kg"}, "kg", "", Bounds{1e-4, 100, false, false}, "", "", "",
      "wheel mass"},
     {"plant.servo", {"plant.gears.motor.inertia_kg_m2", "plant.gears.load.inertia_kg_m2", "plant.gears.sensor.inertia_kg_m2"}, "kg m^2", "disc m r^2 / 2 at the pitch radius", Bounds{1e-12, 10, false, false}, "", "", "",
@@ -138,6 +140,14 @@ const std::vector<KeyRow> kRowsBeforeToothContact = {
      "contact stiffness at the driven wheel; rejected when too stiff for the physics step (the message gives the limit)"},
     {"plant.servo", {"plant.meshes.motor_load.damping_Nm_s_per_rad", "plant.meshes.load_sensor.damping_Nm_s_per_rad"}, "N m s/rad", "", Bounds{0, 1e6, false, false}, "", "", "",
      "contact damping (elastic)"},
+    {"plant.servo", {"plant.meshes.motor_load.tooth_stiffness", "plant.meshes.load_sensor.tooth_stiffness"}, "-", "`rigid`", std::nullopt, "", "", "",
+     "teeth law only: `rigid` (Bullet's rigid contacts) or `iso6336`: compliant teeth, each pair a spring of ISO 6336-1's single stiffness c' (method B, from the wheels' teeth, shifts, basic rack and moduli) times the face width, falling to 0.75 c' at the ends of the path of contact so that the mesh's mean is ISO's c_gamma_alpha = c' (0.75 epsilon + 0.25) (docs/model.md, \"Tooth compliance\")"},
+    {"plant.servo", {"plant.meshes.motor_load.tooth_stiffness_N_per_mm_um", "plant.meshes.load_sensor.tooth_stiffness_N_per_mm_um"}, "N/(mm um)", "none (`tooth_stiffness` decides)", Bounds{0, 1000, true, false}, "", "", "",
+     "teeth law only: compliant teeth with this single stiffness c' instead of ISO 6336's (not with `tooth_stiffness`)"},
+    {"plant.servo", {"plant.meshes.motor_load.tooth_damping_ratio", "plant.meshes.load_sensor.tooth_damping_ratio"}, "-", "0.1", Bounds{0, 1, false, false}, "", "", "",
+     "compliant teeth: damping ratio zeta of the mesh's own mode; each pair's damping is 2 zeta / w_n times its stiffness, w_n = sqrt(c_gamma_alpha b / m_red)"},
+    {"plant.servo", {"plant.meshes.motor_load.tooth_friction", "plant.meshes.load_sensor.tooth_friction"}, "-", "0", Bounds{0, 1, false, false}, "", "", "",
+     "teeth law only: Coulomb friction coefficient mu on the flanks (Bullet's contact friction); the mesh then loses about mu H_v of the power it carries (docs/model.md, \"Tooth friction\")"},
     {"plant.servo", {"plant.sensor"}, "-", "-", std::nullopt, "", "", "",
      "the potentiometer on the sensor gear"},
     {"plant.servo", {"plant.sensor.gain_V_per_rad"}, "V/rad", "(180/pi) 5/176 = 1.627721 (5 V per 176 deg)", Bounds{-1000, 1000, false, false}, "", "", "",
@@ -428,7 +438,7 @@ const KeyRow* RowOf(std::string_view path) {
   std::string plain = indexed;
   for (std::size_t at; (at = plain.find("[].")) != std::string::npos;) plain.erase(at, 2);
   for (const std::string& name : {indexed, plain}) {
-    for (const char* suffix : {"", "_deg", "_mm"}) {
+    for (const char* suffix : {"", "_deg", "_mm", "_GPa"}) {
       const auto found = by_name.find(name + suffix);
       if (found != by_name.end()) return found->second;
     }

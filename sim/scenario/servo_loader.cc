@@ -19,6 +19,39 @@ using models::ContactLaw;
 using models::GearSpec;
 using models::MeshSpec;
 
+// A teeth mesh's compliance and flank friction (docs/model.md, "Tooth compliance"): the word
+// `rigid` or `iso6336`, or the single stiffness c' as a number; refused on a lumped mesh.
+void ReadToothMechanics(YamlMap& map, MeshSpec& mesh) {
+  const bool words = map.Has("tooth_stiffness");
+  const bool number = map.Has("tooth_stiffness_N_per_mm_um");
+  if (words && number) {
+    map.Fail("tooth_stiffness_N_per_mm_um",
+             "give tooth_stiffness (rigid or iso6336) or tooth_stiffness_N_per_mm_um, not both");
+  }
+  const std::string word = map.Choice("tooth_stiffness", {"rigid", "iso6336"}, "rigid");
+  mesh.tooth_stiffness =
+      word == "iso6336" ? models::ToothStiffness::kIso6336 : models::ToothStiffness::kRigid;
+  if (number) {
+    mesh.tooth_stiffness = models::ToothStiffness::kGiven;
+    mesh.tooth_single_stiffness_N_per_mm_um = map.Number(
+        "tooth_stiffness_N_per_mm_um", std::nullopt, map.Range("tooth_stiffness_N_per_mm_um"));
+  } else {
+    map.Number("tooth_stiffness_N_per_mm_um", 0.0);  // a known key
+  }
+  mesh.tooth_damping_ratio =
+      map.Number("tooth_damping_ratio", mesh.tooth_damping_ratio, map.Range("tooth_damping_ratio"));
+  mesh.tooth_friction = map.Number("tooth_friction", 0.0, map.Range("tooth_friction"));
+  if (mesh.law == ContactLaw::kTeeth) return;
+  for (const char* key : {"tooth_stiffness", "tooth_stiffness_N_per_mm_um", "tooth_damping_ratio",
+                          "tooth_friction"}) {
+    if (map.Has(key)) {
+      map.Fail(key,
+               "only the teeth law has tooth flanks; this mesh has law dead_zone or elastic "
+               "(their contact takes stiffness_Nm_per_rad and damping_Nm_s_per_rad)");
+    }
+  }
+}
+
 // `play_given`: whether the file gave a backlash_deg (or _rad) other than 0, which the teeth law
 // turns into a thinning.
 // The gearhead reads the same keys as a mesh, without the teeth law's centre distance.
@@ -47,6 +80,7 @@ MeshSpec ReadMesh(YamlMap& map, bool* play_given = nullptr, bool gearhead = fals
                  elastic ? AboveUpTo(0.0, 1e9) : Closed(0.0, 1e9));
   mesh.damping_Nm_s_per_rad =
       map.Number("damping_Nm_s_per_rad", 0.0, map.Range("damping_Nm_s_per_rad"));
+  if (!gearhead) ReadToothMechanics(map, mesh);
   map.Finish();
   return mesh;
 }
@@ -69,6 +103,8 @@ void ReadWheelErrors(YamlMap& map, GearSpec& gear) {
       map.Integer("error_seed", static_cast<int>(gear.error_seed), map.Range("error_seed")));
   gear.tooth_position_m =
       gearsim::PitchPattern(gear.teeth, gear.pitch_deviation_m, gear.error_seed);
+  gear.youngs_modulus_Pa =
+      map.Modulus("youngs_modulus", map.Range("youngs_modulus")).value_or(gear.youngs_modulus_Pa);
 }
 
 GearSpec ReadGear(YamlMap map) {
@@ -387,6 +423,13 @@ YAML::Node Mesh(const models::MeshSpec& mesh) {
   m["restitution"] = Number(mesh.restitution);
   m["stiffness_Nm_per_rad"] = Number(mesh.stiffness_Nm_per_rad);
   m["damping_Nm_s_per_rad"] = Number(mesh.damping_Nm_s_per_rad);
+  // Rigid teeth without friction record as before the keys existed.
+  if (mesh.tooth_stiffness == models::ToothStiffness::kIso6336) m["tooth_stiffness"] = "iso6336";
+  if (mesh.tooth_stiffness == models::ToothStiffness::kGiven) {
+    m["tooth_stiffness_N_per_mm_um"] = Number(mesh.tooth_single_stiffness_N_per_mm_um);
+  }
+  if (mesh.compliant()) m["tooth_damping_ratio"] = Number(mesh.tooth_damping_ratio);
+  if (mesh.tooth_friction != 0.0) m["tooth_friction"] = Number(mesh.tooth_friction);
   return m;
 }
 
@@ -407,6 +450,9 @@ YAML::Node Gear(const models::GearSpec& gear) {
     g["runout_phase_rad"] = Number(gear.runout_phase_rad);
     g["pitch_deviation_m"] = Number(gear.pitch_deviation_m);
     g["error_seed"] = gear.error_seed;
+  }
+  if (gear.youngs_modulus_Pa != gearsim::kIso6336SteelModulus_Pa) {
+    g["youngs_modulus_Pa"] = Number(gear.youngs_modulus_Pa);
   }
   g["mass_kg"] = Number(gear.mass_kg);
   if (gear.inertia_kg_m2) g["inertia_kg_m2"] = Number(*gear.inertia_kg_m2);

@@ -167,7 +167,8 @@ std::string YamlMap::GivenAs(const std::string& key) const {
   }
   const std::string leaf = key.substr(begin), prefix = key.substr(0, begin);
   if (!parent.IsMap() || child(parent, leaf)) return key;
-  for (const auto& [si, edge] : {std::pair{"_m", "_mm"}, std::pair{"_rad", "_deg"}}) {
+  for (const auto& [si, edge] :
+       {std::pair{"_m", "_mm"}, std::pair{"_rad", "_deg"}, std::pair{"_Pa", "_GPa"}}) {
     const std::string suffix = si;
     if (leaf.size() > suffix.size() && leaf.ends_with(suffix)) {
       const std::string variant = leaf.substr(0, leaf.size() - suffix.size()) + edge;
@@ -247,6 +248,10 @@ std::optional<double> YamlMap::Quantity(const std::string& small, const std::str
 
 std::optional<double> YamlMap::Angle(const std::string& base, std::optional<Bounds> deg_bounds) {
   return Quantity(base + "_deg", base + "_rad", DegToRad(1.0), deg_bounds);
+}
+
+std::optional<double> YamlMap::Modulus(const std::string& base, std::optional<Bounds> gpa_bounds) {
+  return Quantity(base + "_GPa", base + "_Pa", 1e9, gpa_bounds);
 }
 
 std::optional<double> YamlMap::Length(const std::string& base, std::optional<Bounds> mm_bounds) {

@@ -86,6 +86,9 @@ class YamlMap {
   /// A length given as `<base>_mm` or `<base>_m`; returned in m. `mm_bounds` as for Angle.
   std::optional<double> Length(const std::string& base,
                                std::optional<Bounds> mm_bounds = std::nullopt);
+  /// A modulus of elasticity given as `<base>_GPa` or `<base>_Pa`; returned in Pa.
+  std::optional<double> Modulus(const std::string& base,
+                                std::optional<Bounds> gpa_bounds = std::nullopt);
   /// Lists of numbers (coefficients, gains, poles, points) are at most this long.
   static constexpr std::size_t kMaxListLength = 64;
   /// A list of at most max_length numbers, e.g. `[1, 2.5, 3]`; absent gives {} when

@@ -114,7 +114,8 @@ TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
               "--set plant.meshes.motor_load.backlash_mm=1: plant.meshes.motor_load.backlash_mm: "
               "unknown key; expected one of backlash_deg, backlash_rad, centre_distance_error_m, "
               "centre_distance_error_mm, damping_Nm_s_per_rad, law, "
-              "restitution, stiffness_Nm_per_rad");
+              "restitution, stiffness_Nm_per_rad, tooth_damping_ratio, tooth_friction, "
+              "tooth_stiffness, tooth_stiffness_N_per_mm_um");
   }
 }
 
@@ -245,6 +246,40 @@ TEST(ScenarioLoaderTest, AnAccuracyGradeMakesTheWheelAndItsRecordMakesItAgain) {
   EXPECT_EQ(again.servo().train.motor_gear.runout_phase_rad, motor.runout_phase_rad);
   // Exact wheels are recorded as before the errors existed.
   EXPECT_EQ(RecordScenario(LoadScenario(scene)).find("runout"), std::string::npos);
+}
+
+// Compliant teeth and flank friction: what the keys give, and the record gives it again; rigid
+// teeth without friction are recorded as before the keys existed.
+TEST(ScenarioLoaderTest, ToothCompliantAndFrictionKeysAndTheirRecord) {
+  const std::string scene = std::string(GEARSIM_SOURCE_DIR) + "/scenes/servo_pid_teeth.yaml";
+  const ScenarioConfig iso =
+      LoadScenario(scene, {"plant.meshes.motor_load.tooth_stiffness=iso6336",
+                           "plant.meshes.motor_load.tooth_damping_ratio=0.05",
+                           "plant.meshes.motor_load.tooth_friction=0.08",
+                           "plant.gears.load.youngs_modulus_GPa=3"});
+  const models::MeshSpec& mesh = iso.servo().train.motor_load;
+  EXPECT_EQ(mesh.tooth_stiffness, models::ToothStiffness::kIso6336);
+  EXPECT_EQ(mesh.tooth_damping_ratio, 0.05);
+  EXPECT_EQ(mesh.tooth_friction, 0.08);
+  EXPECT_EQ(iso.servo().train.load_gear.youngs_modulus_Pa, 3e9);
+  const ScenarioConfig again = LoadScenarioText(RecordScenario(iso), "(record)");
+  const models::MeshSpec& mesh_again = again.servo().train.motor_load;
+  EXPECT_EQ(mesh_again.tooth_stiffness, mesh.tooth_stiffness);
+  EXPECT_EQ(mesh_again.tooth_damping_ratio, mesh.tooth_damping_ratio);
+  EXPECT_EQ(mesh_again.tooth_friction, mesh.tooth_friction);
+  EXPECT_EQ(again.servo().train.load_gear.youngs_modulus_Pa, 3e9);
+  const ScenarioConfig given =
+      LoadScenario(scene, {"plant.meshes.motor_load.tooth_stiffness_N_per_mm_um=14.5"});
+  EXPECT_EQ(given.servo().train.motor_load.tooth_stiffness, models::ToothStiffness::kGiven);
+  EXPECT_EQ(LoadScenarioText(RecordScenario(given), "(record)")
+                .servo()
+                .train.motor_load.tooth_single_stiffness_N_per_mm_um,
+            14.5);
+  const std::string rigid = RecordScenario(LoadScenario(scene));
+  for (const char* key : {"tooth_stiffness", "tooth_damping_ratio", "tooth_friction"}) {
+    EXPECT_EQ(rigid.find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(rigid.find("youngs"), std::string::npos);
 }
 
 }  // namespace

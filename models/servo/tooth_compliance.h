@@ -1,0 +1,37 @@
+#pragma once
+// What a compliant teeth mesh's contacts carry (docs/model.md, "Tooth compliance"): ISO 6336-1's
+// single stiffness c' (or the one given) spread along the path of contact (PairStiffnessShare),
+// a damping proportional to it that gives the mesh's own mode its damping ratio, and what that
+// mode's frequency asks of the physics step.
+
+#include <optional>
+
+#include "models/servo/gear_train_params.h"
+
+namespace gearsim::models {
+
+struct MeshCompliance {
+  std::optional<Iso6336Stiffness> iso;  // the standard's working, for tooth_stiffness: iso6336
+  double contact_ratio = 0.0;
+  double single_N_per_mm_um = 0.0;  // c', one pair between the points of single contact
+  double mesh_N_per_mm_um = 0.0;    // the mean over a mesh cycle, c' MeshStiffnessShare(epsilon)
+  double face_width_m = 0.0;        // b, the narrower wheel's
+  double pair_N_per_m = 0.0;        // c' b
+  double mesh_N_per_m = 0.0;        // the mean, c_gamma_alpha b
+  double base_radius_driven_m = 0.0;
+  double reduced_mass_kg = 0.0;       // the two sides' inertias along the line of action
+  double natural_frequency_Hz = 0.0;  // sqrt(c_gamma_alpha b / m_red) / (2 pi)
+  // A pair's damping is this times its stiffness (stiffness-proportional): 2 zeta / w_n, which
+  // gives the mesh's mode at the mean stiffness the damping ratio zeta.
+  double damping_time_s = 0.0;
+  /// w_n dt: the mode is resolved (about 30 steps a period) up to kResolvedMeshWnDt; above, the
+  /// implicit contact damps it numerically (docs/model.md, "Tooth compliance").
+  double WnDt(double physics_step_s) const;
+};
+
+inline constexpr double kResolvedMeshWnDt = 0.2;
+
+/// Empty for a rigid or lumped mesh.
+std::optional<MeshCompliance> ComplianceOf(const GearTrainParams& params, Mesh mesh);
+
+}  // namespace gearsim::models
