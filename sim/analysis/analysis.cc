@@ -186,27 +186,6 @@ NumericModelAnalysis AnalyzeNumerically(const ScenarioConfig& config) {
   return n;
 }
 
-// Each teeth-law mesh's contact ratio and play, its range along the revolution from the runout.
-std::vector<ToothMeshAnalysis> AnalyzeToothMeshes(const models::GearTrainParams& train) {
-  std::vector<ToothMeshAnalysis> meshes;
-  for (models::Mesh mesh : {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor}) {
-    if (train.mesh(mesh).law != models::ContactLaw::kTeeth) continue;
-    const MeshGeometry g = models::MeshGeometryOf(train, mesh);
-    ToothMeshAnalysis t;
-    t.mesh = models::kMeshNames[static_cast<int>(mesh)];
-    t.contact_ratio = g.contact_ratio;
-    t.play_rad = t.play_min_rad = t.play_max_rad = g.play_at_driven_rad;
-    const std::vector<PlayAtAngle> along = models::PlayAlongRevolutionOf(train, mesh);
-    if (!along.empty()) t.play_min_rad = t.play_max_rad = along.front().play_rad;
-    for (const PlayAtAngle& p : along) {
-      t.play_min_rad = std::min(t.play_min_rad, p.play_rad);
-      t.play_max_rad = std::max(t.play_max_rad, p.play_rad);
-    }
-    meshes.push_back(t);
-  }
-  return meshes;
-}
-
 }  // namespace
 
 Analysis AnalyzeScenario(const ScenarioConfig& config) {
@@ -231,7 +210,7 @@ Analysis AnalyzeScenario(const ScenarioConfig& config) {
       a.backlash = PredictBacklashCycle(config);
       a.hunting = PredictHuntingCycles(config);
     }
-    a.tooth_meshes = AnalyzeToothMeshes(*train);
+    a.tooth_meshes = AnalyzeToothMeshes(config.servo(), config.time.physics_step_s);
   }
   return a;
 }

@@ -18,6 +18,7 @@
 #include "sim/analysis/linear_specs.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/analysis/numeric_linearization.h"
+#include "sim/analysis/tooth_mesh_analysis.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario.h"
 
@@ -94,14 +95,6 @@ struct StateFeedbackAnalysis {
 struct CascadeAnalysis {
   Poles closed_loop_poles;
   bool closed_loop_stable = false;
-};
-
-/// A teeth-law mesh's geometry: its contact ratio and play, and the play's least and largest
-/// along the driven wheel's revolution (the wheels' runout; both the play for exact wheels).
-struct ToothMeshAnalysis {
-  std::string mesh;  // motor_load, load_sensor
-  double contact_ratio = 0.0;
-  double play_rad = 0.0, play_min_rad = 0.0, play_max_rad = 0.0;
 };
 
 struct Analysis {

@@ -153,6 +153,33 @@ json Plant(const PlantAnalysis& p) {
 
 }  // namespace
 
+namespace {
+
+// A compliant mesh's stiffnesses and mode (rigid teeth have neither), and the efficiency.
+nlohmann::json ToJson(const LoadedToothMesh& l) {
+  nlohmann::json j = {{"probe_torque_Nm", l.torque_Nm},
+                      {"loaded_te_pp_um", 1e6 * l.loaded_te_pp_m},
+                      {"mesh_efficiency", l.mesh_efficiency},
+                      {"mesh_efficiency_formula", l.mesh_efficiency_formula}};
+  if (l.mesh_stiffness_N_per_mm_um > 0.0) {
+    j["single_stiffness_N_per_mm_um"] = l.single_stiffness_N_per_mm_um;
+    j["mesh_stiffness_N_per_mm_um"] = l.mesh_stiffness_N_per_mm_um;
+    j["measured_mesh_stiffness_N_per_mm_um"] = l.measured_mesh_stiffness_N_per_mm_um;
+    j["natural_frequency_Hz"] = l.natural_frequency_Hz;
+    j["wn_dt"] = l.wn_dt;
+  }
+  nlohmann::json te = nlohmann::json::array();
+  for (const models::LoadedMeshSample& s : l.samples) {
+    te.push_back({{"roll_deg", RadToDeg(s.roll_rad)},
+                  {"deflection_um", 1e6 * s.deflection_m},
+                  {"pairs", s.pairs}});
+  }
+  j["loaded_te"] = te;
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json ToJson(const Analysis& a) {
   json j;
   j["scenario_file"] = a.scenario_file;
@@ -206,6 +233,7 @@ nlohmann::json ToJson(const Analysis& a) {
                            {"play_deg", RadToDeg(t.play_rad)},
                            {"play_min_deg", RadToDeg(t.play_min_rad)},
                            {"play_max_deg", RadToDeg(t.play_max_rad)}};
+    if (t.loaded) j["meshes"][t.mesh].update(ToJson(*t.loaded));
   }
   return j;
 }

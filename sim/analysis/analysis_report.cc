@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "models/servo/tooth_compliance.h"
 #include "sim/analysis/analysis.h"
 #include "sim/core/units.h"
 
@@ -184,6 +185,27 @@ std::string SpecsText(const Analysis& a) {
   return out;
 }
 
+// The loaded-mesh probe's findings beside the model's and the textbook's.
+std::string LoadedMeshText(const LoadedToothMesh& l) {
+  std::string out = fmt::format(
+      "  under {:.4g} N m at the load gear (the motor's stall torque): static TE {:.4g} um peak "
+      "to peak\n",
+      l.torque_Nm, 1e6 * l.loaded_te_pp_m);
+  if (l.mesh_stiffness_N_per_mm_um > 0.0) {
+    out += fmt::format(
+        "  stiffness c' {:.4g}, c_gamma_alpha {:.4g} N/(mm um) (ISO 6336-1), {:.4g} measured; "
+        "mesh mode {:.4g} Hz, w_n dt {:.3g}: {}\n",
+        l.single_stiffness_N_per_mm_um, l.mesh_stiffness_N_per_mm_um,
+        l.measured_mesh_stiffness_N_per_mm_um, l.natural_frequency_Hz, l.wn_dt,
+        l.wn_dt <= models::kResolvedMeshWnDt
+            ? "resolved by the physics step"
+            : "faster than the physics step resolves, damped by the implicit contact (the statics "
+              "stay exact; docs/model.md, \"Tooth compliance\")");
+  }
+  return out + fmt::format("  efficiency {:.5f} measured, {:.5f} = 1 - mu H_v\n", l.mesh_efficiency,
+                           l.mesh_efficiency_formula);
+}
+
 }  // namespace
 
 std::string AnalysisReport(const Analysis& a) {
@@ -202,6 +224,7 @@ std::string AnalysisReport(const Analysis& a) {
                      "(the wheels' runout)\n",
                      RadToDeg(t.play_min_rad), RadToDeg(t.play_max_rad))
                : "\n";
+    if (t.loaded) out += LoadedMeshText(*t.loaded);
   }
   if (a.cascade) {
     out += fmt::format("cascade closed loop: {}, poles {}\n",

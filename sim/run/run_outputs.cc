@@ -158,6 +158,13 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
           {"measured_max_rad", t.measured_range->max_rad},
           {"measured_min_at_driven_rad", t.measured_range->min_at_rad}};
     }
+    if (t.compliance) {
+      j["tooth_meshes"][models::kMeshNames[static_cast<int>(t.mesh)]]["compliance"] = {
+          {"single_stiffness_N_per_mm_um", t.compliance->single_N_per_mm_um},
+          {"mesh_stiffness_N_per_mm_um", t.compliance->mesh_N_per_mm_um},
+          {"natural_frequency_Hz", t.compliance->natural_frequency_Hz},
+          {"wn_dt", t.compliance->WnDt(config.time.physics_step_s)}};
+    }
   }
   j["scenario_file"] = config.source_file;
   // Emitted once: the recorded scenario and its hash.
@@ -222,6 +229,19 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
           RadToDeg(t.computed_range->max_rad), RadToDeg(t.computed_range->min_at_rad),
           RadToDeg(t.measured_range->min_rad), RadToDeg(t.measured_range->max_rad),
           RadToDeg(t.measured.play_rad()));
+    }
+    if (t.compliance) {
+      const double wn_dt = t.compliance->WnDt(config.time.physics_step_s);
+      out += fmt::format(
+          "teeth      {}: compliant, c' {:.4g} and c_gamma_alpha {:.4g} N/(mm um); mesh mode "
+          "{:.4g} "
+          "Hz, w_n dt {:.3g} ({})\n",
+          models::kMeshNames[static_cast<int>(t.mesh)], t.compliance->single_N_per_mm_um,
+          t.compliance->mesh_N_per_mm_um, t.compliance->natural_frequency_Hz, wn_dt,
+          wn_dt <= models::kResolvedMeshWnDt
+              ? "resolved by the physics step"
+              : "damped by the implicit contact, the statics exact: docs/model.md, \"Tooth "
+                "compliance\"");
     }
   }
   if (m.disturbance_attenuation) {

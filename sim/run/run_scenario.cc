@@ -88,6 +88,7 @@ std::vector<ToothMeshReport> ReportToothMeshes(const ScenarioConfig& config) {
     report.measured = models::MeasurePlay(train, mesh, config.time.physics_step_s);
     report.along = models::PlayAlongRevolutionOf(train, mesh);
     if (!report.along.empty()) MeasureAlongRevolution(train, config.time.physics_step_s, report);
+    report.compliance = models::ComplianceOf(train, mesh);
     reports.push_back(std::move(report));
   }
   return reports;

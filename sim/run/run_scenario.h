@@ -6,6 +6,7 @@
 
 #include "models/maglev/maglev_ball.h"
 #include "models/servo/play_probe.h"
+#include "models/servo/tooth_compliance.h"
 #include "sim/run/metrics.h"
 #include "sim/run/recorder.h"
 #include "sim/scenario/scenario.h"
@@ -27,6 +28,7 @@ struct ToothMeshReport {
   /// probe's at kRangeProbes equal steps of it and at the geometry's tightest and loosest places.
   std::vector<PlayAtAngle> along;
   std::optional<PlayRange> computed_range, measured_range;
+  std::optional<models::MeshCompliance> compliance;  // compliant teeth
 };
 inline constexpr int kRangeProbes = 8;
 

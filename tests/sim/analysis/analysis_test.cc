@@ -10,6 +10,7 @@
 
 #include "controllers/linear_analysis.h"
 #include "sim/analysis/loop_response.h"
+#include "sim/core/gear_mechanics.h"
 #include "sim/core/units.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
@@ -392,6 +393,49 @@ TEST(AnalysisTest, ATeethSceneReportsItsMeshAndThePlayAlongTheRevolution) {
   EXPECT_EQ(j["meshes"]["motor_load"]["play_min_deg"].get<double>(), RadToDeg(low));
   EXPECT_NE(AnalysisReport(a).find("tooth mesh motor_load: contact ratio 1.7135"),
             std::string::npos);
+}
+
+// Compliant teeth with friction: analyze reports the model's ISO stiffness, the probe's, the
+// static TE and the efficiency; the probe's torque is the motor's stall torque at the load gear.
+TEST(AnalysisTest, ACompliantMeshReportsItsStiffnessTransmissionErrorAndEfficiency) {
+  const ScenarioConfig config =
+      testing::LoadScene("servo_pid_teeth.yaml", {"plant.meshes.motor_load.tooth_stiffness=iso6336",
+                                                  "plant.meshes.motor_load.tooth_friction=0.1"});
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_EQ(a.tooth_meshes.size(), 1u);
+  ASSERT_TRUE(a.tooth_meshes[0].loaded.has_value());
+  const LoadedToothMesh& l = *a.tooth_meshes[0].loaded;
+  // k_phi 5 V / R through the gearhead (N = 14), the load and motor gears alike: 0.2065 N m.
+  EXPECT_NEAR(l.torque_Nm, 7.67e-3 * 5.0 / 2.6 * 14.0, 1e-12);
+  const models::GearTrainParams& train = config.servo().train;
+  const MeshGeometry g = models::MeshGeometryOf(train, models::Mesh::kMotorLoad);
+  const Iso6336Stiffness iso =
+      Iso6336MethodB(train.motor_gear, train.load_gear, g.contact_ratio, 206e9, 206e9);
+  EXPECT_DOUBLE_EQ(l.single_stiffness_N_per_mm_um, iso.single_N_per_mm_um);
+  EXPECT_NEAR(l.mesh_stiffness_N_per_mm_um, iso.mesh_N_per_mm_um, 1e-12);
+  // Between the harmonic mean of the ideal zones and ISO's arithmetic mean (the models test
+  // derives the bracket).
+  const double eps = g.contact_ratio;
+  EXPECT_GT(l.measured_mesh_stiffness_N_per_mm_um,
+            iso.single_N_per_mm_um / ((2.0 - eps) + (eps - 1.0) / 1.75));
+  EXPECT_LT(l.measured_mesh_stiffness_N_per_mm_um, iso.mesh_N_per_mm_um);
+  EXPECT_DOUBLE_EQ(
+      l.mesh_efficiency_formula,
+      1.0 - 0.1 * OhlendorfLossFactor(g, train.motor_gear.teeth, train.load_gear.teeth));
+  // Within the spread of the sharing assumptions (3.2 % of mu H_v) and the probe's energy
+  // balance at the stall torque (2e-4; docs/model.md, "Tooth friction").
+  const double loss = 1.0 - l.mesh_efficiency_formula;
+  EXPECT_NEAR(l.mesh_efficiency, l.mesh_efficiency_formula, 0.032 * loss + 2e-4);
+  EXPECT_GT(l.wn_dt, models::kResolvedMeshWnDt);  // the default step does not resolve the mode
+  const nlohmann::json j = ToJson(a)["meshes"]["motor_load"];
+  for (const char* key : {"mesh_stiffness_N_per_mm_um", "measured_mesh_stiffness_N_per_mm_um",
+                          "loaded_te_pp_um", "mesh_efficiency", "mesh_efficiency_formula"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["loaded_te"].size(), static_cast<std::size_t>(models::kLoadSamples));
+  const std::string text = AnalysisReport(a);
+  EXPECT_NE(text.find("c_gamma_alpha 20.8 N/(mm um) (ISO 6336-1)"), std::string::npos) << text;
+  EXPECT_NE(text.find("= 1 - mu H_v"), std::string::npos);
 }
 
 }  // namespace
