@@ -233,6 +233,14 @@ nlohmann::json ToJson(const Analysis& a) {
                            {"play_deg", RadToDeg(t.play_rad)},
                            {"play_min_deg", RadToDeg(t.play_min_rad)},
                            {"play_max_deg", RadToDeg(t.play_max_rad)}};
+    if (!t.along.empty()) {
+      nlohmann::json along = nlohmann::json::array();
+      for (const PlayAtAngle& p : t.along) {
+        along.push_back(
+            {{"driven_deg", RadToDeg(p.driven_angle_rad)}, {"play_deg", RadToDeg(p.play_rad)}});
+      }
+      j["meshes"][t.mesh]["play_along_revolution"] = along;
+    }
     if (t.loaded) j["meshes"][t.mesh].update(ToJson(*t.loaded));
   }
   return j;

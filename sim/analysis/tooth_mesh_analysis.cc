@@ -59,9 +59,9 @@ std::vector<ToothMeshAnalysis> AnalyzeToothMeshes(const models::ServoParams& ser
     t.mesh = models::kMeshNames[static_cast<int>(mesh)];
     t.contact_ratio = g.contact_ratio;
     t.play_rad = t.play_min_rad = t.play_max_rad = g.play_at_driven_rad;
-    const std::vector<PlayAtAngle> along = models::PlayAlongRevolutionOf(train, mesh);
-    if (!along.empty()) t.play_min_rad = t.play_max_rad = along.front().play_rad;
-    for (const PlayAtAngle& p : along) {
+    t.along = models::PlayAlongRevolutionOf(train, mesh);
+    if (!t.along.empty()) t.play_min_rad = t.play_max_rad = t.along.front().play_rad;
+    for (const PlayAtAngle& p : t.along) {
       t.play_min_rad = std::min(t.play_min_rad, p.play_rad);
       t.play_max_rad = std::max(t.play_max_rad, p.play_rad);
     }

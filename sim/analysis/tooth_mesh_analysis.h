@@ -31,6 +31,7 @@ struct ToothMeshAnalysis {
   std::string mesh;  // motor_load, load_sensor
   double contact_ratio = 0.0;
   double play_rad = 0.0, play_min_rad = 0.0, play_max_rad = 0.0;
+  std::vector<PlayAtAngle> along;         // with runout: the play at 360 places of the revolution
   std::optional<LoadedToothMesh> loaded;  // compliant teeth or friction on the flanks
 };
 

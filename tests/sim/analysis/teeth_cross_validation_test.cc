@@ -94,3 +94,51 @@ TEST(TeethCrossValidationTest, TeethRunsAreByteIdentical) {
 
 }  // namespace
 }  // namespace gearsim::sim
+
+namespace gearsim::sim {
+namespace {
+
+// The recorded tooth_pairs of the lab step: its one-pair stretches, by the load gear's angle,
+// are 2 - epsilon of a mesh period on either flank (the quasi-static share of two pairs is
+// epsilon - 1 of the roll angle), whatever the speed. A window's time average is not that share:
+// the load crawls into its set point (a third of a mesh period in the last 0.2 s here) and sits
+// where it stops, in a two-pair stretch, and while it flies across the play no pair touches. The
+// record is taken every physics step (control period = physics step) so that the stretches are
+// resolved to a step's roll (0.012 of a mesh period at the step's top speed).
+TEST(TeethCrossValidationTest, OnePairStretchesOfTheStepAreTwoMinusTheContactRatio) {
+  const ScenarioConfig c = LoadScene(
+      "servo_pid_teeth.yaml",
+      {"simulation.control_period_s=0.0001", "reference.time_s=0.05", "simulation.duration_s=0.6"});
+  const RunResult r = RunScenario(c);
+  const std::vector<double> pairs = r.recorder.Column("motor_load.tooth_pairs");
+  const std::vector<double> angle = r.recorder.Column("load_gear.angle_rad");
+  const std::vector<double> times = r.recorder.times();
+  const double pitch = 2.0 * kPi / c.servo().train.load_gear.teeth;
+  const double eps =
+      models::MeshGeometryOf(c.servo().train, models::Mesh::kMotorLoad).contact_ratio;
+  std::vector<double> stretches;  // one-pair stretches between two two-pair ones, in pitches
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < pairs.size(); ++i) {
+    if (pairs[i] == 1 && pairs[i - 1] == 2) start = i;
+    if (pairs[i] == 2 && pairs[i - 1] == 1 && start > 0) {
+      stretches.push_back(std::abs(angle[i] - angle[start]) / pitch);
+      start = 0;
+    }
+    if (pairs[i] == 0) start = 0;  // in flight across the play
+  }
+  ASSERT_GE(stretches.size(), 4u);
+  for (double s : stretches) EXPECT_NEAR(s, 2.0 - eps, 0.02);
+  // The time average over the step's last 0.2 s: the crawl, all of it two pairs.
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (times[i] >= 0.4) {
+      sum += pairs[i];
+      ++count;
+    }
+  }
+  EXPECT_EQ(sum / count, 2.0);
+}
+
+}  // namespace
+}  // namespace gearsim::sim
