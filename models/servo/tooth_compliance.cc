@@ -19,6 +19,19 @@ double MeshCompliance::WnDt(double physics_step_s) const {
   return 2.0 * std::numbers::pi * natural_frequency_Hz * physics_step_s;
 }
 
+double MeshCompliance::NumericalDampingRatio(double physics_step_s) const {
+  const double x = WnDt(physics_step_s);
+  return std::log1p(x * x) / (2.0 * std::atan(x));
+}
+
+bool MeshCompliance::Resolves(double physics_step_s) const {
+  return NumericalDampingRatio(physics_step_s) <= 0.1 * damping_ratio;
+}
+
+double MeshCompliance::ResolvingStep_s() const {
+  return damping_ratio / (5.0 * 2.0 * std::numbers::pi * natural_frequency_Hz);
+}
+
 std::optional<MeshCompliance> ComplianceOf(const GearTrainParams& params, Mesh mesh) {
   const MeshSpec& spec = params.mesh(mesh);
   if (!spec.compliant()) return std::nullopt;
@@ -45,6 +58,7 @@ std::optional<MeshCompliance> ComplianceOf(const GearTrainParams& params, Mesh m
   const double wn = std::sqrt(c.mesh_N_per_m / c.reduced_mass_kg);
   c.natural_frequency_Hz = wn / (2.0 * std::numbers::pi);
   c.damping_time_s = 2.0 * spec.tooth_damping_ratio / wn;
+  c.damping_ratio = spec.tooth_damping_ratio;
   return c;
 }
 

@@ -24,12 +24,17 @@ struct MeshCompliance {
   // A pair's damping is this times its stiffness (stiffness-proportional): 2 zeta / w_n, which
   // gives the mesh's mode at the mean stiffness the damping ratio zeta.
   double damping_time_s = 0.0;
-  /// w_n dt: the mode is resolved (about 30 steps a period) up to kResolvedMeshWnDt; above, the
-  /// implicit contact damps it numerically (docs/model.md, "Tooth compliance").
+  double damping_ratio = 0.0;  // zeta
   double WnDt(double physics_step_s) const;
+  /// The damping ratio the implicit contact adds to the mesh's mode (docs/model.md, "Tooth
+  /// compliance"): backward Euler turns an undamped mode by atan(x) and shrinks it by
+  /// sqrt(1 + x^2) per step, x = w_n dt, a ratio of ln(1 + x^2) / (2 atan x), about x / 2.
+  double NumericalDampingRatio(double physics_step_s) const;
+  /// The step resolves the mode when that is at most a tenth of zeta: w_n dt <= about zeta / 5
+  /// (never for zeta = 0).
+  bool Resolves(double physics_step_s) const;
+  double ResolvingStep_s() const;  // zeta / (5 w_n)
 };
-
-inline constexpr double kResolvedMeshWnDt = 0.2;
 
 /// Empty for a rigid or lumped mesh.
 std::optional<MeshCompliance> ComplianceOf(const GearTrainParams& params, Mesh mesh);

@@ -161,12 +161,13 @@ nlohmann::json ToJson(const LoadedToothMesh& l) {
                       {"loaded_te_pp_um", 1e6 * l.loaded_te_pp_m},
                       {"mesh_efficiency", l.mesh_efficiency},
                       {"mesh_efficiency_formula", l.mesh_efficiency_formula}};
-  if (l.mesh_stiffness_N_per_mm_um > 0.0) {
+  if (l.compliance) {
     j["single_stiffness_N_per_mm_um"] = l.single_stiffness_N_per_mm_um;
     j["mesh_stiffness_N_per_mm_um"] = l.mesh_stiffness_N_per_mm_um;
     j["measured_mesh_stiffness_N_per_mm_um"] = l.measured_mesh_stiffness_N_per_mm_um;
-    j["natural_frequency_Hz"] = l.natural_frequency_Hz;
+    j["natural_frequency_Hz"] = l.compliance->natural_frequency_Hz;
     j["wn_dt"] = l.wn_dt;
+    j["numerical_damping_ratio"] = l.compliance->NumericalDampingRatio(l.physics_step_s);
   }
   nlohmann::json te = nlohmann::json::array();
   for (const models::LoadedMeshSample& s : l.samples) {

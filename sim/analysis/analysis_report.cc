@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "models/servo/tooth_compliance.h"
 #include "sim/analysis/analysis.h"
 #include "sim/core/units.h"
+#include "sim/run/run_outputs.h"
 
 namespace gearsim::sim {
 namespace {
@@ -191,16 +191,12 @@ std::string LoadedMeshText(const LoadedToothMesh& l) {
       "  under {:.4g} N m at the load gear (the motor's stall torque): static TE {:.4g} um peak "
       "to peak\n",
       l.torque_Nm, 1e6 * l.loaded_te_pp_m);
-  if (l.mesh_stiffness_N_per_mm_um > 0.0) {
+  if (l.compliance) {
     out += fmt::format(
-        "  stiffness c' {:.4g}, c_gamma_alpha {:.4g} N/(mm um) (ISO 6336-1), {:.4g} measured; "
-        "mesh mode {:.4g} Hz, w_n dt {:.3g}: {}\n",
+        "  stiffness c' {:.4g}, c_gamma_alpha {:.4g} N/(mm um) (ISO 6336-1), {:.4g} measured\n  "
+        "{}\n",
         l.single_stiffness_N_per_mm_um, l.mesh_stiffness_N_per_mm_um,
-        l.measured_mesh_stiffness_N_per_mm_um, l.natural_frequency_Hz, l.wn_dt,
-        l.wn_dt <= models::kResolvedMeshWnDt
-            ? "resolved by the physics step"
-            : "faster than the physics step resolves, damped by the implicit contact (the statics "
-              "stay exact; docs/model.md, \"Tooth compliance\")");
+        l.measured_mesh_stiffness_N_per_mm_um, MeshModeText(*l.compliance, l.physics_step_s));
   }
   return out + fmt::format("  efficiency {:.5f} measured, {:.5f} = 1 - mu H_v\n", l.mesh_efficiency,
                            l.mesh_efficiency_formula);

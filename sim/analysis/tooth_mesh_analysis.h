@@ -10,6 +10,7 @@
 
 #include "models/servo/mesh_load_probe.h"
 #include "models/servo/servo_plant.h"
+#include "models/servo/tooth_compliance.h"
 
 namespace gearsim::sim {
 
@@ -18,7 +19,8 @@ struct LoadedToothMesh {
   double torque_Nm = 0.0;  // on the load gear: the motor's stall torque at the amplifier limit
   // The model's ISO 6336 stiffnesses (compliant teeth only, else 0) and its own mode.
   double single_stiffness_N_per_mm_um = 0.0, mesh_stiffness_N_per_mm_um = 0.0;
-  double natural_frequency_Hz = 0.0, wn_dt = 0.0;
+  std::optional<models::MeshCompliance> compliance;  // compliant teeth
+  double physics_step_s = 0.0, wn_dt = 0.0;
   double measured_mesh_stiffness_N_per_mm_um = 0.0;  // F / (b mean deflection)
   double loaded_te_pp_m = 0.0;
   double mesh_efficiency = 1.0, mesh_efficiency_formula = 1.0;  // measured; 1 - mu H_v

@@ -163,7 +163,9 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
           {"single_stiffness_N_per_mm_um", t.compliance->single_N_per_mm_um},
           {"mesh_stiffness_N_per_mm_um", t.compliance->mesh_N_per_mm_um},
           {"natural_frequency_Hz", t.compliance->natural_frequency_Hz},
-          {"wn_dt", t.compliance->WnDt(config.time.physics_step_s)}};
+          {"wn_dt", t.compliance->WnDt(config.time.physics_step_s)},
+          {"numerical_damping_ratio",
+           t.compliance->NumericalDampingRatio(config.time.physics_step_s)}};
     }
   }
   j["scenario_file"] = config.source_file;
@@ -181,6 +183,22 @@ void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& con
   result.recorder.WriteCsv(csv);
   WriteFileAtomically(dir / "timeseries.csv", csv.str());
   WriteFileAtomically(dir / "metrics.json", MetricsJson(config, result).dump(2) + "\n");
+}
+
+std::string MeshModeText(const models::MeshCompliance& c, double physics_step_s) {
+  const std::string mode = fmt::format(
+      "mesh mode {:.4g} Hz, w_n dt {:.3g}: ", c.natural_frequency_Hz, c.WnDt(physics_step_s));
+  if (c.Resolves(physics_step_s)) {
+    return mode + fmt::format(
+                      "resolved (the implicit contact adds a damping ratio of {:.2g} to "
+                      "the mesh's {:.2g})",
+                      c.NumericalDampingRatio(physics_step_s), c.damping_ratio);
+  }
+  return mode + fmt::format(
+                    "the implicit contact adds a damping ratio of {:.2g} to the mesh's {:.2g}, "
+                    "the statics exact; physics_step_s <= {:.2g} resolves it (docs/model.md, "
+                    "\"Tooth compliance\")",
+                    c.NumericalDampingRatio(physics_step_s), c.damping_ratio, c.ResolvingStep_s());
 }
 
 std::string Summary(const ScenarioConfig& config, const RunResult& result) {
@@ -231,17 +249,10 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
           RadToDeg(t.measured.play_rad()));
     }
     if (t.compliance) {
-      const double wn_dt = t.compliance->WnDt(config.time.physics_step_s);
       out += fmt::format(
-          "teeth      {}: compliant, c' {:.4g} and c_gamma_alpha {:.4g} N/(mm um); mesh mode "
-          "{:.4g} "
-          "Hz, w_n dt {:.3g} ({})\n",
+          "teeth      {}: compliant, c' {:.4g} and c_gamma_alpha {:.4g} N/(mm um); {}\n",
           models::kMeshNames[static_cast<int>(t.mesh)], t.compliance->single_N_per_mm_um,
-          t.compliance->mesh_N_per_mm_um, t.compliance->natural_frequency_Hz, wn_dt,
-          wn_dt <= models::kResolvedMeshWnDt
-              ? "resolved by the physics step"
-              : "damped by the implicit contact, the statics exact: docs/model.md, \"Tooth "
-                "compliance\"");
+          t.compliance->mesh_N_per_mm_um, MeshModeText(*t.compliance, config.time.physics_step_s));
     }
   }
   if (m.disturbance_attenuation) {

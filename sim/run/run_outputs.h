@@ -35,5 +35,9 @@ void WriteRunOutputs(const std::filesystem::path& dir, const ScenarioConfig& con
 
 /// A few lines for a person: the metrics and PASS/FAIL per spec.
 std::string Summary(const ScenarioConfig& config, const RunResult& result);
+/// A compliant mesh's own mode against the physics step, as the summary and analyze say it:
+/// its frequency, w_n dt and the damping the implicit contact adds (docs/model.md, "Tooth
+/// compliance").
+std::string MeshModeText(const models::MeshCompliance& compliance, double physics_step_s);
 
 }  // namespace gearsim::sim

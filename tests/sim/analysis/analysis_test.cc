@@ -426,7 +426,12 @@ TEST(AnalysisTest, ACompliantMeshReportsItsStiffnessTransmissionErrorAndEfficien
   // balance at the stall torque (2e-4; docs/model.md, "Tooth friction").
   const double loss = 1.0 - l.mesh_efficiency_formula;
   EXPECT_NEAR(l.mesh_efficiency, l.mesh_efficiency_formula, 0.032 * loss + 2e-4);
-  EXPECT_GT(l.wn_dt, models::kResolvedMeshWnDt);  // the default step does not resolve the mode
+  // The default step does not resolve the mode: backward Euler's damping at w_n dt = 1.77.
+  ASSERT_TRUE(l.compliance.has_value());
+  EXPECT_FALSE(l.compliance->Resolves(config.time.physics_step_s));
+  const double x = l.wn_dt;
+  EXPECT_NEAR(l.compliance->NumericalDampingRatio(config.time.physics_step_s),
+              std::log(1.0 + x * x) / (2.0 * std::atan(x)), 1e-15);
   const nlohmann::json j = ToJson(a)["meshes"]["motor_load"];
   for (const char* key : {"mesh_stiffness_N_per_mm_um", "measured_mesh_stiffness_N_per_mm_um",
                           "loaded_te_pp_um", "mesh_efficiency", "mesh_efficiency_formula"}) {
