@@ -82,6 +82,24 @@ TEST(ToothComplianceTest, StaticDeflectionIsTheLoadOverIsosStiffness) {
   EXPECT_NEAR(m.mean_deflection_m / arithmetic - 1.0, 0.0, harmonic / arithmetic - 1.0);
 }
 
+// The same of the load-sensor mesh, where the load gear drives (the sensor gear held): one pair
+// and two under F = T / r_b of the load gear, on a 30-tooth sensor gear (ISO's q' then differs).
+TEST(ToothComplianceTest, TheLoadSensorMeshDeflectsTheSameWay) {
+  GearTrainParams p;
+  p.load_sensor.law = ContactLaw::kTeeth;
+  p.sensor_gear.teeth = 30;
+  p.sensor_gear.thinning_m = 0.1e-3;
+  p.load_sensor.backlash_rad = MeshGeometryOf(p, Mesh::kLoadSensor).play_at_driven_rad;
+  p.load_sensor.tooth_stiffness = ToothStiffness::kIso6336;
+  const auto c = ComplianceOf(p, Mesh::kLoadSensor);
+  ASSERT_TRUE(c.has_value());
+  const LoadedMesh m = MeasureLoadedMesh(p, Mesh::kLoadSensor, kTorque_Nm, kDt_s);
+  const double single = kTorque_Nm / p.load_gear.base_radius_m() / c->pair_N_per_m;
+  EXPECT_NEAR(OnePairDeflection(m), single, 1e-3 * single);
+  EXPECT_NEAR(TwoPairDeflection(m), single / 1.75, 1e-3 * single / 1.75);
+  EXPECT_NEAR(m.efficiency, 1.0, 1e-4);
+}
+
 // Rigid teeth give way by nothing the probe can see: the reference it subtracts.
 TEST(ToothComplianceTest, RigidTeethDoNotDeflect) {
   GearTrainParams p = CompliantTrain();
