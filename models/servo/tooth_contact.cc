@@ -240,10 +240,7 @@ void ToothContact::ApplyContactLaws() {
       if (!law.compliant) continue;
       const double s =
           path_[m].PathPosition(0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
-      // A pair's manifold holds one point (GJK's closest points); were it to hold more, they
-      // would share the pair's stiffness.
-      const double k = law.pair_N_per_m * PairStiffnessShare(s, law.contact_ratio) * to_world /
-                       manifold->getNumContacts();
+      const double k = law.pair_N_per_m * PairStiffnessShare(s, law.contact_ratio) * to_world;
       point.m_combinedContactStiffness1 = k;
       point.m_combinedContactDamping1 = law.damping_time_s * k;
       point.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
