@@ -234,13 +234,21 @@ void ToothContact::ApplyContactLaws() {
     const int m = PairingOf(*manifold).mesh;
     if (m == 0) continue;
     const ToothContactLaw& law = law_[m];
+    // A pair's manifold may keep an older point beside GJK's new one (on a slow roll it stays
+    // where the flanks still overlap): the overlapping points, the ones the spring acts on, share
+    // the pair's stiffness.
+    int overlapping = 0;
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      overlapping += manifold->getContactPoint(j).getDistance() < 0.0;
+    }
     for (int j = 0; j < manifold->getNumContacts(); ++j) {
       btManifoldPoint& point = manifold->getContactPoint(j);
       point.m_combinedFriction = law.friction;
       if (!law.compliant) continue;
       const double s =
           path_[m].PathPosition(0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB()));
-      const double k = law.pair_N_per_m * PairStiffnessShare(s, law.contact_ratio) * to_world;
+      const double k = law.pair_N_per_m * PairStiffnessShare(s, law.contact_ratio) * to_world /
+                       std::max(overlapping, 1);
       point.m_combinedContactStiffness1 = k;
       point.m_combinedContactDamping1 = law.damping_time_s * k;
       point.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
