@@ -162,8 +162,8 @@ nlohmann::json ToJson(const LoadedToothMesh& l) {
                       {"mesh_efficiency", l.mesh_efficiency},
                       {"mesh_efficiency_formula", l.mesh_efficiency_formula}};
   if (l.compliance) {
-    j["single_stiffness_N_per_mm_um"] = l.single_stiffness_N_per_mm_um;
-    j["mesh_stiffness_N_per_mm_um"] = l.mesh_stiffness_N_per_mm_um;
+    j["single_stiffness_N_per_mm_um"] = l.compliance->single_N_per_mm_um;
+    j["mesh_stiffness_N_per_mm_um"] = l.compliance->mesh_N_per_mm_um;
     j["measured_mesh_stiffness_N_per_mm_um"] = l.measured_mesh_stiffness_N_per_mm_um;
     j["natural_frequency_Hz"] = l.compliance->natural_frequency_Hz;
     j["wn_dt"] = l.wn_dt;

@@ -195,7 +195,7 @@ std::string LoadedMeshText(const LoadedToothMesh& l) {
     out += fmt::format(
         "  stiffness c' {:.4g}, c_gamma_alpha {:.4g} N/(mm um) (ISO 6336-1), {:.4g} measured\n  "
         "{}\n",
-        l.single_stiffness_N_per_mm_um, l.mesh_stiffness_N_per_mm_um,
+        l.compliance->single_N_per_mm_um, l.compliance->mesh_N_per_mm_um,
         l.measured_mesh_stiffness_N_per_mm_um, MeshModeText(*l.compliance, l.physics_step_s));
   }
   return out + fmt::format("  efficiency {:.5f} measured, {:.5f} = 1 - mu H_v\n", l.mesh_efficiency,

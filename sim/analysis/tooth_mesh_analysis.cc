@@ -19,8 +19,6 @@ LoadedToothMesh AnalyzeLoaded(const models::ServoParams& servo, models::Mesh mes
   const models::LoadedMesh probe =
       models::MeasureLoadedMesh(train, mesh, l.torque_Nm, physics_step_s);
   if (const auto c = models::ComplianceOf(train, mesh)) {
-    l.single_stiffness_N_per_mm_um = c->single_N_per_mm_um;
-    l.mesh_stiffness_N_per_mm_um = c->mesh_N_per_mm_um;
     l.compliance = c;
     l.wn_dt = c->WnDt(physics_step_s);
     l.measured_mesh_stiffness_N_per_mm_um =

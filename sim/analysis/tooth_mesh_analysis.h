@@ -17,9 +17,8 @@ namespace gearsim::sim {
 /// A teeth mesh under the probe's torque (models/servo/mesh_load_probe.h).
 struct LoadedToothMesh {
   double torque_Nm = 0.0;  // on the load gear: the motor's stall torque at the amplifier limit
-  // The model's ISO 6336 stiffnesses (compliant teeth only, else 0) and its own mode.
-  double single_stiffness_N_per_mm_um = 0.0, mesh_stiffness_N_per_mm_um = 0.0;
-  std::optional<models::MeshCompliance> compliance;  // compliant teeth
+  // Compliant teeth: the model's ISO 6336 stiffnesses and its own mode.
+  std::optional<models::MeshCompliance> compliance;
   double physics_step_s = 0.0, wn_dt = 0.0;
   double measured_mesh_stiffness_N_per_mm_um = 0.0;  // F / (b mean deflection)
   double loaded_te_pp_m = 0.0;

@@ -411,8 +411,9 @@ TEST(AnalysisTest, ACompliantMeshReportsItsStiffnessTransmissionErrorAndEfficien
   const MeshGeometry g = models::MeshGeometryOf(train, models::Mesh::kMotorLoad);
   const Iso6336Stiffness iso =
       Iso6336MethodB(train.motor_gear, train.load_gear, g.contact_ratio, 206e9, 206e9);
-  EXPECT_DOUBLE_EQ(l.single_stiffness_N_per_mm_um, iso.single_N_per_mm_um);
-  EXPECT_NEAR(l.mesh_stiffness_N_per_mm_um, iso.mesh_N_per_mm_um, 1e-12);
+  ASSERT_TRUE(l.compliance.has_value());
+  EXPECT_DOUBLE_EQ(l.compliance->single_N_per_mm_um, iso.single_N_per_mm_um);
+  EXPECT_NEAR(l.compliance->mesh_N_per_mm_um, iso.mesh_N_per_mm_um, 1e-12);
   // Between the harmonic mean of the ideal zones and ISO's arithmetic mean (the models test
   // derives the bracket).
   const double eps = g.contact_ratio;
