@@ -11,8 +11,6 @@ namespace {
 
 using namespace train_indices;
 
-constexpr double kPerMmUm = 1e9;  // N/(mm um) in N/m^2
-
 }  // namespace
 
 double MeshCompliance::WnDt(double physics_step_s) const {
@@ -43,19 +41,19 @@ std::optional<MeshCompliance> ComplianceOf(const GearTrainParams& params, Mesh m
   MeshCompliance c;
   c.contact_ratio = geometry.contact_ratio;
   if (spec.tooth_stiffness == ToothStiffness::kIso6336) {
-    c.iso = Iso6336MethodB(w1, w2, c.contact_ratio, w1.youngs_modulus_Pa, w2.youngs_modulus_Pa);
-    c.single_N_per_mm_um = c.iso->single_N_per_mm_um;
+    c.single_N_per_mm_um =
+        Iso6336MethodB(w1, w2, c.contact_ratio, w1.youngs_modulus_Pa, w2.youngs_modulus_Pa)
+            .single_N_per_mm_um;
   } else {
     c.single_N_per_mm_um = spec.tooth_single_stiffness_N_per_mm_um;
   }
   c.mesh_N_per_mm_um = c.single_N_per_mm_um * MeshStiffnessShare(c.contact_ratio);
   c.face_width_m = std::min(w1.face_width_m, w2.face_width_m);
-  c.pair_N_per_m = c.single_N_per_mm_um * kPerMmUm * c.face_width_m;
-  c.mesh_N_per_m = c.mesh_N_per_mm_um * kPerMmUm * c.face_width_m;
+  c.pair_N_per_m = c.single_N_per_mm_um * kNPerMmUm_in_Pa * c.face_width_m;
+  c.mesh_N_per_m = c.mesh_N_per_mm_um * kNPerMmUm_in_Pa * c.face_width_m;
   // ReducedInertia is at the driven wheel's axis; along the line of action it is J / r_b2^2.
-  c.base_radius_driven_m = w2.base_radius_m();
-  c.reduced_mass_kg = params.ReducedInertia(mesh) / std::pow(c.base_radius_driven_m, 2);
-  const double wn = std::sqrt(c.mesh_N_per_m / c.reduced_mass_kg);
+  const double reduced_mass_kg = params.ReducedInertia(mesh) / std::pow(w2.base_radius_m(), 2);
+  const double wn = std::sqrt(c.mesh_N_per_m / reduced_mass_kg);
   c.natural_frequency_Hz = wn / (2.0 * std::numbers::pi);
   c.damping_time_s = 2.0 * spec.tooth_damping_ratio / wn;
   c.damping_ratio = spec.tooth_damping_ratio;

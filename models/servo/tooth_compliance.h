@@ -11,16 +11,15 @@
 namespace gearsim::models {
 
 struct MeshCompliance {
-  std::optional<Iso6336Stiffness> iso;  // the standard's working, for tooth_stiffness: iso6336
   double contact_ratio = 0.0;
   double single_N_per_mm_um = 0.0;  // c', one pair between the points of single contact
   double mesh_N_per_mm_um = 0.0;    // the mean over a mesh cycle, c' MeshStiffnessShare(epsilon)
   double face_width_m = 0.0;        // b, the narrower wheel's
   double pair_N_per_m = 0.0;        // c' b
   double mesh_N_per_m = 0.0;        // the mean, c_gamma_alpha b
-  double base_radius_driven_m = 0.0;
-  double reduced_mass_kg = 0.0;       // the two sides' inertias along the line of action
-  double natural_frequency_Hz = 0.0;  // sqrt(c_gamma_alpha b / m_red) / (2 pi)
+  // sqrt(c_gamma_alpha b / m_red) / (2 pi), m_red the two sides' inertias along the line of
+  // action.
+  double natural_frequency_Hz = 0.0;
   // A pair's damping is this times its stiffness (stiffness-proportional): 2 zeta / w_n, which
   // gives the mesh's mode at the mean stiffness the damping ratio zeta.
   double damping_time_s = 0.0;

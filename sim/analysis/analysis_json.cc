@@ -166,7 +166,7 @@ nlohmann::json ToJson(const LoadedToothMesh& l) {
     j["mesh_stiffness_N_per_mm_um"] = l.compliance->mesh_N_per_mm_um;
     j["measured_mesh_stiffness_N_per_mm_um"] = l.measured_mesh_stiffness_N_per_mm_um;
     j["natural_frequency_Hz"] = l.compliance->natural_frequency_Hz;
-    j["wn_dt"] = l.wn_dt;
+    j["wn_dt"] = l.compliance->WnDt(l.physics_step_s);
     j["numerical_damping_ratio"] = l.compliance->NumericalDampingRatio(l.physics_step_s);
   }
   nlohmann::json te = nlohmann::json::array();

@@ -8,8 +8,6 @@
 namespace gearsim::sim {
 namespace {
 
-constexpr double kPerMmUm = 1e9;  // N/(mm um) in N/m^2
-
 LoadedToothMesh AnalyzeLoaded(const models::ServoParams& servo, models::Mesh mesh,
                               double physics_step_s) {
   const models::GearTrainParams& train = servo.train;
@@ -20,9 +18,8 @@ LoadedToothMesh AnalyzeLoaded(const models::ServoParams& servo, models::Mesh mes
       models::MeasureLoadedMesh(train, mesh, l.torque_Nm, physics_step_s);
   if (const auto c = models::ComplianceOf(train, mesh)) {
     l.compliance = c;
-    l.wn_dt = c->WnDt(physics_step_s);
     l.measured_mesh_stiffness_N_per_mm_um =
-        probe.measured_stiffness_N_per_m() / (kPerMmUm * c->face_width_m);
+        probe.measured_stiffness_N_per_m() / (kNPerMmUm_in_Pa * c->face_width_m);
   }
   l.loaded_te_pp_m = probe.te_peak_to_peak_m;
   l.mesh_efficiency = probe.efficiency;

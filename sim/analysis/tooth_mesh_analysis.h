@@ -19,7 +19,7 @@ struct LoadedToothMesh {
   double torque_Nm = 0.0;  // on the load gear: the motor's stall torque at the amplifier limit
   // Compliant teeth: the model's ISO 6336 stiffnesses and its own mode.
   std::optional<models::MeshCompliance> compliance;
-  double physics_step_s = 0.0, wn_dt = 0.0;
+  double physics_step_s = 0.0;
   double measured_mesh_stiffness_N_per_mm_um = 0.0;  // F / (b mean deflection)
   double loaded_te_pp_m = 0.0;
   double mesh_efficiency = 1.0, mesh_efficiency_formula = 1.0;  // measured; 1 - mu H_v

@@ -9,6 +9,9 @@
 
 namespace gearsim {
 
+/// One N/(mm um), the unit of ISO's stiffnesses, in N/m^2.
+inline constexpr double kNPerMmUm_in_Pa = 1e9;
+
 /// ISO 6336-1's reference modulus of elasticity (steel on steel), Pa.
 inline constexpr double kIso6336SteelModulus_Pa = 206e9;
 

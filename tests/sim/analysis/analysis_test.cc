@@ -430,7 +430,7 @@ TEST(AnalysisTest, ACompliantMeshReportsItsStiffnessTransmissionErrorAndEfficien
   // The default step does not resolve the mode: backward Euler's damping at w_n dt = 1.77.
   ASSERT_TRUE(l.compliance.has_value());
   EXPECT_FALSE(l.compliance->Resolves(config.time.physics_step_s));
-  const double x = l.wn_dt;
+  const double x = l.compliance->WnDt(config.time.physics_step_s);
   EXPECT_NEAR(l.compliance->NumericalDampingRatio(config.time.physics_step_s),
               std::log(1.0 + x * x) / (2.0 * std::atan(x)), 1e-15);
   const nlohmann::json j = ToJson(a)["meshes"]["motor_load"];
