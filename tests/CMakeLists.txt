@@ -44,7 +44,7 @@ gearsim_add_test(design_test
   SOURCES sim/design/design_test.cc sim/design/tuner_test.cc sim/design/tune_report_test.cc
   DEPS gearsim_design)
 gearsim_add_test(study_test
-  SOURCES sim/study/study_test.cc sim/study/cycle_maps_test.cc
+  SOURCES sim/study/study_test.cc sim/study/cycle_maps_test.cc sim/study/wheel_errors_study_test.cc
   DEPS gearsim_study gearsim_render)
 # The command line end to end, and the hostile corpus through it and through the loaders.
 gearsim_add_test(cli_test

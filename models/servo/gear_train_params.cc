@@ -137,7 +137,12 @@ MeshGeometry MeshGeometryOf(const GearTrainParams& p, Mesh mesh) {
                 std::string("meshes.") + kMeshNames[Index(mesh)]);
 }
 
-std::vector<PlayAtAngle> PlayAlongRevolutionOf(const GearTrainParams& p, Mesh mesh) {
+namespace {
+
+// The play of a teeth mesh whose wheels have errors at these turns of its driven wheel; empty for
+// a lumped mesh or perfect wheels.
+std::vector<PlayAtAngle> PlayOfErroneousMesh(const GearTrainParams& p, Mesh mesh,
+                                             const std::vector<double>& driven_angles_rad) {
   GEARSIM_DEMAND(mesh != Mesh::kGearhead);
   const bool motor_load = mesh == Mesh::kMotorLoad;
   const GearSpec& driver = motor_load ? p.motor_gear : p.load_gear;
@@ -147,10 +152,27 @@ std::vector<PlayAtAngle> PlayAlongRevolutionOf(const GearTrainParams& p, Mesh me
   const TrainLayout layout = LayoutOf(p);
   const int first =
       motor_load ? static_cast<int>(Body::kMotorGear) : static_cast<int>(Body::kLoadGear);
-  return PlayAlongRevolution(driver, driven, p.mesh(mesh).centre_distance_error_m,
-                             layout.phase_rad[first], layout.phase_rad[first + 1],
-                             kPlaySamplesPerRevolution,
-                             std::string("meshes.") + kMeshNames[Index(mesh)]);
+  return PlayAtDrivenAngles(driver, driven, p.mesh(mesh).centre_distance_error_m,
+                            layout.phase_rad[first], layout.phase_rad[first + 1], driven_angles_rad,
+                            std::string("meshes.") + kMeshNames[Index(mesh)]);
+}
+
+}  // namespace
+
+std::vector<PlayAtAngle> PlayAlongRevolutionOf(const GearTrainParams& p, Mesh mesh) {
+  std::vector<double> angles;
+  for (int i = 0; i < kPlaySamplesPerRevolution; ++i)
+    angles.push_back(2.0 * kPi * i / kPlaySamplesPerRevolution);
+  return PlayOfErroneousMesh(p, mesh, angles);
+}
+
+std::optional<PlayAtAngle> PlayAtLoadAngleOf(const GearTrainParams& p, Mesh mesh,
+                                             double load_angle_rad) {
+  const int driven = Index(kMeshEnds[Index(mesh)].driven);
+  const double turn = PhysicalSense()[driven] * RatiosToLoad(p)[driven] * load_angle_rad;
+  const std::vector<PlayAtAngle> at = PlayOfErroneousMesh(p, mesh, {turn});
+  if (at.empty()) return std::nullopt;
+  return at.front();
 }
 
 TrainLayout LayoutOf(const GearTrainParams& p) {

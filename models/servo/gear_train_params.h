@@ -181,6 +181,11 @@ MeshGeometry MeshGeometryOf(const GearTrainParams& params, Mesh mesh);
 /// lumped law or whose wheels have no errors.
 inline constexpr int kPlaySamplesPerRevolution = 360;
 std::vector<PlayAtAngle> PlayAlongRevolutionOf(const GearTrainParams& params, Mesh mesh);
+/// The same play where the load stands at `load_angle_rad` (the signal's sense), the driven
+/// wheel turned by it at the ideal ratio; empty as above. Throws std::invalid_argument where the
+/// teeth jam.
+std::optional<PlayAtAngle> PlayAtLoadAngleOf(const GearTrainParams& params, Mesh mesh,
+                                             double load_angle_rad);
 
 /// J_eq and b_eq of the reduced model at the load axis: sum of J_i r_i^2 and b_i r_i^2.
 double ReflectedInertiaAtLoad(const GearTrainParams& params);

@@ -10,6 +10,7 @@
 #include "controllers/pid.h"
 #include "controllers/state_feedback.h"
 #include "sim/analysis/cut_open_servo.h"
+#include "sim/analysis/rest_play.h"
 #include "sim/core/units.h"
 #include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
@@ -47,7 +48,8 @@ BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
     p.note = "the prediction covers play in the motor-load mesh only";
     return p;
   }
-  const double play = train.motor_load.backlash_rad;
+  const RestPlay rest = RestPlayOf(config);
+  const double play = rest.play_rad;
   if (!(play > 0.0)) {
     p.available = true;
     p.note = "no play: no backlash limit cycle";
@@ -89,10 +91,10 @@ BacklashPrediction PredictBacklashCycle(const ScenarioConfig& config) {
   p.available = true;
   p.note = fmt::format(
       "dead zone of half-width b/2 between the two inertias ({}), harmonic balance on the "
-      "sampled-data loop (controller at T = {} s, ZOH fundamental), w in [0.5, pi/T]",
+      "sampled-data loop (controller at T = {} s, ZOH fundamental), w in [0.5, pi/T]{}",
       rigid ? "rigid contact, k -> oo"
             : fmt::format("k = {} N m/rad, d = {} N m s/rad", stiffness, damping),
-      period);
+      period, RestPlayText(rest));
   for (const auto& s : solutions) {
     PredictedCycle cycle;
     cycle.frequency_Hz = s.frequency_rad_s / (2.0 * kPi);

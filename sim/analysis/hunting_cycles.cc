@@ -9,6 +9,7 @@
 
 #include "sim/analysis/hunting_map.h"
 #include "sim/analysis/limit_cycle.h"
+#include "sim/analysis/rest_play.h"
 #include "sim/core/units.h"
 
 namespace gearsim::sim {
@@ -331,11 +332,11 @@ HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config, const Hunti
   p.note = fmt::format(
       "exact one-period map (closed-form modes, events, impacts with e = {}), {} load kicks from "
       "rest ({}), each iterated {} s then watched {} s; locked cycles refined by Newton on the "
-      "n-period map",
+      "n-period map{}",
       map.restitution(), kicks.size(),
       rest_flank == 0 ? "gap centred"
                       : (rest_flank > 0 ? "on the +b/2 flank" : "on the -b/2 flank"),
-      search.settle_s, search.observe_s);
+      search.settle_s, search.observe_s, RestPlayText(RestPlayOf(config)));
   return p;
 }
 

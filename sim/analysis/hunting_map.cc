@@ -9,6 +9,7 @@
 #include "controllers/pid.h"
 #include "controllers/state_feedback.h"
 #include "sim/analysis/cut_open_servo.h"
+#include "sim/analysis/rest_play.h"
 #include "sim/scenario/controller_descriptor.h"
 #include "sim/scenario/plant_descriptor.h"
 
@@ -72,7 +73,7 @@ HuntingMap::HuntingMap(const ScenarioConfig& config) {
   const models::MeshSpec& mesh = config.servo().train.motor_load;
   period_ = config.time.control_period_s;
   substep_ = period_ / kSubsteps;
-  half_play_ = 0.5 * mesh.backlash_rad;
+  half_play_ = 0.5 * RestPlayOf(config).play_rad;
   restitution_ = mesh.restitution;
   const auto [low, high] = ClippedRange(config);
   const double rest = -ConstantDisturbance_V(config);

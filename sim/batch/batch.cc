@@ -50,8 +50,21 @@ const char* const kMetrics[] = {"rise_time_s",
 // what they gave. Empty for the maglev.
 const models::Mesh kPlayMeshes[] = {models::Mesh::kMotorLoad, models::Mesh::kLoadSensor};
 
-std::string PlayColumn(models::Mesh mesh) {
-  return fmt::format("{}.play_deg", models::kMeshNames[static_cast<int>(mesh)]);
+std::string PlayColumn(models::Mesh mesh, const char* which = "play") {
+  return fmt::format("{}.{}_deg", models::kMeshNames[static_cast<int>(mesh)], which);
+}
+
+// A teeth mesh whose wheels have errors: its play's least and largest along the revolution
+// (computed from the runout), two more columns each, only in a sweep that has them.
+constexpr const char* kRangeColumns[] = {"play_min", "play_max"};
+
+bool HasRangeColumns(const std::vector<nlohmann::json>& results) {
+  for (const nlohmann::json& r : results) {
+    if (!r.contains("plays")) continue;
+    for (const models::Mesh mesh : kPlayMeshes)
+      if (r["plays"].contains(PlayColumn(mesh, "play_min"))) return true;
+  }
+  return false;
 }
 
 std::string Text(const nlohmann::json& v) {
@@ -135,10 +148,19 @@ BatchCounts WriteSummary(const fs::path& out, const nlohmann::json& manifest) {
   for (const auto& k : manifest["axes"]) csv += fmt::format(",{}", k.get<std::string>());
   csv += ",status,reason";
   for (const char* m : kMetrics) csv += fmt::format(",{}", m);
-  for (const models::Mesh mesh : kPlayMeshes) csv += "," + PlayColumn(mesh);
+  std::vector<nlohmann::json> results;
+  for (const nlohmann::json& p : manifest["points"])
+    results.push_back(ReadJson(ResultFile(out, p)));
+  const bool ranges = HasRangeColumns(results);
+  for (const models::Mesh mesh : kPlayMeshes) {
+    csv += "," + PlayColumn(mesh);
+    if (ranges)
+      for (const char* which : kRangeColumns) csv += "," + PlayColumn(mesh, which);
+  }
   csv += "\n";
+  std::size_t next = 0;
   for (const nlohmann::json& p : manifest["points"]) {
-    const nlohmann::json r = ReadJson(ResultFile(out, p));
+    const nlohmann::json& r = results[next++];
     const std::string status = r["status"];
     ++counts.total;
     counts.ok += status == "ok";
@@ -154,9 +176,13 @@ BatchCounts WriteSummary(const fs::path& out, const nlohmann::json& manifest) {
           ",{}", r.contains("metrics") && r["metrics"].contains(m) ? Text(r["metrics"][m]) : "");
     }
     for (const models::Mesh mesh : kPlayMeshes) {
-      const std::string key = PlayColumn(mesh);
-      row += fmt::format(
-          ",{}", r.contains("plays") && r["plays"].contains(key) ? Text(r["plays"][key]) : "");
+      std::vector<std::string> keys = {PlayColumn(mesh)};
+      if (ranges)
+        for (const char* which : kRangeColumns) keys.push_back(PlayColumn(mesh, which));
+      for (const std::string& key : keys) {
+        row += fmt::format(
+            ",{}", r.contains("plays") && r["plays"].contains(key) ? Text(r["plays"][key]) : "");
+      }
     }
     csv += fmt::format("{}\n", row);
   }
@@ -181,6 +207,11 @@ void RunWorker(const Sweep& sweep, const SweepPoint& point, const BatchOptions& 
     if (const models::GearTrainParams* train = DescriptorOf(config).GearTrain(config)) {
       for (const models::Mesh mesh : kPlayMeshes) {
         r["plays"][PlayColumn(mesh)] = RadToDeg(train->mesh(mesh).backlash_rad);
+        for (const ToothMeshReport& t : result.tooth_meshes) {
+          if (t.mesh != mesh || !t.computed_range) continue;
+          r["plays"][PlayColumn(mesh, "play_min")] = RadToDeg(t.computed_range->min_rad);
+          r["plays"][PlayColumn(mesh, "play_max")] = RadToDeg(t.computed_range->max_rad);
+        }
       }
       if (m.contains("tooth_meshes")) r["tooth_meshes"] = m["tooth_meshes"];
     }

@@ -19,7 +19,8 @@ namespace {
 struct StudyRequest {
   sim::StudyOptions options;  // the library's defaults
   std::vector<std::string> controllers;
-  std::string play = "0:2:0.1", centre_error, thinning;  // START:STOP:STEP
+  std::string play = "0:2:0.1", centre_error, thinning, runout, grade,
+              set_point;  // START:STOP:STEP
   std::string map_gain_scale, map_restitution;
   std::string out = options.out.string();
   double max_cycle_deg = 0.0;
@@ -50,14 +51,23 @@ int Study(const StudyRequest& r, const std::string& command_line) {
       [&] {
         sim::StudyOptions o = r.options;
         o.scenes = ScenesOf(r);
-        if (!r.centre_error.empty()) {
-          o.quantity = sim::StudyQuantity::kCentreDistanceError;
-          o.values = sim::ParseSweepRange(r.centre_error, "--centre-error-mm", true);
-        } else if (!r.thinning.empty()) {
-          o.quantity = sim::StudyQuantity::kThinning;
-          o.values = sim::ParseSweepRange(r.thinning, "--thinning-mm", false);
-        } else {
-          o.values = sim::ParseSweepRange(r.play, "--play-deg", false);
+        // The swept quantity: the one given (CLI11 refuses two), else the play.
+        const struct {
+          const std::string& text;
+          sim::StudyQuantity quantity;
+          const char* flag;
+          bool signed_values;
+        } swept[] = {
+            {r.centre_error, sim::StudyQuantity::kCentreDistanceError, "--centre-error-mm", true},
+            {r.thinning, sim::StudyQuantity::kThinning, "--thinning-mm", false},
+            {r.runout, sim::StudyQuantity::kRunout, "--runout-mm", false},
+            {r.grade, sim::StudyQuantity::kGrade, "--grade", false},
+            {r.set_point, sim::StudyQuantity::kSetPoint, "--set-point-deg", true}};
+        o.values = sim::ParseSweepRange(r.play, "--play-deg", false);
+        for (const auto& q : swept) {
+          if (q.text.empty()) continue;
+          o.quantity = q.quantity;
+          o.values = sim::ParseSweepRange(q.text, q.flag, q.signed_values);
         }
         o.out = r.out;
         o.command_line = command_line;
@@ -73,8 +83,8 @@ int Study(const StudyRequest& r, const std::string& command_line) {
         const sim::StudyResult result = sim::RunBacklashStudy(o);
         if (r.quiet) return sim::ExitCodeOf(result);
         std::cout << fmt::format("{} controllers x {} values of {} x 2 runs\nworst case {}\n",
-                                 o.scenes.size(), o.values.size(),
-                                 sim::SweptKeyOf(o.quantity, o.mesh).key, result.worst_case);
+                                 o.scenes.size(), o.values.size(), sim::SweptKeyOf(o).keys_text(),
+                                 result.worst_case);
         std::cout << fmt::format(
             "wrote      {0}/report.md, {0}/report.html, {0}/summary.csv, {0}/plots/\n", r.out);
         if (result.worst_video) {
@@ -89,24 +99,40 @@ int Study(const StudyRequest& r, const std::string& command_line) {
 }
 
 void AddSweptQuantity(CLI::App* backlash, StudyRequest& r) {
-  CLI::Option* play_deg =
-      backlash->add_option("--play-deg", r.play, "START:STOP:STEP, deg at the driven wheel")
-          ->capture_default_str();
-  CLI::Option* centre_error =
-      backlash
-          ->add_option("--centre-error-mm", r.centre_error,
-                       "Sweep the mesh's centre-distance error instead (law teeth), "
-                       "START:STOP:STEP in mm, e.g. -0.02:0.06:0.01; the play is computed")
-          ->excludes(play_deg);
-  backlash
-      ->add_option("--thinning-mm", r.thinning,
-                   "Sweep the tooth thinning of the mesh's outer wheel instead (motor gear for "
-                   "motor_load, sensor gear for load_sensor; law teeth), START:STOP:STEP in mm")
-      ->excludes(play_deg)
-      ->excludes(centre_error);
+  std::vector<CLI::Option*> quantities;
+  auto quantity = [&](const char* flag, std::string& value, const std::string& help) {
+    CLI::Option* option = backlash->add_option(flag, value, help);
+    for (CLI::Option* other : quantities) option->excludes(other);
+    quantities.push_back(option);
+    return option;
+  };
+  quantity("--play-deg", r.play, "START:STOP:STEP, deg at the driven wheel")->capture_default_str();
+  quantity("--centre-error-mm", r.centre_error,
+           "Sweep the mesh's centre-distance error instead (law teeth), START:STOP:STEP in mm, "
+           "e.g. -0.02:0.06:0.01; the play is computed");
+  quantity("--thinning-mm", r.thinning,
+           "Sweep the tooth thinning of the mesh's outer wheel instead (motor gear for "
+           "motor_load, sensor gear for load_sensor; law teeth), START:STOP:STEP in mm");
+  quantity("--runout-mm", r.runout,
+           "Sweep the radial runout F_r of --wheels instead (law teeth), START:STOP:STEP in mm, "
+           "e.g. 0:0.04:0.005; the play at the set point is computed, --max-cycle-deg answers "
+           "for every set point of the revolution");
+  quantity("--grade", r.grade,
+           "Sweep the ISO 1328-1 accuracy grade of --wheels instead (law teeth), START:STOP:STEP "
+           "of whole classes 1 to 11, e.g. 5:10:1: each sets its runout and single pitch "
+           "deviation; --max-cycle-deg answers for every set point of the revolution");
+  quantity("--set-point-deg", r.set_point,
+           "Sweep the set point instead (a step reference's amplitude_deg, load angle), "
+           "START:STOP:STEP in deg, e.g. 0:360:30: where on the revolution the load rests");
   backlash->add_option("--mesh", r.options.mesh, "The mesh whose play is swept")
       ->check(CLI::IsMember({"motor_load", "load_sensor"}))
       ->capture_default_str();
+  backlash
+      ->add_option("--wheels", r.options.wheels,
+                   "The wheels whose runout or grade is swept (motor, load, sensor; of the "
+                   "mesh), default both wheels of the mesh")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"motor", "load", "sensor"}));
 }
 
 void AddMapOptions(CLI::App* backlash, StudyRequest& r) {
@@ -126,7 +152,8 @@ void AddMapOptions(CLI::App* backlash, StudyRequest& r) {
                                  "The tolerance answer: per controller, the largest swept value "
                                  "whose predicted cycle stays below this peak to peak (deg of "
                                  "load angle), by bisection on the exact map, confirmed by a "
-                                 "Bullet run (tolerance.csv)")
+                                 "Bullet run (tolerance.csv); for --runout-mm and --grade at "
+                                 "every set point of the revolution (the coarsest grade)")
                     ->check(Within(0, 3600, true))
                     ->group(group);
 }

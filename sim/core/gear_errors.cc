@@ -104,11 +104,12 @@ struct EccentricMesh {
 
 }  // namespace
 
-std::vector<PlayAtAngle> PlayAlongRevolution(const InvoluteWheel& driver,
-                                             const InvoluteWheel& driven,
-                                             double centre_distance_error_m,
-                                             double driver_phase_rad, double driven_phase_rad,
-                                             int samples, const std::string& name) {
+std::vector<PlayAtAngle> PlayAtDrivenAngles(const InvoluteWheel& driver,
+                                            const InvoluteWheel& driven,
+                                            double centre_distance_error_m, double driver_phase_rad,
+                                            double driven_phase_rad,
+                                            const std::vector<double>& driven_angles_rad,
+                                            const std::string& name) {
   const double a = MeshOf(driver, driven, centre_distance_error_m, name).centre_distance_m;
   const EccentricMesh mesh{driver,
                            driven,
@@ -119,10 +120,9 @@ std::vector<PlayAtAngle> PlayAlongRevolution(const InvoluteWheel& driver,
                            driven_phase_rad + driven.runout_phase_rad,
                            name};
   std::vector<PlayAtAngle> plays;
-  for (int i = 0; i < samples; ++i) {
+  for (const double theta : driven_angles_rad) {
     PlayAtAngle p;
-    p.driven_angle_rad = 2.0 * kPi * i / samples;
-    const double theta = p.driven_angle_rad;
+    p.driven_angle_rad = theta;
     p.centre_distance_change_m = mesh.Rings(-mesh.ratio * theta, theta).first - a;
     try {
       p.play_rad = (mesh.StopAt(theta, 1.0) - mesh.StopAt(theta, -1.0)) / mesh.ratio;
@@ -135,6 +135,17 @@ std::vector<PlayAtAngle> PlayAlongRevolution(const InvoluteWheel& driver,
     plays.push_back(p);
   }
   return plays;
+}
+
+std::vector<PlayAtAngle> PlayAlongRevolution(const InvoluteWheel& driver,
+                                             const InvoluteWheel& driven,
+                                             double centre_distance_error_m,
+                                             double driver_phase_rad, double driven_phase_rad,
+                                             int samples, const std::string& name) {
+  std::vector<double> angles;
+  for (int i = 0; i < samples; ++i) angles.push_back(2.0 * kPi * i / samples);
+  return PlayAtDrivenAngles(driver, driven, centre_distance_error_m, driver_phase_rad,
+                            driven_phase_rad, angles, name);
 }
 
 }  // namespace gearsim

@@ -62,5 +62,13 @@ std::vector<PlayAtAngle> PlayAlongRevolution(const InvoluteWheel& driver,
                                              double centre_distance_error_m,
                                              double driver_phase_rad, double driven_phase_rad,
                                              int samples, const std::string& name);
+/// The same relation at the given angles of the driven wheel's turn (rad, any value: a turn of
+/// the driven wheel is theta, the driver's -theta z_2 / z_1).
+std::vector<PlayAtAngle> PlayAtDrivenAngles(const InvoluteWheel& driver,
+                                            const InvoluteWheel& driven,
+                                            double centre_distance_error_m, double driver_phase_rad,
+                                            double driven_phase_rad,
+                                            const std::vector<double>& driven_angles_rad,
+                                            const std::string& name);
 
 }  // namespace gearsim

@@ -57,8 +57,11 @@ sim::StudyQuantity QuantityNamed(const std::string& name) {
   if (name == "play") return sim::StudyQuantity::kPlay;
   if (name == "centre_distance_error") return sim::StudyQuantity::kCentreDistanceError;
   if (name == "thinning") return sim::StudyQuantity::kThinning;
+  if (name == "runout") return sim::StudyQuantity::kRunout;
+  if (name == "grade") return sim::StudyQuantity::kGrade;
+  if (name == "set_point") return sim::StudyQuantity::kSetPoint;
   throw ConfigError("quantity=" + name, "quantity",
-                    "expected play, centre_distance_error or thinning");
+                    "expected play, centre_distance_error, thinning, runout, grade or set_point");
 }
 
 py::dict Study(sim::StudyOptions options, const std::string& quantity,
@@ -79,7 +82,7 @@ py::dict Study(sim::StudyOptions options, const std::string& quantity,
   d["worst_video"] =
       result.worst_video ? py::object(py::str(result.worst_video->string())) : py::none();
   d["tolerances"] = tolerances;
-  d["swept_key"] = sim::SweptKeyOf(options.quantity, options.mesh).key;
+  d["swept_key"] = sim::SweptKeyOf(options).keys_text();
   d["exit_code"] = sim::ExitCodeOf(result);
   return d;
 }
@@ -91,6 +94,7 @@ void BindStudyOptions(py::module_& m) {
       .def_readwrite("scenes", &O::scenes)
       .def_readwrite("values", &O::values)
       .def_readwrite("mesh", &O::mesh)
+      .def_readwrite("wheels", &O::wheels)
       .def_readwrite("overrides", &O::overrides)
       .def_readwrite("kick_deg_s", &O::kick_deg_s)
       .def_readwrite("seed", &O::seed)

@@ -30,7 +30,7 @@ double LargestPp(const CycleMap& map) {
 
 // Per row of the map (gain scale or restitution), the swept values where a cycle exists.
 std::string MapSummary(const StudyOptions& o, const CycleMap& map) {
-  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
+  const SweptKey swept = SweptKeyOf(o);
   MarkdownTable table(
       {AxisLabel(map.axis), swept.label + " with a cycle", "largest peak to peak (deg)"});
   for (std::size_t iy = 0; iy < map.y.size(); ++iy) {
@@ -70,23 +70,29 @@ std::string Supported(double value, double bracket) {
 }
 
 std::string ToleranceText(const StudyOptions& o, const ToleranceAnswer& a) {
-  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
+  const SweptKey swept = SweptKeyOf(o);
   const std::string quantity = swept.label.substr(0, swept.label.find(" ("));
   if (!a.largest_value) {
     return fmt::format(
         "{}: the cycle is at least {} deg peak to peak already at the first swept value",
         a.controller, a.bound_deg);
   }
+  const bool everywhere = SweepsWheelErrors(o.quantity);
   std::string text = fmt::format(
-      "{}: {} up to {} {}{} keeps the predicted cycle below {} deg peak to peak ({:.6g} deg "
+      "{}: {} up to {}{} keeps the predicted cycle below {} deg peak to peak{} ({:.6g} deg "
       "there",
-      a.controller, quantity, Supported(*a.largest_value, a.bracket), swept.unit,
-      swept.column == "play_deg" ? std::string() : fmt::format(" (play {:.4f} deg)", a.play_deg),
-      a.bound_deg, a.predicted_pp_deg);
-  text += a.above_all
-              ? fmt::format(
-                    "; no swept value reaches it, so the answer is at least the "
-                    "range's end)")
+      a.controller, quantity,
+      Supported(*a.largest_value, a.bracket) + (swept.unit.empty() ? "" : " " + swept.unit),
+      swept.column == "play_deg" ? std::string()
+      : everywhere ? fmt::format(" (play {:.4f} deg at the worst set point, {:.4g} deg)",
+                                 a.play_deg, a.set_point_deg)
+                   : fmt::format(" (play {:.4f} deg)", a.play_deg),
+      a.bound_deg, everywhere ? " at every set point of the revolution" : "", a.predicted_pp_deg);
+  text += a.above_all ? fmt::format(
+                            "; no swept value reaches it, so the answer is at least the "
+                            "range's end)")
+          : o.quantity == StudyQuantity::kGrade
+              ? fmt::format("; {:.6g} deg at grade {})", a.first_over_pp_deg, a.first_over_value)
               : fmt::format("; {:.6g} deg at {:.6g} {}; {} bisections to a bracket of {:.2g} {})",
                             a.first_over_pp_deg, a.first_over_value, swept.unit, a.bisections,
                             a.bracket, swept.unit);
@@ -98,26 +104,39 @@ std::string ToleranceText(const StudyOptions& o, const ToleranceAnswer& a) {
                 a.predicted_pp_deg > 0.0 ? 100.0 * (a.confirmed_pp_deg / a.predicted_pp_deg - 1.0)
                                          : 0.0)
           : std::string("at rest");
+  text += fmt::format(
+      "; the Bullet run there, kicked {:.4g} deg/s: {}: prediction {} (within {:.0f} %), run {} "
+      "the bound",
+      a.confirm_kick_deg_s, run, a.prediction_confirmed ? "confirmed" : "**not confirmed**",
+      100.0 * kToleranceAgreement, a.run_below_bound ? "below" : "**above**");
+  if (!SweepsWheelErrors(o.quantity)) return text;
   return text + fmt::format(
-                    "; the Bullet run there, kicked {:.4g} deg/s: {}: prediction {} (within "
-                    "{:.0f} %), run {} the bound",
-                    a.confirm_kick_deg_s, run,
-                    a.prediction_confirmed ? "confirmed" : "**not confirmed**",
-                    100.0 * kToleranceAgreement, a.run_below_bound ? "below" : "**above**");
+                    "; the play probe finds {:.4f} deg there (the wheels as made, pitch "
+                    "deviations included), where the map's cycle is {:.6g} deg{}",
+                    a.probed_play_deg, a.probed_map_pp_deg,
+                    a.probed_map_pp_deg > 0.0 && a.confirmed_pp_deg > 0.0
+                        ? fmt::format(" ({:+.2f} % from the run)",
+                                      100.0 * (a.confirmed_pp_deg / a.probed_map_pp_deg - 1.0))
+                        : std::string());
 }
 
 std::string ToleranceCsv(const StudyOptions& o, const std::vector<ToleranceAnswer>& answers) {
-  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
+  const SweptKey swept = SweptKeyOf(o);
   std::string csv = fmt::format(
       "controller,max_cycle_pp_deg,largest_{0},bracket_{0},{1}predicted_pp_deg,above_all_swept,"
       "first_over_{0},first_over_pp_deg,bisections,confirm_kick_deg_s,confirm_status,"
-      "confirmed_pp_deg,prediction_confirmed,run_below_bound\n",
-      swept.column, swept.column == "play_deg" ? "" : "play_deg,");
+      "confirmed_pp_deg,prediction_confirmed,run_below_bound{2}\n",
+      swept.column,
+      swept.column == "play_deg"      ? ""
+      : SweepsWheelErrors(o.quantity) ? "play_deg,set_point_deg,"
+                                      : "play_deg,",
+      SweepsWheelErrors(o.quantity) ? ",probed_play_deg,probed_map_pp_deg" : "");
   for (const ToleranceAnswer& a : answers) {
     csv += fmt::format("{},{},{},{},", a.controller, a.bound_deg,
                        a.largest_value ? fmt::format("{:.9g}", *a.largest_value) : "",
                        a.above_all || !a.largest_value ? "" : fmt::format("{:.3g}", a.bracket));
     if (swept.column != "play_deg") csv += fmt::format("{:.9g},", a.play_deg);
+    if (SweepsWheelErrors(o.quantity)) csv += fmt::format("{:.9g},", a.set_point_deg);
     const std::string status = CsvField(a.confirm_status);
     csv += fmt::format("{:.6g},{},{},{},{},{:.6g},{},{:.6g},{},{}\n", a.predicted_pp_deg,
                        a.above_all ? "true" : "false",
@@ -126,13 +145,17 @@ std::string ToleranceCsv(const StudyOptions& o, const std::vector<ToleranceAnswe
                        a.bisections, a.confirm_kick_deg_s, status, a.confirmed_pp_deg,
                        a.prediction_confirmed ? "true" : "false",
                        a.run_below_bound ? "true" : "false");
+    if (SweepsWheelErrors(o.quantity)) {
+      csv.back() = ',';
+      csv += fmt::format("{:.9g},{:.6g}\n", a.probed_play_deg, a.probed_map_pp_deg);
+    }
   }
   return csv;
 }
 
 void AddCycleMapPlots(const StudyOptions& o, const std::vector<CycleMap>& maps,
                       std::map<std::string, std::string>& files) {
-  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
+  const SweptKey swept = SweptKeyOf(o);
   for (const CycleMap& map : maps) {
     const std::string name = MapName(map);
     // One scan line per row of the map, as gnuplot's `with image` reads a grid; ? is no map.
@@ -166,10 +189,13 @@ std::string ToleranceSection(const StudyOptions& o, const StudyResult& result, b
   std::string md = fmt::format(
       "## The tolerance answer\n\nThe largest swept value for which the predicted cycle stays "
       "below {} deg peak to peak at every swept value up to it: the first swept value whose "
-      "largest cycle (over the kick scan) reaches the bound, then bisection on the prediction "
-      "between it and the value before it; one Bullet run at the answer confirms it "
-      "(tolerance.csv).\n\n",
-      *o.max_cycle_deg);
+      "largest cycle (over the kick scan{}) reaches the bound, then bisection on the prediction "
+      "between it and the value before it{}; one Bullet run at the answer confirms it "
+      "(tolerance.csv{}).\n\n",
+      *o.max_cycle_deg,
+      SweepsWheelErrors(o.quantity) ? ", and over the set points of the revolution" : "",
+      o.quantity == StudyQuantity::kGrade ? " (none for a grade: the classes are whole)" : "",
+      SweepsWheelErrors(o.quantity) ? "; it rests at the worst set point" : "");
   for (const ToleranceAnswer& a : result.tolerances) md += "- " + ToleranceText(o, a) + ".\n";
   md += "\n";
   if (plots_drawn) md += "![cycle size against the swept value](plots/cycle_pp.png)\n\n";

@@ -9,7 +9,9 @@
 #include <limits>
 #include <thread>
 
+#include "models/servo/play_probe.h"
 #include "sim/analysis/hunting_cycles.h"
+#include "sim/analysis/rest_play.h"
 #include "sim/core/errors.h"
 #include "sim/core/units.h"
 #include "sim/run/run_scenario.h"
@@ -100,39 +102,40 @@ CycleMap MapOf(const StudyOptions& o, const std::vector<const StudyRow*>& rows, 
   return map;
 }
 
-// The predicted cycle at `value` of the swept quantity, for the tolerance's bisection.
-struct Probe {
-  double pp_deg = 0.0;
-  /// Of the kicks that end on the largest cycle, the nearest in size to the study's own: a kick
-  /// at the edge of a basin (the smallest that starts the cycle) may end elsewhere in a run whose
-  /// cycle differs from the map's by the physics step's error.
-  double kick_rad_s = 0.0;
-};
-
-Probe ProbeAt(const StudyOptions& o, const StudyRow& row, double value) {
+// The predicted cycle at `value` of the swept quantity, for the tolerance's bisection: at the
+// scene's set point, or for the wheels' errors at every set point of the revolution.
+RevolutionWorst ProbeAt(const StudyOptions& o, const StudyRow& row, double value) {
   const ScenarioConfig config = LoadScenario(row.scene, OverridesAtValue(o, row, value));
-  HuntingSearch search;
-  search.kicks_rad_s = DefaultKicks_rad_s();
-  const HuntingPrediction p = PredictHuntingCycles(config, search);
-  Probe probe;
-  const HuntingCycle* largest = p.largest_attracting();
-  if (!largest) return probe;
-  probe.pp_deg = RadToDeg(largest->pp_rad);
   const double preferred = DegToRad(std::abs(row.kick_deg_s));
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const KickOutcome& k : p.kicks) {
-    const double distance = std::abs(std::log(std::abs(k.kick_rad_s) / preferred));
-    if (k.cycle >= 0 && &p.cycles[k.cycle] == largest && distance < nearest) {
-      probe.kick_rad_s = k.kick_rad_s;
-      nearest = distance;
-    }
-  }
-  return probe;
+  return SweepsWheelErrors(o.quantity) ? WorstOverRevolution(config, preferred, o.jobs)
+                                       : LargestCycleAt(config, preferred);
 }
 
-double LargestPp_deg(const StudyRow& row) {
+// The cycle the tolerance's scan judges a row by.
+double ScannedPp_deg(const StudyRow& row) {
+  if (row.worst) return row.worst->pp_deg;
   const HuntingCycle* c = row.hunting.largest_attracting();
   return c ? RadToDeg(c->pp_rad) : 0.0;
+}
+
+// The wheels as made at the confirming run's set point: the play probe's play there (the pitch
+// deviations too, which the computed play leaves out) and the exact map's cycle at that play.
+void AddAsMade(const ScenarioConfig& config, ToleranceAnswer& a) {
+  const models::GearTrainParams& train = config.servo().train;
+  const int load = static_cast<int>(models::Body::kLoadGear);
+  const double body_angle = models::RatiosToLoad(train)[load] * SetPointOf(config.reference);
+  const double probed =
+      models::MeasurePlay(train, models::Mesh::kMotorLoad, config.time.physics_step_s, body_angle)
+          .play_rad();
+  ScenarioConfig one_play = config;
+  models::GearTrainParams& perfect = one_play.servo().train;
+  for (models::GearSpec* gear : {&perfect.motor_gear, &perfect.load_gear}) {
+    gear->runout_m = gear->pitch_deviation_m = 0.0;
+    gear->tooth_position_m.clear();
+  }
+  perfect.motor_load.backlash_rad = probed;
+  a.probed_play_deg = RadToDeg(probed);
+  a.probed_map_pp_deg = LargestCycleAt(one_play, DegToRad(std::abs(a.confirm_kick_deg_s))).pp_deg;
 }
 
 ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRow*>& rows,
@@ -147,21 +150,23 @@ ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRo
     }
   }
   const auto over = std::find_if(rows.begin(), rows.end(), [&](const StudyRow* row) {
-    return LargestPp_deg(*row) >= a.bound_deg;
+    return ScannedPp_deg(*row) >= a.bound_deg;
   });
   if (over == rows.begin()) return a;  // the first swept value is already above the bound
   const StudyRow& below = **(over - 1);
   double lo = below.value;
-  Probe at_lo{LargestPp_deg(below), 0.0};
+  RevolutionWorst at_lo;
+  at_lo.pp_deg = ScannedPp_deg(below);
   if (over == rows.end()) {
     a.above_all = true;
   } else {
     double hi = (*over)->value;
-    a.first_over_pp_deg = LargestPp_deg(**over);
-    const double target = kBracketShare * (hi - lo);
+    a.first_over_pp_deg = ScannedPp_deg(**over);
+    // A grade has no values between its classes: the bracket is the step between two.
+    const double target = o.quantity == StudyQuantity::kGrade ? hi - lo : kBracketShare * (hi - lo);
     while (hi - lo > target) {
       const double mid = 0.5 * (lo + hi);
-      const Probe p = ProbeAt(o, below, mid);
+      const RevolutionWorst p = ProbeAt(o, below, mid);
       ++a.bisections;
       if (p.pp_deg >= a.bound_deg) {
         hi = mid;
@@ -183,8 +188,11 @@ ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRo
   std::vector<std::string> overrides = OverridesAtValue(o, below, lo);
   overrides.push_back(fmt::format("plant.load_kick.time_s={}", kick_time_s));
   overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={:.17g}", a.confirm_kick_deg_s));
-  const ScenarioConfig config = LoadScenario(below.scene, overrides);
-  a.play_deg = RadToDeg(config.servo().train.motor_load.backlash_rad);
+  ScenarioConfig config = LoadScenario(below.scene, overrides);
+  if (SweepsWheelErrors(o.quantity)) config = AtSetPoint(config, DegToRad(at_lo.set_point_deg));
+  a.set_point_deg = RadToDeg(SetPointOf(config.reference));
+  a.play_deg = RadToDeg(RestPlayOf(config).play_rad);
+  if (SweepsWheelErrors(o.quantity)) AddAsMade(config, a);
   try {
     const StudyMeasurement m = MeasureStudyRun(config, RunScenario(config), o.window_s, o.mesh);
     a.confirm_status = "ok";
@@ -201,6 +209,70 @@ ToleranceAnswer AnswerFor(const StudyOptions& o, const std::vector<const StudyRo
 }
 
 }  // namespace
+
+RevolutionWorst LargestCycleAt(const ScenarioConfig& config, double preferred_kick_rad_s) {
+  HuntingSearch search;
+  search.kicks_rad_s = DefaultKicks_rad_s();
+  const HuntingPrediction p = PredictHuntingCycles(config, search);
+  RevolutionWorst worst;
+  worst.set_point_deg = RadToDeg(SetPointOf(config.reference));
+  worst.play_deg = RadToDeg(RestPlayOf(config).play_rad);
+  const HuntingCycle* largest = p.largest_attracting();
+  if (!largest) return worst;
+  worst.pp_deg = RadToDeg(largest->pp_rad);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const KickOutcome& k : p.kicks) {
+    const double distance = std::abs(std::log(std::abs(k.kick_rad_s) / preferred_kick_rad_s));
+    if (k.cycle >= 0 && &p.cycles[k.cycle] == largest && distance < nearest) {
+      worst.kick_rad_s = k.kick_rad_s;
+      nearest = distance;
+    }
+  }
+  return worst;
+}
+
+ScenarioConfig AtSetPoint(const ScenarioConfig& config, double set_point_rad) {
+  GEARSIM_DEMAND(config.reference.kind != Reference::Kind::kSine &&
+                 !config.reference.steps.empty());
+  ScenarioConfig moved = config;
+  moved.reference.steps.back().value = set_point_rad;
+  return moved;
+}
+
+std::vector<double> RevolutionSetPoints_rad(const ScenarioConfig& config) {
+  const models::GearTrainParams& train = config.servo().train;
+  const std::vector<PlayAtAngle> along =
+      models::PlayAlongRevolutionOf(train, models::Mesh::kMotorLoad);
+  if (along.empty()) return {SetPointOf(config.reference)};
+  auto [tight, loose] = std::minmax_element(
+      along.begin(), along.end(),
+      [](const PlayAtAngle& a, const PlayAtAngle& b) { return a.play_rad < b.play_rad; });
+  // The load's angle where the driven (load) gear has turned by theta.
+  const int load = static_cast<int>(models::Body::kLoadGear);
+  const double per_turn = models::PhysicalSense()[load] * models::RatiosToLoad(train)[load];
+  std::vector<double> places = {tight->driven_angle_rad, loose->driven_angle_rad};
+  for (int k = 1; k <= kRevolutionPlaces; ++k) places.push_back(2.0 * kPi * k / kRevolutionPlaces);
+  std::vector<double> set_points;
+  for (double theta : places) {
+    double load_angle = std::remainder(theta / per_turn, 2.0 * kPi);
+    if (load_angle <= 0.0) load_angle += 2.0 * kPi;
+    set_points.push_back(load_angle);
+  }
+  return set_points;
+}
+
+RevolutionWorst WorstOverRevolution(const ScenarioConfig& config, double preferred_kick_rad_s,
+                                    int jobs) {
+  const std::vector<double> set_points = RevolutionSetPoints_rad(config);
+  std::vector<RevolutionWorst> at(set_points.size());
+  InParallel(set_points.size(), jobs, [&](std::size_t i) {
+    at[i] = LargestCycleAt(AtSetPoint(config, set_points[i]), preferred_kick_rad_s);
+  });
+  RevolutionWorst worst = at.front();
+  for (const RevolutionWorst& w : at)
+    if (w.pp_deg > worst.pp_deg) worst = w;
+  return worst;
+}
 
 std::vector<double> MapKicks_rad_s() {
   std::vector<double> kicks;

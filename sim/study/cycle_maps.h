@@ -24,6 +24,34 @@ std::vector<double> MapKicks_rad_s();
 /// ends at rest; nullopt when the scene has no exact map.
 std::optional<double> LargestCyclePp_rad(const ScenarioConfig& config, const HuntingSearch& search);
 
+/// The exact map's largest attracting cycle of a scene, and where.
+struct RevolutionWorst {
+  double pp_deg = 0.0;         // peak to peak; 0 when every kick ends at rest
+  double set_point_deg = 0.0;  // the set point it is at
+  double play_deg = 0.0;       // the motor-load mesh's play there
+  /// Of the kicks that end on it, the nearest in size to the preferred one; 0 at rest.
+  double kick_rad_s = 0.0;
+};
+
+/// The largest cycle at the scene's own set point over the default kick scan (hunting_cycles.h);
+/// 0 where every kick rests or the scene has no exact map (no play).
+RevolutionWorst LargestCycleAt(const ScenarioConfig& config, double preferred_kick_rad_s);
+
+/// The scene with the step's final value moved to `set_point_rad` (a step or steps reference).
+ScenarioConfig AtSetPoint(const ScenarioConfig& config, double set_point_rad);
+
+/// The set points the worst over a revolution is taken at: the motor-load mesh's tightest and
+/// loosest places (of kPlaySamplesPerRevolution) and kRevolutionPlaces equal steps of the load's
+/// turn, each in (0, 360] deg so that the step keeps its sign; the scene's own set point alone
+/// when the play does not change along the revolution.
+inline constexpr int kRevolutionPlaces = 4;
+std::vector<double> RevolutionSetPoints_rad(const ScenarioConfig& config);
+
+/// The largest cycle over those set points (docs/model.md, section 4b: the map at another set
+/// point differs only by the play there), on `jobs` threads.
+RevolutionWorst WorstOverRevolution(const ScenarioConfig& config, double preferred_kick_rad_s,
+                                    int jobs);
+
 enum class MapAxis { kGainScale, kRestitution };
 
 /// One controller's map: rows y (gain scales or restitutions), columns x (the swept values).
@@ -48,7 +76,10 @@ struct ToleranceAnswer {
   /// first swept value is already above it. above_all: no swept value reaches the bound.
   std::optional<double> largest_value;
   bool above_all = false;
-  double play_deg = 0.0;           // the play at largest_value (computed, for a tolerance)
+  double play_deg = 0.0;  // the play at largest_value (computed, for a tolerance; at the set point)
+  /// Where the confirming run rests: the scene's set point, or for the wheels' errors the set
+  /// point of the worst cycle along the revolution.
+  double set_point_deg = 0.0;
   double predicted_pp_deg = 0.0;   // the map's largest cycle there
   double first_over_value = 0.0;   // the bracket's upper end (not above_all)
   double first_over_pp_deg = 0.0;  // the map's cycle there
@@ -57,6 +88,9 @@ struct ToleranceAnswer {
   /// The Bullet run at largest_value with a kick the map's largest cycle comes from (of those, the
   /// nearest in size to the study's kick).
   double confirm_kick_deg_s = 0.0;
+  /// The wheels' errors: the play probe's play at that set point (with the pitch deviations,
+  /// which the computed play leaves out) and the exact map's largest cycle at that play.
+  double probed_play_deg = 0.0, probed_map_pp_deg = 0.0;
   std::string confirm_status;   // the run's status (ok, error: ...)
   double confirmed_pp_deg = 0;  // its late-window cycle's peak to peak (0: at rest)
   /// Two separate verdicts. The prediction is confirmed when the run agrees with it: both at

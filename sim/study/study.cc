@@ -8,9 +8,11 @@
 
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/analysis/limit_cycle.h"
+#include "sim/analysis/rest_play.h"
 #include "sim/batch/batch.h"
 #include "sim/core/errors.h"
 #include "sim/core/exit_codes.h"
+#include "sim/core/gear_errors.h"
 #include "sim/core/units.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/plant_descriptor.h"
@@ -59,18 +61,23 @@ StudyMeasurement MeasureStudyRun(const ScenarioConfig& config, const RunResult& 
 
 std::vector<std::string> OverridesAtValue(const StudyOptions& o, const StudyRow& row,
                                           double value) {
-  const std::string key = SweptKeyOf(o.quantity, o.mesh).key;
-  std::vector<std::string> overrides = row.overrides;
-  for (std::string& entry : overrides)
-    if (entry.rfind(key + "=", 0) == 0) entry = fmt::format("{}={:.17g}", key, value);
+  const ScenarioConfig base = LoadScenario(row.scene, row.overrides);
+  const std::vector<std::string> was = ValueOverrides(o, base, row.value);
+  std::vector<std::string> overrides;
+  for (const std::string& entry : row.overrides)
+    if (std::find(was.begin(), was.end(), entry) == was.end()) overrides.push_back(entry);
+  for (const std::string& entry : ValueOverrides(o, base, value)) overrides.push_back(entry);
   return overrides;
 }
 
 namespace {
 
+models::Mesh SweptMeshId(const std::string& mesh) {
+  return mesh == "load_sensor" ? models::Mesh::kLoadSensor : models::Mesh::kMotorLoad;
+}
+
 const models::MeshSpec& SweptMesh(const ScenarioConfig& config, const std::string& mesh) {
-  return config.servo().train.mesh(mesh == "load_sensor" ? models::Mesh::kLoadSensor
-                                                         : models::Mesh::kMotorLoad);
+  return config.servo().train.mesh(SweptMeshId(mesh));
 }
 
 std::optional<double> OptionalNumber(const nlohmann::json& object, const char* key) {
@@ -90,13 +97,15 @@ std::string OuterWheel(const std::string& mesh) {
 }
 
 // What every point sets besides the value. A play swept in a teeth mesh becomes the outer wheel's
-// thinning (the scene's is dropped). A tolerance sweep leaves the play to the teeth (backlash_deg
-// 0) and, when the centre distance is swept, pins the outer wheel's thinning to the scene's own
-// (which backlash_deg may have given), so only the centre distance moves.
+// thinning (the scene's is dropped). A tolerance or a wheel's error swept leaves the play to the
+// teeth (backlash_deg 0) and, unless the thinning is swept, pins the outer wheel's thinning to the
+// scene's own (which backlash_deg may have given), so only the swept quantity moves. The set
+// point moves nothing of the wheels.
 std::vector<std::string> PinnedGeometry(const StudyOptions& o, const ScenarioConfig& base,
                                         const std::string& scene) {
   const models::MeshSpec& mesh = SweptMesh(base, o.mesh);
   const bool teeth = mesh.law == models::ContactLaw::kTeeth;
+  if (o.quantity == StudyQuantity::kSetPoint) return {};
   if (o.quantity == StudyQuantity::kPlay) {  // a teeth mesh's play becomes the outer thinning
     if (!teeth) return {};
     return {fmt::format("plant.gears.{}.thinning_mm=0", OuterWheel(o.mesh))};
@@ -105,10 +114,10 @@ std::vector<std::string> PinnedGeometry(const StudyOptions& o, const ScenarioCon
     throw ConfigError(scene, fmt::format("plant.meshes.{}.law", o.mesh),
                       fmt::format("sweeping {} needs law: teeth in this mesh (the dead-zone and "
                                   "elastic laws take backlash_deg: use --play-deg)",
-                                  SweptKeyOf(o.quantity, o.mesh).column));
+                                  SweptKeyOf(o).column));
   }
   std::vector<std::string> pinned = {fmt::format("plant.meshes.{}.backlash_deg=0", o.mesh)};
-  if (o.quantity == StudyQuantity::kCentreDistanceError) {
+  if (o.quantity != StudyQuantity::kThinning) {
     const models::GearSpec& outer = base.servo().train.gear(
         o.mesh == "load_sensor" ? models::Body::kSensorGear : models::Body::kMotorGear);
     pinned.push_back(fmt::format("plant.gears.{}.thinning_mm={:.17g}", OuterWheel(o.mesh),
@@ -135,22 +144,31 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
   }
   // The kick lands after the step has settled, before the late window starts.
   *kick_time_s = window_start - std::min(0.5, 0.5 * (window_start - step));
-  const std::string key = SweptKeyOf(o.quantity, o.mesh).key;
+  if (o.quantity == StudyQuantity::kSetPoint &&
+      !(base.reference.kind == Reference::Kind::kStep && base.reference.steps.size() == 1)) {
+    throw ConfigError(plan.scene, "reference.type",
+                      "--set-point-deg moves a step's amplitude_deg (the step starts at 0): "
+                      "expected reference.type: step");
+  }
+  const std::vector<std::string> keys = SweptKeyOf(o).keys;
   const std::vector<std::string> pinned = PinnedGeometry(o, base, plan.scene);
   plan.sweep.file = "(gearsim study backlash)";
   plan.sweep.name = plan.name;
   plan.sweep.base_scene = plan.scene;
-  plan.sweep.keys = {key, "plant.load_kick.speed_deg_s"};
+  plan.sweep.keys = keys;
+  plan.sweep.keys.push_back("plant.load_kick.speed_deg_s");
   for (std::size_t i = 0; i < o.values.size(); ++i) {
     plan.kicks.push_back(KickOf(o, index, i));
+    const std::vector<std::string> at_value = ValueOverrides(o, base, o.values[i]);
     for (const bool kicked : {false, true}) {
       SweepPoint p;
       p.index = plan.sweep.points.size();
       const double kick = kicked ? plan.kicks.back() : 0.0;
-      p.values = {{key, o.values[i]}, {"plant.load_kick.speed_deg_s", kick}};
+      for (const std::string& key : keys) p.values.emplace_back(key, o.values[i]);
+      p.values.emplace_back("plant.load_kick.speed_deg_s", kick);
       p.overrides = o.overrides;
       p.overrides.insert(p.overrides.end(), pinned.begin(), pinned.end());
-      p.overrides.push_back(fmt::format("{}={}", key, o.values[i]));
+      p.overrides.insert(p.overrides.end(), at_value.begin(), at_value.end());
       if (kicked) {
         p.overrides.push_back(fmt::format("plant.load_kick.time_s={}", *kick_time_s));
         p.overrides.push_back(fmt::format("plant.load_kick.speed_deg_s={}", kick));
@@ -164,8 +182,9 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
 // A point in the report's words: "1 deg of play", or the tolerance and the play it gave.
 std::string PointText(const StudyOptions& o, const StudyRow& row) {
   if (o.quantity == StudyQuantity::kPlay) return fmt::format("{} deg of play", row.value);
-  const SweptKey k = SweptKeyOf(o.quantity, o.mesh);
-  return fmt::format("{} = {} mm ({:.4f} deg of play)", k.column, row.value, row.play_deg);
+  const SweptKey k = SweptKeyOf(o);
+  return fmt::format("{} = {} ({:.4f} deg of play{})", k.column, k.With(row.value), row.play_deg,
+                     o.quantity == StudyQuantity::kSetPoint ? " there" : "");
 }
 
 double CyclePeakToPeak(const StudyRun& run) {
@@ -227,18 +246,98 @@ int ExitCodeOf(const StudyResult& result) {
   return code;
 }
 
-SweptKey SweptKeyOf(StudyQuantity quantity, const std::string& mesh) {
-  switch (quantity) {
+std::string SweptKey::keys_text(const char* quote) const {
+  std::string text;
+  for (const std::string& key : keys) {
+    text += fmt::format("{}{}{}{}", text.empty() ? "" : ", ", quote, key, quote);
+  }
+  return text;
+}
+
+std::string SweptKey::With(double value) const {
+  return unit.empty() ? fmt::format("{}", value) : fmt::format("{} {}", value, unit);
+}
+
+namespace {
+
+// The wheels of a mesh, driver first.
+std::vector<std::string> MeshWheels(const std::string& mesh) {
+  if (mesh == "load_sensor") return {"load", "sensor"};
+  return {"motor", "load"};
+}
+
+std::vector<std::string> WheelsOf(const StudyOptions& o) {
+  return o.wheels.empty() ? MeshWheels(o.mesh) : o.wheels;
+}
+
+std::string WheelsText(const std::vector<std::string>& wheels) {
+  std::string text;
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    text += (i == 0 ? "" : (i + 1 == wheels.size() ? " and " : ", ")) + wheels[i];
+  }
+  return text + (wheels.size() == 1 ? " gear" : " gears");
+}
+
+models::Body WheelBody(const std::string& wheel) {
+  if (wheel == "motor") return models::Body::kMotorGear;
+  return wheel == "load" ? models::Body::kLoadGear : models::Body::kSensorGear;
+}
+
+std::vector<std::string> WheelKeys(const StudyOptions& o, const std::string& key) {
+  std::vector<std::string> keys;
+  for (const std::string& wheel : WheelsOf(o)) {
+    keys.push_back(fmt::format("plant.gears.{}.{}", wheel, key));
+  }
+  return keys;
+}
+
+}  // namespace
+
+SweptKey SweptKeyOf(const StudyOptions& o) {
+  const std::string& mesh = o.mesh;
+  switch (o.quantity) {
     case StudyQuantity::kCentreDistanceError:
-      return {fmt::format("plant.meshes.{}.centre_distance_error_mm", mesh),
-              "centre_distance_error_mm", "centre-distance error (mm)", "mm"};
+      return {{fmt::format("plant.meshes.{}.centre_distance_error_mm", mesh)},
+              "centre_distance_error_mm",
+              "centre-distance error (mm)",
+              "mm"};
     case StudyQuantity::kThinning:
-      return {fmt::format("plant.gears.{}.thinning_mm", OuterWheel(mesh)), "thinning_mm",
-              fmt::format("tooth thinning of the {} gear (mm)", OuterWheel(mesh)), "mm"};
+      return {{fmt::format("plant.gears.{}.thinning_mm", OuterWheel(mesh))},
+              "thinning_mm",
+              fmt::format("tooth thinning of the {} gear (mm)", OuterWheel(mesh)),
+              "mm"};
+    case StudyQuantity::kRunout:
+      return {WheelKeys(o, "runout_mm"), "runout_mm",
+              fmt::format("runout F_r of the {} (mm)", WheelsText(WheelsOf(o))), "mm"};
+    case StudyQuantity::kGrade:
+      return {WheelKeys(o, "accuracy_grade"), "accuracy_grade",
+              fmt::format("ISO 1328-1 accuracy grade of the {}", WheelsText(WheelsOf(o))), ""};
+    case StudyQuantity::kSetPoint:
+      return {{"reference.amplitude_deg"}, "set_point_deg", "set point (deg of load angle)", "deg"};
     case StudyQuantity::kPlay:
       break;
   }
-  return {fmt::format("plant.meshes.{}.backlash_deg", mesh), "play_deg", "play (deg)", "deg"};
+  return {{fmt::format("plant.meshes.{}.backlash_deg", mesh)}, "play_deg", "play (deg)", "deg"};
+}
+
+std::vector<std::string> ValueOverrides(const StudyOptions& o, const ScenarioConfig& base,
+                                        double value) {
+  std::vector<std::string> overrides;
+  for (const std::string& key : SweptKeyOf(o).keys) {
+    overrides.push_back(fmt::format("{}={}", key, value));  // the shortest exact decimal
+  }
+  if (o.quantity != StudyQuantity::kGrade) return overrides;
+  // The grade's tolerances given as the keys they set: a runout or pitch deviation the scene
+  // gives itself would outrank the grade.
+  for (const std::string& wheel : WheelsOf(o)) {
+    const models::GearSpec& gear = base.servo().train.gear(WheelBody(wheel));
+    const Iso1328Tolerances t =
+        Iso1328(static_cast<int>(value), gear.module_m, 2.0 * gear.reference_radius_m());
+    overrides.push_back(fmt::format("plant.gears.{}.runout_mm={}", wheel, MToMm(t.runout_m)));
+    overrides.push_back(
+        fmt::format("plant.gears.{}.pitch_deviation_mm={}", wheel, MToMm(t.single_pitch_m)));
+  }
+  return overrides;
 }
 
 std::vector<double> ParseSweepRange(const std::string& text, const std::string& flag,
@@ -287,6 +386,32 @@ void CheckStudyOptions(const StudyOptions& o) {
   if (o.max_cycle_deg && !(*o.max_cycle_deg > 0.0 && std::isfinite(*o.max_cycle_deg))) {
     throw ConfigError("--max-cycle-deg", "max_cycle_deg",
                       "expected a peak to peak > 0 deg (of load angle)");
+  }
+  if (o.max_cycle_deg && o.quantity == StudyQuantity::kSetPoint) {
+    throw ConfigError("--max-cycle-deg", "max_cycle_deg",
+                      "the set point is no tolerance to bound: sweep --runout-mm or --grade with "
+                      "--max-cycle-deg for the answer at every set point");
+  }
+  if (o.quantity == StudyQuantity::kGrade) {
+    for (double v : o.values) {
+      if (v != std::round(v) || v < 1 || v > 11) {
+        throw ConfigError("--grade", "grade",
+                          fmt::format("expected ISO 1328-1 classes 1 to 11 (whole numbers, e.g. "
+                                      "5:9:1), got {}",
+                                      v));
+      }
+    }
+  }
+  const std::vector<std::string> mine = MeshWheels(o.mesh);
+  for (const std::string& wheel : o.wheels) {
+    if (std::find(mine.begin(), mine.end(), wheel) == mine.end()) {
+      throw ConfigError("--wheels", "wheels",
+                        fmt::format("{} is not a wheel of the {} mesh (its wheels: {} and {})",
+                                    wheel, o.mesh, mine[0], mine[1]));
+    }
+  }
+  if (!o.wheels.empty() && !SweepsWheelErrors(o.quantity)) {
+    throw ConfigError("--wheels", "wheels", "names the wheels of --runout-mm or --grade");
   }
 }
 
@@ -355,13 +480,25 @@ void AddRows(const StudyOptions& o, const ControllerPlan& plan,
     row.kick_deg_s = plan.kicks[i];
     const ScenarioConfig config = LoadScenario(plan.scene, row.overrides);
     row.mesh = SweptMesh(config, o.mesh);
-    // A tolerance's play is computed from the teeth; a swept play is the value as given.
-    row.play_deg = o.quantity == StudyQuantity::kPlay ? row.value : RadToDeg(row.mesh.backlash_rad);
+    // A tolerance's play is computed from the teeth (at the set point, where the wheels' runout
+    // makes it change along the revolution); a swept play is the value as given.
+    const models::Mesh mesh = SweptMeshId(o.mesh);
+    row.play_deg = o.quantity == StudyQuantity::kPlay ? row.value
+                                                      : RadToDeg(RestPlayOf(config, mesh).play_rad);
+    row.set_point_deg = RadToDeg(SetPointOf(config.reference));
+    row.play_min_deg = row.play_max_deg = row.play_deg;
+    for (const PlayAtAngle& p : models::PlayAlongRevolutionOf(config.servo().train, mesh)) {
+      row.play_min_deg = std::min(row.play_min_deg, RadToDeg(p.play_rad));
+      row.play_max_deg = std::max(row.play_max_deg, RadToDeg(p.play_rad));
+    }
     row.prediction = PredictBacklashCycle(config);
     HuntingSearch search;
     search.kicks_rad_s = DefaultKicks_rad_s();
     search.kicks_rad_s.insert(search.kicks_rad_s.begin(), DegToRad(row.kick_deg_s));
     row.hunting = PredictHuntingCycles(config, search);
+    if (SweepsWheelErrors(o.quantity) && row.hunting.available) {
+      row.worst = WorstOverRevolution(config, DegToRad(std::abs(row.kick_deg_s)), o.jobs);
+    }
     rows.push_back(row);
   }
 }

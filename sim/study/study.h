@@ -27,20 +27,36 @@ struct RunResult;
 /// Half peak-to-peak below this (deg of load angle) is rest, not a limit cycle.
 inline constexpr double kRestAmplitude_deg = 1e-4;
 
-/// What the study sweeps: the play itself, or a tolerance the teeth law turns into play.
-enum class StudyQuantity { kPlay, kCentreDistanceError, kThinning };
+/// What the study sweeps: the play itself, a tolerance the teeth law turns into play (the
+/// centre-distance error, a thinning), what a designer chooses of the wheels as made (their
+/// runout, their ISO 1328 accuracy grade), or the set point's place on the revolution.
+enum class StudyQuantity { kPlay, kCentreDistanceError, kThinning, kRunout, kGrade, kSetPoint };
+
+/// The wheels' errors (runout, grade): their play changes along the revolution, and the study
+/// answers for every set point.
+inline bool SweepsWheelErrors(StudyQuantity q) {
+  return q == StudyQuantity::kRunout || q == StudyQuantity::kGrade;
+}
 
 /// The swept quantity as the scenario, the tables and the plots name it.
 struct SweptKey {
-  std::string key;  // the scenario key each point sets, e.g. plant.meshes.motor_load.backlash_deg
+  /// The scenario keys each point sets to the value, e.g. plant.meshes.motor_load.backlash_deg;
+  /// one per wheel for a wheel's error.
+  std::vector<std::string> keys;
   std::string column;  // summary.csv's column, e.g. centre_distance_error_mm
   std::string label;   // the axis label, e.g. "centre-distance error (mm)"
-  std::string unit;    // deg or mm
+  std::string unit;    // deg or mm; empty for the grade
+
+  std::string keys_text(const char* quote = "") const;  // "a, b" (quoted: "`a`, `b`")
+  /// "0.02 mm", "7" (the grade has no unit).
+  std::string With(double value) const;
 };
 
-/// The key of `quantity` for `mesh`. Thinning is that of the mesh's outer wheel: the motor gear
-/// for motor_load, the sensor gear for load_sensor (the load gear is in both meshes).
-SweptKey SweptKeyOf(StudyQuantity quantity, const std::string& mesh);
+struct StudyOptions;
+/// The keys of the study's quantity. Thinning is that of the mesh's outer wheel: the motor gear
+/// for motor_load, the sensor gear for load_sensor (the load gear is in both meshes); runout and
+/// grade those of options.wheels; the set point is the step's reference.amplitude_deg.
+SweptKey SweptKeyOf(const StudyOptions& options);
 
 /// Every default of a study, for `gearsim study backlash` and the library alike.
 struct StudyOptions {
@@ -48,6 +64,8 @@ struct StudyOptions {
   StudyQuantity quantity = StudyQuantity::kPlay;
   std::vector<double> values;       // the swept values, in the quantity's unit (deg or mm)
   std::string mesh = "motor_load";  // plant.meshes.<mesh>
+  /// The wheels whose runout or grade is swept (motor, load, sensor); empty: both wheels of mesh.
+  std::vector<std::string> wheels;
   std::vector<std::string> overrides;
   double kick_deg_s = 20.0;  // the kick's size: uniform in [0.5, 1] of this, random sign
   std::uint64_t seed = 1;
@@ -94,8 +112,14 @@ struct StudyRun {
 struct StudyRow {
   std::string controller;  // the scene's name
   std::string scene;
-  double value = 0.0;                  // the swept value, in its unit
-  double play_deg = 0.0;               // the mesh's play as it ran (computed from the teeth)
+  double value = 0.0;     // the swept value, in its unit
+  double play_deg = 0.0;  // the mesh's play as it ran (computed from the teeth, at the set point)
+  double set_point_deg = 0.0;  // the step's final value (load angle)
+  /// Wheels with errors: the play's least and largest along the revolution (else play_deg).
+  double play_min_deg = 0.0, play_max_deg = 0.0;
+  /// A sweep of the wheels' errors: the exact map's largest cycle at every set point of the
+  /// revolution (cycle_maps.h, WorstOverRevolution); empty otherwise.
+  std::optional<RevolutionWorst> worst;
   std::vector<std::string> overrides;  // the point as it ran, without the kick
   models::MeshSpec mesh;               // the swept mesh as it ran (law, restitution, stiffness)
   StudyRun nominal, perturbed;
@@ -111,6 +135,11 @@ struct StudyRow {
 /// What the study measures in a finished run (`mesh`'s impacts), the late window its last window_s.
 StudyMeasurement MeasureStudyRun(const ScenarioConfig& config, const RunResult& result,
                                  double window_s, const std::string& mesh);
+/// What a point sets for `value`: the swept keys (and, for a grade, the runout and the single
+/// pitch deviation it gives each wheel, so that no explicit key of the scene outranks it), as
+/// "key=value" overrides of `base`.
+std::vector<std::string> ValueOverrides(const StudyOptions& options, const ScenarioConfig& base,
+                                        double value);
 /// A row's overrides with the swept value replaced by `value`.
 std::vector<std::string> OverridesAtValue(const StudyOptions& options, const StudyRow& row,
                                           double value);

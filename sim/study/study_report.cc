@@ -72,6 +72,52 @@ const PredictedCycle* ShownCycle(const BacklashPrediction& p) {
   return best ? best : (p.cycles.empty() ? nullptr : &p.cycles.front());
 }
 
+// The quantity's name at the head of the report's sentence.
+std::string QuantityName(StudyQuantity q) {
+  switch (q) {
+    case StudyQuantity::kPlay:
+      return "Play";
+    case StudyQuantity::kRunout:
+      return "The runout";
+    case StudyQuantity::kGrade:
+      return "The accuracy grade";
+    case StudyQuantity::kSetPoint:
+      return "The set point";
+    default:
+      return "The tolerance";
+  }
+}
+
+// The wheels' errors or the set point swept: the play at the set point, and its range.
+bool AlongRevolution(StudyQuantity q) {
+  return SweepsWheelErrors(q) || q == StudyQuantity::kSetPoint;
+}
+
+std::string AlongRevolutionText(const StudyOptions& o) {
+  if (o.quantity == StudyQuantity::kSetPoint) {
+    return "; each point moves the step's final value, where the load comes to rest, and the play "
+           "column is the play computed from the teeth there (the wheels' runout makes it change "
+           "along the revolution; docs/model.md, \"Manufacturing errors\")";
+  }
+  return fmt::format(
+      "; the mesh has law teeth, with the scene's centre distance and thinnings{}. The play "
+      "changes along the load's revolution: every point runs at the scene's set point, the play "
+      "column is the play computed from the teeth there and the range its least and largest "
+      "along the revolution; the exact map's worst cycle is its largest at every set point of "
+      "the revolution (at the tightest and the loosest places and every {} deg)",
+      o.quantity == StudyQuantity::kGrade
+          ? "; each grade sets every swept wheel's runout F_rT and single pitch deviation limit "
+            "f_pT from ISO 1328-1's formulas (docs/model.md, \"Manufacturing errors\")"
+          : "",
+      360 / kRevolutionPlaces);
+}
+
+std::string WorstText(const StudyRow& row) {
+  if (!row.worst) return "-";
+  if (row.worst->pp_deg == 0.0) return "rest everywhere";
+  return fmt::format("{:.4g} deg pp at {:.4g} deg", row.worst->pp_deg, row.worst->set_point_deg);
+}
+
 std::string CycleText(const StudyRun& run) {
   if (run.status == "error" || run.status == "diverged" || run.status == "invalid") {
     return run.status;
@@ -84,11 +130,16 @@ std::string CycleText(const StudyRun& run) {
 
 // summary.csv: one row per controller and swept value; a tolerance sweep has the tolerance's
 // column before the play it gave.
-std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
+std::string SummaryCsv(const StudyOptions& o, const SweptKey& swept, const StudyResult& result) {
   const bool tolerance = swept.column != "play_deg";
+  // The set point's own sweep has its column already, and no worst over the revolution.
+  const bool along = AlongRevolution(o.quantity), errors = SweepsWheelErrors(o.quantity);
   std::string csv =
-      "controller," + (tolerance ? swept.column + "," : std::string()) +
-      "play_deg,status,reason,settling_time_s,overshoot_pct,steady_state_error_deg,"
+      "controller," + (tolerance ? swept.column + "," : std::string()) + "play_deg," +
+      (errors  ? "set_point_deg,play_min_deg,play_max_deg,worst_map_pp_deg,worst_set_point_deg,"
+       : along ? "play_min_deg,play_max_deg,"
+               : "") +
+      "status,reason,settling_time_s,overshoot_pct,steady_state_error_deg,"
       "iae,cycle,cycle_pp_deg,cycle_first_harmonic_deg,cycle_period_s,cycle_frequency_Hz,"
       "kick_deg_s,kicked_status,kicked_cycle,kicked_cycle_pp_deg,"
       "kicked_cycle_first_harmonic_deg,kicked_cycle_period_s,kicked_cycle_frequency_Hz," +
@@ -105,9 +156,17 @@ std::string SummaryCsv(const SweptKey& swept, const StudyResult& result) {
   for (const StudyRow& row : result.rows) {
     const StudyRun& n = row.nominal;
     csv += row.controller + (tolerance ? fmt::format(",{}", row.value) : std::string());
-    csv += fmt::format(",{},{},{},{},{},{},{}", row.play_deg, n.status, CsvField(n.reason),
-                       Num(n.settling_time_s, ""), Num(n.overshoot_pct, ""),
-                       Num(n.steady_state_error_deg, ""), Num(n.iae, ""));
+    csv += fmt::format(",{}", row.play_deg);
+    if (errors) {
+      csv += fmt::format(",{},{},{},{},{}", row.set_point_deg, row.play_min_deg, row.play_max_deg,
+                         row.worst ? fmt::format("{:.6g}", row.worst->pp_deg) : "",
+                         row.worst ? fmt::format("{:.6g}", row.worst->set_point_deg) : "");
+    } else if (along) {
+      csv += fmt::format(",{},{}", row.play_min_deg, row.play_max_deg);
+    }
+    csv +=
+        fmt::format(",{},{},{},{},{},{}", n.status, CsvField(n.reason), Num(n.settling_time_s, ""),
+                    Num(n.overshoot_pct, ""), Num(n.steady_state_error_deg, ""), Num(n.iae, ""));
     csv += cycle_columns(n);
     csv += fmt::format(",{:.6g},{}", row.kick_deg_s, row.perturbed.status);
     csv += cycle_columns(row.perturbed);
@@ -261,7 +320,9 @@ void AddCyclePpPlot(const StudyOptions& o, const SweptKey& swept, const ByContro
   std::string plot, marks;
   int color = 1;
   for (const std::string& name : g.names) {
-    std::string dat = fmt::format("# {} predicted_pp_deg run_pp_deg kicked_pp_deg\n", swept.column);
+    const bool worst = SweepsWheelErrors(o.quantity);
+    std::string dat = fmt::format("# {} predicted_pp_deg run_pp_deg kicked_pp_deg{}\n",
+                                  swept.column, worst ? " worst_over_revolution_pp_deg" : "");
     for (const StudyRow* row : g.rows.at(name)) {
       auto pp = [](const StudyRun& run) {
         return run.hunts() ? fmt::format("{:.6g}", run.measured->cycle.peak_to_peak)
@@ -273,6 +334,10 @@ void AddCyclePpPlot(const StudyOptions& o, const SweptKey& swept, const ByContro
                          : largest               ? fmt::format("{:.6g}", RadToDeg(largest->pp_rad))
                                                  : std::string("0"),
                          pp(row->nominal), pp(row->perturbed));
+      if (worst) {
+        dat.back() = ' ';
+        dat += row->worst ? fmt::format("{:.6g}\n", row->worst->pp_deg) : std::string("?\n");
+      }
     }
     files["cycle_pp_" + name + ".dat"] = dat;
     plot += fmt::format(
@@ -281,13 +346,21 @@ void AddCyclePpPlot(const StudyOptions& o, const SweptKey& swept, const ByContro
         "(Bullet, kicked)', \\\n     'cycle_pp_{1}.dat' using 1:3 with points pt 1 lc {2} "
         "title '{1} (Bullet, as run)'",
         plot.empty() ? "plot " : ", \\\n     ", name, color);
+    if (worst) {
+      plot += fmt::format(
+          ", \\\n     'cycle_pp_{0}.dat' using 1:5 with linespoints pt 5 dt 2 lc {1} title '{0} "
+          "(exact map, worst set point)'",
+          name, color);
+    }
     for (const ToleranceAnswer& a : answers) {
       if (a.controller != name || !a.largest_value) continue;
       // The bisection's bracket (the map's cycle at both ends) and the Bullet run at the answer.
+      // Above every swept value there is no bracket's upper end to draw.
       files["cycle_pp_answer_" + name + ".dat"] =
-          fmt::format("# {} map_pp_deg bullet_pp_deg\n{} {:.6g} {:.6g}\n{} {:.6g} ?\n",
-                      swept.column, *a.largest_value, a.predicted_pp_deg, a.confirmed_pp_deg,
-                      a.first_over_value, a.first_over_pp_deg);
+          fmt::format("# {} map_pp_deg bullet_pp_deg\n{} {:.6g} {:.6g}\n", swept.column,
+                      *a.largest_value, a.predicted_pp_deg, a.confirmed_pp_deg) +
+          (a.above_all ? std::string()
+                       : fmt::format("{} {:.6g} ?\n", a.first_over_value, a.first_over_pp_deg));
       plot += fmt::format(
           ", \\\n     'cycle_pp_answer_{0}.dat' using 1:2 with points pt 3 ps 1.6 lc {1} title "
           "'{0}: the bracket (exact map)', \\\n     'cycle_pp_answer_{0}.dat' using 1:3 with "
@@ -327,9 +400,10 @@ std::string PredictionText(const StudyRow& row, const DfComparison& d) {
 
 // One controller's table and the verdict on its describing function, from its rows alone.
 // A tolerance sweep has the tolerance's column before the play it gave.
-std::string ControllerSection(const SweptKey& swept, const std::string& name,
+std::string ControllerSection(const StudyOptions& o, const SweptKey& swept, const std::string& name,
                               const std::vector<const StudyRow*>& rows) {
   const bool tolerance = swept.column != "play_deg";
+  const bool errors = SweepsWheelErrors(o.quantity);
   std::string md = fmt::format("## {}\n\n`{}`\n\n", name, rows.front()->scene);
   std::vector<std::string> header = {"play (deg)",
                                      "t_s (s)",
@@ -339,14 +413,18 @@ std::string ControllerSection(const SweptKey& swept, const std::string& name,
                                      "cycle after the kick",
                                      "DF prediction",
                                      "DF error (f, first harmonic)"};
+  if (errors) {
+    header.insert(header.begin() + 1, "play along the revolution (deg)");
+    header.insert(header.begin() + 2, "exact map's worst cycle (at set point)");
+  }
   if (tolerance) header.insert(header.begin(), swept.label);
   MarkdownTable table(header);
   int agree = 0, total = 0;
   double ratio_lo = 1e300, ratio_hi = 0.0, error_lo = 1e300, error_hi = -1e300;
   for (const StudyRow* row : rows) {
     const DfComparison d = CompareWithPrediction(*row);
-    const std::string errors = d.simulated && d.predicted
-                                   ? fmt::format("{:+.0f} %, {:+.0f} %", 100 * d.frequency_error,
+    const std::string errors_text =
+        d.simulated && d.predicted ? fmt::format("{:+.0f} %, {:+.0f} %", 100 * d.frequency_error,
                                                  100 * d.first_harmonic_error)
                                    : (d.agrees ? "both none" : "one side none");
     std::vector<std::string> cells = {
@@ -357,7 +435,12 @@ std::string ControllerSection(const SweptKey& swept, const std::string& name,
         CycleText(row->nominal),
         CycleText(row->perturbed),
         PredictionText(*row, d),
-        errors};
+        errors_text};
+    if (errors) {
+      cells.insert(cells.begin() + 1,
+                   fmt::format("{:.4f} to {:.4f}", row->play_min_deg, row->play_max_deg));
+      cells.insert(cells.begin() + 2, WorstText(*row));
+    }
     if (tolerance) cells.insert(cells.begin(), fmt::format("{}", row->value));
     table.Row(std::move(cells));
     if (row->play_deg > 0.0) {
@@ -459,12 +542,14 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
   std::string md = "# Backlash study\n\n";
   if (!o.command_line.empty()) md += fmt::format("Made by `{}`.\n\n", o.command_line);
   md += ToleranceSection(o, result, plot_problem.empty());
-  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
-  md += fmt::format("{} swept in `{}` from {} to {} {} ({} values) for {} controller{}",
-                    o.quantity == StudyQuantity::kPlay ? "Play" : "The tolerance", swept.key,
-                    o.values.front(), o.values.back(), swept.unit, o.values.size(), g.names.size(),
+  const SweptKey swept = SweptKeyOf(o);
+  md += fmt::format("{} swept in {} from {} to {} ({} values) for {} controller{}",
+                    QuantityName(o.quantity), swept.keys_text("`"), o.values.front(),
+                    swept.With(o.values.back()), o.values.size(), g.names.size(),
                     g.names.size() == 1 ? "" : "s");
-  if (o.quantity != StudyQuantity::kPlay) {
+  if (SweepsWheelErrors(o.quantity) || o.quantity == StudyQuantity::kSetPoint) {
+    md += AlongRevolutionText(o);
+  } else if (o.quantity != StudyQuantity::kPlay) {
     md += fmt::format(
         "; the mesh has law teeth, and its play at the driven wheel is computed from the teeth at "
         "every point (the play column and the plots' upper axis){}",
@@ -499,7 +584,7 @@ std::string ReportMarkdown(const StudyOptions& o, const StudyResult& result, dou
                       plot_problem);
   }
   for (const std::string& name : g.names) {
-    md += ControllerSection(swept, name, g.rows.at(name));
+    md += ControllerSection(o, swept, name, g.rows.at(name));
     md += MapSection(name, g.rows.at(name));
   }
   md += CycleMapSection(o, result, plot_problem.empty());
@@ -538,8 +623,8 @@ DfComparison CompareWithPrediction(const StudyRow& row) {
 
 void WriteStudyReport(const StudyOptions& o, const StudyResult& result, double kick_time_s) {
   const ByController g = GroupByController(result);
-  const SweptKey swept = SweptKeyOf(o.quantity, o.mesh);
-  WriteFileAtomically(o.out / "summary.csv", SummaryCsv(swept, result));
+  const SweptKey swept = SweptKeyOf(o);
+  WriteFileAtomically(o.out / "summary.csv", SummaryCsv(o, swept, result));
   std::map<std::string, std::string> plots = PlotFiles(swept, g);
   AddCycleMapPlots(o, result.maps, plots);
   AddCyclePpPlot(o, swept, g, result.tolerances, plots);

@@ -85,6 +85,9 @@ _QUANTITIES = {
     "play_deg": ("play", False),
     "centre_error_mm": ("centre_distance_error", True),
     "thinning_mm": ("thinning", False),
+    "runout_mm": ("runout", False),
+    "grade": ("grade", False),
+    "set_point_deg": ("set_point", True),
 }
 
 
@@ -94,27 +97,31 @@ def _values(name, given):
     return [float(v) for v in given]
 
 
-def study(scenes, play_deg=None, *, centre_error_mm=None, thinning_mm=None, set=None,
-          jobs=None, out=None, progress=None, **options) -> StudyResult:
+def study(scenes, play_deg=None, *, centre_error_mm=None, thinning_mm=None, runout_mm=None,
+          grade=None, set_point_deg=None, set=None, jobs=None, out=None, progress=None,
+          **options) -> StudyResult:
     """`gearsim study backlash SCENE...`: one servo scene per controller, the play swept in
     `play_deg` (default "0:2:0.1"), or a tolerance of the teeth law in `centre_error_mm` or
-    `thinning_mm`; each a "START:STOP:STEP" text or a list of values. The other keyword
-    arguments are StudyOptions' fields (sim/study/study.h; defaults the CLI's): mesh,
-    kick_deg_s, seed, window_s, video_worst, map_gain_scales, map_restitutions, max_cycle_deg.
-    `out` defaults to a new temporary folder; `progress(done, total)` counts the runs."""
+    `thinning_mm`, or the wheels as made in `runout_mm` or `grade` (of `wheels`), or the set
+    point in `set_point_deg`; each a "START:STOP:STEP" text or a list of values. The other
+    keyword arguments are StudyOptions' fields (sim/study/study.h; defaults the CLI's): mesh,
+    wheels, kick_deg_s, seed, window_s, video_worst, map_gain_scales, map_restitutions,
+    max_cycle_deg. `out` defaults to a new temporary folder; `progress(done, total)` counts the
+    runs."""
     if isinstance(scenes, (str, os.PathLike)):
         scenes = [scenes]
-    swept = {k: v for k, v in (("play_deg", play_deg), ("centre_error_mm", centre_error_mm),
-                               ("thinning_mm", thinning_mm)) if v is not None}
+    given_quantities = (("play_deg", play_deg), ("centre_error_mm", centre_error_mm),
+                        ("thinning_mm", thinning_mm), ("runout_mm", runout_mm), ("grade", grade),
+                        ("set_point_deg", set_point_deg))
+    swept = {k: v for k, v in given_quantities if v is not None}
     if len(swept) > 1:
         raise ConfigError.of_argument(
-            "study", "/".join(swept), "give one swept quantity: play_deg, centre_error_mm or "
-            "thinning_mm"
+            "study", "/".join(swept), "give one swept quantity: " + ", ".join(_QUANTITIES)
         )
     name, given = next(iter(swept.items())) if swept else ("play_deg", "0:2:0.1")
     o = _gearsim.StudyOptions()
     for field, value in options.items():
-        if field not in ("mesh", "kick_deg_s", "seed", "window_s", "video_worst",
+        if field not in ("mesh", "wheels", "kick_deg_s", "seed", "window_s", "video_worst",
                          "map_gain_scales", "map_restitutions", "max_cycle_deg"):
             raise TypeError(f"study() got an unexpected argument {field!r}")
         setattr(o, field, value)

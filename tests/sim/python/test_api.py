@@ -163,6 +163,9 @@ def test_a_refused_batch_or_study_leaves_no_temporary_folder(tmp_path):
         gearsim.batch(bad, jobs=1)
     with pytest.raises(gearsim.ConfigError):
         gearsim.study("scenes/maglev_cascade.yaml", play_deg="0:1:1", jobs=1)  # not a servo
+    with pytest.raises(gearsim.ConfigError) as refused:  # the wheel is not the mesh's
+        gearsim.study("scenes/servo_pid_teeth.yaml", runout_mm="0:0.02:0.02", wheels=["sensor"])
+    assert refused.value.key == "wheels"
     after = set(TEMP.glob("gearsim_batch_*")) | set(TEMP.glob("gearsim_study_*"))
     assert after == before
 
