@@ -22,7 +22,7 @@ grade = json.load(open(sys.argv[1]))["meshes"]["motor_load"]
 exact = json.load(open(sys.argv[2]))["meshes"]["motor_load"]
 out = sys.argv[3]
 with open(f"{out}/play_along_revolution.dat", "w") as f:
-    f.write("# load_gear_deg play_deg (servo_pid_teeth_grade.yaml, computed from the runout)\n")
+    f.write("# load_gear_deg play_deg (servo_pid_teeth_grade.yaml, computed from the runout and pitch deviations)\n")
     for p in grade["play_along_revolution"]:
         f.write(f"{p['driven_deg']:.1f} {p['play_deg']:.6f}\n")
 with open(f"{out}/loaded_te.dat", "w") as f:
@@ -42,7 +42,7 @@ set ylabel "play (deg)"
 set xrange [0:360]
 set xtics 45
 set key bottom right
-plot "play_along_revolution.dat" using 1:2 with lines lw 2 title "class 7 wheels: the play along the load gear's revolution, computed from both runouts"
+plot "play_along_revolution.dat" using 1:2 with lines lw 2 title "class 7 wheels: the play along the load gear's revolution, computed from both runouts and pitch deviations"
 set terminal pngcairo size 1000,800 font ",11" noenhanced
 set output "loaded_te.png"
 set key top right

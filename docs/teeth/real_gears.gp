@@ -8,7 +8,7 @@ set ylabel "play (deg)"
 set xrange [0:360]
 set xtics 45
 set key bottom right
-plot "play_along_revolution.dat" using 1:2 with lines lw 2 title "class 7 wheels: the play along the load gear's revolution, computed from both runouts"
+plot "play_along_revolution.dat" using 1:2 with lines lw 2 title "class 7 wheels: the play along the load gear's revolution, computed from both runouts and pitch deviations"
 set terminal pngcairo size 1000,800 font ",11" noenhanced
 set output "loaded_te.png"
 set key top right

@@ -26,7 +26,7 @@ RestPlay RestPlayOf(const ScenarioConfig& config, models::Mesh mesh) {
 
 std::string RestPlayText(const RestPlay& rest) {
   if (!rest.along_revolution) return "";
-  return fmt::format("; b = {:.6g} deg, the play at the set point {:.6g} deg (the wheels' runout)",
+  return fmt::format("; b = {:.6g} deg, the play at the set point {:.6g} deg (the wheels' errors)",
                      RadToDeg(rest.play_rad), RadToDeg(rest.set_point_rad));
 }
 

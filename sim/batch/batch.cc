@@ -55,7 +55,8 @@ std::string PlayColumn(models::Mesh mesh, const char* which = "play") {
 }
 
 // A teeth mesh whose wheels have errors: its play's least and largest along the revolution
-// (computed from the runout), two more columns each, only in a sweep that has them.
+// (computed from the runout and pitch deviations), two more columns each, only in a sweep that
+// has them.
 constexpr const char* kRangeColumns[] = {"play_min", "play_max"};
 
 bool HasRangeColumns(const std::vector<nlohmann::json>& results) {

@@ -45,18 +45,20 @@ struct PlayAtAngle {
 };
 
 /// The play of a mesh over one revolution of the driven wheel at `samples` equal steps, from the
-/// runout of both wheels, as the play probe sees it: the driven wheel held at theta, the driver
-/// turned through the gap. Each ring's centre is off its wheel's by the eccentricity, at world
-/// angle phi_i plus the wheel's turn (phi_i the wheel's phase plus its runout phase; the driver
-/// at -x of the driven wheel, turning the other way at z_2 / z_1); at each stop the wheels are
-/// perfect involutes on the line through the rings' centres, at their distance (MeshOf's exact
-/// relation: for small da the backlash j_wt changes by about 2 da tan(alpha_w)), the driver's
-/// turn at the stop found as a fixed point (the rings move with it). So the play moves with the
-/// centre distance, and with the driver's runout also because its teeth cross the line of
+/// runout and the pitch deviations of both wheels, as the play probe sees it: the driven wheel held
+/// at theta, the driver turned through the gap. Each ring's centre is off its wheel's by the
+/// eccentricity, at world angle phi_i plus the wheel's turn (phi_i the wheel's phase plus its
+/// runout phase; the driver at -x of the driven wheel, turning the other way at z_2 / z_1); at each
+/// stop the wheels are perfect involutes on the line through the rings' centres, at their distance
+/// (MeshOf's exact relation: for small da the backlash j_wt changes by about 2 da tan(alpha_w)),
+/// the driver's turn at the stop found as a fixed point (the rings move with it). So the play moves
+/// with the centre distance, and with the driver's runout also because its teeth cross the line of
 /// centres as it turns through the gap (to first order 2 e_1 delta sin(alpha_w) sin(psi_1) / r_b2,
-/// delta the driver's half turn across the gap). Pitch deviations are not in it (they move the
-/// flanks tooth by tooth; the probe measures them). Throws std::invalid_argument where the teeth
-/// would jam, naming the place.
+/// delta the driver's half turn across the gap). Pitch deviations move the stop tooth by tooth:
+/// each side stops at the first pair to touch, a pair on the path of contact where its teeth's
+/// positions put it (a tooth moved by f along its reference circle is its wheel turned by f / r),
+/// or a pair off the path at a tip corner (EccentricMesh::FirstTouch). Throws
+/// std::invalid_argument where the teeth would jam, naming the place.
 std::vector<PlayAtAngle> PlayAlongRevolution(const InvoluteWheel& driver,
                                              const InvoluteWheel& driven,
                                              double centre_distance_error_m,

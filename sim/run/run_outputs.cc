@@ -240,9 +240,9 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
         RadToDeg(g.operating_pressure_angle_rad), g.contact_ratio);
     if (t.computed_range && t.measured_range) {
       out += fmt::format(
-          "teeth      {}: play along the revolution {:.4f} to {:.4f} deg computed from the runout "
-          "(tightest at {:.1f} deg of the driven wheel), {:.4f} to {:.4f} deg measured (runout "
-          "and pitch deviations; where the run starts: {:.4f} deg)\n",
+          "teeth      {}: play along the revolution {:.4f} to {:.4f} deg computed from the wheels' "
+          "errors (tightest at {:.1f} deg of the driven wheel), {:.4f} to {:.4f} deg measured "
+          "(where the run starts: {:.4f} deg)\n",
           models::kMeshNames[static_cast<int>(t.mesh)], RadToDeg(t.computed_range->min_rad),
           RadToDeg(t.computed_range->max_rad), RadToDeg(t.computed_range->min_at_rad),
           RadToDeg(t.measured_range->min_rad), RadToDeg(t.measured_range->max_rad),

@@ -46,8 +46,7 @@ PlayRange RangeOf(const std::vector<std::pair<double, double>>& plays) {
 }
 
 // The computed range, and the probe's at kRangeProbes equal steps of the revolution and at the
-// computed tightest and loosest places (pitch deviations, which the geometry leaves out, may put
-// the tight spot elsewhere: the probe sees them).
+// computed tightest and loosest places (Bullet's check of the geometry).
 void MeasureAlongRevolution(const models::GearTrainParams& train, double dt_s,
                             ToothMeshReport& report) {
   std::vector<std::pair<double, double>> computed;

@@ -111,8 +111,8 @@ std::string ToleranceText(const StudyOptions& o, const ToleranceAnswer& a) {
       100.0 * kToleranceAgreement, a.run_below_bound ? "below" : "**above**");
   if (!SweepsWheelErrors(o.quantity)) return text;
   return text + fmt::format(
-                    "; the play probe finds {:.4f} deg there (the wheels as made, pitch "
-                    "deviations included), where the map's cycle is {:.6g} deg{}",
+                    "; the play probe finds {:.4f} deg there (Bullet's wheels as made), where "
+                    "the map's cycle is {:.6g} deg{}",
                     a.probed_play_deg, a.probed_map_pp_deg,
                     a.probed_map_pp_deg > 0.0 && a.confirmed_pp_deg > 0.0
                         ? fmt::format(" ({:+.2f} % from the run)",

@@ -118,8 +118,8 @@ double ScannedPp_deg(const StudyRow& row) {
   return c ? RadToDeg(c->pp_rad) : 0.0;
 }
 
-// The wheels as made at the confirming run's set point: the play probe's play there (the pitch
-// deviations too, which the computed play leaves out) and the exact map's cycle at that play.
+// The wheels as made at the confirming run's set point: the play probe's play there (Bullet's
+// check of the computed play) and the exact map's cycle at that play.
 void AddAsMade(const ScenarioConfig& config, ToleranceAnswer& a) {
   const models::GearTrainParams& train = config.servo().train;
   const int load = static_cast<int>(models::Body::kLoadGear);

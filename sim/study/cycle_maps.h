@@ -88,8 +88,8 @@ struct ToleranceAnswer {
   /// The Bullet run at largest_value with a kick the map's largest cycle comes from (of those, the
   /// nearest in size to the study's kick).
   double confirm_kick_deg_s = 0.0;
-  /// The wheels' errors: the play probe's play at that set point (with the pitch deviations,
-  /// which the computed play leaves out) and the exact map's largest cycle at that play.
+  /// The wheels' errors: the play probe's play at that set point (Bullet's check of the computed
+  /// play there) and the exact map's largest cycle at that play.
   double probed_play_deg = 0.0, probed_map_pp_deg = 0.0;
   std::string confirm_status;   // the run's status (ok, error: ...)
   double confirmed_pp_deg = 0;  // its late-window cycle's peak to peak (0: at rest)

@@ -7,6 +7,7 @@
 
 #include "models/servo/play_probe.h"
 #include "models/servo/servo_plant.h"
+#include "sim/core/gear_errors.h"
 #include "sim/core/units.h"
 
 namespace gearsim::models {
@@ -91,6 +92,43 @@ TEST(ToothContactTest, MeasuredPlayAlongTheRevolutionIsTheComputedOne) {
     high = std::max(high, m.play_rad());
   }
   EXPECT_GT(high - low, DegToRad(0.03));  // the runout shows: the play moves along the revolution
+}
+
+// Pitch deviations on both wheels (15 um, seeded patterns) with the motor gear's runout: the
+// probe finds the play of the pair that touches first on each side, as PlayAlongRevolutionOf
+// computes it from the teeth's positions, at 52 places over the revolution. Where the stop is a
+// pair on the path of contact the two agree as for perfect wheels; where a tip corner touches
+// first (a pair off the path, its teeth moved towards each other), Bullet's stop lands within
+// kCornerTolerance_rad of the geometry's: less than one step of the probe (it closes 1/500 of
+// the half play, 1.7e-5 rad, a step; 1.2e-5 rad at most here, 7.7e-6 with a collision margin 100
+// times smaller). Without the corners the computed play was up to 2e-3 rad too large at 14 of the
+// places.
+TEST(ToothContactTest, MeasuredPlayWithPitchDeviationsIsTheComputedOne) {
+  constexpr double kCornerTolerance_rad = 1.5e-5;
+  GearTrainParams p = TeethTrain();
+  p.motor_gear.thinning_m = 0.17e-3;
+  p.motor_gear.runout_m = 20e-6;
+  p.motor_gear.runout_phase_rad = 0.7;
+  for (GearSpec* gear : {&p.motor_gear, &p.load_gear}) gear->pitch_deviation_m = 15e-6;
+  p.motor_gear.tooth_position_m = PitchPattern(p.motor_gear.teeth, 15e-6, 47);
+  p.load_gear.tooth_position_m = PitchPattern(p.load_gear.teeth, 15e-6, 11);
+  p.motor_load.backlash_rad = MeshGeometryOf(p, Mesh::kMotorLoad).play_at_driven_rad;
+  const auto along = PlayAlongRevolutionOf(p, Mesh::kMotorLoad);
+  const double sense = PhysicalSense()[static_cast<int>(Body::kLoadGear)];
+  int exact = 0, places = 0;
+  double low = 1.0, high = 0.0;
+  for (int i = 0; i < kPlaySamplesPerRevolution; i += 7) {
+    const PlayAtAngle& at = along[i];
+    const PlayMeasurement m = MeasurePlay(p, Mesh::kMotorLoad, kDt_s, sense * at.driven_angle_rad);
+    EXPECT_NEAR(m.play_rad(), at.play_rad, kCornerTolerance_rad) << "at " << at.driven_angle_rad;
+    exact += std::abs(m.play_rad() - at.play_rad) <= kPlayTolerance_rad;
+    ++places;
+    low = std::min(low, m.play_rad());
+    high = std::max(high, m.play_rad());
+  }
+  EXPECT_GE(exact, places / 2);
+  // The pitch deviations show: from tooth to tooth the play moves by far more than runout's.
+  EXPECT_GT(high - low, DegToRad(0.15));
 }
 
 // A pair is solved once it is within what `speculation_reach` steps can close: from 1 (what the

@@ -169,9 +169,10 @@ int Study(const testing::ScratchDir& scratch, const std::string& args, const fs:
 }
 
 // A grade sets each wheel's runout and pitch deviation limit to ISO 1328-1's values for it, as the
-// keys it writes; the coarser class has the wider play range; and at the worst set point the play
-// probe's play (pitch deviations included) gives the map's cycle that the Bullet run has.
-TEST(WheelErrorsStudyTest, AGradeSetsTheStandardsTolerancesAndTheProbeExplainsTheRun) {
+// keys it writes; the coarser class has the wider play range; and at the worst set point the
+// computed play (runout and pitch deviations) is the play probe's in Bullet, and the answer's
+// prediction is the Bullet run's cycle.
+TEST(WheelErrorsStudyTest, AGradeSetsTheStandardsTolerancesAndItsPlayIsBulletsToo) {
   const testing::ScratchDir scratch;
   const fs::path out = scratch / "grade";
   ASSERT_EQ(Study(scratch, "scenes/servo_pid_teeth.yaml --grade 6:10:4 --max-cycle-deg 2", out), 0)
@@ -197,12 +198,14 @@ TEST(WheelErrorsStudyTest, AGradeSetsTheStandardsTolerancesAndTheProbeExplainsTh
   ASSERT_EQ(tolerance.rows.size(), 1u);
   EXPECT_EQ(tolerance.At(0, "largest_accuracy_grade"), "10");
   EXPECT_EQ(tolerance.At(0, "above_all_swept"), "true");
+  // Within a tip corner's landing in Bullet (tooth_contact_test: 1.5e-5 rad).
+  EXPECT_NEAR(std::stod(tolerance.At(0, "probed_play_deg")), std::stod(tolerance.At(0, "play_deg")),
+              RadToDeg(1.5e-5));
   const double run = std::stod(tolerance.At(0, "confirmed_pp_deg"));
-  const double probed = std::stod(tolerance.At(0, "probed_map_pp_deg"));
+  const double predicted = std::stod(tolerance.At(0, "predicted_pp_deg"));
   ASSERT_GT(run, 0.0);
-  EXPECT_NEAR(run, probed, kToleranceAgreement * probed);
-  // The pitch deviations are in the probe's play, not in the computed one.
-  EXPECT_NE(tolerance.At(0, "probed_play_deg"), tolerance.At(0, "play_deg"));
+  EXPECT_NEAR(run, predicted, kToleranceAgreement * predicted);
+  EXPECT_EQ(tolerance.At(0, "prediction_confirmed"), "true");
 }
 
 // The set point along the revolution, each point run in Bullet and kicked: the cycle there is the
