@@ -38,7 +38,8 @@ const std::vector<std::string> kLoadRunout = {
     fmt::format("plant.gears.load.runout_mm={}", kRunout_mm)};
 
 double LargestPp_deg(const ScenarioConfig& config) {
-  const HuntingCycle* c = PredictHuntingCycles(config).largest_attracting();
+  const HuntingPrediction p = PredictHuntingCycles(config);
+  const HuntingCycle* c = p.largest_attracting();
   return c ? RadToDeg(c->pp_rad) : 0.0;
 }
 
