@@ -29,7 +29,9 @@ struct RevolutionWorst {
   double pp_deg = 0.0;         // peak to peak; 0 when every kick ends at rest
   double set_point_deg = 0.0;  // the set point it is at
   double play_deg = 0.0;       // the motor-load mesh's play there
-  /// Of the kicks that end on it, the nearest in size to the preferred one; 0 at rest.
+  /// Of the kicks that end on it, the nearest in size to the preferred one (the study's own): a
+  /// kick at the edge of a basin (the smallest that starts the cycle) may end elsewhere in a run
+  /// whose cycle differs from the map's by the physics step's error. 0 at rest.
   double kick_rad_s = 0.0;
 };
 
