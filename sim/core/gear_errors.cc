@@ -85,8 +85,9 @@ struct EccentricMesh {
     return {std::hypot(dx, dy), std::atan2(dy, dx)};
   }
 
-  double PlayAt(double centre_distance_m) const {
-    return MeshOf(driver, driven, error_m + centre_distance_m - a_m, name).play_at_driven_rad;
+  // The perfect wheels' geometry at the rings' distance.
+  MeshGeometry At(double centre_distance_m) const {
+    return MeshOf(driver, driven, error_m + centre_distance_m - a_m, name);
   }
 
   std::array<double, 4> RingCentres(double beta, double theta) const {  // x_1, y_1, x_2, y_2
@@ -106,11 +107,11 @@ struct EccentricMesh {
   // / r_1. A pair off the path can still touch first at a tip: the driven tooth's tip corner on
   // the driver's flank, or the driver's tip corner on the driven tooth's flank, each found on the
   // involutes themselves. The first touch of all the pairs near the line of centres is the stop.
-  double FirstTouch(double beta, double theta, double side, double perfect) const {
+  // `g` is the perfect wheels' geometry at the rings' distance, tilted by tau.
+  double FirstTouch(double beta, double theta, double side, double perfect, double tau,
+                    const MeshGeometry& g) const {
     if (driver.tooth_position_m.empty() && driven.tooth_position_m.empty()) return perfect;
-    const auto [distance, tau] = Rings(beta, theta);
     const std::array<double, 4> c = RingCentres(beta, theta);
-    const MeshGeometry g = MeshOf(driver, driven, error_m + distance - a_m, name);
     const double r_1 = driver.reference_radius_m(), r_b1 = driver.base_radius_m();
     const double half_1 = driver.HalfThicknessAngle(g.operating_radius_m[0]);
     const double pitch_1 = driver.angular_pitch_rad(), pitch_2 = driven.angular_pitch_rad();
@@ -192,8 +193,10 @@ struct EccentricMesh {
     double beta = -ratio * theta;
     for (int i = 0; i < 50; ++i) {
       const auto [distance, tau] = Rings(beta, theta);
-      const double next = FirstTouch(
-          beta, theta, side, -ratio * (theta - tau) + tau + side * 0.5 * ratio * PlayAt(distance));
+      const MeshGeometry g = At(distance);
+      const double perfect =
+          -ratio * (theta - tau) + tau + side * 0.5 * ratio * g.play_at_driven_rad;
+      const double next = FirstTouch(beta, theta, side, perfect, tau, g);
       if (std::abs(next - beta) <= 1e-16 * std::max(1.0, std::abs(beta))) return next;
       beta = next;
     }

@@ -61,12 +61,18 @@ StudyMeasurement MeasureStudyRun(const ScenarioConfig& config, const RunResult& 
 
 std::vector<std::string> OverridesAtValue(const StudyOptions& o, const StudyRow& row,
                                           double value) {
-  const ScenarioConfig base = LoadScenario(row.scene, row.overrides);
-  const std::vector<std::string> was = ValueOverrides(o, base, row.value);
+  // Only a grade's overrides depend on the scene (its wheels' module and diameter): the others
+  // need no load of it, once per step of the tolerance's bisection.
+  auto at = [&](double v) {
+    return o.quantity == StudyQuantity::kGrade
+               ? ValueOverrides(o, LoadScenario(row.scene, row.overrides), v)
+               : SweptOverrides(o, v);
+  };
+  const std::vector<std::string> was = at(row.value);
   std::vector<std::string> overrides;
   for (const std::string& entry : row.overrides)
     if (std::find(was.begin(), was.end(), entry) == was.end()) overrides.push_back(entry);
-  for (const std::string& entry : ValueOverrides(o, base, value)) overrides.push_back(entry);
+  for (const std::string& entry : at(value)) overrides.push_back(entry);
   return overrides;
 }
 
@@ -320,12 +326,17 @@ SweptKey SweptKeyOf(const StudyOptions& o) {
   return {{fmt::format("plant.meshes.{}.backlash_deg", mesh)}, "play_deg", "play (deg)", "deg"};
 }
 
-std::vector<std::string> ValueOverrides(const StudyOptions& o, const ScenarioConfig& base,
-                                        double value) {
+std::vector<std::string> SweptOverrides(const StudyOptions& o, double value) {
   std::vector<std::string> overrides;
   for (const std::string& key : SweptKeyOf(o).keys) {
     overrides.push_back(fmt::format("{}={}", key, value));  // the shortest exact decimal
   }
+  return overrides;
+}
+
+std::vector<std::string> ValueOverrides(const StudyOptions& o, const ScenarioConfig& base,
+                                        double value) {
+  std::vector<std::string> overrides = SweptOverrides(o, value);
   if (o.quantity != StudyQuantity::kGrade) return overrides;
   // The grade's tolerances given as the keys they set: a runout or pitch deviation the scene
   // gives itself would outrank the grade.

@@ -140,6 +140,8 @@ StudyMeasurement MeasureStudyRun(const ScenarioConfig& config, const RunResult& 
 /// "key=value" overrides of `base`.
 std::vector<std::string> ValueOverrides(const StudyOptions& options, const ScenarioConfig& base,
                                         double value);
+/// The swept keys alone set to `value` (all ValueOverrides gives but for a grade).
+std::vector<std::string> SweptOverrides(const StudyOptions& options, double value);
 /// A row's overrides with the swept value replaced by `value`.
 std::vector<std::string> OverridesAtValue(const StudyOptions& options, const StudyRow& row,
                                           double value);
