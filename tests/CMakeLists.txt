@@ -34,6 +34,7 @@ gearsim_add_test(analysis_test
           sim/analysis/sampled_run_test.cc sim/analysis/numeric_linearization_test.cc
           sim/analysis/backlash_prediction_test.cc sim/analysis/hunting_cycles_test.cc
           sim/analysis/limit_cycle_test.cc sim/analysis/teeth_cross_validation_test.cc
+          sim/analysis/compliant_teeth_vs_elastic_test.cc
           sim/analysis/loop_plots_test.cc
   DEPS gearsim_analysis)
 gearsim_add_test(batch_test

@@ -53,16 +53,22 @@ enum class ContactLaw {
 /// path of contact (docs/model.md, "Tooth compliance").
 enum class ToothStiffness { kRigid, kIso6336, kGiven };
 
+/// The elastic law's damper (docs/model.md, section 4): capped at the spring torque, as
+/// Modelica's ElastoBacklash (no torque jump at first contact), or linear, a Kelvin-Voigt contact
+/// that pushes d p' from the first instant, as Bullet's compliant tooth contacts do.
+enum class ElasticDamper { kCapped, kLinear };
+
 /// The lumped laws reduce to the same exact bilateral ratio row when backlash_rad is 0. For the
 /// teeth law the play follows from the wheels' thinning and the centre distance error, and
 /// backlash_rad holds that computed play (MeshOf in gear_geometry.h).
 struct MeshSpec {
   double backlash_rad = 0.0;  // total play, measured as angle at the driven wheel
   ContactLaw law = ContactLaw::kDeadZone;
-  double restitution = 0.0;              // dead_zone and teeth: e in [0, 1]
-  double stiffness_Nm_per_rad = 0.0;     // elastic: k (torque at the driven wheel)
-  double damping_Nm_s_per_rad = 0.0;     // elastic: d
-  double centre_distance_error_m = 0.0;  // teeth: a - a_0
+  double restitution = 0.0;                       // dead_zone and teeth: e in [0, 1]
+  double stiffness_Nm_per_rad = 0.0;              // elastic: k (torque at the driven wheel)
+  double damping_Nm_s_per_rad = 0.0;              // elastic: d
+  ElasticDamper damper = ElasticDamper::kCapped;  // elastic
+  double centre_distance_error_m = 0.0;           // teeth: a - a_0
   ToothStiffness tooth_stiffness = ToothStiffness::kRigid;  // teeth
   double tooth_single_stiffness_N_per_mm_um = 0.0;          // kGiven: c'
   // Compliant teeth: zeta of the mesh's own mode; 0.1, within the 0.03 to 0.17 reported for

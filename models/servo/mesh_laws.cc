@@ -64,11 +64,13 @@ void ElasticMesh::PreStep(TrainLinks& links, double kick_scale) {
   const double flank = gap > 0.0 ? 1.0 : -1.0;
   const double penetration = std::abs(gap) - half;
   const double penetration_speed = flank * gap_.GapSpeedNow(links);
-  // ElastoBacklash: damping limited by the spring torque (no jump at first contact) and the
-  // total never pulls the teeth together.
+  // Capped (ElastoBacklash): damping limited by the spring torque (no jump at first contact);
+  // linear (Kelvin-Voigt): the damper as it is. Either way the total never pulls the teeth
+  // together.
   const double spring = spec_.stiffness_Nm_per_rad * penetration;
   const double damper = spec_.damping_Nm_s_per_rad * penetration_speed;
-  const double push = std::max(0.0, spring + std::min(spring, damper));
+  const bool capped = spec_.damper == ElasticDamper::kCapped;
+  const double push = std::max(0.0, spring + (capped ? std::min(spring, damper) : damper));
   const double torque_along_delta = -flank * push;  // on the driven wheel, along +delta
   torque_Nm_ = torque_along_delta;
   // Generalized forces -dV/dq = torque_along_delta * d(delta)/dq for both wheels.

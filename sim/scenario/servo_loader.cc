@@ -80,6 +80,14 @@ MeshSpec ReadMesh(YamlMap& map, bool* play_given = nullptr, bool gearhead = fals
                  elastic ? AboveUpTo(0.0, 1e9) : Closed(0.0, 1e9));
   mesh.damping_Nm_s_per_rad =
       map.Number("damping_Nm_s_per_rad", 0.0, map.Range("damping_Nm_s_per_rad"));
+  const bool damper_given = map.Has("damper");
+  if (map.Choice("damper", {"capped", "linear"}, "capped") == "linear") {
+    mesh.damper = models::ElasticDamper::kLinear;
+  }
+  if (damper_given && !elastic) {
+    map.Fail("damper",
+             "only the elastic law has a damper law; this mesh has law dead_zone or teeth");
+  }
   if (!gearhead) ReadToothMechanics(map, mesh);
   map.Finish();
   return mesh;
@@ -423,6 +431,8 @@ YAML::Node Mesh(const models::MeshSpec& mesh) {
   m["restitution"] = Number(mesh.restitution);
   m["stiffness_Nm_per_rad"] = Number(mesh.stiffness_Nm_per_rad);
   m["damping_Nm_s_per_rad"] = Number(mesh.damping_Nm_s_per_rad);
+  // The capped damper records as before the key existed.
+  if (mesh.damper == models::ElasticDamper::kLinear) m["damper"] = "linear";
   // Rigid teeth without friction record as before the keys existed.
   if (mesh.tooth_stiffness == models::ToothStiffness::kIso6336) m["tooth_stiffness"] = "iso6336";
   if (mesh.tooth_stiffness == models::ToothStiffness::kGiven) {

@@ -343,6 +343,42 @@ TEST(BacklashTest, StiffElasticConvergesToDeadZone) {
   EXPECT_LT(previous, 3e-3);  // rad, against a 17 mrad play
 }
 
+// The elastic law's two dampers at the first step of contact (docs/model.md section 4): the load,
+// kicked inside the play with the motor at rest, reaches the flank at the kick's speed. There the
+// penetration p is below one step's travel, so d p' is far above k p: capped, the torque is the
+// spring's twice (k p + min(k p, d p')); linear, it is k p + d p' in full.
+TEST(BacklashTest, ElasticDamperIsCappedAtTheSpringOrLinear) {
+  const double dt = 1e-4, kick = 1.0, k = 10.0, d = 0.01;
+  for (const ElasticDamper damper : {ElasticDamper::kCapped, ElasticDamper::kLinear}) {
+    ServoParams params;
+    params.train.motor_load.backlash_rad = kBacklash_rad;
+    params.train.motor_load.law = ContactLaw::kElastic;
+    params.train.motor_load.stiffness_Nm_per_rad = k;
+    params.train.motor_load.damping_Nm_s_per_rad = d;
+    params.train.motor_load.damper = damper;
+    params.load_kick = {0.5 * dt, kick};
+    ServoPlant plant(params);
+    const double zero = 0.0;
+    double previous = plant.train().gap_rad(Mesh::kMotorLoad), torque = 0.0, p = 0.0, speed = 0.0;
+    for (long n = 0; n < 1000 && torque == 0.0; ++n) {
+      const double before = plant.train().gap_rad(Mesh::kMotorLoad);
+      HoldCommand(plant, {&zero, 1}, n, 1, dt);
+      torque = std::abs(plant.train().mesh_torque_Nm(Mesh::kMotorLoad));
+      p = std::abs(before) - 0.5 * kBacklash_rad;
+      speed = std::abs(before - previous) / dt;  // free flight: the gap's speed
+      previous = before;
+    }
+    ASSERT_GT(torque, 0.0);
+    ASSERT_GT(p, 0.0);
+    ASSERT_GT(d * speed, 5.0 * k * p);  // the first step: the damper far above the spring
+    if (damper == ElasticDamper::kCapped) {
+      EXPECT_NEAR(torque, 2.0 * k * p, 1e-9 * torque);
+    } else {
+      EXPECT_NEAR(torque, k * p + d * speed, 1e-2 * torque);
+    }
+  }
+}
+
 // A load kick is an angular impulse J2 dw on the load side: inside the play only the load side
 // takes it (speed dw exactly); with no play the whole train shares it, J2 dw / (J1 + J2)
 // (angular momentum; the back-EMF brakes with the speed at the start of a step, zero here).

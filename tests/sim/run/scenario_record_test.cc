@@ -32,7 +32,7 @@ TEST(ScenarioRecordTest, ARecordLoadsBackToTheSameRecord) {
       {"maglev_cascade.yaml", {}},
       {"servo_pid.yaml",
        {"plant.meshes.load_sensor={backlash_deg: 0.3, law: elastic, stiffness_Nm_per_rad: 40, "
-        "damping_Nm_s_per_rad: 0.002}",
+        "damping_Nm_s_per_rad: 0.002, damper: linear}",
         "plant.inertia_mode=per_wheel", "plant.gears.load.inertia_kg_m2=3e-5",
         "plant.load_kick={time_s: 1.2, speed_deg_s: 30}", "plant.sensor.adc_bits=10",
         "plant.sensor.noise_std_V=0.001", "controller.derivative_filter_s=0",

@@ -113,7 +113,7 @@ TEST(ScenarioLoaderTest, SetOverridesAnyKeyWithTheSameValidation) {
     EXPECT_EQ(std::string(e.what()),
               "--set plant.meshes.motor_load.backlash_mm=1: plant.meshes.motor_load.backlash_mm: "
               "unknown key; expected one of backlash_deg, backlash_rad, centre_distance_error_m, "
-              "centre_distance_error_mm, damping_Nm_s_per_rad, law, "
+              "centre_distance_error_mm, damper, damping_Nm_s_per_rad, law, "
               "restitution, stiffness_Nm_per_rad, tooth_damping_ratio, tooth_friction, "
               "tooth_stiffness, tooth_stiffness_N_per_mm_um");
   }
