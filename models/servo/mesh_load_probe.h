@@ -30,8 +30,8 @@ struct LoadedMesh {
 
 /// On its own copy of the train: the mesh's outer wheel (the motor gear for motor_load, the sensor
 /// gear for load_sensor; the load gear is in both) is made 1e6 times heavier and turned at a
-/// constant speed through one angular pitch of the driven wheel in kLoadRollSteps steps, after
-/// kLoadSettleSteps at that speed, against `torque_Nm` on the load gear (braking it for
+/// constant speed through one angular pitch of the driven wheel in LoadRollStepsOf's steps, after
+/// a quarter as many at that speed, against `torque_Nm` on the load gear (braking it for
 /// motor_load, driving it for load_sensor: the driver always pushes the driven wheel). The other
 /// mesh, unless it is a rigid ratio, is opened to a 10 deg dead zone and its wheels carried at the
 /// ideal ratio. The rigid reference is the same roll with rigid teeth, which leave no measurable
@@ -43,5 +43,16 @@ LoadedMesh MeasureLoadedMesh(const GearTrainParams& params, Mesh mesh, double to
 inline constexpr int kLoadSettleSteps = 1000;
 inline constexpr int kLoadRollSteps = 4000;
 inline constexpr int kLoadSamples = 200;
+/// Quasi-static: a compliant mesh's roll lasts at least this many periods of its own mode, so that
+/// its ringing where a pair comes in or leaves dies out within the roll (at the default step the
+/// shipped steel wheels' 4000 steps are 1128 periods; polyamide's, at 340 Hz, 136).
+inline constexpr double kLoadRollModePeriods = 200.0;
+
+struct LoadRollSteps {
+  int settle = kLoadSettleSteps, roll = kLoadRollSteps;
+};
+/// kLoadRollSteps, or more for a compliant mesh whose mode needs them at this step (a whole
+/// multiple of kLoadSamples), and settling a quarter of that.
+LoadRollSteps LoadRollStepsOf(const GearTrainParams& params, Mesh mesh, double physics_step_s);
 
 }  // namespace gearsim::models

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -46,8 +47,13 @@ NumericProbe ProbeServo(const ScenarioConfig& config) {
   params.load_kick = {};
   // The rigid chain is measured with every play closed: plastic flanks close it in the warm-up
   // (bouncing ones, e > 0, could still rattle at its end), and in contact e plays no part.
-  for (Mesh mesh : {Mesh::kGearhead, Mesh::kMotorLoad, Mesh::kLoadSensor})
-    params.train.mesh(mesh).restitution = 0.0;
+  // Compliant teeth likewise: their mesh's mode critically damped (zeta >= 1), or a light one
+  // rings after the warm-up's impact and opens the contact once the step resolves it.
+  for (Mesh mesh : {Mesh::kGearhead, Mesh::kMotorLoad, Mesh::kLoadSensor}) {
+    models::MeshSpec& spec = params.train.mesh(mesh);
+    spec.restitution = 0.0;
+    spec.tooth_damping_ratio = std::max(spec.tooth_damping_ratio, 1.0);
+  }
   constexpr double kBias_V = 1.0, kWarmUp_s = 0.03;
   const auto ratios = models::RatiosToLoad(params.train);
   const TimeConfig time = config.time;

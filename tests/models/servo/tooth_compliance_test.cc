@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "models/servo/mesh_load_probe.h"
@@ -139,11 +140,15 @@ TEST(ToothComplianceTest, FrictionLosesTheToothLossFactor) {
   const double ohlendorf = OhlendorfLossFactor(g, base.motor_gear.teeth, base.load_gear.teeth);
   EXPECT_NEAR(shared / ohlendorf, 0.968, 0.001);
   constexpr double kEnergyTolerance = 1e-4;
-  EXPECT_NEAR(MeasureLoadedMesh(base, Mesh::kMotorLoad, kTorque_Nm, kDt_s).efficiency, 1.0,
-              kEnergyTolerance);
+  const double frictionless =
+      MeasureLoadedMesh(base, Mesh::kMotorLoad, kTorque_Nm, kDt_s).efficiency;
+  std::printf("no friction: efficiency %.6f\n", frictionless);
+  EXPECT_NEAR(frictionless, 1.0, kEnergyTolerance);
   for (double mu : {0.05, 0.1, 0.2}) {
     SCOPED_TRACE(mu);
     const LoadedMesh m = MeasureLoadedMesh(CompliantTrain(mu), Mesh::kMotorLoad, kTorque_Nm, kDt_s);
+    std::printf("mu %.2f: loses %.6f, H = %.5f (H_v %.5f)\n", mu, 1.0 - m.efficiency,
+                (1.0 - m.efficiency) / mu, ohlendorf);
     EXPECT_GT(1.0 - m.efficiency, mu * shared - kEnergyTolerance);
     EXPECT_LT(1.0 - m.efficiency, mu * ohlendorf + kEnergyTolerance);
     EXPECT_NEAR(1.0 - m.efficiency, mu * ohlendorf, mu * (ohlendorf - shared) + kEnergyTolerance);

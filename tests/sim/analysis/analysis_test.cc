@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "controllers/linear_analysis.h"
+#include "models/servo/mesh_load_probe.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/core/gear_mechanics.h"
 #include "sim/core/units.h"
@@ -442,6 +444,39 @@ TEST(AnalysisTest, ACompliantMeshReportsItsStiffnessTransmissionErrorAndEfficien
   const std::string text = AnalysisReport(a);
   EXPECT_NE(text.find("c_gamma_alpha 20.8 N/(mm um) (ISO 6336-1)"), std::string::npos) << text;
   EXPECT_NE(text.find("= 1 - mu H_v"), std::string::npos);
+}
+
+// Polyamide wheels (E = 3 GPa; the mesh's mode at 340 Hz) at a step that resolves their mode:
+// the numeric linearization's warm-up impact, critically damped, leaves the contact closed, and the
+// loaded-mesh probe rolls for at least 200 of the mode's periods, so that it reads the same
+// stiffness as at the default step, where 4000 steps are already 136 periods (docs/model.md,
+// "Tooth compliance"). Measured: 0.3414 and 0.3398 N/(mm um), efficiency 1.0042 and 1.0023.
+TEST(AnalysisTest, ACompliantMeshAnalysesAtAStepThatResolvesItsMode) {
+  const std::vector<std::string> polyamide = {"plant.gears.motor.youngs_modulus_GPa=3",
+                                              "plant.gears.load.youngs_modulus_GPa=3",
+                                              "plant.meshes.motor_load.tooth_stiffness=iso6336"};
+  std::vector<std::string> fine = polyamide;
+  fine.push_back("simulation.physics_step_s=8e-6");
+  const ScenarioConfig coarse_config = testing::LoadScene("servo_pid_teeth.yaml", polyamide);
+  const ScenarioConfig fine_config = testing::LoadScene("servo_pid_teeth.yaml", fine);
+  const Analysis coarse = AnalyzeScenario(coarse_config);
+  const Analysis resolved = AnalyzeScenario(fine_config);
+  ASSERT_EQ(resolved.tooth_meshes.size(), 1u);
+  ASSERT_TRUE(resolved.tooth_meshes[0].loaded.has_value());
+  const LoadedToothMesh& a = *coarse.tooth_meshes[0].loaded;
+  const LoadedToothMesh& b = *resolved.tooth_meshes[0].loaded;
+  ASSERT_TRUE(b.compliance.has_value());
+  EXPECT_TRUE(b.compliance->Resolves(8e-6));
+  const models::LoadRollSteps steps = models::LoadRollStepsOf(
+      fine_config.servo().train, models::Mesh::kMotorLoad, fine_config.time.physics_step_s);
+  EXPECT_GE(steps.roll * 8e-6 * b.compliance->natural_frequency_Hz, models::kLoadRollModePeriods);
+  EXPECT_EQ(steps.roll % models::kLoadSamples, 0);
+  std::printf("measured %.4f / %.4f N/(mm um), efficiency %.5f / %.5f\n",
+              a.measured_mesh_stiffness_N_per_mm_um, b.measured_mesh_stiffness_N_per_mm_um,
+              a.mesh_efficiency, b.mesh_efficiency);
+  EXPECT_NEAR(b.measured_mesh_stiffness_N_per_mm_um / a.measured_mesh_stiffness_N_per_mm_um, 1.0,
+              0.05);
+  EXPECT_NEAR(b.mesh_efficiency, 1.0, 0.005);  // no friction; the read accuracy for soft wheels
 }
 
 }  // namespace
