@@ -21,7 +21,7 @@ gearsim_add_test(scenario_test
   DEPS gearsim_scenario)
 gearsim_add_test(run_test
   SOURCES sim/run/scenario_record_test.cc sim/run/reference_test.cc sim/run/closed_loop_test.cc
-          sim/run/metrics_test.cc
+          sim/run/metrics_test.cc sim/run/limit_cycle_test.cc sim/run/hunting_spec_test.cc
           sim/run/maglev_loop_test.cc sim/run/reported_values_test.cc
           sim/run/state_feedback_loop_test.cc
   DEPS gearsim_run gearsim_render)
@@ -33,7 +33,7 @@ gearsim_add_test(analysis_test
   SOURCES sim/analysis/analysis_test.cc sim/analysis/analyze_variants_test.cc
           sim/analysis/sampled_run_test.cc sim/analysis/numeric_linearization_test.cc
           sim/analysis/backlash_prediction_test.cc sim/analysis/hunting_cycles_test.cc
-          sim/analysis/limit_cycle_test.cc sim/analysis/teeth_cross_validation_test.cc
+          sim/analysis/teeth_cross_validation_test.cc
           sim/analysis/compliant_teeth_vs_elastic_test.cc
           sim/analysis/loop_plots_test.cc
   DEPS gearsim_analysis)
@@ -43,6 +43,7 @@ gearsim_add_test(batch_test
   DEPS gearsim_batch gearsim_render)
 gearsim_add_test(design_test
   SOURCES sim/design/design_test.cc sim/design/tuner_test.cc sim/design/tune_report_test.cc
+          sim/design/hunting_tune_test.cc
   DEPS gearsim_design)
 gearsim_add_test(study_test
   SOURCES sim/study/study_test.cc sim/study/cycle_maps_test.cc sim/study/wheel_errors_study_test.cc

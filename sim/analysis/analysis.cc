@@ -186,6 +186,20 @@ NumericModelAnalysis AnalyzeNumerically(const ScenarioConfig& config) {
   return n;
 }
 
+// The hunting spec judged on the exact map (docs/model.md section 5), beside the linear ones.
+void JudgeHuntingOnTheMap(const ScenarioConfig& config, Analysis& a) {
+  if (!config.metrics.specs.hunting_pp_deg) return;
+  if (!a.hunting || !a.hunting->available) {
+    a.specs.not_judged.push_back(
+        "hunting_pp_deg: " +
+        (a.hunting ? a.hunting->note : std::string("no play in the motor-load mesh")));
+    return;
+  }
+  a.specs.values.hunting_pp_deg = a.hunting->hunting_pp_deg();
+  a.specs.checks = JudgeSpecs(a.specs.values, config.metrics.specs, UnitsOf(config.plant));
+  a.specs.passed = AllPassed(a.specs.checks);
+}
+
 }  // namespace
 
 Analysis AnalyzeScenario(const ScenarioConfig& config) {
@@ -208,10 +222,15 @@ Analysis AnalyzeScenario(const ScenarioConfig& config) {
   if (const models::GearTrainParams* train = DescriptorOf(config).GearTrain(config)) {
     if (train->motor_load.backlash_rad > 0.0) {
       a.backlash = PredictBacklashCycle(config);
-      a.hunting = PredictHuntingCycles(config);
+      // The hunting spec is judged from the scene's step too (a cycle a kick from rest may not
+      // reach, docs/model.md section 5); without it the scan stays the kicks.
+      HuntingSearch search;
+      if (config.metrics.specs.hunting_pp_deg) search.steps_rad = {config.reference.step_size()};
+      a.hunting = PredictHuntingCycles(config, search);
     }
     a.tooth_meshes = AnalyzeToothMeshes(config.servo(), config.time.physics_step_s);
   }
+  JudgeHuntingOnTheMap(config, a);
   return a;
 }
 

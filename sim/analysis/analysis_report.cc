@@ -138,15 +138,28 @@ std::string PlayText(const Analysis& a) {
   }
   if (a.hunting) {
     out += fmt::format("hunting cycles (exact one-period map): {}\n", a.hunting->note);
-    if (a.hunting->available && a.hunting->cycles.empty())
+    int undecided = 0;
+    double undecided_pp = 0.0;
+    for (const KickOutcome& k : a.hunting->kicks) {
+      if (k.cycle != KickOutcome::kUndecided) continue;
+      ++undecided;
+      undecided_pp = std::max(undecided_pp, k.late_pp_rad);
+    }
+    if (a.hunting->available && a.hunting->cycles.empty() && undecided == 0)
       out += "  every kick of the scan ends at rest\n";
+    if (undecided > 0) {
+      out += fmt::format(
+          "  {} of {} starts still moving irregularly when watched (undecided), up to {:.5g} deg "
+          "peak to peak\n",
+          undecided, a.hunting->kicks.size(), RadToDeg(undecided_pp));
+    }
     for (std::size_t i = 0; i < a.hunting->cycles.size(); ++i) {
       const HuntingCycle& c = a.hunting->cycles[i];
       int kicks = 0;
       for (const KickOutcome& k : a.hunting->kicks) kicks += k.cycle == static_cast<int>(i);
       out += fmt::format(
           "  {}: period {:.6g} s{}, {:.5g} deg peak to peak (first harmonic {:.4g} deg), {:.3g} "
-          "impacts a period, {}{}; {} of {} kicks end on it\n",
+          "impacts a period, {}{}; {} of {} {} end on it\n",
           i, c.period_s,
           c.locked ? fmt::format(" ({} control periods)", c.period_control_steps)
                    : std::string(" (not locked: an invariant curve)"),
@@ -155,7 +168,8 @@ std::string PlayText(const Analysis& a) {
           c.multipliers.empty()
               ? std::string()
               : fmt::format(", largest multiplier {:.4g}", std::abs(c.multipliers.front())),
-          kicks, a.hunting->kicks.size());
+          kicks, a.hunting->kicks.size(),
+          a.hunting->kicks.back().step_rad != 0.0 ? "starts" : "kicks");
     }
   }
   return out;
@@ -178,6 +192,9 @@ std::string SpecsText(const Analysis& a) {
     if (c.name == "noise_attenuation" && a.specs.noise_worst) {
       out += fmt::format("  (the largest |y/n| from {:g} Hz to Nyquist, at {:.4g} Hz)",
                          a.specs.noise_worst->edge_Hz, a.specs.noise_worst->at_Hz);
+    }
+    if (c.name == "hunting_pp_deg") {
+      out += "  (the exact map: the largest cycle, or late swing, of the scan's starts)";
     }
     out += "\n";
   }

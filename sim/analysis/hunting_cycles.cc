@@ -8,9 +8,9 @@
 #include <optional>
 
 #include "sim/analysis/hunting_map.h"
-#include "sim/analysis/limit_cycle.h"
 #include "sim/analysis/rest_play.h"
 #include "sim/core/units.h"
+#include "sim/run/limit_cycle.h"
 
 namespace gearsim::sim {
 namespace {
@@ -250,6 +250,7 @@ bool SameCycle(const HuntingCycle& a, const HuntingCycle& b) {
 struct Destination {
   std::optional<HuntingCycle> cycle;  // none: at rest (or undecided)
   bool undecided = false;
+  double late_pp_rad = 0.0;  // the load angle's peak to peak over the first window
 };
 
 // Where the loop goes from s, watched for up to kObserveRounds windows: rest when the load angle
@@ -258,6 +259,7 @@ struct Destination {
 // sustained and regular but does not lock.
 Destination Follow(const HuntingMap& map, LoopState s, long observe) {
   double last_distance = std::numeric_limits<double>::infinity();
+  double late_pp = 0.0;
   for (int round = 0; round < kObserveRounds; ++round) {
     const Orbit window = Iterate(map, s, observe);
     s = map.Step(window.states.back());
@@ -267,7 +269,10 @@ Destination Follow(const HuntingMap& map, LoopState s, long observe) {
       y.push_back(HuntingMap::Output(window.states[k]));
     }
     const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
-    if (*hi - *lo <= kRestShareOfPlay * 2.0 * map.half_play_rad()) return {};
+    if (round == 0) late_pp = *hi - *lo;
+    if (*hi - *lo <= kRestShareOfPlay * 2.0 * map.half_play_rad()) {
+      return {std::nullopt, false, late_pp};
+    }
     // Newton is tried on a return that is close, or that is closing in (a slowly attracting
     // locked cycle); a return that stays as far is an invariant curve's near-return.
     const Candidate c = CandidatePeriod(window.states, Ranges(window.states));
@@ -275,16 +280,61 @@ Destination Follow(const HuntingMap& map, LoopState s, long observe) {
     last_distance = c.distance;
     if (c.period > 0 && (c.distance < kNewtonStart || closing)) {
       HuntingCycle cycle = LockedCycle(map, window, c.period);
-      if (cycle.newton_converged && cycle.stable) return {cycle};
+      if (cycle.newton_converged && cycle.stable) return {cycle, false, late_pp};
     }
     if ((round > 0 && !closing) || c.period == 0) {
-      if (DetectLimitCycle(t, y, 0.0, 0.0).found) return {UnlockedCycle(map, window)};
+      if (DetectLimitCycle(t, y, 0.0, 0.0).found)
+        return {UnlockedCycle(map, window), false, late_pp};
     }
   }
-  return {std::nullopt, true};
+  return {std::nullopt, true, late_pp};
+}
+
+// The search's starts as (load kick, step) pairs: the kicks, then the steps.
+std::vector<std::pair<double, double>> StartsOf(const HuntingSearch& search) {
+  std::vector<std::pair<double, double>> starts;
+  for (double kick : search.kicks_rad_s.empty() ? DefaultKicks_rad_s() : search.kicks_rad_s) {
+    starts.emplace_back(kick, 0.0);
+  }
+  for (double size : search.steps_rad) starts.emplace_back(0.0, size);
+  return starts;
+}
+
+int RestFlank(const ScenarioConfig& config, const HuntingSearch& search) {
+  const double step = config.reference.step_size();
+  return search.rest_flank.value_or(step > 0.0 ? 1 : (step < 0.0 ? -1 : 0));
+}
+
+// At rest on `flank`, the load kicked, the loop `step` short of its rest along the rigid chain
+// (the motor and the load alike).
+LoopState StartState(const HuntingMap& map, int flank, double kick_rad_s, double step_rad) {
+  LoopState s = map.Rest(flank);
+  s.plant(3) += kick_rad_s;
+  s.plant(0) -= step_rad;
+  s.plant(2) -= step_rad;
+  return s;
 }
 
 }  // namespace
+
+double HuntingSwing_deg(const ScenarioConfig& config, const HuntingSearch& search) {
+  const HuntingMap map(config);
+  const long settle = std::lround(search.settle_s / map.period_s());
+  const long observe = std::lround(search.observe_s / map.period_s());
+  double swing = 0.0;
+  for (const auto& [kick, size] : StartsOf(search)) {
+    LoopState s = StepN(map, StartState(map, RestFlank(config, search), kick, size),
+                        static_cast<int>(settle));
+    double low = HuntingMap::Output(s), high = low;
+    for (long k = 0; k < observe; ++k) {
+      s = map.Step(s);
+      low = std::min(low, HuntingMap::Output(s));
+      high = std::max(high, HuntingMap::Output(s));
+    }
+    swing = std::max(swing, high - low);
+  }
+  return RadToDeg(swing);
+}
 
 std::vector<double> DefaultKicks_rad_s() {
   std::vector<double> kicks;
@@ -303,6 +353,13 @@ const HuntingCycle* HuntingPrediction::largest_attracting() const {
   return best;
 }
 
+double HuntingPrediction::hunting_pp_deg() const {
+  const HuntingCycle* c = largest_attracting();
+  double pp = c ? c->pp_rad : 0.0;
+  for (const KickOutcome& k : kicks) pp = std::max(pp, k.late_pp_rad);
+  return RadToDeg(pp);
+}
+
 HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config, const HuntingSearch& search) {
   HuntingPrediction p;
   p.note = HuntingMapUnavailable(config);
@@ -313,13 +370,12 @@ HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config, const Hunti
   const long observe = std::lround(search.observe_s / map.period_s());
   const std::vector<double> kicks =
       search.kicks_rad_s.empty() ? DefaultKicks_rad_s() : search.kicks_rad_s;
-  const double step = config.reference.step_size();
-  const int rest_flank = search.rest_flank.value_or(step > 0.0 ? 1 : (step < 0.0 ? -1 : 0));
-  for (double kick : kicks) {
-    LoopState s = map.Rest(rest_flank);
-    s.plant(3) += kick;
+  const int rest_flank = RestFlank(config, search);
+  for (const auto& [kick, size] : StartsOf(search)) {
+    const LoopState s = StartState(map, RestFlank(config, search), kick, size);
     const Destination d = Follow(map, StepN(map, s, static_cast<int>(settle)), observe);
-    KickOutcome outcome{kick, d.undecided ? KickOutcome::kUndecided : KickOutcome::kRest};
+    KickOutcome outcome{kick, size, d.undecided ? KickOutcome::kUndecided : KickOutcome::kRest,
+                        d.late_pp_rad};
     if (d.cycle) {
       const auto known = std::find_if(p.cycles.begin(), p.cycles.end(), [&](const HuntingCycle& k) {
         return SameCycle(k, *d.cycle);
@@ -330,10 +386,13 @@ HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config, const Hunti
     p.kicks.push_back(outcome);
   }
   p.note = fmt::format(
-      "exact one-period map (closed-form modes, events, impacts with e = {}), {} load kicks from "
+      "exact one-period map (closed-form modes, events, impacts with e = {}), {} load kicks{} from "
       "rest ({}), each iterated {} s then watched {} s; locked cycles refined by Newton on the "
       "n-period map{}",
       map.restitution(), kicks.size(),
+      search.steps_rad.empty() ? std::string()
+                               : fmt::format(" and {} step{}", search.steps_rad.size(),
+                                             search.steps_rad.size() == 1 ? "" : "s"),
       rest_flank == 0 ? "gap centred"
                       : (rest_flank > 0 ? "on the +b/2 flank" : "on the -b/2 flank"),
       search.settle_s, search.observe_s, RestPlayText(RestPlayOf(config)));
@@ -360,11 +419,14 @@ nlohmann::json ToJson(const HuntingPrediction& p) {
   }
   j["kick_scan"] = nlohmann::json::array();
   for (const KickOutcome& k : p.kicks) {
-    j["kick_scan"].push_back(
-        {{"kick_deg_s", RadToDeg(k.kick_rad_s)},
-         {"ends", k.cycle == KickOutcome::kRest        ? nlohmann::json("rest")
-                  : k.cycle == KickOutcome::kUndecided ? nlohmann::json("undecided")
-                                                       : nlohmann::json(k.cycle)}});
+    nlohmann::json entry = {
+        {"kick_deg_s", RadToDeg(k.kick_rad_s)},
+        {"ends", k.cycle == KickOutcome::kRest        ? nlohmann::json("rest")
+                 : k.cycle == KickOutcome::kUndecided ? nlohmann::json("undecided")
+                                                      : nlohmann::json(k.cycle)},
+        {"late_pp_deg", RadToDeg(k.late_pp_rad)}};
+    if (k.step_rad != 0.0) entry["step_deg"] = RadToDeg(k.step_rad);
+    j["kick_scan"].push_back(entry);
   }
   return j;
 }

@@ -36,11 +36,16 @@ struct HuntingCycle {
   LoopState state;  // a state on it at a control instant (locked: the refined fixed point)
 };
 
-/// Where one load kick from rest ends.
+/// Where one start from rest ends: a load kick, or a step (the rest displaced along the rigid
+/// chain).
 struct KickOutcome {
   static constexpr int kRest = -1, kUndecided = -2;
   double kick_rad_s = 0.0;  // the load's speed change, as plant.load_kick gives it
+  double step_rad = 0.0;    // a step start: the step's size (the loop starts that far short)
   int cycle = kRest;        // index into cycles, kRest, or kUndecided (still changing at the end)
+  /// The load angle's peak to peak over the first window watched after settling, at the control
+  /// instants: what a run's late window then shows, a long transient's included.
+  double late_pp_rad = 0.0;
 };
 
 struct HuntingPrediction {
@@ -51,11 +56,17 @@ struct HuntingPrediction {
 
   /// The attracting cycle of largest peak-to-peak, or nullptr.
   const HuntingCycle* largest_attracting() const;
+  /// What the hunting spec judges (docs/model.md section 5): the largest of that cycle's peak to
+  /// peak and every start's late_pp_rad, deg (0 when every start comes to rest by then).
+  double hunting_pp_deg() const;
 };
 
 struct HuntingSearch {
   /// Load kicks from rest, rad/s; empty: +- log-spaced 0.1 .. 1000 deg/s, three per decade.
   std::vector<double> kicks_rad_s;
+  /// Steps from rest, rad at the load: starts with the whole loop that far short of its rest (the
+  /// plant moved along the rigid chain, the controller at rest), after the kicks.
+  std::vector<double> steps_rad;
   /// The rest the kicks start from: the gap on this flank (+-1) or centred (0); unset: the flank
   /// the reference step ends on (+1 for a rise, -1 for a fall: the motor side pushes the load
   /// there).
@@ -68,6 +79,11 @@ std::vector<double> DefaultKicks_rad_s();
 
 HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config,
                                        const HuntingSearch& search = {});
+
+/// The hunting value alone, without finding the cycles (what `design tune` evaluates for every
+/// candidate): the largest peak to peak of the load angle, at the control instants, over
+/// observe_s after settle_s from each of the search's starts, deg. The scene must have a map.
+double HuntingSwing_deg(const ScenarioConfig& config, const HuntingSearch& search);
 
 /// {available, formulation, hunting_cycles: [{locked, period_s, period_control_steps, pp_deg,
 /// pp_continuous_deg, first_harmonic_deg, impacts_per_period, multipliers: [[re, im]...], stable,

@@ -172,7 +172,7 @@ int Tune(const TuneOptions& o) {
           const std::string label = o.write_scene.empty() ? "(tuned scene)" : o.write_scene;
           const sim::Verification v =
               sim::VerifyTuned(base, tuned_yaml, label, outcome, o.play_deg);
-          std::cout << sim::VerificationReport(base, v);
+          std::cout << sim::VerificationReport(base, outcome, v);
           passed = passed && v.tuned_passed;
         }
         return passed ? kExitDone : kExitSpecsNotMet;

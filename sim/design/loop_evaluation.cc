@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/analysis/hunting_cycles.h"
+#include "sim/analysis/hunting_map.h"
 #include "sim/analysis/loop_response.h"
 #include "sim/analysis/sampled_run.h"
 #include "sim/design/tuner.h"
@@ -18,10 +20,11 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* const kDistance = "distance_from_-1";
 const char* const kEnergy = "control_energy_V2_s";
+const char* const kHunting = "hunting_pp_deg";
 
 // Which attenuation specs the loop can judge: over a band, or at the scene's tone.
 struct Judgeable {
-  bool disturbance = false, noise = false;
+  bool disturbance = false, noise = false, hunting = false;
   std::vector<std::string> not_tuned;
 };
 
@@ -38,6 +41,11 @@ Judgeable WhatCanBeJudged(const ScenarioConfig& config) {
           "disturbance_attenuation: no band (metrics.specs.disturbance_below_Hz) and no sine "
           "input disturbance to judge it at");
     }
+  }
+  if (specs.hunting_pp_deg) {
+    const std::string why = HuntingMapUnavailable(config);
+    j.hunting = why.empty();
+    if (!j.hunting) j.not_tuned.push_back("hunting_pp_deg: " + why);
   }
   if (specs.noise_attenuation) {
     j.noise = specs.noise_above_Hz || plant.SensorToneOf(config).has_value();
@@ -57,7 +65,8 @@ double Excess(const TuneTarget& t, double available_s) {
   if (!t.judged) return std::log(std::max(t.value, 1e-30));
   double v = t.value;
   if (!std::isfinite(v)) v = std::max(1.5 * available_s, 1.5 * t.limit) * std::exp(1.0);
-  const double floor = t.name == "overshoot_pct" ? 1e-3 : 1e-6;
+  // No overshoot or no hunting is perfect, and as good as a thousandth of the limit.
+  const double floor = t.name == "overshoot_pct" || t.name == kHunting ? 1e-3 : 1e-6;
   return std::log(std::max(v, floor * t.limit) / t.limit);
 }
 
@@ -96,6 +105,8 @@ void ValueTargets(const ScenarioConfig& config, const ScenarioLoop& loop, LoopEv
                                  2.0 * kPi * tone->frequency_Hz};
       t.value = peak.value;
       t.at_Hz = peak.w_rad_s / (2.0 * kPi);
+    } else if (t.name == kHunting) {
+      t.value = HuntingSwing_deg(config, TunerHuntingSearch(config));
     } else if (t.name == kEnergy) {
       t.value = e.metrics.control_energy_V2_s;
     } else {
@@ -107,6 +118,15 @@ void ValueTargets(const ScenarioConfig& config, const ScenarioLoop& loop, LoopEv
 }
 
 }  // namespace
+
+HuntingSearch TunerHuntingSearch(const ScenarioConfig& config) {
+  HuntingSearch s;
+  s.steps_rad = {config.reference.step_size()};
+  s.kicks_rad_s = {DegToRad(20.0), -DegToRad(20.0)};
+  s.settle_s = 2.0;
+  s.observe_s = 1.0;
+  return s;
+}
 
 LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& request) {
   LoopEvaluation e;
@@ -122,6 +142,7 @@ LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& req
   add("steady_state_error", specs.steady_state_error);
   if (judgeable.disturbance) add("disturbance_attenuation", specs.disturbance_attenuation);
   if (judgeable.noise) add("noise_attenuation", specs.noise_attenuation);
+  if (judgeable.hunting) add(kHunting, specs.hunting_pp_deg);
   e.targets.push_back({kDistance, 0.0, request.min_distance, true, std::nullopt});
   e.targets.push_back({kEnergy, kInf, 1.0, false, std::nullopt, false});
 

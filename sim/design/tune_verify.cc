@@ -19,6 +19,7 @@ constexpr double kToneVolts = 0.6;  // the maglev exam's largest input sine
 constexpr double kNoiseLevel_mm = 0.001;
 constexpr double kToneCycles = 10.0;         // whole periods in the late window
 constexpr double kRestAmplitude_deg = 1e-4;  // below this a servo is at rest
+constexpr double kKick_deg_s = 20.0;         // the backlash study's kick
 
 std::string BaseText(const ScenarioConfig& base) {
   YAML::Emitter out;
@@ -111,6 +112,21 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
           ToneOverrides(base, outcome, tone, f, "noise_attenuation", *specs.noise_attenuation)));
     }
   }
+  if (specs.hunting_pp_deg) {
+    const double step = base.reference.step_time_s();
+    const double window_start =
+        base.time.duration_s - HuntingWindow_s(base.metrics, base.time.duration_s, step);
+    const double kick_time = window_start - std::min(0.5, 0.5 * (window_start - step));
+    VerifyPair pair =
+        RunPair(base, tuned_yaml, tuned_label,
+                fmt::format("the step kicked: {} deg/s on the load at {:.4g} s (the hunting spec)",
+                            kKick_deg_s, kick_time),
+                {fmt::format("plant.load_kick={{time_s: {:.10g}, speed_deg_s: {}}}", kick_time,
+                             kKick_deg_s),
+                 fmt::format("metrics.specs={{hunting_pp_deg: {}}}", *specs.hunting_pp_deg)});
+    pair.kicked = true;
+    v.pairs.push_back(std::move(pair));
+  }
   const models::GearTrainParams* train = DescriptorOf(base).GearTrain(base);
   if (train && play_deg > 0.0 && train->mesh(models::Mesh::kMotorLoad).backlash_rad == 0.0) {
     VerifyPair pair = RunPair(
@@ -131,7 +147,8 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
   return v;
 }
 
-std::string VerificationReport(const ScenarioConfig& base, const Verification& v) {
+std::string VerificationReport(const ScenarioConfig& base, const TuneOutcome& outcome,
+                               const Verification& v) {
   const LoopUnits units = UnitsOf(base.plant);
   std::string t = "\nverify: Bullet runs of the scene's controller and the tuned one\n";
   for (const VerifyPair& p : v.pairs) {
@@ -156,6 +173,20 @@ std::string VerificationReport(const ScenarioConfig& base, const Verification& v
                      mb.peak_current_A);
     t += fmt::format("  {:<26} {:>12.4g} {:>12.4g}\n", fmt::format("iae_{}_s", units.si), ma.iae,
                      mb.iae);
+    if (p.kicked) {
+      const TuneTarget* scene = nullptr;
+      for (const TuneTarget& target : outcome.scene.targets) {
+        if (target.name == "hunting_pp_deg") scene = &target;
+      }
+      const TuneTarget* tuned = Target(outcome, "hunting_pp_deg");
+      if (scene && tuned) {
+        t += fmt::format("  {:<26} {:>12.4g} {:>12.4g}   (the exact map's, as tuned)\n",
+                         "hunting_pp_deg (map)", scene->value, tuned->value);
+      }
+      auto verdict = [](const Metrics& m) { return m.hunting ? m.hunting->verdict : "-"; };
+      t += fmt::format("  {:<26} {:>12} {:>12}\n", "hunting (run's window)",
+                       verdict(p.scene.metrics), verdict(p.tuned.metrics));
+    }
     if (p.scene_cycle && p.tuned_cycle) {
       auto cycle = [](const LimitCycle& c) {
         return c.found ? fmt::format("{:.3g} deg, {:.3g} s", c.peak_to_peak, c.period_s)
@@ -173,7 +204,7 @@ std::string VerificationReport(const ScenarioConfig& base, const Verification& v
   // a tuned loop that hunts with play is not read as passing there.
   for (const VerifyPair& p : v.pairs) {
     if (!p.scene_cycle || !p.tuned_cycle) continue;
-    auto outcome = [](const RunResult& run, const LimitCycle& c) {
+    auto ending = [](const RunResult& run, const LimitCycle& c) {
       const std::optional<double>& ts = run.metrics.settling_time_s;
       std::string s = ts ? fmt::format("settles at {:.4g} s", *ts) : std::string("never settles");
       if (c.found) {
@@ -183,7 +214,7 @@ std::string VerificationReport(const ScenarioConfig& base, const Verification& v
       return s;
     };
     t += fmt::format("{} (a comparison, not a spec): the scene's controller {}; the tuned one {}\n",
-                     p.variant, outcome(p.scene, *p.scene_cycle), outcome(p.tuned, *p.tuned_cycle));
+                     p.variant, ending(p.scene, *p.scene_cycle), ending(p.tuned, *p.tuned_cycle));
   }
   return t;
 }

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/analysis/limit_cycle.h"
 #include "sim/design/tuner.h"
+#include "sim/run/limit_cycle.h"
 #include "sim/run/run_scenario.h"
 
 namespace gearsim::sim {
@@ -20,12 +20,15 @@ namespace gearsim::sim {
 ///    both loops' slowest modes to decay and then 10 periods in the late window, judged on that
 ///    spec alone;
 ///  - servo scenes: the step with `play_deg` of motor-load play (unless the scene has play), its
-///    hunting measured over the second half of the time after the step (DetectLimitCycle).
+///    hunting measured over the second half of the time after the step (DetectLimitCycle);
+///  - with a hunting spec: the step kicked as the backlash study kicks it (20 deg/s on the load,
+///    landing before the hunting window), judged on that spec alone.
 struct VerifyPair {
   std::string variant;
   std::vector<std::string> overrides;  // what the variant sets on both scenes
   RunResult scene, tuned;
   std::optional<LimitCycle> scene_cycle, tuned_cycle;  // the play variant, in deg
+  bool kicked = false;  // the hunting spec's kicked step: the map's values beside the runs'
 };
 
 struct Verification {
@@ -41,6 +44,7 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
 
 /// The side-by-side table: per run variant each check (scene's, tuned, limit, PASS/FAIL) and the
 /// metrics a user compares (control energy, time in saturation, peak current, IAE; hunting).
-std::string VerificationReport(const ScenarioConfig& base, const Verification& v);
+std::string VerificationReport(const ScenarioConfig& base, const TuneOutcome& outcome,
+                               const Verification& v);
 
 }  // namespace gearsim::sim

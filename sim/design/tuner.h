@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/analysis/hunting_cycles.h"
 #include "sim/design/tunable_controller.h"
 #include "sim/run/metrics.h"
 #include "sim/scenario/scenario.h"
@@ -114,6 +115,11 @@ struct TuneOutcome {
 /// the field; the CLI names its flag instead) or a scene it cannot tune.
 TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
                  const std::function<void(const TuneProgress&)>& progress);
+
+/// The exact map's search a candidate's hunting spec is judged by (HuntingSwing_deg; docs/model.md
+/// section 5a): load kicks of +-20 deg/s from rest (the backlash study's) and the scene's step,
+/// each iterated 2 s and watched 1 s (`analyze`: 26 kicks and the step over 8 s).
+HuntingSearch TunerHuntingSearch(const ScenarioConfig& config);
 
 /// The targets of one controller (exposed for tests and the report).
 LoopEvaluation EvaluateLoop(const ScenarioConfig& config, const TuneRequest& request);

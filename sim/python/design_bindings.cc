@@ -62,7 +62,7 @@ struct Tuning {
       py::gil_scoped_release unlocked;
       v = sim::VerifyTuned(base, scene_yaml, label, outcome, play_deg);
     }
-    return py::make_tuple(sim::VerificationReport(base, v), v.tuned_passed);
+    return py::make_tuple(sim::VerificationReport(base, outcome, v), v.tuned_passed);
   }
 };
 

@@ -134,6 +134,7 @@ std::vector<SpecCheck> JudgeSpecs(const SpecInputs& in, const Specs& specs, Loop
   if (in.noise_attenuation) {
     Judge(checks, "noise_attenuation", in.noise_attenuation, specs.noise_attenuation);
   }
+  if (in.hunting_pp_deg) Judge(checks, "hunting_pp_deg", in.hunting_pp_deg, specs.hunting_pp_deg);
   return checks;
 }
 
@@ -147,10 +148,16 @@ bool AllPassed(const std::vector<SpecCheck>& checks) {
 }
 
 void JudgeMetrics(Metrics& m, const Specs& specs, LoopUnits units) {
+  // A window too short to tell fails the spec, as a time never reached does.
+  std::optional<double> hunting;
+  if (m.hunting) {
+    hunting = m.hunting->verdict == kWindowTooShort ? INFINITY : m.hunting->peak_to_peak;
+  }
   m.checks = JudgeSpecs({{m.rise_time_s, m.settling_time_s, m.overshoot_pct},
                          m.steady_state_error,
                          m.disturbance_attenuation,
-                         m.noise_attenuation},
+                         m.noise_attenuation,
+                         hunting},
                         specs, units);
   m.passed = AllPassed(m.checks);
 }

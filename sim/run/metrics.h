@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/run/limit_cycle.h"
 #include "sim/scenario/scenario.h"
 
 namespace gearsim::sim {
@@ -57,10 +58,11 @@ struct SpecInputs {
   double steady_state_error = 0.0;  // loop SI unit, signed
   std::optional<double> disturbance_attenuation;
   std::optional<double> noise_attenuation;
+  std::optional<double> hunting_pp_deg;  // judged when given (a run's late window, or the map)
 };
 
 /// Pass/fail of every spec the scene sets, in one fixed order (settling, overshoot, rise,
-/// steady-state error in the loop's edge unit, disturbance and noise attenuation). The one
+/// steady-state error in the loop's edge unit, disturbance and noise attenuation, hunting). The one
 /// judge of specs: `run` applies it to the record and `analyze` to the linear model.
 std::vector<SpecCheck> JudgeSpecs(const SpecInputs& inputs, const Specs& specs, LoopUnits units);
 
@@ -104,6 +106,9 @@ struct Metrics {
   std::optional<double> disturbance_attenuation;
   std::optional<double> noise_output_amplitude;
   std::optional<double> noise_attenuation;
+  /// With a hunting spec: the load angle (deg) over the late window, HuntingWindow_s: its peak
+  /// to peak is what the spec judges, whatever the verdict (a cycle, at rest, still decaying).
+  std::optional<LimitCycle> hunting;
   std::vector<SpecCheck> checks;
   bool passed = true;
 };

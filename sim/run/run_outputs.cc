@@ -115,6 +115,12 @@ nlohmann::json MetricsJson(const ScenarioConfig& config, const RunResult& result
                                             ? Value(u.edge_per_si * *m.noise_output_amplitude)
                                             : nlohmann::json(nullptr);
   j["noise_attenuation"] = Optional(m.noise_attenuation);
+  // Only with a hunting spec: other records stay as they were.
+  if (m.hunting) {
+    j["hunting_pp_deg"] = Value(m.hunting->peak_to_peak);
+    j["hunting_verdict"] = m.hunting->verdict;
+    j["hunting_period_s"] = m.hunting->found ? Value(m.hunting->period_s) : nlohmann::json(nullptr);
+  }
   const std::string si = u.si;
   j["units"] = {{"iae", si + " s"},
                 {"ise", si + "^2 s"},
@@ -263,6 +269,14 @@ std::string Summary(const ScenarioConfig& config, const RunResult& result) {
   if (m.noise_attenuation) {
     out += fmt::format("sensor-noise tone at the output  {:.4g} {} (attenuation {:.3g})\n",
                        u.edge_per_si * *m.noise_output_amplitude, u.edge, *m.noise_attenuation);
+  }
+  if (m.hunting) {
+    out += fmt::format(
+        "hunting    {:.4g} deg peak to peak over the last {:.4g} s ({}{})\n",
+        m.hunting->peak_to_peak,
+        HuntingWindow_s(config.metrics, config.time.duration_s, config.reference.step_time_s()),
+        m.hunting->verdict,
+        m.hunting->found ? fmt::format(", period {:.4g} s", m.hunting->period_s) : std::string());
   }
   for (const SpecCheck& c : m.checks) {
     out += SpecCheckLine(c, c.passed ? "PASS" : "FAIL") + "\n";

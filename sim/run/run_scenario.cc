@@ -35,6 +35,18 @@ void MeasureTones(const ScenarioConfig& config, RunResult& result) {
   }
 }
 
+// The hunting spec's window (docs/model.md section 5): the load angle's late stretch, a cycle there
+// told apart from rest (half its peak to peak at least 1e-4 deg) and from a transient.
+void MeasureHunting(const ScenarioConfig& config, RunResult& result) {
+  if (!config.metrics.specs.hunting_pp_deg) return;
+  constexpr double kRest_deg = 1e-4;
+  const double window =
+      HuntingWindow_s(config.metrics, config.time.duration_s, config.reference.step_time_s());
+  result.metrics.hunting =
+      DetectLimitCycle(result.recorder.times(), result.recorder.Column("y_deg"),
+                       config.time.duration_s - window, kRest_deg);
+}
+
 // The least and largest of `plays` (play, angle) pairs.
 PlayRange RangeOf(const std::vector<std::pair<double, double>>& plays) {
   PlayRange r{plays.front().first, plays.front().first, plays.front().second, plays.front().second};
@@ -118,6 +130,7 @@ RunResult ResultOf(const ScenarioConfig& config, const Simulator& simulator) {
   response.sensor_quantum = DescriptorOf(config).SensorQuantum(config);
   result.metrics = ComputeMetrics(response, config.metrics);
   MeasureTones(config, result);
+  MeasureHunting(config, result);
   JudgeMetrics(result.metrics, config.metrics.specs, units);
   return result;
 }

@@ -1,5 +1,6 @@
 #include "sim/scenario/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/core/units.h"
@@ -31,6 +32,10 @@ double Reference::step_size() const {
   if (steps.empty()) return 0.0;
   const double before = steps.size() > 1 ? steps[steps.size() - 2].value : 0.0;
   return steps.back().value - before;
+}
+
+double HuntingWindow_s(const MetricsConfig& metrics, double duration_s, double step_time_s) {
+  return metrics.hunting_window_s.value_or(std::min(1.5, 0.5 * (duration_s - step_time_s)));
 }
 
 }  // namespace gearsim::sim

@@ -110,6 +110,10 @@ struct Specs {
   /// to the control rate's Nyquist frequency. A run judges at the tone it injects.
   std::optional<double> disturbance_below_Hz;
   std::optional<double> noise_above_Hz;
+  /// The servo's hunting: the load angle's peak to peak on the largest hunting cycle, deg; a run
+  /// judges its late window (MetricsConfig::hunting_window_s), `analyze` and `design tune` the
+  /// exact map's largest attracting cycle (docs/model.md section 5).
+  std::optional<double> hunting_pp_deg;
 };
 
 struct MetricsConfig {
@@ -123,8 +127,14 @@ struct MetricsConfig {
   /// (docs/model.md section 5).
   double resolution_of_step = 1e-9;
   bool record_raw_values = false;  // metrics.json also keeps the values before that rounding
+  /// The hunting spec's late window, s; empty: HuntingWindow_s's default.
+  std::optional<double> hunting_window_s;
   Specs specs;
 };
+
+/// The last stretch of a run over which a run judges the hunting spec: metrics.hunting_window_s,
+/// else min(1.5 s, half the time after the step) (1.5 s: the backlash study's late window).
+double HuntingWindow_s(const MetricsConfig& metrics, double duration_s, double step_time_s);
 
 struct ScenarioConfig {
   std::string name;

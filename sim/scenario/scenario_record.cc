@@ -65,6 +65,8 @@ YAML::Node MetricsSection(const MetricsConfig& m, const std::string& si) {
   n["late_window_s"] = Number(m.late_window_s);
   n["resolution_of_step"] = Number(m.resolution_of_step);
   n["raw_values"] = m.record_raw_values ? "record" : "omit";
+  // Recorded when given: a record without the key is the default, as before it existed.
+  if (m.hunting_window_s) n["hunting_window_s"] = Number(*m.hunting_window_s);
   YAML::Node specs(YAML::NodeType::Map);
   auto put = [&](const std::string& key, const std::optional<double>& value) {
     if (value) specs[key] = Number(*value);
@@ -74,6 +76,7 @@ YAML::Node MetricsSection(const MetricsConfig& m, const std::string& si) {
   put("rise_time_s", m.specs.rise_time_s);
   put("disturbance_attenuation", m.specs.disturbance_attenuation);
   put("noise_attenuation", m.specs.noise_attenuation);
+  put("hunting_pp_deg", m.specs.hunting_pp_deg);
   put("steady_state_error_" + si, m.specs.steady_state_error);
   n["specs"] = specs;
   return n;

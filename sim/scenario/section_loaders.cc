@@ -214,6 +214,13 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   m.resolution_of_step =
       map.Number("resolution_of_step", m.resolution_of_step, map.Range("resolution_of_step"));
   m.record_raw_values = map.Choice("raw_values", {"omit", "record"}, "omit") == "record";
+  if (map.Has("hunting_window_s")) {
+    // At least 20 control periods: a cycle's regularity needs a few of its crossings.
+    m.hunting_window_s = map.Number("hunting_window_s", std::nullopt,
+                                    Closed(20.0 * time.control_period_s, time.duration_s));
+  } else {
+    map.Number("hunting_window_s", 0.0);  // known key
+  }
   YamlMap specs = map.Map("specs");
   // Every spec is an upper limit: a negative one could never be met.
   auto optional_number = [&](const char* key) -> std::optional<double> {
@@ -228,6 +235,12 @@ MetricsConfig ReadMetrics(YamlMap map, PlantKind plant, const TimeConfig& time) 
   m.specs.rise_time_s = optional_number("rise_time_s");
   m.specs.disturbance_attenuation = optional_number("disturbance_attenuation");
   m.specs.noise_attenuation = optional_number("noise_attenuation");
+  m.specs.hunting_pp_deg = optional_number("hunting_pp_deg");
+  if (m.specs.hunting_pp_deg && plant != PlantKind::kServo) {
+    specs.Fail("hunting_pp_deg",
+               "the hunting spec is the servo's (the load's cycle in its gear "
+               "play); this scene's plant has no gears");
+  }
   m.specs.steady_state_error =
       LoopQuantity(specs, "steady_state_error", plant, LoopTolerance(plant, true));
   // The bands end below the control rate's Nyquist frequency, where the sampled loop ends.

@@ -7,13 +7,13 @@
 #include <sstream>
 
 #include "sim/analysis/backlash_prediction.h"
-#include "sim/analysis/limit_cycle.h"
 #include "sim/analysis/rest_play.h"
 #include "sim/batch/batch.h"
 #include "sim/core/errors.h"
 #include "sim/core/exit_codes.h"
 #include "sim/core/gear_errors.h"
 #include "sim/core/units.h"
+#include "sim/run/limit_cycle.h"
 #include "sim/run/video_export.h"
 #include "sim/scenario/plant_descriptor.h"
 #include "sim/scenario/scenario_loader.h"

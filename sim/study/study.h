@@ -16,8 +16,8 @@
 #include "models/servo/gear_train.h"
 #include "sim/analysis/backlash_prediction.h"
 #include "sim/analysis/hunting_cycles.h"
-#include "sim/analysis/limit_cycle.h"
 #include "sim/batch/batch.h"
+#include "sim/run/limit_cycle.h"
 #include "sim/study/cycle_maps.h"
 
 namespace gearsim::sim {

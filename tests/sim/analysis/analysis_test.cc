@@ -479,5 +479,65 @@ TEST(AnalysisTest, ACompliantMeshAnalysesAtAStepThatResolvesItsMode) {
   EXPECT_NEAR(b.mesh_efficiency, 1.0, 0.005);  // no friction; the read accuracy for soft wheels
 }
 
+// The hunting spec on the exact map (docs/model.md section 5): the lab PID's judged value is the
+// largest attracting cycle of the scan (kicks and the scene's step), and the Bullet run kicked
+// as the study kicks it hunts with that peak to peak (both at the control instants; within 1 %).
+TEST(AnalysisTest, TheHuntingSpecIsJudgedOnTheExactMap) {
+  const ScenarioConfig config =
+      testing::LoadScene("servo_pid_backlash.yaml", {"metrics.specs.hunting_pp_deg=0.85"});
+  const Analysis a = AnalyzeScenario(config);
+  const SpecCheck* check = nullptr;
+  for (const SpecCheck& c : a.specs.checks) {
+    if (c.name == "hunting_pp_deg") check = &c;
+  }
+  ASSERT_NE(check, nullptr);
+  ASSERT_TRUE(a.hunting.has_value());
+  const HuntingCycle* largest = a.hunting->largest_attracting();
+  ASSERT_NE(largest, nullptr);
+  // The largest of the cycle and the starts' late swings: one window after settling the swing is
+  // the cycle's to within its convergence.
+  EXPECT_GE(check->value, RadToDeg(largest->pp_rad));
+  EXPECT_NEAR(check->value / RadToDeg(largest->pp_rad), 1.0, 1e-4);
+  EXPECT_TRUE(check->passed);  // 0.809 deg
+  EXPECT_EQ(a.hunting->kicks.back().step_rad, config.reference.step_size());
+  const RunResult kicked = RunScenario(testing::LoadScene(
+      "servo_pid_backlash.yaml",
+      {"metrics.specs.hunting_pp_deg=0.85", "plant.load_kick={time_s: 3, speed_deg_s: 20}"}));
+  ASSERT_TRUE(kicked.metrics.hunting.has_value());
+  EXPECT_NEAR(kicked.metrics.hunting->peak_to_peak / check->value, 1.0, 0.01);
+  // Without play the map has nothing to judge, and says so.
+  const Analysis rigid =
+      AnalyzeScenario(testing::LoadScene("servo_pid.yaml", {"metrics.specs.hunting_pp_deg=0.85"}));
+  ASSERT_EQ(rigid.specs.not_judged.size(), 1u);
+  EXPECT_EQ(rigid.specs.not_judged[0], "hunting_pp_deg: no play in the motor-load mesh");
+}
+
+// A loop can rattle irregularly for longer than a run lasts, with no cycle for the map to find: a
+// high-gain PID (kp 202 V/rad), which a tuner holding the hunting spec to attracting cycles only
+// took for one that rests. Every start of the scan is still moving when watched, so the judged
+// value is their late swing, and the Bullet run's late window shows the same rattle (1.47 deg,
+// 1.54 by the map).
+TEST(AnalysisTest, ALateRattleCountsAsHunting) {
+  const ScenarioConfig config = testing::LoadScene(
+      "servo_pid_backlash.yaml",
+      {"metrics.specs.hunting_pp_deg=0.85",
+       "controller={type: pid, kp: 201.86967593411538, ki: 3835.612175762673, kd: "
+       "1.6077344726774674, derivative_filter_s: 0.0008235918432560642, derivative_discretization: "
+       "forward_euler, integrator_discretization: forward_euler, anti_windup: back_calculation, "
+       "back_calculation_gain: 0.005854657027150196}"});
+  const Analysis a = AnalyzeScenario(config);
+  ASSERT_TRUE(a.hunting.has_value());
+  EXPECT_EQ(a.hunting->largest_attracting(), nullptr);
+  double judged = 0.0;
+  for (const SpecCheck& c : a.specs.checks) {
+    if (c.name == "hunting_pp_deg") judged = c.value;
+  }
+  EXPECT_GT(judged, 1.0);
+  const RunResult run = RunScenario(config);
+  ASSERT_TRUE(run.metrics.hunting.has_value());
+  EXPECT_GT(run.metrics.hunting->peak_to_peak, 1.0);
+  EXPECT_NEAR(run.metrics.hunting->peak_to_peak / judged, 1.0, 0.15);
+}
+
 }  // namespace
 }  // namespace gearsim::sim

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/analysis/limit_cycle.h"
+#include "sim/run/limit_cycle.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/scenario/scenario_loader.h"

@@ -11,8 +11,8 @@
 
 #include "models/servo/servo_linear_model.h"
 #include "sim/analysis/hunting_map.h"
-#include "sim/analysis/limit_cycle.h"
 #include "sim/core/units.h"
+#include "sim/run/limit_cycle.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "sim/run/simulator.h"

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/analysis/limit_cycle.h"
 #include "sim/core/units.h"
+#include "sim/run/limit_cycle.h"
 #include "sim/run/run_outputs.h"
 #include "sim/run/run_scenario.h"
 #include "tests/support/scenes.h"

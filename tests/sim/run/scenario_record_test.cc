@@ -39,8 +39,8 @@ TEST(ScenarioRecordTest, ARecordLoadsBackToTheSameRecord) {
         "controller.derivative_discretization=backward_euler",
         "reference={type: steps, steps: [{time_s: 0.5, value_deg: 10}, {time_s: 1, value_deg: "
         "-5}]}",
-        "metrics={settling_band_deg: 0.5, specs: {settling_time_s: 1, steady_state_error_deg: "
-        "0.1}}",
+        "metrics={settling_band_deg: 0.5, hunting_window_s: 0.3, specs: {settling_time_s: 1, "
+        "steady_state_error_deg: 0.1, hunting_pp_deg: 0.9}}",
         "render={eye_m: [0.1, 0.2, 0.3], target_m: [0, 0, 0], field_of_view_deg: 40}"}},
       {"servo_feedforward.yaml",
        {"controller.estimator={type: filtered_derivative, derivative_filter_s: 0.003}",

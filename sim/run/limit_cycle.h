@@ -7,6 +7,8 @@
 
 namespace gearsim::sim {
 
+inline constexpr const char* kWindowTooShort = "window too short";
+
 struct LimitCycle {
   bool found = false;
   std::string verdict;          // "limit cycle", or why not: "at rest", "decaying", ...

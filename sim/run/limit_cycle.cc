@@ -1,4 +1,4 @@
-#include "sim/analysis/limit_cycle.h"
+#include "sim/run/limit_cycle.h"
 
 #include <algorithm>
 #include <cmath>
@@ -23,7 +23,7 @@ LimitCycle DetectLimitCycle(const std::vector<double>& t, const std::vector<doub
   const std::size_t first =
       static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), window_start_s) - t.begin());
   if (y.size() < first + 12) {
-    c.verdict = "window too short";
+    c.verdict = kWindowTooShort;
     return c;
   }
   const std::vector<double> w(y.begin() + first, y.end());

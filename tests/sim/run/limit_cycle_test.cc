@@ -1,4 +1,4 @@
-#include "sim/analysis/limit_cycle.h"
+#include "sim/run/limit_cycle.h"
 
 #include <gtest/gtest.h>
 
