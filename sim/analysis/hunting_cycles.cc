@@ -321,10 +321,10 @@ double HuntingSwing_deg(const ScenarioConfig& config, const HuntingSearch& searc
   const HuntingMap map(config);
   const long settle = std::lround(search.settle_s / map.period_s());
   const long observe = std::lround(search.observe_s / map.period_s());
+  const int rest_flank = RestFlank(config, search);
   double swing = 0.0;
   for (const auto& [kick, size] : StartsOf(search)) {
-    LoopState s = StepN(map, StartState(map, RestFlank(config, search), kick, size),
-                        static_cast<int>(settle));
+    LoopState s = StepN(map, StartState(map, rest_flank, kick, size), static_cast<int>(settle));
     double low = HuntingMap::Output(s), high = low;
     for (long k = 0; k < observe; ++k) {
       s = map.Step(s);
@@ -372,7 +372,7 @@ HuntingPrediction PredictHuntingCycles(const ScenarioConfig& config, const Hunti
       search.kicks_rad_s.empty() ? DefaultKicks_rad_s() : search.kicks_rad_s;
   const int rest_flank = RestFlank(config, search);
   for (const auto& [kick, size] : StartsOf(search)) {
-    const LoopState s = StartState(map, RestFlank(config, search), kick, size);
+    const LoopState s = StartState(map, rest_flank, kick, size);
     const Destination d = Follow(map, StepN(map, s, static_cast<int>(settle)), observe);
     KickOutcome outcome{kick, size, d.undecided ? KickOutcome::kUndecided : KickOutcome::kRest,
                         d.late_pp_rad};

@@ -96,8 +96,9 @@ Command AddTuneCommand(CLI::App& design) {
   AddOverrides(c, o.overrides, "Override a key of the scene (repeatable)");
   c->add_option("--structure", o.request.structure,
                 "pid, pi, pd, p (a PID scene); cascade or cascade:Z1/P1,Z2/P2 (zeros/poles of C1 "
-                "and C2, e.g. cascade:1/3,2/2 adds two roll-off poles to C1). Default: the "
-                "scene's");
+                "and C2, e.g. cascade:1/3,2/2 adds two roll-off poles to C1); auto: the scene's, "
+                "then one added corner at a time (a pole, a lead/lag, two poles) until every spec "
+                "holds. Default: the scene's");
   c->add_option("--min-distance", o.request.min_distance,
                 "Least distance of the sampled loop L(e^jwT) from -1 (0.5: gain margin >= 6 dB, "
                 "phase margin >= 29 deg)")

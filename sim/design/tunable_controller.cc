@@ -91,6 +91,28 @@ TunableController::TunableController(const ScenarioConfig& base, const std::stri
   SetUpCascade(text);
 }
 
+std::vector<std::string> StructureLadder(const ScenarioConfig& base, double span_decades) {
+  const TunableController scene(base, "", span_decades);
+  if (base.controller.kind != ControllerConfig::Kind::kCascade) return {""};
+  int z1 = 0, p1 = 0, z2 = 0, p2 = 0;
+  for (const TunedParameter& p : scene.parameters()) {
+    z1 += p.name.rfind("inner.zeros", 0) == 0;
+    p1 += p.name.rfind("inner.poles", 0) == 0;
+    z2 += p.name.rfind("outer.zeros", 0) == 0;
+    p2 += p.name.rfind("outer.poles", 0) == 0;
+  }
+  // (added zeros, added poles) on C1 and on C2, by the parameters they add.
+  const int steps[][4] = {{0, 1, 0, 0}, {0, 0, 0, 1}, {1, 1, 0, 0}, {0, 0, 1, 1}, {0, 2, 0, 0},
+                          {0, 1, 0, 1}, {0, 0, 0, 2}, {1, 2, 0, 0}, {0, 3, 0, 0}, {1, 1, 0, 1}};
+  std::vector<std::string> ladder = {""};
+  for (const auto& s : steps) {
+    if (p1 + s[1] > 6 || p2 + s[3] > 6) continue;
+    ladder.push_back(
+        fmt::format("cascade:{}/{},{}/{}", z1 + s[0], p1 + s[1], z2 + s[2], p2 + s[3]));
+  }
+  return ladder;
+}
+
 int TunableController::Add(std::string name, std::string meaning, double start, double low,
                            double high) {
   parameters_.push_back(

@@ -33,6 +33,12 @@ struct TunedParameter {
 /// lowest scan frequency times 10, tau_L in [0.6 T, 1 s] (forward Euler's D filter needs tau_L > T
 /// / 2), Ka within span_decades of the scene's. Throws ConfigError naming `--structure` for a
 /// structure the scene cannot take.
+/// `--structure auto`'s ladder, simplest first: the scene's structure, then for a cascade one
+/// added corner at a time, fewest parameters first and C1 before C2: a roll-off pole, then a
+/// lead/lag corner (a zero and a pole), then two poles, up to three added parameters in all. A PID
+/// scene has its PID alone (its filter tau_L is always tuned; the PID takes no other corner).
+std::vector<std::string> StructureLadder(const ScenarioConfig& base, double span_decades);
+
 class TunableController {
  public:
   TunableController(const ScenarioConfig& base, const std::string& text, double span_decades);

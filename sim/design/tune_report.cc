@@ -61,6 +61,19 @@ std::string TuneReport(const ScenarioConfig& base, const TuneRequest& request,
                                   request.headroom, request.headroom)
                             : "objective  the largest common headroom on every spec\n";
   for (const std::string& n : o.not_tuned) t += fmt::format("not tuned  {}\n", n);
+  for (const TriedStructure& s : o.ladder) {
+    std::string missed;
+    for (const std::string& m : s.missed) missed += (missed.empty() ? "" : ", ") + m;
+    t += fmt::format("structure  {:<22} {}\n", s.text.empty() ? "(the scene's)" : s.text,
+                     s.met ? "every spec met" : "misses " + missed);
+  }
+  if (!o.ladder.empty()) {
+    const TriedStructure& chosen = o.ladder.back();
+    t += fmt::format("structure  {}: {}\n",
+                     chosen.met ? "chose the simplest that meets every spec"
+                                : "none meets every spec; the richest",
+                     chosen.description);
+  }
   t += "parameters (start -> tuned)\n";
   const auto& params = o.structure.parameters();
   for (std::size_t i = 0; i < params.size(); ++i) {

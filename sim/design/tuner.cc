@@ -416,9 +416,10 @@ class Explanation {
 
 }  // namespace
 
-TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
-                 const std::function<void(const TuneProgress&)>& progress) {
-  CheckTuneRequest(request);
+namespace {
+
+TuneOutcome TuneStructure(const ScenarioConfig& base, const TuneRequest& request,
+                          const std::function<void(const TuneProgress&)>& progress) {
   TuneOutcome out{TunableController(base, request.structure, request.span_decades),
                   EvaluateLoop(base, request),
                   {},
@@ -427,7 +428,8 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
                   {},
                   {},
                   {},
-                  0};
+                  0,
+                  {}};
   Evaluator evaluator(out.structure, request);
   const std::vector<double> x_start = LogOf(out.structure.start());
   out.start = evaluator.At(x_start.data());
@@ -463,6 +465,42 @@ TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
   }
   out.evaluations = evaluator.evaluations();
   return out;
+}
+
+}  // namespace
+
+TuneOutcome Tune(const ScenarioConfig& base, const TuneRequest& request,
+                 const std::function<void(const TuneProgress&)>& progress) {
+  CheckTuneRequest(request);
+  if (request.structure != "auto") return TuneStructure(base, request, progress);
+  const std::vector<std::string> ladder = StructureLadder(base, request.span_decades);
+  std::vector<TriedStructure> tried;
+  long evaluations = 0;
+  for (std::size_t i = 0; i < ladder.size(); ++i) {
+    TuneRequest rung = request;
+    rung.structure = ladder[i];
+    const bool last = i + 1 == ladder.size();
+    rung.explain = request.explain && last;  // only the richest says what binds
+    const std::string label = ladder[i].empty() ? "the scene's" : ladder[i];
+    auto labelled = [&](const TuneProgress& p) {
+      TuneProgress q = p;
+      q.phase = label + ": " + p.phase;
+      if (progress) progress(q);
+    };
+    TuneOutcome o = TuneStructure(base, rung, labelled);
+    evaluations += o.evaluations;
+    TriedStructure t{ladder[i], o.structure.description(), o.best.met, {}};
+    for (const TuneTarget& target : o.best.evaluation.targets) {
+      if (!target.met()) t.missed.push_back(target.name);
+    }
+    tried.push_back(t);
+    if (o.best.met || last) {
+      o.ladder = tried;
+      o.evaluations = evaluations;
+      return o;
+    }
+  }
+  throw InternalError("the structure ladder is never empty");
 }
 
 }  // namespace gearsim::sim

@@ -17,7 +17,9 @@
 namespace gearsim::sim {
 
 struct TuneRequest {
-  std::string structure;      // TunableController's text; "" keeps the scene's
+  /// TunableController's text; "" keeps the scene's; "auto": StructureLadder's structures in
+  /// turn, the first whose tuned controller meets every spec (or the richest, explained).
+  std::string structure;
   double min_distance = 0.5;  // least min |1 + L(e^jwT)|: gain margin >= 6 dB, phase >= 29 deg
   int searches = 8;           // local searches: from the scene's controller, then the scan's best
   int scan_points = 512;      // low-discrepancy points scanned for the starts
@@ -90,6 +92,14 @@ struct TuneProgress {
   bool best_met = false;                        // the best so far holds every limit of the phase
 };
 
+/// One rung of `--structure auto`'s ladder, as it was tuned.
+struct TriedStructure {
+  std::string text;         // "" (the scene's) or "cascade:Z1/P1,Z2/P2"
+  std::string description;  // TunableController's
+  bool met = false;
+  std::vector<std::string> missed;  // the targets its best controller misses
+};
+
 struct TuneOutcome {
   TunableController structure;
   LoopEvaluation scene;  // the scene's own controller
@@ -102,7 +112,8 @@ struct TuneOutcome {
   std::vector<BindingSpec> binding;    // filled when best.met is false
   std::vector<std::vector<std::string>> binding_pairs;  // when no single spec binds
   std::vector<FrontPoint> front;
-  long evaluations = 0;
+  long evaluations = 0;                // with `auto`: over every structure tried
+  std::vector<TriedStructure> ladder;  // `auto` only: every structure tried, in order
 };
 
 /// The search: a Halton scan of the parameters' log box (shifted by the seed) ranks start points;

@@ -26,7 +26,8 @@ TEST(TuneReportTest, TheTradeOffOfAnAttenuationIsDrawnOnALogAxis) {
                 {},
                 {},
                 {},
-                0};
+                0,
+                {}};
   const std::vector<double> values = o.structure.start();
   o.front.push_back({"settling_time_s", "noise_attenuation", 0.03, 4e-4, 1e-5, true, values});
   o.front.push_back({"settling_time_s", "noise_attenuation", 0.09, 2e-5, 1e-5, true, values});

@@ -209,5 +209,46 @@ TEST(TunerTest, BandPeaksAreTheDenseScansExtremes) {
   EXPECT_NEAR(closest.value / least, 1.0, 1e-6);
 }
 
+// `--structure auto`'s ladder: the scene's structure, then one corner at a time, never fewer
+// parameters than the rung before; a PID has its own structure only.
+TEST(TunerTest, TheStructureLadderAddsOneCornerAtATime) {
+  const ScenarioConfig cascade = testing::LoadScene("maglev_cascade.yaml");
+  const std::vector<std::string> ladder = StructureLadder(cascade, 2.0);
+  ASSERT_GE(ladder.size(), 4u);
+  EXPECT_EQ(ladder[0], "");
+  EXPECT_EQ(ladder[1], "cascade:1/2,2/2");  // the exam's C1 is 1 zero / 1 pole, C2 2 / 2
+  const std::size_t scene = TunableController(cascade, "", 2.0).parameters().size();
+  std::size_t previous = scene;
+  for (std::size_t i = 1; i < ladder.size(); ++i) {
+    const std::size_t n = TunableController(cascade, ladder[i], 2.0).parameters().size();
+    EXPECT_GE(n, previous) << ladder[i];
+    EXPECT_GT(n, scene) << ladder[i];
+    EXPECT_LE(n, scene + 3) << ladder[i];
+    previous = n;
+  }
+  EXPECT_EQ(StructureLadder(testing::LoadScene("servo_pid.yaml"), 2.0),
+            std::vector<std::string>{""});
+}
+
+// The exam's specs with `--structure auto`: every rung before the chosen one misses a spec, the
+// chosen one meets them all, and the outcome is that rung's structure tuned.
+TEST(TunerTest, StructureAutoTakesTheSimplestThatMeetsEverySpec) {
+  const ScenarioConfig base = testing::LoadScene("maglev_cascade.yaml");
+  TuneRequest request;
+  request.structure = "auto";
+  const TuneOutcome o = Tune(base, request, nullptr);
+  ASSERT_TRUE(o.best.met);
+  ASSERT_GE(o.ladder.size(), 2u);
+  for (std::size_t i = 0; i + 1 < o.ladder.size(); ++i) {
+    EXPECT_FALSE(o.ladder[i].met) << o.ladder[i].text;
+    EXPECT_FALSE(o.ladder[i].missed.empty()) << o.ladder[i].text;
+  }
+  EXPECT_TRUE(o.ladder.back().met);
+  EXPECT_EQ(o.structure.description(),
+            TunableController(base, o.ladder.back().text, request.span_decades).description());
+  const std::vector<std::string> ladder = StructureLadder(base, request.span_decades);
+  for (std::size_t i = 0; i < o.ladder.size(); ++i) EXPECT_EQ(o.ladder[i].text, ladder[i]);
+}
+
 }  // namespace
 }  // namespace gearsim::sim
