@@ -33,7 +33,8 @@ TEST(HuntingTuneTest, TheSwingTheTunerSeesIsTheMapsCycle) {
   ASSERT_NE(p.largest_attracting(), nullptr);
   const double swing = HuntingSwing_deg(config, TunerHuntingSearch(config));
   EXPECT_NEAR(swing / RadToDeg(p.largest_attracting()->pp_rad), 1.0, 1e-4);
-  const TuneTarget* t = Find(EvaluateLoop(config, TuneRequest{}), "hunting_pp_deg");
+  const LoopEvaluation evaluation = EvaluateLoop(config, TuneRequest{});
+  const TuneTarget* t = Find(evaluation, "hunting_pp_deg");
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(t->value, swing);
   EXPECT_TRUE(t->met());  // 0.809 <= 0.85
