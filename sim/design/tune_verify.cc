@@ -17,9 +17,8 @@ constexpr double kToneVolts = 0.6;  // the maglev exam's largest input sine
 // A sensor sine small enough that no controller here drives the coil into its limits with it
 // (the exam's cascade turns 0.01 mm at 1.5 kHz into about 6.7 V).
 constexpr double kNoiseLevel_mm = 0.001;
-constexpr double kToneCycles = 10.0;         // whole periods in the late window
-constexpr double kRestAmplitude_deg = 1e-4;  // below this a servo is at rest
-constexpr double kKick_deg_s = 20.0;         // the backlash study's kick
+constexpr double kToneCycles = 10.0;  // whole periods in the late window
+constexpr double kKick_deg_s = 20.0;  // the backlash study's kick
 
 std::string BaseText(const ScenarioConfig& base) {
   YAML::Emitter out;
@@ -27,8 +26,8 @@ std::string BaseText(const ScenarioConfig& base) {
   return std::string(out.c_str()) + "\n";
 }
 
-const TuneTarget* Target(const TuneOutcome& o, const std::string& name) {
-  for (const TuneTarget& t : o.best.evaluation.targets) {
+const TuneTarget* Target(const LoopEvaluation& e, const std::string& name) {
+  for (const TuneTarget& t : e.targets) {
     if (t.name == name) return &t;
   }
   return nullptr;
@@ -80,7 +79,8 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
   const Specs& specs = base.metrics.specs;
   const PlantDescriptor& plant = DescriptorOf(base);
   if (specs.disturbance_below_Hz && specs.disturbance_attenuation) {
-    if (const TuneTarget* t = Target(outcome, "disturbance_attenuation"); t && t->at_Hz) {
+    if (const TuneTarget* t = Target(outcome.best.evaluation, "disturbance_attenuation");
+        t && t->at_Hz) {
       const models::Disturbance& d = plant.InputDisturbance(base);
       const double volts =
           d.kind == models::Disturbance::Kind::kSine ? std::abs(d.volts) : kToneVolts;
@@ -95,7 +95,7 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
     }
   }
   if (specs.noise_above_Hz && specs.noise_attenuation) {
-    const TuneTarget* t = Target(outcome, "noise_attenuation");
+    const TuneTarget* t = Target(outcome.best.evaluation, "noise_attenuation");
     // A run measures a tone with at least 4 samples per period of its record.
     const double highest = 0.25 / base.time.control_period_s;
     if (!DescriptorOf(base).takes_sensor_tones()) {
@@ -116,7 +116,7 @@ Verification VerifyTuned(const ScenarioConfig& base, const std::string& tuned_ya
     const double step = base.reference.step_time_s();
     const double window_start =
         base.time.duration_s - HuntingWindow_s(base.metrics, base.time.duration_s, step);
-    const double kick_time = window_start - std::min(0.5, 0.5 * (window_start - step));
+    const double kick_time = KickBeforeWindow_s(window_start, step);
     VerifyPair pair =
         RunPair(base, tuned_yaml, tuned_label,
                 fmt::format("the step kicked: {} deg/s on the load at {:.4g} s (the hunting spec)",
@@ -174,11 +174,8 @@ std::string VerificationReport(const ScenarioConfig& base, const TuneOutcome& ou
     t += fmt::format("  {:<26} {:>12.4g} {:>12.4g}\n", fmt::format("iae_{}_s", units.si), ma.iae,
                      mb.iae);
     if (p.kicked) {
-      const TuneTarget* scene = nullptr;
-      for (const TuneTarget& target : outcome.scene.targets) {
-        if (target.name == "hunting_pp_deg") scene = &target;
-      }
-      const TuneTarget* tuned = Target(outcome, "hunting_pp_deg");
+      const TuneTarget* scene = Target(outcome.scene, "hunting_pp_deg");
+      const TuneTarget* tuned = Target(outcome.best.evaluation, "hunting_pp_deg");
       if (scene && tuned) {
         t += fmt::format("  {:<26} {:>12.4g} {:>12.4g}   (the exact map's, as tuned)\n",
                          "hunting_pp_deg (map)", scene->value, tuned->value);

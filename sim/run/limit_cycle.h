@@ -8,6 +8,9 @@
 namespace gearsim::sim {
 
 inline constexpr const char* kWindowTooShort = "window too short";
+/// The servo's load: half peak-to-peak below this (deg) is rest, not a limit cycle (the study's,
+/// the hunting spec's and --verify's threshold).
+inline constexpr double kRestAmplitude_deg = 1e-4;
 
 struct LimitCycle {
   bool found = false;

@@ -39,12 +39,11 @@ void MeasureTones(const ScenarioConfig& config, RunResult& result) {
 // told apart from rest (half its peak to peak at least 1e-4 deg) and from a transient.
 void MeasureHunting(const ScenarioConfig& config, RunResult& result) {
   if (!config.metrics.specs.hunting_pp_deg) return;
-  constexpr double kRest_deg = 1e-4;
   const double window =
       HuntingWindow_s(config.metrics, config.time.duration_s, config.reference.step_time_s());
   result.metrics.hunting =
       DetectLimitCycle(result.recorder.times(), result.recorder.Column("y_deg"),
-                       config.time.duration_s - window, kRest_deg);
+                       config.time.duration_s - window, kRestAmplitude_deg);
 }
 
 // The least and largest of `plays` (play, angle) pairs.

@@ -34,6 +34,10 @@ double Reference::step_size() const {
   return steps.back().value - before;
 }
 
+double KickBeforeWindow_s(double window_start_s, double step_time_s) {
+  return window_start_s - std::min(0.5, 0.5 * (window_start_s - step_time_s));
+}
+
 double HuntingWindow_s(const MetricsConfig& metrics, double duration_s, double step_time_s) {
   return metrics.hunting_window_s.value_or(std::min(1.5, 0.5 * (duration_s - step_time_s)));
 }

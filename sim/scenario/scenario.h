@@ -135,6 +135,9 @@ struct MetricsConfig {
 /// The last stretch of a run over which a run judges the hunting spec: metrics.hunting_window_s,
 /// else min(1.5 s, half the time after the step) (1.5 s: the backlash study's late window).
 double HuntingWindow_s(const MetricsConfig& metrics, double duration_s, double step_time_s);
+/// When the backlash study (and `design tune --verify`) kicks the load: after the step has
+/// settled, before the late window, window_start - min(0.5 s, half the time from the step to it).
+double KickBeforeWindow_s(double window_start_s, double step_time_s);
 
 struct ScenarioConfig {
   std::string name;

@@ -148,8 +148,7 @@ ControllerPlan PlanFor(const StudyOptions& o, std::size_t index, double* kick_ti
                                   "{} s (the run lasts {} s)",
                                   step, base.time.duration_s));
   }
-  // The kick lands after the step has settled, before the late window starts.
-  *kick_time_s = window_start - std::min(0.5, 0.5 * (window_start - step));
+  *kick_time_s = KickBeforeWindow_s(window_start, step);
   if (o.quantity == StudyQuantity::kSetPoint &&
       !(base.reference.kind == Reference::Kind::kStep && base.reference.steps.size() == 1)) {
     throw ConfigError(plan.scene, "reference.type",

@@ -24,9 +24,6 @@ namespace gearsim::sim {
 
 struct RunResult;
 
-/// Half peak-to-peak below this (deg of load angle) is rest, not a limit cycle.
-inline constexpr double kRestAmplitude_deg = 1e-4;
-
 /// What the study sweeps: the play itself, a tolerance the teeth law turns into play (the
 /// centre-distance error, a thinning), what a designer chooses of the wheels as made (their
 /// runout, their ISO 1328 accuracy grade), or the set point's place on the revolution.
